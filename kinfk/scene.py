@@ -111,7 +111,15 @@ def load_mesh(path: Path, scale: tuple[float, float, float]) -> tuple[np.ndarray
             warnings.simplefilter("ignore")
             loaded = trimesh.load(str(path))
     except Exception as err:  # trimesh raises many types for bad files
-        return f"trimesh cannot load it ({type(err).__name__}: {err})"
+        return f"trimesh cannot load it ({_one_line(err)})"
+    try:
+        return _arrays(loaded, scale)
+    except Exception as err:  # same: one mesh trimesh trips over is one warning, the rest of the robot still draws
+        return f"cannot be drawn: trimesh fails on its geometry or colours ({_one_line(err)})"
+
+
+def _arrays(loaded: Any, scale: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray | None] | str:
+    """:func:`load_mesh` once trimesh has read the file: its triangles merged into one array set."""
     found: list[Any] = loaded.dump() if isinstance(loaded, trimesh.Scene) else [loaded]
     parts: list[trimesh.Trimesh] = [p for p in found if isinstance(p, trimesh.Trimesh) and len(p.faces)]
     if not parts:
@@ -137,22 +145,55 @@ def load_mesh(path: Path, scale: tuple[float, float, float]) -> tuple[np.ndarray
     return np.vstack(vertices), np.vstack(faces), np.vstack(filled)
 
 
+def _one_line(err: Exception) -> str:
+    """``Type: message`` on one line (some trimesh messages span several): warnings are one line each."""
+    return " ".join(f"{type(err).__name__}: {err}".split())
+
+
 def _vertex_colors(mesh: trimesh.Trimesh) -> np.ndarray | None:
     """RGB per vertex in [0, 1], from vertex or face colours, a texture, or a material's main colour."""
     visual: Any = mesh.visual
     if visual is None or not visual.defined:
         return None
     if visual.kind == "texture":
-        main = getattr(getattr(visual, "material", None), "main_color", None)
-        try:
-            visual = visual.to_color()
-        except Exception:  # a texture trimesh cannot sample: fall back to its main colour
-            return None if main is None else np.tile(np.asarray(main[:3], dtype=float) / 255.0, (len(mesh.vertices), 1))
-        if np.ndim(visual.vertex_colors) == 1:  # one colour for the whole part
-            return np.tile(np.asarray(visual.vertex_colors[:3], dtype=float) / 255.0, (len(mesh.vertices), 1))
+        return _texture_colors(mesh, visual)
     if visual.kind == "face":
         return _face_to_vertex(mesh)
     return np.asarray(visual.vertex_colors[:, :3], dtype=float) / 255.0
+
+
+def _texture_colors(mesh: trimesh.Trimesh, visual: Any) -> np.ndarray | None:
+    """RGB per vertex sampled from the texture at each vertex's UV, else the material's main colour
+    over the whole part (None when it has none either).
+
+    Not ``visual.to_color()``: it wraps the samples in a ColorVisuals tied to no mesh, and when there
+    is nothing to sample (an OBJ + MTL with a Kd colour and no ``vt`` lines, a ``map_Kd`` file that is
+    missing) that one holds no colours at all, and reading its ``vertex_colors`` raises TypeError:
+    trimesh (5.2.5 here) then tiles its default colour ``(None, 1)`` times, having no mesh to count."""
+    n = len(mesh.vertices)
+    material = getattr(visual, "material", None)
+    uv = getattr(visual, "uv", None)
+    if material is not None and uv is not None and len(uv) == n:
+        sampled = material.to_color(uv)  # (n, 4) uint8 from the image; None or one colour when there is no image
+        if sampled is not None and np.shape(sampled) == (n, 4):
+            return np.asarray(sampled[:, :3], dtype=float) / 255.0
+    main = _main_color(material)
+    return None if main is None else np.tile(main, (n, 1))
+
+
+def _main_color(material: Any) -> np.ndarray | None:
+    """RGB in [0, 1] standing for a whole material: a PBR material's baseColorFactor, a simple one's
+    diffuse (Kd), or trimesh's ``main_color`` for any other kind; None when there is none."""
+    if isinstance(material, trimesh.visual.material.PBRMaterial):
+        # not main_color: for a PBR material without a factor that is trimesh's grey, not the file's
+        found = material.baseColorFactor
+    elif isinstance(material, trimesh.visual.material.SimpleMaterial):
+        found = material.diffuse
+    else:
+        found = getattr(material, "main_color", None)
+    if found is None or np.shape(found) not in ((3,), (4,)):
+        return None
+    return np.asarray(trimesh.visual.color.to_float(np.asarray(found)), dtype=float)[:3]
 
 
 def _face_to_vertex(mesh: trimesh.Trimesh) -> np.ndarray:
