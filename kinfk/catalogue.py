@@ -1,8 +1,15 @@
 """The rule catalogue: every finding kinfk can report, with a stable code, a severity and why.
 
-``error`` means the file does not describe a robot kinfk can pose (``kinfk.load`` refuses it, and
-``kinfk check`` exits 1); ``warning`` means it loads but something is probably wrong (``--strict``
-fails on it); ``info`` is worth knowing (for example, many consumers drop floating joints).
+``error`` means the file breaks URDF (``kinfk check`` exits 1); ``warning`` means something is
+probably wrong or means something else to other tools (``--strict`` fails on it); ``info`` is worth
+knowing (for example, many consumers drop floating joints).
+
+Whether an error stops ``kinfk.load`` is the rule's ``blocks``: ``"yes"`` when it leaves the
+kinematics undefined (unreadable XML, no tree, a joint that cannot be read), ``"no"`` when the
+poses do not depend on it (inertials, geometry, limits, materials), and ``"kinematic"`` for rules
+about attributes and numbers, which block only where they are part of the kinematics: a joint's
+type, parent, child, origin, axis or mimic, and a link's name. Non-blocking findings stay on the
+loaded robot (``robot.findings``).
 """
 
 from __future__ import annotations
@@ -12,69 +19,92 @@ from dataclasses import dataclass
 from .errors import Finding, Location
 
 SEVERITIES = ("error", "warning", "info")
+BLOCKS = ("yes", "no", "kinematic")
 
 
 @dataclass(frozen=True)
 class Rule:
-    """One entry of the catalogue."""
+    """One entry of the catalogue; ``blocks`` says whether its finding stops loading (see above)."""
 
     code: str
     severity: str
     title: str
     rationale: str
+    blocks: str = "no"
+
+    def __post_init__(self) -> None:
+        assert self.severity in SEVERITIES and self.blocks in BLOCKS, self
+        assert self.blocks == "no" or self.severity == "error", self  # only errors can stop loading
 
 
 # fmt: off
 _RULES = [
     # --- the document ------------------------------------------------------------------------------
-    Rule("file-unreadable", "error", "file cannot be read", "a missing file, a directory or no permission: nothing to check"),
-    Rule("file-too-large", "error", "file over the size limit", "bounds memory: no real URDF is anywhere near 256 MiB"),
-    Rule("xml-invalid", "error", "not well-formed XML", "a parser that recovers from broken XML guesses what was meant"),
-    Rule("xml-doctype", "error", "DOCTYPE present", "DTDs bring entity expansion (billion laughs, XXE) and hidden default attributes"),
-    Rule("xacro-error", "error", "xacro cannot expand the file", "an undefined property or argument, a bad expression, a missing include"),
-    Rule("xacro-unexpanded", "error", "unexpanded xacro", "${...}, $(...) and xacro: elements mean the file must be run through xacro first"),
-    Rule("root-not-robot", "error", "root is not <robot>", "a URDF document is one <robot> element"),
-    Rule("robot-name-missing", "error", "robot without a name", "the URDF spec requires <robot name>; tools key on it"),
-    Rule("no-links", "error", "robot without links", "there is nothing to pose"),
-    Rule("attribute-missing", "error", "required attribute missing", "the URDF spec requires it; a default would be a guess"),
-    Rule("number-invalid", "error", "not a number", "an attribute that must hold numbers holds something else"),
-    Rule("vector-size", "error", "wrong count of numbers", "xyz, rpy and axis take 3 numbers, rgba 4; a short vector is not padded silently"),
-    Rule("number-not-finite", "error", "NaN or infinity", "NaN and inf propagate into every pose below them"),
+    Rule("file-unreadable", "error", "file cannot be read", "a missing file, a directory or no permission: nothing to check", "yes"),
+    Rule("file-too-large", "error", "file over the size limit", "bounds memory: no real URDF is anywhere near 256 MiB", "yes"),
+    Rule("xml-invalid", "error", "not well-formed XML", "a parser that recovers from broken XML guesses what was meant", "yes"),
+    Rule("xml-doctype", "error", "DOCTYPE present", "DTDs bring entity expansion (billion laughs, XXE) and hidden default attributes", "yes"),
+    Rule("xml-version", "warning", "XML declaration with a version other than 1.0", "libxml2 refuses it; urdfdom and yourdfpy read the file as XML 1.0, and so does kinfk"),
+    Rule("xml-namespace-undeclared", "warning", "namespace prefix never declared", "libxml2 calls it a namespace error; urdfdom ignores namespaces, so kinfk reads it as an extension"),
+    Rule("xml-namespace-default", "warning", "default namespace on URDF elements", "urdfdom ignores namespaces and reads <robot xmlns=...> as plain URDF; namespace-aware tools find no <robot>"),
+    Rule("xacro-error", "error", "xacro cannot expand the file", "an undefined property or argument, a bad expression, a missing include", "yes"),
+    Rule("xacro-unexpanded", "error", "unexpanded xacro", "${...}, $(...) and xacro: elements mean the file must be run through xacro first", "kinematic"),
+    Rule("root-not-robot", "error", "root is not <robot>", "a URDF document is one <robot> element", "yes"),
+    Rule("robot-name-missing", "error", "robot without a name", "the URDF spec requires <robot name>; urdfdom refuses the file and tools key on it"),
+    Rule("robot-version", "error", "unsupported URDF version", "urdfdom reads versions 1.0 to 1.2 and refuses the rest; a later version may mean something else", "yes"),
+    Rule("no-links", "error", "robot without links", "there is nothing to pose", "yes"),
+    Rule("attribute-missing", "error", "required attribute missing", "the URDF spec requires it; a default would be a guess", "kinematic"),
+    Rule("number-invalid", "error", "not a number", "an attribute that must hold numbers holds something else", "kinematic"),
+    Rule("vector-size", "error", "wrong count of numbers", "xyz, rpy and axis take 3 numbers, quat_xyzw and rgba 4; a short vector is not padded silently", "kinematic"),
+    Rule("number-not-finite", "error", "NaN or infinity", "NaN and inf propagate into every pose below them", "kinematic"),
+    Rule("number-separator", "warning", "TAB or newline inside a number list", "urdfdom splits numbers on spaces only and refuses the file; kinfk and yourdfpy read it"),
+    Rule("attribute-unknown", "warning", "attribute URDF does not define", "urdfdom and yourdfpy ignore it silently: a misspelt rpy loses a rotation"),
+    Rule("element-unknown", "warning", "element URDF does not define", "urdfdom and yourdfpy ignore it silently: a misspelt <origin> loses an offset"),
+    Rule("element-duplicate", "warning", "element given twice", "urdfdom and yourdfpy read the first and ignore the second without a word"),
     # --- names and the tree ------------------------------------------------------------------------
-    Rule("link-duplicate", "error", "duplicate link name", "joints refer to links by name; two links with one name are ambiguous"),
-    Rule("joint-duplicate", "error", "duplicate joint name", "joint values are given by name; two joints with one name are ambiguous"),
+    Rule("link-duplicate", "error", "duplicate link name", "joints refer to links by name; two links with one name are ambiguous", "yes"),
+    Rule("joint-duplicate", "error", "duplicate joint name", "joint values are given by name; two joints with one name are ambiguous", "yes"),
     Rule("material-duplicate", "error", "duplicate material name", "links refer to materials by name; two definitions are ambiguous"),
-    Rule("link-undefined", "error", "joint names an undefined link", "the joint connects nothing"),
-    Rule("joint-self", "error", "parent equals child", "a joint from a link to itself is a loop"),
-    Rule("link-two-parents", "error", "link with two parents", "a tree has one parent per link; a second one makes the pose ambiguous"),
-    Rule("tree-cycle", "error", "cycle", "a kinematic tree has no loops; solvers recurse forever on them"),
-    Rule("tree-several-roots", "error", "several roots or unreachable links", "poses are relative to the one root; a second root has no pose"),
+    Rule("link-undefined", "error", "joint names an undefined link", "the joint connects nothing", "yes"),
+    Rule("joint-self", "error", "parent equals child", "a joint from a link to itself is a loop", "yes"),
+    Rule("link-two-parents", "error", "link with two parents", "a tree has one parent per link; a second one makes the pose ambiguous", "yes"),
+    Rule("tree-cycle", "error", "cycle", "a kinematic tree has no loops; solvers recurse forever on them", "yes"),
+    Rule("tree-several-roots", "error", "several roots or unreachable links", "poses are relative to the one root; a second root has no pose", "yes"),
     # --- joints ------------------------------------------------------------------------------------
-    Rule("joint-type-missing", "error", "joint without type", "the type decides how the joint moves"),
-    Rule("joint-type-unknown", "error", "unknown joint type", "treating an unknown type as fixed would be a guess"),
-    Rule("limit-missing", "error", "revolute or prismatic joint without <limit>", "the URDF spec requires it for these types"),
-    Rule("limit-inverted", "error", "lower limit above upper", "no value satisfies the limits (urdfdom's check_urdf accepts it)"),
+    Rule("joint-type-missing", "error", "joint without type", "the type decides how the joint moves", "yes"),
+    Rule("joint-type-unknown", "error", "unknown joint type", "treating an unknown type as fixed would be a guess", "yes"),
+    Rule("origin-rpy-and-quat", "error", "<origin> with both rpy and quat_xyzw", "two rotations for one frame: which one the author meant is a guess", "kinematic"),
+    Rule("quat-zero", "error", "zero quaternion", "a quaternion of length 0 is no rotation", "kinematic"),
+    Rule("quat-not-unit", "warning", "quaternion not of unit length", "it is normalised here (as urdfdom does); write a unit quaternion"),
+    Rule("urdf-version-feature", "warning", "URDF 1.1 feature without version=\"1.1\"", "older urdfdom ignores quat_xyzw (the rotation is lost) and refuses <capsule>; declaring the version says what the file needs"),
+    Rule("limit-missing", "error", "revolute or prismatic joint without <limit>", "the URDF spec requires it for these types (urdfdom refuses the file); kinfk leaves the joint unbounded"),
+    Rule("limit-bounds-missing", "warning", "<limit> without lower or upper", "a missing bound is 0 (urdfdom's default): the joint is locked in several simulators"),
+    Rule("limit-inverted", "warning", "lower limit above upper", "one simulator writes it for no limit, others refuse it; kinfk reads it as no limit"),
     Rule("limit-negative", "error", "negative effort or velocity", "effort and velocity limits are magnitudes"),
-    Rule("axis-zero", "error", "zero axis", "a zero axis gives NaN poses in one library and a non-rotation in another"),
+    Rule("axis-zero", "error", "zero axis", "a zero axis gives NaN poses in one library and a non-rotation in another", "yes"),
     Rule("axis-not-unit", "warning", "axis not of unit length", "it is normalised here, but some tools scale the motion by its length"),
-    Rule("mimic-undefined", "error", "mimic of an undefined joint", "the follower has no leader to follow"),
-    Rule("mimic-cycle", "error", "mimic of itself or mimic cycle", "no joint in the loop has a value of its own"),
-    Rule("mimic-leader-type", "error", "mimic of a joint that does not move", "a fixed, floating or planar leader has no single value to follow"),
-    Rule("mimic-joint-type", "error", "mimic on a floating or planar joint", "mimic gives one value; these joints take several"),
+    Rule("mimic-undefined", "error", "mimic of an undefined joint", "the follower has no leader to follow", "yes"),
+    Rule("mimic-cycle", "error", "mimic of itself or mimic cycle", "no joint in the loop has a value of its own", "yes"),
+    Rule("mimic-leader-type", "error", "mimic of a joint that does not move", "a fixed, floating or planar leader has no single value to follow", "yes"),
+    Rule("mimic-joint-type", "error", "mimic on a floating or planar joint", "mimic gives one value; these joints take several", "yes"),
     Rule("mimic-type-mismatch", "warning", "mimic of a joint of another type", "a revolute following a prismatic joint mixes radians and metres"),
     Rule("mimic-on-fixed", "warning", "mimic on a fixed joint", "a fixed joint has nothing to move; the mimic is ignored"),
+    Rule("mimic-portability", "warning", "mimic pinocchio cannot build", "pinocchio refuses a follower it reaches before its leader, a mimic of a mimic, and continuous-to-revolute mimics; kinfk folds them"),
     Rule("joint-floating", "info", "floating joint", "many consumers (yourdfpy, some simulators) drop or fix floating joints"),
     Rule("joint-planar", "info", "planar joint", "many consumers drop or fix planar joints"),
     # --- inertia -----------------------------------------------------------------------------------
-    Rule("inertia-missing", "error", "<inertial> without <inertia>", "urdfdom rejects it; other parsers invent a zero inertia"),
+    Rule("inertia-missing", "error", "<inertial> without <inertia>", "urdfdom complains and pinocchio goes on; other parsers invent a zero inertia"),
     Rule("mass-missing", "error", "<inertial> without <mass>", "urdfdom rejects it; other parsers invent a mass"),
-    Rule("mass-not-positive", "warning", "mass not positive", "simulators reject or explode on zero or negative mass"),
-    Rule("inertia-not-positive-definite", "warning", "inertia not positive definite", "a physical rigid body has a positive definite inertia"),
+    Rule("mass-negative", "error", "negative mass", "no body has a negative mass; simulators reject or explode on it"),
+    Rule("mass-not-positive", "warning", "zero mass on a link with geometry", "a massless frame link is a common idiom, a massless body with a shape is usually a mistake"),
+    Rule("inertia-negative", "error", "negative principal moment of inertia", "no rigid body has one"),
+    Rule("inertia-not-positive-definite", "warning", "inertia with a zero principal moment", "a point mass or an all-zero placeholder; physics engines need a positive definite inertia"),
     Rule("inertia-triangle", "warning", "inertia breaks the triangle inequality", "principal moments of a real body satisfy I1 + I2 >= I3"),
     # --- geometry, meshes, materials ---------------------------------------------------------------
     Rule("geometry-missing", "error", "visual or collision without geometry", "the URDF spec requires exactly one <geometry> shape"),
     Rule("geometry-unknown", "error", "unknown geometry shape", "expected box, cylinder, sphere, capsule or mesh"),
-    Rule("geometry-size", "error", "negative or zero size", "a box, cylinder, sphere or mesh scale must be positive"),
+    Rule("geometry-size", "error", "negative size", "a box, cylinder, sphere or capsule has positive sizes"),
+    Rule("geometry-zero", "warning", "zero size or scale", "a placeholder shape draws nothing and collides with nothing"),
     Rule("mesh-missing", "warning", "mesh file not found", "the robot poses, but nothing can draw or collide with that part"),
     Rule("mesh-unreadable", "warning", "mesh file unreadable", "the file exists but cannot be opened or is empty"),
     Rule("mesh-format", "warning", "mesh format not loadable", "trimesh, the viewer's loader, cannot read this format or content"),
@@ -86,6 +116,9 @@ _RULES = [
 RULES: dict[str, Rule] = {rule.code: rule for rule in _RULES}
 
 
-def finding(code: str, location: Location, message: str, hint: str = "") -> Finding:
-    """A :class:`Finding` for rule ``code``, with the catalogue's severity."""
-    return Finding(code, RULES[code].severity, location, message, hint)
+def finding(code: str, location: Location, message: str, hint: str = "", *, kinematic: bool = False) -> Finding:
+    """A :class:`Finding` for rule ``code``, with the catalogue's severity; ``kinematic`` says
+    whether it is about a part of the kinematics (which decides it for ``blocks="kinematic"`` rules)."""
+    rule = RULES[code]
+    blocking = rule.blocks == "yes" or (rule.blocks == "kinematic" and kinematic)
+    return Finding(code, rule.severity, location, message, hint, blocking)

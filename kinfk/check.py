@@ -9,21 +9,26 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from pathlib import Path
 
 from . import meshes, urdf
 from .catalogue import finding
+from .document import merge_repeats
 from .errors import Finding, InputFileError, InvalidRobotError, Location
 from .model import Geometry, Link
 
 
 def check_file(
-    path: str | os.PathLike[str], packages: Mapping[str, str] | None = None, xacro_args: Mapping[str, str] | None = None
+    path: str | os.PathLike[str],
+    packages: Mapping[str, str] | None = None,
+    xacro_args: Mapping[str, str] | None = None,
+    xacro: bool | None = None,
 ) -> list[Finding]:
-    """Every finding for the robot file at ``path`` (``.xacro`` expanded first), in file order;
-    never raises for a bad file."""
+    """Every finding for the robot file at ``path`` (``.xacro``, or any file with ``xacro=True``,
+    expanded first), in file order; never raises for a bad file."""
     name = os.fspath(path)
     try:
-        data, label = urdf.read_robot_file(name, xacro_args, packages)
+        data, label = urdf.read_robot_file(name, xacro_args, packages, xacro)
     except InputFileError as err:
         return [finding("file-unreadable", Location(name, 0, ""), err.reason)]
     except InvalidRobotError as err:
@@ -34,9 +39,12 @@ def check_file(
 
 
 def mesh_findings(urdf_file: str, links: tuple[Link, ...], packages: Mapping[str, str]) -> list[Finding]:
-    """Findings for every mesh a link's visuals or collisions name (each file checked once)."""
+    """Findings for every mesh a link's visuals or collisions name (each file checked once). The
+    meshes of one package that cannot be found, or of one folder that does not exist, are one
+    finding with a count: they have one cause."""
     found: list[Finding] = []
-    verdicts: dict[str, tuple[str, str, str] | None] = {}
+    causes: list[object] = []
+    verdicts: dict[str, tuple[str, str, str, object] | None] = {}
     for link in links:
         for geometry in [v.geometry for v in link.visuals] + [c.geometry for c in link.collisions]:
             if geometry.kind != "mesh" or geometry.filename is None:
@@ -45,12 +53,15 @@ def mesh_findings(urdf_file: str, links: tuple[Link, ...], packages: Mapping[str
                 verdicts[geometry.filename] = _verdict(geometry, urdf_file, packages)
             verdict = verdicts[geometry.filename]
             if verdict is not None:
-                code, message, hint = verdict
+                code, message, hint, cause = verdict
                 found.append(finding(code, Location(urdf_file, geometry.line, f"link '{link.name}'"), message, hint))
-    return found
+                causes.append(cause)
+    return merge_repeats(found, causes)
 
 
-def _verdict(geometry: Geometry, urdf_file: str, packages: Mapping[str, str]) -> tuple[str, str, str] | None:
+def _verdict(geometry: Geometry, urdf_file: str, packages: Mapping[str, str]) -> tuple[str, str, str, object] | None:
+    """``(code, message, hint, cause)`` for a mesh that is not fine; ``cause`` is shared by the
+    meshes that fail for one reason (None: a reason of its own)."""
     uri = geometry.filename or ""
     resolution = meshes.resolve(uri, urdf_file, packages)
     if resolution.path is None:
@@ -60,14 +71,19 @@ def _verdict(geometry: Geometry, urdf_file: str, packages: Mapping[str, str]) ->
                 "package-unresolved",
                 f"mesh '{uri}': package '{resolution.package}' not found above the URDF, on ROS_PACKAGE_PATH, AMENT_PREFIX_PATH or in installed packages",
                 hint,
+                ("package", resolution.package),
             )
-        return "mesh-missing", f"mesh '{uri}' not found", "looked at " + ", ".join(resolution.looked)
+        folders = {str(Path(p).parent) for p in resolution.looked}
+        missing = sorted(f for f in folders if not os.path.isdir(f))
+        cause = ("folder", tuple(missing)) if missing and len(missing) == len(folders) else None
+        where = f" (no folder {', '.join(missing)})" if cause else ""
+        return "mesh-missing", f"mesh '{uri}' not found{where}", "looked at " + ", ".join(resolution.looked), cause
     path = resolution.path
     if not path.is_file() or not os.access(path, os.R_OK):
-        return "mesh-unreadable", f"mesh '{uri}' at {path} is not a readable file", "check the path and its permissions"
+        return "mesh-unreadable", f"mesh '{uri}' at {path} is not a readable file", "check the path and its permissions", None
     if path.stat().st_size == 0:
-        return "mesh-unreadable", f"mesh '{uri}' at {path} is empty", "export the mesh again"
+        return "mesh-unreadable", f"mesh '{uri}' at {path} is empty", "export the mesh again", None
     reason = meshes.sniff(path)
     if reason is not None:
-        return "mesh-format", f"mesh '{uri}' at {path}: {reason}", "convert it to STL, DAE or OBJ"
+        return "mesh-format", f"mesh '{uri}' at {path}: {reason}", "convert it to STL, DAE or OBJ", None
     return None

@@ -31,6 +31,12 @@ def add_robot_options(parser: argparse.ArgumentParser) -> None:
         metavar="NAME=PATH",
         help="where package://NAME/ and $(find NAME) live (repeatable)",
     )
+    parser.add_argument(
+        "--xacro",
+        action="store_true",
+        default=None,
+        help="expand the file with xacro whatever its name (files named *.xacro always are)",
+    )
 
 
 def parse_packages(items: Sequence[str]) -> dict[str, str]:
@@ -70,8 +76,15 @@ def robot_file(file: str) -> str:
 
 
 def load_robot(args: argparse.Namespace) -> Robot:
-    """The robot of ``args.file`` (a path or a robot name), xacro expanded with ``--xacro-arg``."""
-    return load(robot_file(args.file), xacro_args=parse_xacro_args(args.xacro_arg), packages=parse_packages(args.package))
+    """The robot of ``args.file`` (a path or a robot name), xacro expanded with ``--xacro-arg``.
+    Errors that leave the poses defined are said once on stderr, with where to see them."""
+    file = robot_file(args.file)
+    robot = load(file, xacro_args=parse_xacro_args(args.xacro_arg), packages=parse_packages(args.package), xacro=args.xacro)
+    errors = sum(f.severity == "error" for f in robot.findings)
+    if errors:
+        flag = " --xacro" if args.xacro else ""
+        note(f"{file} has {plural(errors, 'error')} that leave the poses defined; kinfk check{flag} {file} lists them")
+    return robot
 
 
 def add_q_options(parser: argparse.ArgumentParser) -> None:

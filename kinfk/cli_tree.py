@@ -6,7 +6,7 @@ import argparse
 import json
 from collections import Counter
 
-from .cli_args import add_robot_options, load_robot
+from .cli_args import add_robot_options, load_robot, plural
 from .describe import joint_summary
 from .model import JOINT_TYPES, Joint
 from .robot import Robot
@@ -76,7 +76,8 @@ def info_record(robot: Robot) -> dict[str, object]:
         "floating": list(robot.floating_joints),
         "planar": list(robot.planar_joints),
         "tips": [name for name in robot.link_names if name not in parents],
-        "warnings": [str(f) for f in robot.model.warnings if f.severity == "warning"],
+        "errors": [str(f) for f in robot.findings if f.severity == "error"],
+        "warnings": [str(f) for f in robot.findings if f.severity == "warning"],
     }
 
 
@@ -103,8 +104,10 @@ def run_info(args: argparse.Namespace) -> int:
     if robot.planar_joints:
         rows.append(("planar", ", ".join(robot.planar_joints) + "  (set with fk(..., planar={name: (u, v, angle)}))"))
     rows.append(("tips", ", ".join(rec["tips"])))  # type: ignore[arg-type]
-    for warning in rec["warnings"]:  # type: ignore[attr-defined]
-        rows.append(("warning", warning))
+    if robot.findings:
+        counts = Counter(f.severity for f in robot.findings)
+        shown = ", ".join(plural(counts[s], s) for s in ("error", "warning", "info") if counts[s])
+        rows.append(("findings", f"{shown} (kinfk check {robot.model.file} lists them)"))
     width = max(len(key) for key, _ in rows)
     print("\n".join(f"{key:<{width}}  {value}" for key, value in rows))
     return 0

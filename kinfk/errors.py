@@ -32,7 +32,9 @@ class Location:
 class Finding:
     """One problem found in a robot description.
 
-    ``code`` is a stable rule identifier, ``severity`` one of ``error``, ``warning``, ``info``.
+    ``code`` is a stable rule identifier, ``severity`` one of ``error``, ``warning``, ``info``;
+    ``blocking`` is True for an error that leaves the kinematics undefined (``kinfk.load`` refuses
+    the file), False for everything a loaded robot keeps in ``robot.findings``.
     """
 
     code: str
@@ -40,6 +42,7 @@ class Finding:
     location: Location
     message: str
     hint: str = ""
+    blocking: bool = False
 
     def __str__(self) -> str:
         text = f"{self.location}: {self.message}"
@@ -59,18 +62,19 @@ class InputFileError(KinfkError, OSError):
 
 
 class InvalidRobotError(KinfkError):
-    """The XML is well-formed but does not describe a robot kinfk can model.
+    """The file does not describe a robot kinfk can model (or, loaded with ``strict=True``, has an error).
 
     ``findings`` holds every error found (collected, not stopped at the first); the message is the
-    first one, plus a count of the rest.
+    first blocking one (the first error when none blocks), plus a count of the rest.
     """
 
     def __init__(self, findings: Sequence[Finding]) -> None:
         assert findings
         self.findings = tuple(findings)
+        headline = next((f for f in self.findings if f.blocking), self.findings[0])
         more = len(self.findings) - 1
         suffix = f" (and {more} more error{'s' if more > 1 else ''})" if more else ""
-        super().__init__(f"{self.findings[0]}{suffix}")
+        super().__init__(f"{headline}{suffix}")
 
 
 class URDFSyntaxError(InvalidRobotError):

@@ -59,12 +59,16 @@ def _readonly(a: NDArray[np.float64]) -> NDArray[np.float64]:
 
 @dataclass(frozen=True)
 class Limit:
-    """A joint's ``<limit>``: position bounds (None for continuous joints), effort, velocity."""
+    """A joint's ``<limit>``: position bounds (None: unbounded, as for continuous joints), effort,
+    velocity, and URDF 1.2's acceleration, deceleration and jerk (None when not given)."""
 
     lower: float | None
     upper: float | None
     effort: float
     velocity: float
+    acceleration: float | None = None
+    deceleration: float | None = None
+    jerk: float | None = None
 
 
 @dataclass(frozen=True)
@@ -197,7 +201,8 @@ class RobotModel:
 
     ``joints`` are in topological order (every joint after the joint of its parent link, depth
     first, siblings in file order); ``joint_names`` are the independent 1-DoF joints in file order;
-    ``warnings`` holds the findings below error severity; ``materials`` the robot-level
+    ``findings`` holds every finding of the file (none of them blocking: errors that leave the
+    poses defined, warnings, infos), in file order; ``materials`` the robot-level
     ``<material>`` definitions. ``mimic_of`` maps each mimic follower to ``(independent leader, multiplier, offset)`` with chains
     of mimics already folded together.
     """
@@ -209,5 +214,5 @@ class RobotModel:
     joints: tuple[Joint, ...]
     joint_names: tuple[str, ...]
     mimic_of: dict[str, tuple[str, float, float]] = field(default_factory=dict)
-    warnings: tuple[Finding, ...] = ()
+    findings: tuple[Finding, ...] = ()
     materials: dict[str, Material] = field(default_factory=dict)

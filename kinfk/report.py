@@ -34,6 +34,7 @@ def as_dict(f: Finding) -> dict[str, object]:
         "element": f.location.element,
         "message": f.message,
         "hint": f.hint,
+        "blocking": f.blocking,
     }
 
 

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from . import transforms, urdf
-from .errors import ConfigurationError, UnknownNameError
+from .errors import ConfigurationError, Finding, UnknownNameError
 from .fk import Program, compile_program, run
 from .model import Joint, Link, RobotModel
 from .poses import Poses
@@ -30,18 +30,29 @@ if TYPE_CHECKING:
 
 
 def load(
-    path: str | os.PathLike[str], *, xacro_args: Mapping[str, str] | None = None, packages: Mapping[str, str] | None = None
+    path: str | os.PathLike[str],
+    *,
+    xacro_args: Mapping[str, str] | None = None,
+    packages: Mapping[str, str] | None = None,
+    strict: bool = False,
+    xacro: bool | None = None,
 ) -> Robot:
     """Load the robot file at ``path``: URDF, or ``.xacro`` (expanded with the xacro package,
     ``xacro_args`` giving ``<xacro:arg>`` values, ``$(find pkg)`` and ``package://`` resolved
-    with ``packages`` (name -> folder) and kinfk's resolver). Raises :class:`~kinfk.KinfkError`
-    subclasses on bad input."""
-    return Robot(urdf.load(path, xacro_args, packages))
+    with ``packages`` (name -> folder) and kinfk's resolver); ``xacro=True`` expands a file of any
+    name, ``xacro=False`` reads even a ``.xacro`` file as URDF.
+
+    Lenient by default: a file loads when its kinematics is defined, and every finding about the
+    rest (inertials, geometry, limits, ...) is kept in ``robot.findings``. Raises
+    :class:`~kinfk.InvalidRobotError` (every error in ``.findings``) when a blocking error leaves
+    the poses undefined, or with ``strict=True`` on any error; other
+    :class:`~kinfk.KinfkError` subclasses for files that cannot be read."""
+    return Robot(urdf.load(path, xacro_args, packages, strict, xacro))
 
 
-def load_string(text: str | bytes, file: str = "<string>") -> Robot:
-    """Load a robot from URDF text; ``file`` is the name used in error messages."""
-    return Robot(urdf.parse(text, file))
+def load_string(text: str | bytes, file: str = "<string>", *, strict: bool = False) -> Robot:
+    """Load a robot from URDF text; ``file`` is the name used in error messages. ``strict`` as in :func:`load`."""
+    return Robot(urdf.parse(text, file, strict))
 
 
 class Robot:
@@ -64,6 +75,12 @@ class Robot:
     def name(self) -> str:
         """The ``<robot name>``."""
         return self.model.name
+
+    @property
+    def findings(self) -> tuple[Finding, ...]:
+        """What ``kinfk check`` reports from the file itself (none of it blocking: errors that leave
+        the poses defined, warnings, infos), in file order. Mesh files are not looked at here."""
+        return self.model.findings
 
     @property
     def root(self) -> str:

@@ -2,7 +2,8 @@
 
 Conventions: angles in radians, lengths in metres. ``T_a_b`` is a (4, 4) homogeneous matrix that
 maps coordinates in frame b to frame a. URDF's ``rpy`` is fixed-axis roll-pitch-yaw:
-``R = R_z(yaw) @ R_y(pitch) @ R_x(roll)``. Quaternions are written ``quat_wxyz``.
+``R = R_z(yaw) @ R_y(pitch) @ R_x(roll)``. Quaternions are written ``quat_wxyz``, except where
+URDF 1.1's own ``quat_xyzw`` is read.
 Every function accepts a leading batch of angles where it says so.
 """
 
@@ -73,6 +74,25 @@ def from_xyz_rpy(xyz: Sequence[float], rpy: Sequence[float]) -> Array:
     x, y, z = (float(v) for v in xyz)
     rows = _rpy_rows(*(float(v) for v in rpy))
     return np.array([[*rows[0], x], [*rows[1], y], [*rows[2], z], [0.0, 0.0, 0.0, 1.0]])
+
+
+def from_xyz_quat_xyzw(xyz: Sequence[float], quat_xyzw: Sequence[float]) -> Array:
+    """Homogeneous (4, 4) transform of a URDF 1.1 ``<origin xyz quat_xyzw>``; the quaternion
+    (x, y, z, w order, as URDF writes it) is normalised first and must not be zero."""
+    x, y, z = (float(v) for v in xyz)
+    qx, qy, qz, qw = (float(v) for v in quat_xyzw)
+    norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
+    assert norm > 0.0, "a zero quaternion is refused by the reader"
+    qx, qy, qz, qw = qx / norm, qy / norm, qz / norm, qw / norm
+    # The rotation matrix of a unit quaternion (e.g. Murray, Li, Sastry, eq. A.13), written out.
+    return np.array(
+        [
+            [1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw), x],
+            [2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw), y],
+            [2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy), z],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    )
 
 
 def as_rpy(R: ArrayLike) -> Array:

@@ -104,6 +104,7 @@ def build_model(
     mimic_of = _resolve_mimics(joint_by_name, report)
     if not roots or any(f.severity == "error" for f in findings):
         return None, findings
+    _pinocchio_mimics(roots[0].name, children, mimic_of, report)
     independent = tuple(j.name for j in joints if j.type in ONE_DOF_TYPES and j.name not in mimic_of)
     return RobotModel(name, file, roots[0].name, tuple(link_by_name.values()), tuple(order), independent, mimic_of), findings
 
@@ -144,6 +145,40 @@ def _cycles(unreached: list[str], parent_joint: dict[str, Joint]) -> list[list[s
             cycles.append(list(reversed(path[on_path[node] :])))
         done.update(path)
     return cycles
+
+
+def _pinocchio_mimics(
+    root: str, children: dict[str, list[Joint]], mimic_of: dict[str, tuple[str, float, float]], report: Callable[..., None]
+) -> None:
+    """Valid mimics that pinocchio (3.x, 4.x) refuses to build, measured: a follower it reaches
+    before its leader (it walks the tree depth first, each link's child joints in byte order of
+    their names, as urdfdom's std::map keeps them), a mimic of a mimic, and a mimic between a
+    continuous joint and one that is not (continuous joints take two numbers there)."""
+    by_name = {j.name: j for joints in children.values() for j in joints}
+    seen: set[str] = set()
+    stack = sorted(children.get(root, []), key=lambda j: j.name, reverse=True)
+    while stack:
+        joint = stack.pop()
+        mimic = joint.mimic
+        if joint.name in mimic_of and mimic is not None:
+            leader = by_name[mimic.joint]
+            reason = None
+            if leader.mimic is not None:
+                reason = f"mimics '{leader.name}', itself a mimic: pinocchio refuses a mimic of a mimic"
+            elif leader.name not in seen:
+                reason = f"pinocchio reaches it before its leader '{leader.name}' and refuses the file"
+            elif (leader.type == "continuous") != (joint.type == "continuous"):
+                reason = f"a {joint.type} joint mimics the {leader.type} joint '{leader.name}', which pinocchio refuses"
+            if reason:
+                report(
+                    "mimic-portability",
+                    mimic.line or joint.line,
+                    f"joint '{joint.name}'",
+                    reason,
+                    "kinfk reads it; for pinocchio, follow an independent joint it visits first (depth first, siblings by name)",
+                )
+        seen.add(joint.name)
+        stack.extend(sorted(children.get(joint.child, []), key=lambda j: j.name, reverse=True))
 
 
 def _resolve_mimics(joints: dict[str, Joint], report: Callable[..., None]) -> dict[str, tuple[str, float, float]]:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,14 +19,21 @@ import numpy as np
 from lxml import etree
 
 from .catalogue import finding
-from .document import MAX_FILE_BYTES, Reader, children_by_tag, may_hold_xacro, read_xml
+from .document import MAX_FILE_BYTES, Reader, children_by_tag, length_text, may_hold_xacro, not_unit, read_xml
 from .errors import Finding, InputFileError, InvalidRobotError, Location
-from .model import JOINT_TYPES, ONE_DOF_TYPES, Joint, Limit, Link, Material, Mimic, RobotModel
+from .model import JOINT_TYPES, Joint, Limit, Link, Material, Mimic, RobotModel
 from .tree import build_model
 from .urdf_link import read_link, read_material
+from .vocabulary import check_vocabulary
 from .xacro_files import expand, is_xacro
 
-_UNIT_TOL = 1e-9  # an axis this close to unit length is not worth a warning
+_VERSION_PART = re.compile(r"[ \t\n\r\f\v]*\+?[0-9]+")  # what urdfdom's integer parse takes
+_VERSIONS = ((1, 0), (1, 1), (1, 2))  # what urdfdom 6 accepts
+_FEATURES = {  # feature -> (the version that brings it, what happens in an older file; measured with urdfdom 6)
+    "quat_xyzw": ((1, 1), "it is ignored and the rotation not applied, as urdfdom reads it"),
+    "<capsule>": ((1, 1), "urdfdom drops the shape and yourdfpy refuses the file; kinfk keeps it"),
+    "<limit> acceleration, deceleration or jerk": ((1, 2), "they are ignored, as urdfdom reads them"),
+}
 
 
 def read_file(path: str | os.PathLike[str]) -> bytes:
@@ -47,42 +55,53 @@ def read_file(path: str | os.PathLike[str]) -> bytes:
 
 
 def load(
-    path: str | os.PathLike[str], xacro_args: Mapping[str, str] | None = None, packages: Mapping[str, str] | None = None
+    path: str | os.PathLike[str],
+    xacro_args: Mapping[str, str] | None = None,
+    packages: Mapping[str, str] | None = None,
+    strict: bool = False,
+    xacro: bool | None = None,
 ) -> RobotModel:
-    """Read and validate the URDF file at ``path`` (a ``.xacro`` file is expanded first)."""
-    data, label = read_robot_file(path, xacro_args, packages)
-    return parse(data, label)
+    """Read and validate the robot file at ``path`` (a ``.xacro`` file, or any with ``xacro=True``,
+    is expanded first); see :func:`parse` for what is refused."""
+    data, label = read_robot_file(path, xacro_args, packages, xacro)
+    return parse(data, label, strict)
 
 
 def read_robot_file(
-    path: str | os.PathLike[str], xacro_args: Mapping[str, str] | None = None, packages: Mapping[str, str] | None = None
+    path: str | os.PathLike[str],
+    xacro_args: Mapping[str, str] | None = None,
+    packages: Mapping[str, str] | None = None,
+    xacro: bool | None = None,
 ) -> tuple[bytes, str]:
     """URDF bytes of a robot file and the name messages use for them: the path itself, or for a
-    ``.xacro`` file ``PATH#expanded`` (line numbers then count in xacro's output)."""
+    ``.xacro`` file (or any file with ``xacro=True``) ``PATH#expanded``, since line numbers then
+    count in xacro's output. ``xacro=False`` reads even a ``.xacro`` file as URDF."""
     name = os.fspath(path)
-    if not is_xacro(name):
+    if not (is_xacro(name) if xacro is None else xacro):
         return read_file(name), name
     read_file(name)  # the same one-line errors for a missing or unreadable file
     return expand(name, xacro_args, packages), f"{name}#expanded"
 
 
-def parse(data: bytes | str, file: str = "<string>") -> RobotModel:
-    """Parse URDF text (bytes or str); ``file`` names it in messages. Refuses any error."""
+def parse(data: bytes | str, file: str = "<string>", strict: bool = False) -> RobotModel:
+    """Parse URDF text (bytes or str); ``file`` names it in messages.
+
+    Refuses (:class:`InvalidRobotError` with every error) a file whose kinematics is undefined,
+    that is one with a blocking error; with ``strict``, a file with any error. Every other finding
+    stays on the model (``model.findings``)."""
     raw = data.encode("utf-8") if isinstance(data, str) else data
-    root = read_xml(raw, file)  # URDFSyntaxError
-    analysis = _read(root, file, may_hold_xacro(raw))
-    errors = sorted(
-        (f for f in analysis.findings if f.severity == "error"), key=lambda f: f.location.line
-    )  # as check orders them
-    if errors or analysis.model is None:
+    analysis = _analyse(raw, file, *read_xml(raw, file))  # URDFSyntaxError when it is not XML to read
+    errors = [f for f in analysis.findings if f.severity == "error"]
+    if analysis.model is None or (strict and errors):
         raise InvalidRobotError(errors)
     return analysis.model
 
 
 @dataclass(frozen=True)
 class Analysis:
-    """What reading a file found: the model (None when there is an error), every finding, and
-    the links that could be read (for checks that need them even in a broken file)."""
+    """What reading a file found: the model (None when a blocking error leaves it undefined), every
+    finding in file order, and the links that could be read (for checks that need them even in a
+    broken file)."""
 
     model: RobotModel | None
     findings: tuple[Finding, ...]
@@ -93,16 +112,19 @@ def analyse(data: bytes | str, file: str = "<string>") -> Analysis:
     """Every finding for URDF text; never raises for a bad file."""
     raw = data.encode("utf-8") if isinstance(data, str) else data
     try:
-        root = read_xml(raw, file)
+        root, xml_findings = read_xml(raw, file)
     except InvalidRobotError as err:
         return Analysis(None, err.findings)
-    return _read(root, file, may_hold_xacro(raw))
+    return _analyse(raw, file, root, xml_findings)
 
 
-def _read(root: etree._Element, file: str, xacro: bool) -> Analysis:
-    reader = _RobotReader(file, xacro)
+def _analyse(raw: bytes, file: str, root: etree._Element, xml_findings: list[Finding]) -> Analysis:
+    reader = _RobotReader(file, may_hold_xacro(raw))
     model = reader.robot(root)
-    return Analysis(model, tuple(reader.findings), tuple(reader.links))
+    findings = tuple(sorted(xml_findings + reader.merged_findings(), key=lambda f: f.location.line))
+    if model is not None:
+        model = dataclasses.replace(model, findings=findings)
+    return Analysis(model, findings, tuple(reader.links))
 
 
 class _RobotReader(Reader):
@@ -115,22 +137,62 @@ class _RobotReader(Reader):
             self.report("root-not-robot", root, f"<{root.tag}>", f"root element is <{root.tag}>", "expected <robot>")
             return None
         self.scan_xacro(root)
+        check_vocabulary(self, root)
         name = root.get("name")
         if not name:
             self.report("robot-name-missing", root, "<robot>", "robot has no name attribute", 'expected <robot name="...">')
+        version = self.read_version(root)
+        self.version = version or (1, 0)
         materials = self.materials(root)
         self.links = links = [read_link(self, el) for el in root if el.tag == "link"]
         joints = [self.joint(el) for el in root if el.tag == "joint"]
         if not links:
             self.report("no-links", root, f"robot '{name or ''}'", "robot has no <link> elements", "expected at least one")
         self.material_references(links, materials)
+        self.version_features(root, version)
         complete = [j for j in joints if j is not None]
         model, tree_findings = build_model(name or "", self.file, links, complete, structure=len(complete) == len(joints))
         self.findings.extend(tree_findings)
-        if any(f.severity == "error" for f in self.findings) or model is None:
+        if any(f.blocking for f in self.findings) or model is None:
             return None
-        warnings = tuple(f for f in self.findings if f.severity != "error")
-        return dataclasses.replace(model, warnings=warnings, materials=materials)
+        return dataclasses.replace(model, materials=materials)
+
+    def read_version(self, root: etree._Element) -> tuple[int, int] | None:
+        """The ``<robot version>`` as (major, minor): absent is 1.0; None when urdfdom would refuse it.
+        urdfdom reads "MAJOR.MINOR", each part an unsigned integer with optional leading space or
+        '+' ("01.1" and " 1.01" are 1.1; "1", "1.0.0" and "1.1 " are refused), from 1.0 to 1.2."""
+        text = root.get("version")
+        if text is None:
+            return (1, 0)
+        parts = text.split(".")
+        parsed = tuple(int(p) for p in parts) if len(parts) == 2 and all(map(_VERSION_PART.fullmatch, parts)) else None
+        if parsed not in _VERSIONS:
+            self.report(
+                "robot-version",
+                root,
+                "<robot>",
+                f'<robot version="{text}"> is not a URDF version kinfk and urdfdom read',
+                "expected 1.0, 1.1 or 1.2 (or no version attribute)",
+            )
+            return None
+        return parsed
+
+    def version_features(self, root: etree._Element, version: tuple[int, int] | None) -> None:
+        """A URDF 1.1/1.2 feature in a file that declares an older version (or none)."""
+        if version is None:
+            return
+        declared = f'declares version="{root.get("version")}"' if root.get("version") else "declares no version (1.0)"
+        for feature, line in self.features.items():
+            needed, effect = _FEATURES[feature]
+            if version < needed:
+                self.findings.append(
+                    finding(
+                        "urdf-version-feature",
+                        Location(self.file, line, "<robot>"),
+                        f"{feature} is URDF {needed[0]}.{needed[1]}, but the file {declared}: {effect}",
+                        f'declare <robot version="{needed[0]}.{needed[1]}"> if that is what the file means',
+                    )
+                )
 
     def materials(self, root: etree._Element) -> dict[str, Material]:
         materials: dict[str, Material] = {}
@@ -179,8 +241,34 @@ class _RobotReader(Reader):
         """A joint; None only when it cannot take part in the tree (no name, parent or child)."""
         name = el.get("name")
         what = f"joint '{name}'" if name else "<joint>"
-        if not name:
-            self.report("attribute-missing", el, what, "joint has no name attribute", 'expected <joint name="...">')
+        parts = children_by_tag(el)
+        with self.kinematics():  # an error in what follows leaves the poses undefined
+            if not name:
+                self.report("attribute-missing", el, what, "joint has no name attribute", 'expected <joint name="...">')
+            jtype = self.joint_type(el, what)
+            parent = self.link_ref(el, parts.get("parent"), what, "parent")
+            child = self.link_ref(el, parts.get("child"), what, "child")
+            origin = self.origin(parts.get("origin"), what)
+            axis = self.axis(parts.get("axis"), what, jtype)
+            mimic = self.mimic(parts.get("mimic"), what)
+        limit = self.limit(parts.get("limit"), what, jtype)
+        if jtype in ("revolute", "prismatic") and "limit" not in parts:
+            self.report(
+                "limit-missing",
+                el,
+                what,
+                f"{jtype} joint has no <limit>; kinfk leaves it unbounded",
+                "expected <limit lower upper effort velocity>",
+            )
+        if not (name and parent and child):
+            return None
+        # A joint with a blocking error still takes part in the tree checks; the file is refused anyway.
+        kind = jtype if jtype in JOINT_TYPES else "fixed"
+        origin = np.eye(4) if origin is None else origin
+        axis = np.array([1.0, 0.0, 0.0]) if axis is None else axis
+        return Joint(name, kind, parent, child, origin, axis, limit, mimic, el.sourceline or 0)
+
+    def joint_type(self, el: etree._Element, what: str) -> str | None:
         jtype = el.get("type")
         if jtype is None:
             self.report("joint-type-missing", el, what, "joint has no type", f"expected one of {', '.join(JOINT_TYPES)}")
@@ -196,24 +284,7 @@ class _RobotReader(Reader):
                 f"{jtype} joint",
                 f"kinfk sets it through fk(..., {jtype}=...); many consumers treat it as fixed",
             )
-        parts = children_by_tag(el)
-        parent = self.link_ref(el, parts.get("parent"), what, "parent")
-        child = self.link_ref(el, parts.get("child"), what, "child")
-        origin = self.origin(parts.get("origin"), what)
-        axis = self.axis(parts.get("axis"), what, jtype)
-        limit = self.limit(parts.get("limit"), what, jtype)
-        if jtype in ("revolute", "prismatic") and "limit" not in parts:
-            self.report(
-                "limit-missing", el, what, f"{jtype} joint has no <limit>", "expected <limit lower upper effort velocity>"
-            )
-        mimic = self.mimic(parts.get("mimic"), what)
-        if not (name and parent and child):
-            return None
-        # A joint with other errors still takes part in the tree checks; the file is refused anyway.
-        kind = jtype if jtype in JOINT_TYPES else "fixed"
-        origin = np.eye(4) if origin is None else origin
-        axis = np.array([1.0, 0.0, 0.0]) if axis is None else axis
-        return Joint(name, kind, parent, child, origin, axis, limit, mimic, el.sourceline or 0)
+        return jtype
 
     def link_ref(self, el: etree._Element, sub: etree._Element | None, what: str, tag: str) -> str | None:
         if sub is None or not sub.get("link"):
@@ -237,31 +308,57 @@ class _RobotReader(Reader):
         if norm == 0.0:
             self.report("axis-zero", el, what, f"axis [{el.get('xyz')}] has zero length", "expected a non-zero 3-vector")
             return None
-        if abs(norm - 1.0) > _UNIT_TOL:
+        if not_unit(norm, el.get("xyz", "")):
             self.report(
                 "axis-not-unit",
                 el,
                 what,
-                f"axis [{el.get('xyz')}] has length {norm:.6g}",
+                f"axis [{el.get('xyz')}] has length {length_text(norm)}",
                 "it is normalised; write a unit vector",
             )
         return np.array([xyz[0] / norm, xyz[1] / norm, xyz[2] / norm])
 
     def limit(self, el: etree._Element | None, what: str, jtype: str | None) -> Limit | None:
+        """A ``<limit>``. What cannot be read is reported and left out: an unreadable or inverted
+        bound leaves the joint unbounded; a missing bound is 0, as urdfdom reads it."""
         if el is None:
             return None
-        lower = self.number(el, what, "lower", required=False)
-        upper = self.number(el, what, "upper", required=False)
         effort = self.number(el, what, "effort", required=True)
         velocity = self.number(el, what, "velocity", required=True)
         for attr, value in (("effort", effort), ("velocity", velocity)):
             if value is not None and value < 0.0:
                 self.report("limit-negative", el, what, f"<limit> {attr} {value} is negative", f"expected {attr} >= 0")
-        if jtype == "continuous":
-            return Limit(None, None, effort or 0.0, velocity or 0.0)
-        if jtype in ONE_DOF_TYPES and lower is not None and upper is not None and lower > upper:
-            self.report("limit-inverted", el, what, f"<limit> lower {lower} > upper {upper}", "expected lower <= upper")
-        return Limit(lower or 0.0, upper or 0.0, effort or 0.0, velocity or 0.0)
+        rates: dict[str, float | None] = {"effort": effort or 0.0, "velocity": velocity or 0.0}
+        for attr in ("acceleration", "deceleration", "jerk"):
+            if el.get(attr) is not None:
+                self.feature("<limit> acceleration, deceleration or jerk", el)
+                if self.version >= (1, 2):  # urdfdom reads them from 1.2 on
+                    rates[attr] = value = self.number(el, what, attr, required=False)
+                    if value is not None and value < 0.0:
+                        self.report("limit-negative", el, what, f"<limit> {attr} {value} is negative", f"expected {attr} >= 0")
+        if jtype not in ("revolute", "prismatic"):  # continuous, or a type whose bounds mean nothing
+            return Limit(None, None, **rates)  # type: ignore[arg-type]
+        missing = [attr for attr in ("lower", "upper") if el.get(attr) is None]
+        if missing:
+            self.report(
+                "limit-bounds-missing",
+                el,
+                what,
+                f"<limit> has no {' and no '.join(missing)}, which is then 0",
+                "write both bounds; a joint with limits [0, 0] is locked in several simulators",
+            )
+        lower = self.number(el, what, "lower", required=False)
+        upper = self.number(el, what, "upper", required=False)
+        if lower is not None and upper is not None and lower > upper:
+            self.report(
+                "limit-inverted",
+                el,
+                what,
+                f"<limit> lower {lower} > upper {upper}; kinfk reads it as no limit",
+                "write lower <= upper (one simulator writes lower > upper for no limit; urdfdom keeps the inverted bounds)",
+            )
+            lower = upper = None
+        return Limit(lower, upper, **rates)  # type: ignore[arg-type]
 
     def mimic(self, el: etree._Element | None, what: str) -> Mimic | None:
         if el is None:

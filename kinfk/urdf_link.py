@@ -10,12 +10,13 @@ from __future__ import annotations
 import numpy as np
 from lxml import etree
 
-from .document import Reader, children_by_tag
+from .document import Reader, children_by_tag, rounding
 from .model import Collision, Geometry, Inertial, Link, Material, Visual
 
 SHAPES = {"box": ("size",), "cylinder": ("radius", "length"), "capsule": ("radius", "length"), "sphere": ("radius",), "mesh": ()}
 INERTIA_ATTRS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 _TRIANGLE_TOL = 1e-9  # relative: exporters round principal moments of thin bodies
+_NEGLIGIBLE_MOMENT = 1e-15  # kg m^2, below any real part's principal moment
 
 
 def read_material(reader: Reader, el: etree._Element, what: str) -> Material:
@@ -34,13 +35,14 @@ def read_link(reader: Reader, el: etree._Element) -> Link:
     name = el.get("name")
     what = f"link '{name}'" if name else "<link>"
     if not name:
-        reader.report("attribute-missing", el, what, "link has no name attribute", 'expected <link name="...">')
-    inertial = None
+        with reader.kinematics():  # joints cannot name it: the tree is undefined
+            reader.report("attribute-missing", el, what, "link has no name attribute", 'expected <link name="...">')
+    inertial_el = None
     visuals: list[Visual] = []
     collisions: list[Collision] = []
     for sub in el:
-        if sub.tag == "inertial" and inertial is None:
-            inertial = _inertial(reader, sub, what)
+        if sub.tag == "inertial" and inertial_el is None:
+            inertial_el = sub
         elif sub.tag in ("visual", "collision"):
             origin = reader.origin(children_by_tag(sub).get("origin"), what)
             geometry = _geometry(reader, sub, what)
@@ -52,6 +54,8 @@ def read_link(reader: Reader, el: etree._Element) -> Link:
                 visuals.append(Visual(origin, geometry, material, sub.get("name"), sub.sourceline or 0))
             else:
                 collisions.append(Collision(origin, geometry, sub.get("name"), sub.sourceline or 0))
+    frame = not el.findall("visual") and not el.findall("collision")  # a massless frame link is an idiom
+    inertial = _inertial(reader, inertial_el, what, frame) if inertial_el is not None else None
     return Link(name or "", el.sourceline or 0, inertial, tuple(visuals), tuple(collisions))
 
 
@@ -78,6 +82,8 @@ def _geometry(reader: Reader, el: etree._Element, what: str) -> Geometry | None:
         )
         return None
     line = shape.sourceline or 0
+    if shape.tag == "capsule":
+        reader.feature("<capsule>", shape)
     if shape.tag == "mesh":
         filename = shape.get("filename")
         if not filename:
@@ -88,10 +94,10 @@ def _geometry(reader: Reader, el: etree._Element, what: str) -> Geometry | None:
             return None
         if 0.0 in scale:  # a negative scale mirrors the mesh, which exporters use on purpose
             reader.report(
-                "geometry-size",
+                "geometry-zero",
                 shape,
                 what,
-                f'<mesh scale="{shape.get("scale")}"> has a zero factor',
+                f'<mesh scale="{shape.get("scale")}"> has a zero factor; the mesh is flat',
                 "expected non-zero scale factors",
             )
         return Geometry("mesh", (), filename, (scale[0], scale[1], scale[2]), line)
@@ -106,14 +112,22 @@ def _geometry(reader: Reader, el: etree._Element, what: str) -> Geometry | None:
         if values is None:
             return None
         size.extend(values)
-    if any(v <= 0.0 for v in size):
+    if any(v < 0.0 for v in size):
+        reader.report("geometry-size", shape, what, f"<{shape.tag}> has a negative size: {_attrs(shape)}", "expected sizes > 0")
+    elif 0.0 in size:
         reader.report(
-            "geometry-size", shape, what, f"<{shape.tag}> has a size that is not positive: {_attrs(shape)}", "expected sizes > 0"
+            "geometry-zero",
+            shape,
+            what,
+            f"<{shape.tag}> has a zero size: {_attrs(shape)}; it draws and collides with nothing",
+            "remove the placeholder, or give it a size > 0",
         )
     return Geometry(shape.tag, tuple(size), None, (1.0, 1.0, 1.0), line)
 
 
-def _inertial(reader: Reader, el: etree._Element, what: str) -> Inertial | None:
+def _inertial(reader: Reader, el: etree._Element, what: str, frame: bool) -> Inertial | None:
+    """An ``<inertial>``; ``frame`` says the link has no visual or collision, where a zero mass
+    is the usual way to write a massless frame."""
     parts = children_by_tag(el)
     origin = reader.origin(parts.get("origin"), what)
     mass = None
@@ -121,8 +135,10 @@ def _inertial(reader: Reader, el: etree._Element, what: str) -> Inertial | None:
         reader.report("mass-missing", el, what, "<inertial> has no <mass>", 'expected <mass value="..."/>')
     else:
         mass = reader.number(parts["mass"], what, "value", required=True)
-        if mass is not None and mass <= 0.0:
-            reader.report("mass-not-positive", parts["mass"], what, f"mass {mass} is not positive", "expected a mass > 0 kg")
+        if mass is not None and mass < 0.0:
+            reader.report("mass-negative", parts["mass"], what, f"mass {mass} is negative", "expected a mass >= 0 kg")
+        elif mass == 0.0 and not frame:
+            reader.report("mass-not-positive", parts["mass"], what, "mass 0 on a link with geometry", "expected a mass > 0 kg")
     if "inertia" not in parts:
         reader.report("inertia-missing", el, what, "<inertial> has no <inertia>", 'expected <inertia ixx="..." ixy="..." .../>')
         return None
@@ -131,7 +147,7 @@ def _inertial(reader: Reader, el: etree._Element, what: str) -> Inertial | None:
         return None
     ixx, ixy, ixz, iyy, iyz, izz = (float(v) for v in values)  # type: ignore[arg-type]
     inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-    if mass > 0.0:  # a massless link's inertia is moot; its mass is reported already
+    if mass > 0.0 or inertia.any():  # a massless frame's all-zero inertia is moot
         _check_inertia(reader, parts["inertia"], what, inertia)
     return Inertial(mass, origin, inertia, el.sourceline or 0)
 
@@ -139,14 +155,26 @@ def _inertial(reader: Reader, el: etree._Element, what: str) -> Inertial | None:
 def _check_inertia(reader: Reader, el: etree._Element, what: str, inertia: np.ndarray) -> None:
     """Positive definite (Sylvester: leading minors > 0), and principal moments I1 + I2 >= I3, which
     holds exactly when S = tr(I)/2 E - I, the body's second moment of mass, is positive semidefinite
-    (all principal minors >= 0). Plain floats: eigenvalues are computed only to report a problem."""
+    (all principal minors >= 0). Plain floats: eigenvalues are computed only to report a problem.
+    A negative principal moment is impossible (an error); a zero one degenerate (a warning)."""
     (a, d, e), (_, b, f), (_, _, c) = inertia.tolist()  # ixx ixy ixz / iyy iyz / izz
     det = a * (b * c - f * f) - d * (d * c - f * e) + e * (d * f - b * e)
     if not (a > 0.0 and a * b - d * d > 0.0 and det > 0.0):
         moments = np.linalg.eigvalsh(inertia)
-        reader.report(
-            "inertia-not-positive-definite", el, what, f"inertia has principal moments {_list(moments)}", "expected all > 0"
-        )
+        # Negative beyond what rounding the written entries explains (an eigenvalue moves by at most
+        # the perturbation's norm, Weyl), beyond float noise, and beyond any real part's moment
+        # (1e-15 kg m^2: a 1 mg speck of 1 mm): exporters write "-1.3e-20" for a zero.
+        noise = 2.0 * rounding(el.get(attr, "") for attr in INERTIA_ATTRS) + _TRIANGLE_TOL * float(np.abs(moments).max())
+        if moments.min() < -(noise + _NEGLIGIBLE_MOMENT):
+            reader.report("inertia-negative", el, what, f"inertia has principal moments {_list(moments)}", "expected all > 0")
+        else:
+            reader.report(
+                "inertia-not-positive-definite",
+                el,
+                what,
+                f"inertia has principal moments {_list(moments)}, not all positive",
+                "expected all > 0; a placeholder body needs a small positive inertia in physics engines",
+            )
         return
     half = (a + b + c) / 2.0
     sa, sb, sc = half - a, half - b, half - c  # diagonal of S; off-diagonal entries are -d, -e, -f

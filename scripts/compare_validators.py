@@ -47,6 +47,7 @@ START, END = "<!-- table:start -->", "<!-- table:end -->"
 TIMEOUT_S = 10.0
 SMALL_LIMIT = 1024  # bytes: file-too-large is measured with kinfk's limit lowered to this
 CAUGHT, MISSED, HANGS, CRASHES = "✔", "✘", "hangs", "crashes"
+REFUSES, COMPLAINS, LOADS = "refuses", "complains", "loads"
 
 
 @dataclass(frozen=True)
@@ -209,6 +210,38 @@ def run_yourdfpy(case: Case) -> tuple[str, str]:
     return result
 
 
+_PINOCCHIO = "import sys, pinocchio; pinocchio.buildModelFromUrdf(sys.argv[1], mimic=True)"
+
+
+def run_pinocchio(case: Case) -> tuple[str, str]:
+    """pinocchio's URDF reader (urdfdom inside): refuses the file, complains on stderr and loads it, or neither."""
+    try:
+        out = subprocess.run(
+            [sys.executable, "-c", _PINOCCHIO, str(case.path)], capture_output=True, text=True, timeout=TIMEOUT_S
+        )
+    except subprocess.TimeoutExpired:
+        return HANGS, f"no answer in {TIMEOUT_S:g} s"
+    if out.returncode < 0:
+        return CRASHES, f"killed by signal {-out.returncode}"
+    said = [line.strip() for line in out.stderr.splitlines() if line.strip() and not line.startswith(("Traceback", "  File"))]
+    if out.returncode != 0:
+        return REFUSES, said[-1] if said else f"exit code {out.returncode}"
+    complaints = [line for line in said if "Error" in line]
+    return (COMPLAINS, complaints[0]) if complaints else (MISSED, "")
+
+
+def run_kinfk_load(case: Case) -> tuple[str, str]:
+    """Whether ``kinfk.load`` refuses the file (a blocking error) or loads it."""
+    try:
+        with size_limit(SMALL_LIMIT if case.small_limit else None):
+            kinfk.load(case.path)
+    except kinfk.KinfkError as err:
+        return REFUSES, str(err)
+    except Exception as err:  # a crash is a result here
+        return CRASHES, f"{type(err).__name__}: {err}"
+    return LOADS, ""
+
+
 # --- the tables ----------------------------------------------------------------------------------
 def _cell(text: str) -> str:
     """Text safe in a Markdown table cell (GitHub would drop a bare <robot> as an HTML tag)."""
@@ -217,17 +250,25 @@ def _cell(text: str) -> str:
 
 def comparison(tmp: pathlib.Path, why: list[str] | None = None) -> str:
     """The Markdown tables; with ``why`` a list, each tool's first complaint per case is appended to it."""
+    import pinocchio
     import yourdfpy  # before the forks, so each child starts with it loaded
 
     tools = check_urdf_tools()
-    names = ["kinfk", *(t.label for t in tools), f"yourdfpy {yourdfpy.__version__} validate()"]
+    names = [
+        "kinfk check",
+        "kinfk.load",
+        *(t.label for t in tools),
+        f"pinocchio {pinocchio.__version__}",
+        f"yourdfpy {yourdfpy.__version__} validate()",
+    ]
     rows = [
         "| rule | severity | what it means | " + " | ".join(names) + " |",
         "|" + "---|" * (3 + len(names)),
     ]
     for case in cases(tmp):
         rule = RULES[case.code]
-        results = [run_kinfk(case), *(run_check_urdf(t, case) for t in tools), run_yourdfpy(case)]
+        results = [run_kinfk(case), run_kinfk_load(case), *(run_check_urdf(t, case) for t in tools)]
+        results += [run_pinocchio(case), run_yourdfpy(case)]
         code = f"`{case.code}`" + (f" ({case.variant})" if case.variant else "")
         rows.append(f"| {code} | {rule.severity} | {_cell(rule.title)} | " + " | ".join(r[0] for r in results) + " |")
         if why is not None:
@@ -236,17 +277,21 @@ def comparison(tmp: pathlib.Path, why: list[str] | None = None) -> str:
                 *(f"  {n}: {r[0]} {_short(r[1], 160)}" for n, r in zip(names, results, strict=True)),
             ]
     controls = ["", "Valid files, which each tool should accept (the first complaint is quoted):", ""]
-    controls += ["| file | " + " | ".join(names) + " |", "|" + "---|" * (1 + len(names))]
+    control_names = [n for n in names if n != "kinfk.load"]
+    controls += ["| file | " + " | ".join(control_names) + " |", "|" + "---|" * (1 + len(control_names))]
     valid = [*sorted((REPO / "robots").glob("*.urdf")), CASES / "valid" / "unusual.urdf"]
     for path in valid:
         case = Case("", "", path)
-        results = [run_kinfk(case), *(run_check_urdf(t, case) for t in tools), run_yourdfpy(case)]
+        results = [run_kinfk(case), *(run_check_urdf(t, case) for t in tools), run_pinocchio(case), run_yourdfpy(case)]
         cells = [_verdict(mark, msg, i == 0) for i, (mark, msg) in enumerate(results)]
         controls.append(f"| `{path.relative_to(REPO).as_posix()}` | " + " | ".join(cells) + " |")
-    measured = f"Measured with kinfk {kinfk.__version__}, " + ", ".join(names[1:]) + "; Python " + sys.version.split()[0] + "."
+    measured = f"Measured with kinfk {kinfk.__version__}, " + ", ".join(names[2:]) + "; Python " + sys.version.split()[0] + "."
     legend = (
         f"{CAUGHT} reports it; {MISSED} does not (kinfk: `as CODE` names the error it reported instead); "
-        f"{HANGS}: no answer in {TIMEOUT_S:g} s; {CRASHES}: killed by a signal (kinfk: an exception)."
+        f"{HANGS}: no answer in {TIMEOUT_S:g} s; {CRASHES}: killed by a signal (kinfk: an exception). "
+        f"kinfk.load and pinocchio (`buildModelFromUrdf(path, mimic=True)`, urdfdom inside): {REFUSES} the file, "
+        f"{LOADS} it, or {COMPLAINS} (prints an urdfdom error and loads, e.g. without that visual); "
+        f"{MISSED}: pinocchio loads it without a word."
     )
     return "\n".join([measured, "", legend, "", *rows, *controls])
 
@@ -255,7 +300,7 @@ def _verdict(mark: str, message: str, is_kinfk: bool) -> str:
     """A valid file's cell: accepts, rejects (with the first complaint), hangs or crashes."""
     if mark in (HANGS, CRASHES):
         return mark
-    rejected = bool(message) if is_kinfk else mark == CAUGHT  # kinfk: any error finding
+    rejected = bool(message) if is_kinfk else mark in (CAUGHT, REFUSES, COMPLAINS)  # kinfk: any error finding
     return f"rejects: {_cell(_short(message))}" if rejected else "accepts"
 
 
@@ -265,8 +310,11 @@ def _short(message: str, limit: int = 90) -> str:
 
 
 def rules_table() -> str:
-    rows = ["| code | severity | title | rationale |", "|---|---|---|---|"]
-    rows += [f"| `{r.code}` | {r.severity} | {_cell(r.title)} | {_cell(r.rationale)} |" for r in RULES.values()]
+    words = {"yes": "yes", "no": "no", "kinematic": "in the kinematics"}
+    rows = ["| code | severity | blocks loading | title | rationale |", "|---|---|---|---|---|"]
+    rows += [
+        f"| `{r.code}` | {r.severity} | {words[r.blocks]} | {_cell(r.title)} | {_cell(r.rationale)} |" for r in RULES.values()
+    ]
     return "\n".join(rows)
 
 

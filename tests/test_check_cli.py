@@ -26,7 +26,7 @@ BIG_BYTES = 50 * 1024 * 1024
 CHAIN_DEPTH = 5000
 NESTING_DEPTH = 100_000
 CANARY = "kinfk-check-canary-5d1e"  # content of a local file that must never surface in output
-JSON_KEYS = {"file", "line", "code", "severity", "element", "message", "hint"}
+JSON_KEYS = {"file", "line", "code", "severity", "element", "message", "hint", "blocking"}
 SARIF_LEVELS = {"error", "warning", "note"}
 LIMIT = '<limit lower="-1" upper="1" effort="1" velocity="1"/>'
 
@@ -62,7 +62,7 @@ LIMITS = """\
   </joint>
 </robot>
 """
-LIMITS_FINDINGS = [(7, "error", "axis-zero", "joint 'j'"), (8, "error", "limit-inverted", "joint 'j'")]
+LIMITS_FINDINGS = [(7, "error", "axis-zero", "joint 'j'"), (8, "warning", "limit-inverted", "joint 'j'")]
 WARN_ONLY = """\
 <robot name="warn">
   <link name="a"/>
@@ -130,10 +130,11 @@ def expected(path: str, rows: list[tuple[int, str, str, str]]) -> list[tuple[str
 def test_shipped_robots_pass(check: Run) -> None:
     code, out, err = check(*(str(p.relative_to(REPO)) for p in ROBOT_FILES))
     assert code == 0, out + err
-    assert out.splitlines()[-1].startswith(f"kinfk check: {len(ROBOT_FILES)} files, 0 errors, 0 warnings, ")
+    assert out.splitlines()[-1].startswith(f"kinfk check: {len(ROBOT_FILES)} files, 0 errors, 1 warning, ")
     findings = findings_of(out)
     assert ("robots/floating_base.urdf", 82, "info", "joint-floating", "joint 'base_joint'") in findings
-    assert {severity for _, _, severity, _, _ in findings} == {"info"}
+    assert ("robots/gripper.urdf", 155, "warning", "mimic-portability", "joint 'thumb_joint'") in findings  # a mimic of a mimic
+    assert {severity for _, _, severity, _, _ in findings} == {"info", "warning"}
     assert err == ""
 
 
@@ -146,7 +147,7 @@ def test_every_finding_of_every_file_is_reported(check: Run, tmp_path: pathlib.P
     assert findings_of(out) == (
         expected(undefined, UNDEFINED_FINDINGS) + expected(limits, LIMITS_FINDINGS) + expected(warn, WARN_FINDINGS)
     )
-    assert out.splitlines()[-1] == "kinfk check: 4 files, 3 errors, 1 warning, 0 infos"
+    assert out.splitlines()[-1] == "kinfk check: 4 files, 2 errors, 2 warnings, 0 infos"
     assert err == ""
 
 
@@ -213,6 +214,7 @@ def test_json(check: Run, tmp_path: pathlib.Path, flag: list[str]) -> None:
     ]
     assert records[0]["message"] == "child link 'nowhere' is not defined"
     assert records[0]["hint"] == "expected the name of a <link>"
+    assert [r["blocking"] for r in records] == [True, False, False, True]  # an undefined link blocks loading
     assert err.splitlines() == ["kinfk check: 4 files, 2 errors, 1 warning, 1 info"]
 
 
@@ -290,7 +292,7 @@ def test_sarif(check: Run, tmp_path: pathlib.Path) -> None:
     records = json.loads(check("--json", *files)[1])
     assert len(records) == 6
     assert_sarif_structure(json.loads(out), records)
-    assert err.splitlines() == ["kinfk check: 5 files, 4 errors, 1 warning, 1 info"]
+    assert err.splitlines() == ["kinfk check: 5 files, 3 errors, 2 warnings, 1 info"]
 
 
 def test_sarif_relative_path_stays_relative(check: Run) -> None:

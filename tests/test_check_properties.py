@@ -123,16 +123,22 @@ def test_check_and_load_agree_on_damaged_robots(
         assert isinstance(findings, list)
         assert all(isinstance(f, kinfk.Finding) for f in findings)
         errors = [f for f in findings if f.severity == "error"]
+        blocking = [f for f in errors if f.blocking]
         try:
             robot = kinfk.load(path)
         except kinfk.InvalidRobotError as err:  # the loader's refusal carries the same errors check reports
-            assert errors, f"load refused but check found no error: {err}"
+            assert blocking, f"load refused but check found no blocking error: {err}"
             assert sorted(map(finding_key, err.findings)) == sorted(map(finding_key, errors))
             return
         except kinfk.KinfkError as err:
-            assert errors, f"load refused but check found no error: {err}"
+            assert blocking, f"load refused but check found no blocking error: {err}"
             return
-    assert errors == [], "load succeeded although check reports errors"
+        assert blocking == [], "load succeeded although check reports a blocking error"
+        meshes = ("mesh-missing", "mesh-unreadable", "mesh-format", "package-unresolved")
+        assert sorted(map(finding_key, robot.findings)) == sorted(finding_key(f) for f in findings if f.code not in meshes)
+        if errors:
+            with pytest.raises(kinfk.InvalidRobotError):
+                kinfk.load(path, strict=True)
     poses = robot.fk(np.zeros(robot.dof))
     assert set(poses) == set(robot.link_names)
     assert all(np.isfinite(T).all() for T in poses.values())

@@ -31,9 +31,14 @@ B = "link 'b'"
 ELEMENT = {
     "xml-invalid": "",
     "xml-doctype": "",
+    "xml-version": "",
+    "xml-namespace-undeclared": "",
+    "xml-namespace-default": "",
     "xacro-unexpanded": "<origin>",
     "root-not-robot": "<sdf>",
     "robot-name-missing": "<robot>",
+    "robot-version": "<robot>",
+    "urdf-version-feature": "<robot>",
     "no-links": "robot 'r'",
     "link-duplicate": "link 'a'",
     "material-duplicate": "material 'grey'",
@@ -45,8 +50,12 @@ ELEMENT = {
     **dict.fromkeys(["joint-self", "link-two-parents", "joint-type-missing", "joint-type-unknown", "joint-floating"], J),
     **dict.fromkeys(["limit-missing", "limit-inverted", "limit-negative", "axis-zero", "axis-not-unit", "joint-planar"], J),
     **dict.fromkeys(["mimic-undefined", "mimic-cycle", "mimic-leader-type", "mimic-joint-type"], J),
-    **dict.fromkeys(["mimic-type-mismatch", "mimic-on-fixed"], J),
+    "number-separator": "<origin>",
+    **dict.fromkeys(["mimic-type-mismatch", "mimic-on-fixed", "mimic-portability", "attribute-unknown"], J),
+    **dict.fromkeys(["element-unknown", "element-duplicate", "origin-rpy-and-quat", "quat-zero", "quat-not-unit"], J),
+    **dict.fromkeys(["limit-bounds-missing"], J),
     **dict.fromkeys(["inertia-missing", "mass-missing", "mass-not-positive", "inertia-not-positive-definite"], B),
+    **dict.fromkeys(["mass-negative", "inertia-negative", "geometry-zero"], B),
     **dict.fromkeys(["inertia-triangle", "geometry-missing", "geometry-unknown", "geometry-size", "mesh-missing"], B),
     **dict.fromkeys(["mesh-format", "package-unresolved", "material-undefined"], B),
 }
@@ -55,6 +64,10 @@ INFO_ALLOWED = ("joint-floating", "joint-planar", "mimic-joint-type")  # the las
 ERD_ERRORS = {  # example-robot-data files that are broken upstream, and how
     "ur_description/urdf/ur3.urdf": {"robot-name-missing", "no-links"},  # an empty <robot/>
     "alex_description/urdf/alex_psyonic_hands.urdf": {"mimic-undefined"},  # fingers mimic 'index_q1' etc., not defined
+    # Inertias with a negative principal moment (non-blocking: these load and pose): romeo's body
+    # and hips (-0.021 kg m^2), tiago's antennas (-3.5e-8 with +3.5e-8 and +9.1e-8).
+    "romeo_description/urdf/romeo_laas_small.urdf": {"inertia-negative"},
+    **{f"tiago_description/robots/{n}.urdf": {"inertia-negative"} for n in ("tiago", "tiago_dual", "tiago_no_hand")},
 }
 
 
@@ -191,24 +204,55 @@ def test_extreme_numbers_are_findings_not_crashes(xyz: str, tmp_path: pathlib.Pa
 
 # --- load and check are one truth ----------------------------------------------------------------
 def assert_one_truth(path: pathlib.Path) -> list[kinfk.Finding]:
-    """``kinfk.load`` refuses ``path`` exactly when check finds an error, with the first one's text."""
+    """``kinfk.load`` refuses ``path`` exactly when check finds a blocking error, with every error
+    and the first blocking one's text; otherwise the robot keeps check's findings of the file itself
+    (all but the mesh files'). ``strict=True`` refuses any error."""
     findings = check_file(path)
     errors = [f for f in findings if f.severity == "error"]
-    if not errors:
-        kinfk.load(path)
+    blocking = [f for f in errors if f.blocking]
+    if not blocking:
+        robot = kinfk.load(path)
+        mesh_codes = ("mesh-missing", "mesh-unreadable", "mesh-format", "package-unresolved")
+        assert list(robot.findings) == [f for f in findings if f.code not in mesh_codes]
+        if errors:
+            with pytest.raises(kinfk.InvalidRobotError) as strict:
+                kinfk.load(path, strict=True)
+            assert sorted(map(str, strict.value.findings)) == sorted(map(str, errors))
+        else:
+            kinfk.load(path, strict=True)
         return findings
     with pytest.raises(kinfk.InvalidRobotError) as info:
         kinfk.load(path)
     more = len(errors) - 1
-    assert str(info.value) == str(errors[0]) + (f" (and {more} more error{'s' if more > 1 else ''})" if more else "")
+    assert str(info.value) == str(blocking[0]) + (f" (and {more} more error{'s' if more > 1 else ''})" if more else "")
     assert sorted(map(str, info.value.findings)) == sorted(map(str, errors))
     return findings
 
 
 @pytest.mark.parametrize("path", case_files(), ids=lambda p: p.stem)
-def test_load_refuses_a_case_file_exactly_when_check_finds_an_error(path: pathlib.Path) -> None:
+def test_load_refuses_a_case_file_exactly_when_check_finds_a_blocking_error(path: pathlib.Path) -> None:
     findings = assert_one_truth(path)
-    assert any(f.severity == "error" for f in findings) == (RULES[path.stem].severity == "error")
+    (found,) = [f for f in findings if f.code == path.stem]
+    assert found.blocking == (RULES[path.stem].blocks != "no")  # each case puts its finding where it blocks, if it can
+
+
+def test_a_kinematic_rule_blocks_only_in_the_kinematics(tmp_path: pathlib.Path) -> None:
+    """The same unreadable number stops loading in a joint's origin, not in a visual's."""
+    text = (CASES / "number-invalid.urdf").read_text()  # <origin xyz="0,0,1"> in joint 'j'
+    visual = text.replace('<origin xyz="0,0,1" rpy="0 0 0"/>', "").replace(
+        '<link name="b"/>',
+        '<link name="b"><visual><origin xyz="0,0,1"/><geometry><sphere radius="1"/></geometry></visual></link>',
+    )
+    path = tmp_path / "visual.urdf"
+    path.write_text(visual)
+    (found,) = check_file(path)
+    assert (found.code, found.severity, found.blocking, found.location.element) == ("number-invalid", "error", False, B)
+    robot = kinfk.load(path)
+    assert robot.link("b").visuals == ()  # the visual whose origin cannot be read is left out, and said so
+    assert [f.code for f in robot.findings] == ["number-invalid"]
+    with pytest.raises(kinfk.InvalidRobotError, match="is not a list of numbers"):
+        kinfk.load(path, strict=True)
+    assert [f.blocking for f in check_file(CASES / "number-invalid.urdf")] == [True]
 
 
 def test_load_and_check_agree_on_a_too_large_file(tmp_path: pathlib.Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -227,7 +271,8 @@ def test_load_names_the_same_first_error_as_check(tmp_path: pathlib.Path) -> Non
 @pytest.mark.parametrize("path", sorted(ROBOTS.glob("*.urdf")), ids=lambda p: p.name)
 def test_the_shipped_robots_are_clean(path: pathlib.Path) -> None:
     findings = assert_one_truth(path)
-    assert [f.code for f in findings if f.code != "joint-floating"] == []
+    expected = ["mimic-portability"] if path.name == "gripper.urdf" else []  # its thumb mimics a mimic, on purpose
+    assert [f.code for f in findings if f.code != "joint-floating"] == expected
 
 
 # --- valid but unusual ---------------------------------------------------------------------------
@@ -259,7 +304,8 @@ def test_docs_rules_lists_the_catalogue() -> None:
     table = text.split("<!-- table:start -->", 1)[1].split("<!-- table:end -->", 1)[0]
     rows = [[cell.strip() for cell in row.strip().strip("|").split("|")] for row in table.splitlines() if row.startswith("|")]
     header, separator, *body = rows
-    assert header == ["code", "severity", "title", "rationale"]
+    assert header == ["code", "severity", "blocks loading", "title", "rationale"]
     assert all(cell and set(cell) <= set("-:") for cell in separator)
-    listed = [(code.strip("`"), severity) for code, severity, *_ in body]
-    assert listed == [(rule.code, rule.severity) for rule in RULES.values()]
+    listed = [(code.strip("`"), severity, blocks) for code, severity, blocks, *_ in body]
+    words = {"yes": "yes", "no": "no", "kinematic": "in the kinematics"}
+    assert listed == [(rule.code, rule.severity, words[rule.blocks]) for rule in RULES.values()]

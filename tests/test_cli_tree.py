@@ -41,15 +41,16 @@ RIGHT_MULTIPLIER, RIGHT_OFFSET = -1.0, 0.0
 THUMB_MULTIPLIER, THUMB_OFFSET = 0.5 * RIGHT_MULTIPLIER, 0.5 * RIGHT_OFFSET + 0.01
 
 GRIPPER_INFO = """\
-robot   gripper
-file    robots/gripper.urdf
-root    mount
-links   5
-joints  4: 1 revolute, 3 prismatic
-dof     2: wrist, left_finger_joint
-mimic   right_finger_joint = -1 × left_finger_joint + 0
-mimic   thumb_joint = -0.5 × left_finger_joint + 0.01
-tips    left_finger, right_finger, thumb
+robot     gripper
+file      robots/gripper.urdf
+root      mount
+links     5
+joints    4: 1 revolute, 3 prismatic
+dof       2: wrist, left_finger_joint
+mimic     right_finger_joint = -1 × left_finger_joint + 0
+mimic     thumb_joint = -0.5 × left_finger_joint + 0.01
+tips      left_finger, right_finger, thumb
+findings  1 warning (kinfk check robots/gripper.urdf lists them)
 """
 
 

@@ -66,10 +66,22 @@ def marked_line(text: str) -> int:
     return marked
 
 
-def refuse(text: str) -> kinfk.InvalidRobotError:
+def refuse(text: str, strict: bool = False) -> kinfk.InvalidRobotError:
     with pytest.raises(kinfk.InvalidRobotError) as info:
-        kinfk.load_string(text, file=FILE)
+        kinfk.load_string(text, file=FILE, strict=strict)
     return info.value
+
+
+def refuse_where_it_blocks(text: str, code: str) -> kinfk.InvalidRobotError:
+    """The error ``strict=True`` refuses the file with; the lenient load refuses it too when that
+    error blocks, and otherwise loads keeping it in ``robot.findings``."""
+    err = refuse(text, strict=True)
+    if err.findings[0].blocking:
+        assert str(refuse(text)) == str(err)
+    else:
+        robot = kinfk.load_string(text, file=FILE)
+        assert [str(f) for f in robot.findings if f.code == code] == [str(err.findings[0])]
+    return err
 
 
 def assert_finding(err: kinfk.InvalidRobotError, code: str, line: int, element: str) -> None:
@@ -110,7 +122,6 @@ RULES = [
     ("limit-missing", ab("prismatic", here=True), J, "prismatic joint has no <limit>"),
     ("attribute-missing", ab("revolute", el("limit", True, effort=None)), J, "no effort"),
     ("attribute-missing", ab("prismatic", el("limit", True, velocity=None)), J, "no velocity"),
-    ("limit-inverted", ab("revolute", el("limit", True, lower=1, upper=-1)), J, "lower 1.0 > upper -1.0"),
     ("axis-zero", ab("revolute", LIMIT, ZERO_AXIS), J, "axis [0 0 0] has zero length"),
     ("axis-zero", ab("prismatic", LIMIT, ZERO_AXIS), J, "axis [0 0 0] has zero length"),
     ("axis-zero", ab("continuous", ZERO_AXIS), J, "axis [0 0 0] has zero length"),
@@ -134,20 +145,54 @@ BAD_NUMBERS = [
 ]
 
 
+# Errors that leave the kinematics defined: the file loads, the finding stays on the robot.
+NOT_BLOCKING = {("robot-name-missing", "no name"), ("limit-missing", "has no <limit>"), ("attribute-missing", "no effort")}
+NOT_BLOCKING |= {("attribute-missing", "no velocity")}
+
+
 @pytest.mark.parametrize(("code", "text", "element", "says"), RULES, ids=[r[0] for r in RULES])
 def test_each_rule_names_its_code_line_and_element(code: str, text: str, element: str, says: str) -> None:
-    err = refuse(text)
+    err = refuse_where_it_blocks(text, code)
     assert_finding(err, code, marked_line(text), element)
     assert [f.code for f in err.findings] == [code]
     assert says in str(err)
+    assert err.findings[0].blocking == (not any(code == c and words in says for c, words in NOT_BLOCKING))
 
 
 @pytest.mark.parametrize(("code", "tag", "attr", "value"), BAD_NUMBERS)
 def test_bad_numbers_are_refused_at_their_element(code: str, tag: str, attr: str, value: str) -> None:
     text = ab("revolute", *(el(t, True, **{attr: value}) if t == tag else el(t) for t in ATTRS))
-    err = refuse(text)
+    err = refuse_where_it_blocks(text, code)
     assert_finding(err, code, marked_line(text), J)
     assert f'{attr}="{value}"' in str(err)
+    assert err.findings[0].blocking == (tag != "limit")  # a joint's origin and axis are its kinematics; its limit is not
+
+
+def test_an_unreadable_bound_leaves_the_joint_unbounded_and_said_so() -> None:
+    robot = kinfk.load_string(ab("revolute", el("limit", upper="one")), file=FILE)
+    assert [f.code for f in robot.findings] == ["number-invalid"]
+    lower, upper = robot.limits
+    assert (lower[0], upper[0]) == (-1.0, math.inf)
+
+
+def test_inverted_limits_load_as_no_limit_with_a_warning() -> None:
+    """lower="1" upper="-1" is one simulator's way of writing "no limit" (measured in PyBullet's data)."""
+    text = ab("prismatic", el("limit", True, lower=1, upper=-1))
+    robot = kinfk.load_string(text, file=FILE, strict=True)  # a warning, not an error
+    (w,) = robot.findings
+    assert (w.code, w.severity, w.location.line, w.location.element) == ("limit-inverted", "warning", marked_line(text), J)
+    assert "lower 1.0 > upper -1.0" in w.message and "no limit" in w.message
+    assert [b.tolist() for b in robot.limits] == [[-math.inf], [math.inf]]
+    np.testing.assert_allclose(robot.fk([2.5])["b"][:3, 3], [2.5, 0.0, 0.0], rtol=0, atol=TOL)  # x axis, 2.5 m
+
+
+def test_a_limit_without_bounds_is_locked_at_zero_as_urdfdom_reads_it() -> None:
+    text = ab("revolute", el("limit", True, lower=None, upper=None))
+    robot = kinfk.load_string(text, file=FILE)
+    (w,) = robot.findings
+    assert (w.code, w.severity, w.location.line) == ("limit-bounds-missing", "warning", marked_line(text))
+    assert "no lower and no upper" in w.message
+    assert [b.tolist() for b in robot.limits] == [[0.0], [0.0]]
 
 
 def test_a_cycle_is_refused_and_named() -> None:
@@ -170,7 +215,7 @@ def test_a_mimic_cycle_is_refused_for_each_joint_on_it() -> None:
 def test_mimic_on_a_fixed_joint_loads_with_a_warning() -> None:
     text = follower("continuous", "fixed", el("mimic", True, joint="elbow"))
     robot = kinfk.load_string(text, file=FILE)
-    (w,) = robot.model.warnings
+    (w,) = robot.findings
     assert (w.code, w.severity, w.location.line, w.location.element) == ("mimic-on-fixed", "warning", marked_line(text), J)
     assert robot.joint_names == ("elbow",)
 

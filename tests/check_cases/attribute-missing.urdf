@@ -1,12 +1,12 @@
 <?xml version="1.0"?>
-<!-- attribute-missing: the revolute joint's limit has no effort -->
+<!-- attribute-missing: the joint's <child> names no link -->
 <robot name="r">
   <link name="a"/>
   <link name="b"/>
   <joint name="j" type="revolute">
     <parent link="a"/>
-    <child link="b"/>
+    <child/> <!-- HERE -->
     <axis xyz="0 0 1"/>
-    <limit lower="-1" upper="1" velocity="1"/> <!-- HERE -->
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
   </joint>
 </robot>

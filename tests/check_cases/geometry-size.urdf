@@ -1,11 +1,11 @@
 <?xml version="1.0"?>
-<!-- geometry-size: a box of zero width -->
+<!-- geometry-size: a box of negative width -->
 <robot name="r">
   <link name="a"/>
   <link name="b">
     <visual>
       <geometry>
-        <box size="0 0.1 0.1"/> <!-- HERE -->
+        <box size="-0.1 0.1 0.1"/> <!-- HERE -->
       </geometry>
     </visual>
   </link>

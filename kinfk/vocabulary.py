@@ -1,0 +1,137 @@
+"""URDF's own words: the attributes and children each URDF element takes, and which count once.
+
+urdfdom and yourdfpy ignore an attribute or element they do not know, and read only the first of
+two ``<origin>`` elements, without a word: a misspelt ``rpY`` or a second origin silently changes
+the pose the author meant. :func:`check_vocabulary` makes each of those a warning (with the close
+match, for a misspelling). Extensions stay quiet: anything namespaced or prefixed
+(``<drake:joint>``, ``drake:acceleration=``) and the well-known extension elements below.
+"""
+
+from __future__ import annotations
+
+from lxml import etree
+
+from .document import Reader
+
+# element -> (its attributes, its child elements, the children it may have once)
+_JOINT_PARTS = ("origin", "parent", "child", "axis", "calibration", "dynamics", "limit", "safety_controller", "mimic")
+_SHAPES = ("box", "cylinder", "sphere", "capsule", "mesh")
+URDF: dict[str, tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]] = {
+    "robot": (("name", "version"), ("link", "joint", "material"), ()),
+    "link": (("name",), ("inertial", "visual", "collision"), ("inertial",)),
+    "joint": (("name", "type"), _JOINT_PARTS, _JOINT_PARTS),
+    "origin": (("xyz", "rpy", "quat_xyzw"), (), ()),
+    "parent": (("link",), (), ()),
+    "child": (("link",), (), ()),
+    "axis": (("xyz",), (), ()),
+    "calibration": (("rising", "falling", "reference_position"), (), ()),
+    "dynamics": (("damping", "friction"), (), ()),
+    "limit": (("lower", "upper", "effort", "velocity", "acceleration", "deceleration", "jerk"), (), ()),
+    "safety_controller": (("soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"), (), ()),
+    "mimic": (("joint", "multiplier", "offset"), (), ()),
+    "inertial": ((), ("origin", "mass", "inertia"), ("origin", "mass", "inertia")),
+    "mass": (("value",), (), ()),
+    "inertia": (("ixx", "ixy", "ixz", "iyy", "iyz", "izz"), (), ()),
+    "visual": (("name",), ("origin", "geometry", "material"), ("origin", "geometry", "material")),
+    "collision": (("name",), ("origin", "geometry"), ("origin", "geometry")),
+    "geometry": ((), _SHAPES, ()),  # an unknown shape is geometry-unknown; a second shape is counted below
+    "box": (("size",), (), ()),
+    "cylinder": (("radius", "length"), (), ()),
+    "sphere": (("radius",), (), ()),
+    "capsule": (("radius", "length"), (), ()),
+    "mesh": (("filename", "scale"), (), ()),
+    "material": (("name",), ("color", "texture"), ("color", "texture")),
+    "color": (("rgba",), (), ()),
+    "texture": (("filename",), (), ()),
+}
+# Extension elements that real descriptions carry and their own tools read (Gazebo, ROS control,
+# sensors, MuJoCo's and Drake's URDF extensions, PyBullet's contact and deformable elements, old
+# ROS self-collision tags); kinfk leaves them alone. Measured on 1,700 URDFs from PyPI packages.
+EXTENSIONS: dict[str, tuple[str, ...]] = {
+    "robot": ("gazebo", "transmission", "ros2_control", "sensor", "mujoco", "frame", "deformable", "properties"),
+    "link": (
+        "gazebo", "contact", "self_collision_checking", "collision_checking", "self_filter", "kinematic", "gravity",
+        "surface", "inertial_sphere", "sensor",
+    ),
+    "joint": ("gazebo", "joint_properties", "actuator", "hardware_interface"),
+    "collision": ("verbose", "contact_coefficients", "surface"),
+}  # fmt: skip
+
+
+def check_vocabulary(reader: Reader, root: etree._Element) -> None:
+    """Warnings for every unknown attribute and child of URDF's elements under ``root`` (a
+    ``<robot>``), and for every second occurrence of a child that counts once."""
+    stack: list[tuple[etree._Element, str]] = [(root, "<robot>")]
+    while stack:
+        el, owner = stack.pop()
+        attributes, children, once = URDF[el.tag]
+        unknown = [a for a in el.attrib if not a.startswith("{") and a not in attributes]
+        if unknown:  # one finding per element, and one for all elements with the same unknowns
+            names = ", ".join(f"'{a}'" for a in unknown)
+            reader.report(
+                "attribute-unknown",
+                el,
+                owner,
+                f"<{el.tag}> has {'attributes' if len(unknown) > 1 else 'an attribute'} {names} that URDF does not define; ignored",
+                _suggest(unknown[0], attributes, "attribute"),
+                cause=(el.tag, tuple(unknown)),
+            )
+        first: dict[str, etree._Element] = {}
+        shape: etree._Element | None = None
+        for sub in el:
+            tag = sub.tag
+            if not isinstance(tag, str) or tag.startswith("{"):
+                continue  # comments removed already; namespaced elements are extensions
+            if el.tag == "geometry":
+                if shape is not None:
+                    reader.report(
+                        "element-duplicate",
+                        sub,
+                        owner,
+                        f"<geometry> has a second shape <{tag}>; the first, <{shape.tag}> (line {shape.sourceline}), is used",
+                        "give one shape per <geometry>",
+                    )
+                    continue
+                shape = sub
+            elif tag not in children:
+                if tag not in EXTENSIONS.get(el.tag, ()):
+                    reader.report(
+                        "element-unknown",
+                        sub,
+                        owner,
+                        f"<{el.tag}> has a child <{tag}> that URDF does not define; it is ignored",
+                        _suggest(tag, children, "element"),
+                        cause=(el.tag, tag),
+                    )
+                continue
+            elif tag in once and tag in first:
+                reader.report(
+                    "element-duplicate",
+                    sub,
+                    owner,
+                    f"<{el.tag}> has a second <{tag}>; the first (line {first[tag].sourceline}) is used, as urdfdom and yourdfpy read it",
+                    f"remove one of the two <{tag}> elements",
+                )
+                continue
+            first.setdefault(tag, sub)
+            if tag in URDF:
+                stack.append((sub, _owner(sub, owner)))
+
+
+def _owner(el: etree._Element, outer: str) -> str:
+    """How findings name the element: ``link 'base'``, ``joint 'elbow'``, ``material 'grey'``."""
+    if el.tag in ("link", "joint") or (el.tag == "material" and outer == "<robot>"):
+        name = el.get("name")
+        return f"{el.tag} '{name}'" if name else f"<{el.tag}>"
+    return outer
+
+
+def _suggest(name: str, valid: tuple[str, ...], kind: str) -> str:
+    import difflib  # only when a name is unknown
+
+    close = difflib.get_close_matches(name, valid, n=1, cutoff=0.6)
+    if close:
+        return f"did you mean '{close[0]}'?"
+    if not valid:
+        return f"this element takes no {kind}s"
+    return f"expected one of {', '.join(valid)}, or a namespaced extension"

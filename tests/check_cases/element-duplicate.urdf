@@ -1,0 +1,14 @@
+<?xml version="1.0"?>
+<!-- element-duplicate: a second <origin> in a joint -->
+<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type="revolute">
+    <parent link="a"/>
+    <child link="b"/>
+    <origin xyz="0 0 0.1"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+    <origin xyz="0 0 0.2" rpy="0 0 1"/> <!-- HERE -->
+  </joint>
+</robot>

@@ -1,0 +1,13 @@
+<?xml version="1.0"?>
+<!-- number-separator: a TAB between the numbers of an xyz (urdfdom splits on spaces only) -->
+<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type="revolute">
+    <parent link="a"/>
+    <child link="b"/>
+    <origin xyz="0	0	0.1"/> <!-- HERE -->
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>

@@ -1,0 +1,13 @@
+<?xml version="1.0"?>
+<!-- quat-zero: a quaternion of zero length -->
+<robot name="r" version="1.1">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type="revolute">
+    <parent link="a"/>
+    <child link="b"/>
+    <origin quat_xyzw="0 0 0 0"/> <!-- HERE -->
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>

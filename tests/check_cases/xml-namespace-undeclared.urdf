@@ -1,0 +1,12 @@
+<?xml version="1.0"?>
+<!-- xml-namespace-undeclared: the drake: prefix is used but never declared -->
+<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type="revolute">
+    <parent link="a"/>
+    <child link="b"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1" drake:acceleration="10"/> <!-- HERE -->
+  </joint>
+</robot>
