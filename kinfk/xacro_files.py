@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import re
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 
@@ -36,7 +37,7 @@ def expand(
             doc = xacro.process_file(name, mappings=given)
         except Exception as err:  # xacro raises XacroException, ExpatError, OSError, NameError, ...
             where = _where(xacro, name)
-            message = " ".join(str(err).split()) or type(err).__name__
+            message = _sentence(err)
             raise URDFSyntaxError(
                 finding(
                     "xacro-error", Location(where, _line(err), ""), f"xacro cannot expand it: {message}", _hint(noise.getvalue())
@@ -90,6 +91,25 @@ def _find_through(base: Path, packages: Mapping[str, str]) -> Iterator[None]:
         yield
     finally:
         substitution_args._eval_find = original
+
+
+def _sentence(err: BaseException) -> str:
+    """One clean sentence for an error xacro raises: a XacroException prints its message, the
+    exception it wraps and a suffix, which often repeat one another ("No such file or directory: F
+    [Errno 2] No such file or directory: 'F'") or show a class ("<class 'OSError'>: ...")."""
+    parts = [str(err.args[0])] if err.args and err.args[0] is not None else []
+    wrapped, suffix = getattr(err, "exc", None), getattr(err, "suffix", None)
+    if isinstance(wrapped, BaseException):
+        inner = wrapped.strerror if isinstance(wrapped, OSError) and wrapped.strerror else _sentence(wrapped)
+        if inner not in " ".join(parts):
+            parts.append(inner)
+    if suffix:
+        parts.append(str(suffix))
+    text = _CLASS.sub("", " ".join(p for p in parts if p and p != "None"))
+    return " ".join(text.split()) or type(err).__name__
+
+
+_CLASS = re.compile(r"<class '[\w.]+'>:?\s*")
 
 
 def _where(xacro: object, default: str) -> str:

@@ -7,6 +7,7 @@ import pathlib
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
@@ -53,3 +54,19 @@ def erd_id(path: pathlib.Path) -> str:
 @pytest.fixture(scope="session")
 def share() -> pathlib.Path:
     return erd_share()
+
+
+def pinocchio_q(pin, model, values: dict[str, float]) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """pinocchio's q from joint values: continuous joints take (cos, sin); free joints stay neutral."""
+    q = pin.neutral(model)
+    for jid in range(1, model.njoints):
+        name, joint = model.names[jid], model.joints[jid]
+        if name not in values:
+            assert joint.nq in (0, 4, 7) or "Mimic" in joint.shortname(), name
+            continue
+        if joint.nq == 1:
+            q[joint.idx_q] = values[name]
+        else:
+            assert joint.nq == 2, name
+            q[joint.idx_q : joint.idx_q + 2] = np.cos(values[name]), np.sin(values[name])
+    return q

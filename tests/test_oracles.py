@@ -15,7 +15,7 @@ import pytest
 
 import kinfk
 
-from conftest import ORACLE_TOL, SEED, erd_id, erd_urdfs
+from conftest import ORACLE_TOL, SEED, erd_id, erd_urdfs, pinocchio_q
 
 FILES = erd_urdfs()
 CONFIGS_PER_FILE = 4
@@ -84,6 +84,8 @@ def test_against_pinocchio(path: pathlib.Path) -> None:
     if robot is None:
         return
     pin = pytest.importorskip("pinocchio")
+    # kinfk's mimic-portability warning predicts exactly which files pinocchio refuses.
+    assert any(f.code == "mimic-portability" for f in robot.findings) == (erd_id(path) in PINOCCHIO_REJECTS)
     if erd_id(path) in PINOCCHIO_REJECTS:
         with pytest.raises(ValueError, match="mimic"):
             pin.buildModelFromUrdf(str(path), mimic=True)
@@ -94,22 +96,6 @@ def test_against_pinocchio(path: pathlib.Path) -> None:
     assert all(fid < len(model.frames) for fid in frames.values())
     batch = robot.fk(_configurations(robot, SEED + 1))
     for i, q in enumerate(_configurations(robot, SEED + 1)):
-        pin.framesForwardKinematics(model, data, _pinocchio_q(pin, model, dict(zip(robot.joint_names, q, strict=True))))
+        pin.framesForwardKinematics(model, data, pinocchio_q(pin, model, dict(zip(robot.joint_names, q, strict=True))))
         for link, fid in frames.items():
             np.testing.assert_allclose(batch[link][i], data.oMf[fid].homogeneous, rtol=0, atol=ORACLE_TOL, err_msg=link)
-
-
-def _pinocchio_q(pin, model, values: dict[str, float]) -> np.ndarray:  # type: ignore[no-untyped-def]
-    """pinocchio's q from joint values: continuous joints take (cos, sin); free joints stay neutral."""
-    q = pin.neutral(model)
-    for jid in range(1, model.njoints):
-        name, joint = model.names[jid], model.joints[jid]
-        if name not in values:
-            assert joint.nq in (0, 4, 7) or "Mimic" in joint.shortname(), name
-            continue
-        if joint.nq == 1:
-            q[joint.idx_q] = values[name]
-        else:
-            assert joint.nq == 2, name
-            q[joint.idx_q : joint.idx_q + 2] = np.cos(values[name]), np.sin(values[name])
-    return q
