@@ -45,19 +45,12 @@ _ROOT_NAME = re.compile(rb"<[^ \t\r\n/>]+")
 _WHITESPACE_VALUE = re.compile(rb"""([A-Za-z_][\w.-]*)[ \t\r\n]*=[ \t\r\n]*(["'])((?:(?!\2)[^<])*?[\t\r\n](?:(?!\2)[^<])*)\2""")
 _COMMENT = re.compile(rb"<!--.*?-->", re.DOTALL)
 _NEWLINE_IN_VALUE = re.compile(rb"""="[^"<\n]*\n|='[^'<\n]*\n""")
-_NUMBER_ATTRIBUTES = {
+_NUMBER_LISTS = {
     "origin": ("xyz", "rpy", "quat_xyzw"),
     "axis": ("xyz",),
     "box": ("size",),
-    "cylinder": ("radius", "length"),
-    "capsule": ("radius", "length"),
-    "sphere": ("radius",),
     "mesh": ("scale",),
     "color": ("rgba",),
-    "mass": ("value",),
-    "inertia": ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"),
-    "limit": ("lower", "upper", "effort", "velocity", "acceleration", "deceleration", "jerk"),
-    "mimic": ("multiplier", "offset"),
 }
 
 
@@ -110,7 +103,7 @@ def read_xml(data: bytes, file: str) -> tuple[etree._Element, list[Finding]]:
                 f'declare it: <robot xmlns:{prefix}="..." ...>',
             )
     warnings.extend(_separators(data, file))
-    for uri, line in _drop_default_namespaces(root).items():
+    for uri, line in (_drop_default_namespaces(root) if b"xmlns=" in data or b"xmlns =" in data else {}).items():
         warn(
             "xml-namespace-default",
             line,
@@ -155,8 +148,9 @@ def _parse(data: bytes, prolog_end: int | None) -> tuple[etree._Element, dict[st
 
 
 def _separators(data: bytes, file: str) -> list[Finding]:
-    """A number attribute of a URDF element with a TAB or line break in its raw text (the parser
-    turns them into spaces, so only the bytes show them); all of a file's are one finding."""
+    """A number list of a URDF element with a TAB or line break after its first number in the raw
+    text (the parser turns them into spaces, so only the bytes show them; urdfdom splits on spaces
+    and skips only leading whitespace); all of a file's are one finding."""
     if b"\t" not in data and b"\r" not in data and not _NEWLINE_IN_VALUE.search(data):
         return []
     found = []
@@ -169,8 +163,10 @@ def _separators(data: bytes, file: str) -> list[Finding]:
         start = data.rfind(b"<", 0, match.start())
         tag = _ROOT_NAME.match(data, start)
         element = tag.group()[1:].decode("ascii", "replace") if tag else ""
-        if attr not in _NUMBER_ATTRIBUTES.get(element, ()) or not _NUMBERS.fullmatch(value.decode("ascii", "replace")):
+        if attr not in _NUMBER_LISTS.get(element, ()) or not _NUMBERS.fullmatch(value.decode("ascii", "replace")):
             continue  # not a number list anyway: its own finding says so
+        if not re.search(rb"[\t\r\n]", value.lstrip(b" \t\r\n")):
+            continue  # leading whitespace of any kind is skipped by urdfdom too
         line = data.count(b"\n", 0, match.start(3) + value.find(b"\n") + 1 if b"\n" in value else match.start(3)) + 1
         shown = value.decode("utf-8", "replace").replace("\t", "\\t").replace("\n", "\\n").replace("\r", "\\r")
         message = f'<{element} {attr}="{shown}"> separates numbers with a TAB or line break'
@@ -335,6 +331,15 @@ class Reader:
         if not all(map(math.isfinite, values)):  # inf, -inf or NaN
             self.report("number-not-finite", el, what, f'<{el.tag} {attr}="{text}"> is not finite', "expected finite numbers")
             return None
+        if count == 1 and text != text.rstrip():  # (a list's TABs and line breaks are found in the raw text)
+            self.report(
+                "number-separator",
+                el,
+                what,
+                f'<{el.tag} {attr}="{text}"> has spaces after the number',
+                "urdfdom (ROS, pinocchio) refuses a number followed by spaces; remove them",
+                cause="separator",
+            )
         return values
 
     def number(self, el: etree._Element, what: str, attr: str, required: bool, default: float = 0.0) -> float | None:

@@ -251,6 +251,7 @@ class _RobotReader(Reader):
             origin = self.origin(parts.get("origin"), what)
             axis = self.axis(parts.get("axis"), what, jtype)
             mimic = self.mimic(parts.get("mimic"), what)
+        self.free_joint(el, what, jtype, axis)
         limit = self.limit(parts.get("limit"), what, jtype)
         if jtype in ("revolute", "prismatic") and "limit" not in parts:
             self.report(
@@ -276,15 +277,22 @@ class _RobotReader(Reader):
             self.report(
                 "joint-type-unknown", el, what, f"unknown joint type '{jtype}'", f"expected one of {', '.join(JOINT_TYPES)}"
             )
-        elif jtype in ("floating", "planar"):
-            self.report(
-                f"joint-{jtype}",
-                el,
-                what,
-                f"{jtype} joint",
-                f"kinfk sets it through fk(..., {jtype}=...); many consumers treat it as fixed",
-            )
         return jtype
+
+    def free_joint(self, el: etree._Element, what: str, jtype: str | None, axis: np.ndarray | None) -> None:
+        """The info on a floating or planar joint; a planar joint's plane is normal to its axis,
+        which pinocchio ignores (measured: it always moves in the joint frame's xy plane)."""
+        if jtype not in ("floating", "planar"):
+            return
+        tilted = jtype == "planar" and axis is not None and (axis[0] != 0.0 or axis[1] != 0.0)
+        self.report(
+            f"joint-{jtype}",
+            el,
+            what,
+            f"{jtype} joint" + (" whose plane is not the xy plane of its frame" if tilted else ""),
+            f"kinfk sets it through fk(..., {jtype}=...); many consumers treat it as fixed"
+            + ("; pinocchio ignores the axis and moves it in that xy plane" if tilted else ""),
+        )
 
     def link_ref(self, el: etree._Element, sub: etree._Element | None, what: str, tag: str) -> str | None:
         if sub is None or not sub.get("link"):
@@ -301,6 +309,15 @@ class _RobotReader(Reader):
     def axis(self, el: etree._Element | None, what: str, jtype: str | None) -> np.ndarray | None:
         if el is None or jtype in ("fixed", "floating"):  # the axis means nothing to these types
             return np.array([1.0, 0.0, 0.0])
+        if el.get("xyz") is None:  # measured: urdfdom reads a zero axis, yourdfpy 1 0 0
+            self.report(
+                "attribute-missing",
+                el,
+                what,
+                "<axis> has no xyz: urdfdom reads a zero axis (pinocchio then poses with a non-rotation), yourdfpy 1 0 0",
+                'write <axis xyz="..."/>, or leave <axis> out for the default 1 0 0',
+            )
+            return None
         xyz = self.floats(el, what, "xyz", 3, "1 0 0")
         if xyz is None:
             return None

@@ -16,7 +16,7 @@ from .document import Reader
 # element -> (its attributes, its child elements, the children it may have once)
 _JOINT_PARTS = ("origin", "parent", "child", "axis", "calibration", "dynamics", "limit", "safety_controller", "mimic")
 _SHAPES = ("box", "cylinder", "sphere", "capsule", "mesh")
-URDF: dict[str, tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]] = {
+_SPEC: dict[str, tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]] = {
     "robot": (("name", "version"), ("link", "joint", "material"), ()),
     "link": (("name",), ("inertial", "visual", "collision"), ("inertial",)),
     "joint": (("name", "type"), _JOINT_PARTS, _JOINT_PARTS),
@@ -34,7 +34,7 @@ URDF: dict[str, tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]] = {
     "inertia": (("ixx", "ixy", "ixz", "iyy", "iyz", "izz"), (), ()),
     "visual": (("name",), ("origin", "geometry", "material"), ("origin", "geometry", "material")),
     "collision": (("name",), ("origin", "geometry"), ("origin", "geometry")),
-    "geometry": ((), _SHAPES, ()),  # an unknown shape is geometry-unknown; a second shape is counted below
+    "geometry": ((), _SHAPES, ()),  # one shape: an unknown one is geometry-unknown, a second one a duplicate
     "box": (("size",), (), ()),
     "cylinder": (("radius", "length"), (), ()),
     "sphere": (("radius",), (), ()),
@@ -44,6 +44,7 @@ URDF: dict[str, tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]] = {
     "color": (("rgba",), (), ()),
     "texture": (("filename",), (), ()),
 }
+URDF = {tag: tuple(frozenset(names) for names in spec) for tag, spec in _SPEC.items()}
 # Extension elements that real descriptions carry and their own tools read (Gazebo, ROS control,
 # sensors, MuJoCo's and Drake's URDF extensions, PyBullet's contact and deformable elements, old
 # ROS self-collision tags); kinfk leaves them alone. Measured on 1,700 URDFs from PyPI packages.
@@ -61,61 +62,72 @@ EXTENSIONS: dict[str, tuple[str, ...]] = {
 def check_vocabulary(reader: Reader, root: etree._Element) -> None:
     """Warnings for every unknown attribute and child of URDF's elements under ``root`` (a
     ``<robot>``), and for every second occurrence of a child that counts once."""
+    _check_attributes(reader, root, "<robot>")
     stack: list[tuple[etree._Element, str]] = [(root, "<robot>")]
     while stack:
         el, owner = stack.pop()
-        attributes, children, once = URDF[el.tag]
-        unknown = [a for a in el.attrib if not a.startswith("{") and a not in attributes]
-        if unknown:  # one finding per element, and one for all elements with the same unknowns
-            names = ", ".join(f"'{a}'" for a in unknown)
-            reader.report(
-                "attribute-unknown",
-                el,
-                owner,
-                f"<{el.tag}> has {'attributes' if len(unknown) > 1 else 'an attribute'} {names} that URDF does not define; ignored",
-                _suggest(unknown[0], attributes, "attribute"),
-                cause=(el.tag, tuple(unknown)),
-            )
+        parent = el.tag
+        _, children, once = URDF[parent]
         first: dict[str, etree._Element] = {}
-        shape: etree._Element | None = None
         for sub in el:
             tag = sub.tag
-            if not isinstance(tag, str) or tag.startswith("{"):
-                continue  # comments removed already; namespaced elements are extensions
-            if el.tag == "geometry":
-                if shape is not None:
-                    reader.report(
-                        "element-duplicate",
-                        sub,
-                        owner,
-                        f"<geometry> has a second shape <{tag}>; the first, <{shape.tag}> (line {shape.sourceline}), is used",
-                        "give one shape per <geometry>",
-                    )
-                    continue
-                shape = sub
-            elif tag not in children:
-                if tag not in EXTENSIONS.get(el.tag, ()):
-                    reader.report(
-                        "element-unknown",
-                        sub,
-                        owner,
-                        f"<{el.tag}> has a child <{tag}> that URDF does not define; it is ignored",
-                        _suggest(tag, children, "element"),
-                        cause=(el.tag, tag),
-                    )
-                continue
-            elif tag in once and tag in first:
+            if tag.__class__ is not str or tag[0] == "{":
+                continue  # comments are removed already; namespaced elements are extensions
+            if parent == "geometry" and first:
+                (shape,) = first.values()
                 reader.report(
                     "element-duplicate",
                     sub,
                     owner,
-                    f"<{el.tag}> has a second <{tag}>; the first (line {first[tag].sourceline}) is used, as urdfdom and yourdfpy read it",
+                    f"<geometry> has a second shape <{tag}>; the first, <{shape.tag}> (line {shape.sourceline}), is used",
+                    "give one shape per <geometry>",
+                )
+                continue
+            if tag not in children:
+                if parent != "geometry" and tag not in EXTENSIONS.get(parent, ()):  # an unknown shape is geometry-unknown
+                    reader.report(
+                        "element-unknown",
+                        sub,
+                        owner,
+                        f"<{parent}> has a child <{tag}> that URDF does not define; it is ignored",
+                        _suggest(tag, children, "element"),
+                        cause=(parent, tag),
+                    )
+                continue
+            if tag in first and tag in once:
+                reader.report(
+                    "element-duplicate",
+                    sub,
+                    owner,
+                    f"<{parent}> has a second <{tag}>; the first (line {first[tag].sourceline}) is used, as urdfdom and yourdfpy read it",
                     f"remove one of the two <{tag}> elements",
                 )
                 continue
             first.setdefault(tag, sub)
-            if tag in URDF:
-                stack.append((sub, _owner(sub, owner)))
+            inner = _owner(sub, owner) if tag in ("link", "joint", "material") else owner
+            _check_attributes(reader, sub, inner)
+            if len(sub):  # leaves (origin, axis, ...) have nothing more to look at
+                stack.append((sub, inner))
+
+
+def _check_attributes(reader: Reader, el: etree._Element, owner: str) -> None:
+    """One finding for the attributes of ``el`` URDF does not define (namespaced ones are extensions);
+    elements with the same unknown attributes are merged into one."""
+    keys = el.keys()
+    attributes = URDF[el.tag][0]
+    if not keys or attributes.issuperset(keys):
+        return
+    unknown = [a for a in keys if a not in attributes and a[0] != "{"]
+    if unknown:
+        names = ", ".join(f"'{a}'" for a in unknown)
+        reader.report(
+            "attribute-unknown",
+            el,
+            owner,
+            f"<{el.tag}> has {'attributes' if len(unknown) > 1 else 'an attribute'} {names} that URDF does not define; ignored",
+            _suggest(unknown[0], attributes, "attribute"),
+            cause=(el.tag, tuple(unknown)),
+        )
 
 
 def _owner(el: etree._Element, outer: str) -> str:
@@ -126,12 +138,12 @@ def _owner(el: etree._Element, outer: str) -> str:
     return outer
 
 
-def _suggest(name: str, valid: tuple[str, ...], kind: str) -> str:
+def _suggest(name: str, valid: frozenset[str], kind: str) -> str:
     import difflib  # only when a name is unknown
 
-    close = difflib.get_close_matches(name, valid, n=1, cutoff=0.6)
+    close = difflib.get_close_matches(name, sorted(valid), n=1, cutoff=0.6)
     if close:
         return f"did you mean '{close[0]}'?"
     if not valid:
         return f"this element takes no {kind}s"
-    return f"expected one of {', '.join(valid)}, or a namespaced extension"
+    return f"expected one of {', '.join(sorted(valid))}, or a namespaced extension"
