@@ -377,7 +377,7 @@ class Reader:
         quat = self.floats(el, what, "quat_xyzw", 4, "")
         if xyz is None or quat is None:
             return None
-        norm = math.sqrt(sum(v * v for v in quat))
+        norm = math.hypot(*quat)
         if norm == 0.0:
             self.report(
                 "quat-zero",
@@ -401,13 +401,17 @@ class Reader:
 def rounding(texts: Iterable[str]) -> float:
     """How far the numbers written as ``texts`` may be from what their author computed: the
     Euclidean norm of half a unit in the last written digit of each (an integer is exact)."""
-    worst = 0.0
-    for word in (w for text in texts for w in text.split()):
-        mantissa, _, exponent = word.lower().partition("e")
-        if "." in mantissa:
-            decimals = len(mantissa.partition(".")[2])
-            worst += (0.5 * 10.0 ** (int(exponent or 0) - decimals)) ** 2
-    return math.sqrt(worst)
+    return math.hypot(*(_half_unit(word) for text in texts for word in text.split()))  # hypot: no overflow
+
+
+def _half_unit(word: str) -> float:
+    mantissa, _, exponent = word.lower().partition("e")
+    if "." not in mantissa:
+        return 0.0
+    try:
+        return 0.5 * 10.0 ** (int(exponent or 0) - len(mantissa.partition(".")[2]))
+    except OverflowError:  # "1.5e999" is refused as not finite elsewhere; here it is just huge
+        return math.inf
 
 
 def not_unit(norm: float, text: str) -> bool:

@@ -81,7 +81,7 @@ def from_xyz_quat_xyzw(xyz: Sequence[float], quat_xyzw: Sequence[float]) -> Arra
     (x, y, z, w order, as URDF writes it) is normalised first and must not be zero."""
     x, y, z = (float(v) for v in xyz)
     qx, qy, qz, qw = (float(v) for v in quat_xyzw)
-    norm = math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
+    norm = math.hypot(qx, qy, qz, qw)  # no overflow for huge components
     assert norm > 0.0, "a zero quaternion is refused by the reader"
     qx, qy, qz, qw = qx / norm, qy / norm, qz / norm, qw / norm
     # The rotation matrix of a unit quaternion (e.g. Murray, Li, Sastry, eq. A.13), written out.

@@ -4,7 +4,8 @@ no error, and refuses with check's errors).
 
 Mutations: delete or duplicate an element, set an attribute to random text, a number, NaN or
 ``${x}``, swap a joint's parent and child, rename a link (often to another link's name), then
-maybe truncate the text at a random byte or insert random bytes.
+maybe truncate the text at a random byte, insert random bytes, change the XML declaration's
+version or insert an element with an undeclared namespace prefix.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ MAX_EXAMPLES = 200  # per robot
 PICK = st.integers(min_value=0, max_value=10**6)  # an index, taken modulo the number of candidates
 # attribute names URDF uses, so a mutation can also add an attribute an element lacks
 URDF_ATTRS = ("name", "type", "link", "joint", "xyz", "rpy", "lower", "upper", "effort", "velocity", "value", "size")
+URDF_ATTRS += ("quat_xyzw", "version", "acceleration", "rpY")  # URDF 1.1/1.2 and a misspelling
 XML_TEXT = st.text(alphabet=st.characters(codec="utf-8", exclude_categories=("Cs", "Cc", "Co", "Cn")), max_size=12)
 SPECIAL = ("nan", "NaN", "inf", "-inf", "1e400", "${x}", "$(find pkg)", "", " ", "1_0", "0 0 0", "1 2", "0 0 0 0", "-1")
 VALUES = st.one_of(
@@ -47,7 +49,11 @@ TREE_MUTATIONS = st.one_of(
     st.tuples(st.just("rename"), PICK, st.one_of(PICK, XML_TEXT)),
 )
 BYTE_MUTATIONS = st.one_of(
-    st.tuples(st.just("truncate"), PICK), st.tuples(st.just("insert"), PICK, st.binary(min_size=1, max_size=8))
+    st.tuples(st.just("truncate"), PICK),
+    st.tuples(st.just("insert"), PICK, st.binary(min_size=1, max_size=8)),
+    # what libxml2 refuses and urdfdom reads: an odd declaration version, an undeclared prefix
+    st.tuples(st.just("declaration"), PICK, st.sampled_from([b"0.0", b"1.1", b"2.0", b""])),
+    st.tuples(st.just("prefix"), PICK, st.sampled_from([b"<drake:x/>", b'<link name="p:q" p:a="1"/>', b"<x:link/>"])),
 )
 BYTE_MUTATION = st.none() | st.none() | BYTE_MUTATIONS  # one file in three: most of these are no longer XML
 
@@ -86,6 +92,11 @@ def mutate_tree(root: etree._Element, mutation: tuple) -> None:
 
 def mutate_bytes(data: bytes, mutation: tuple) -> bytes:
     kind, pick, *rest = mutation
+    if kind == "declaration":
+        return data.replace(b"version='1.0'", b"version='" + rest[0] + b"'", 1)
+    if kind == "prefix":  # just after a start tag's end
+        ends = [m.end() for m in re.finditer(rb"<(robot|link|joint)\b[^>]*[^/]>", data)]
+        return data if not ends else data[: ends[pick % len(ends)]] + rest[0] + data[ends[pick % len(ends)] :]
     at = pick % (len(data) + 1)
     return data[:at] if kind == "truncate" else data[:at] + rest[0] + data[at:]
 
