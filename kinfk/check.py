@@ -12,8 +12,7 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from . import meshes, urdf
-from .catalogue import finding
-from .document import merge_repeats
+from .catalogue import finding, merge_repeats
 from .errors import Finding, InputFileError, InvalidRobotError, Location
 from .model import Geometry, Link
 

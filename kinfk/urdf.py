@@ -19,9 +19,10 @@ import numpy as np
 from lxml import etree
 
 from .catalogue import finding
-from .document import MAX_FILE_BYTES, Reader, children_by_tag, length_text, may_hold_xacro, not_unit, read_xml
+from .document import Reader, children_by_tag, length_text, may_hold_xacro, not_unit
 from .errors import Finding, InputFileError, InvalidRobotError, Location
 from .model import JOINT_TYPES, Joint, Limit, Link, Material, Mimic, RobotModel
+from .safexml import MAX_FILE_BYTES, read_xml
 from .tree import build_model
 from .urdf_link import read_link, read_material
 from .vocabulary import check_vocabulary

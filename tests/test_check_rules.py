@@ -13,7 +13,7 @@ import pathlib
 import pytest
 
 import kinfk
-import kinfk.document
+import kinfk.safexml
 import kinfk.urdf
 from kinfk import report
 from kinfk.catalogue import RULES
@@ -89,7 +89,7 @@ def make_case(code: str, tmp_path: pathlib.Path, monkeypatch: pytest.MonkeyPatch
     if code == "file-too-large":
         path = tmp_path / "robot.urdf"
         path.write_bytes((VALID / "unusual.urdf").read_bytes())
-        for module in (kinfk.document, kinfk.urdf):  # urdf.read_file checks the size before reading
+        for module in (kinfk.safexml, kinfk.urdf):  # urdf.read_file checks the size before reading
             monkeypatch.setattr(module, "MAX_FILE_BYTES", 64)
         return path, 0, ""
     if code == "mesh-unreadable":

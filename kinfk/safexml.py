@@ -1,0 +1,229 @@
+"""Safe XML reading: robot file bytes -> an lxml element tree, or one finding saying why not.
+
+lxml reads the text with entity expansion, DTD loading and network access off and the default
+(non-huge) depth and size limits on. Any ``<!DOCTYPE>`` is refused outright: a DTD can declare
+entities (billion laughs, XXE) and default attributes that lxml's ``get()`` would apply silently,
+and URDF needs none of it. Problems become findings of :mod:`kinfk.catalogue`, never exceptions
+from lxml; the few things libxml2 refuses that urdfdom reads are read as urdfdom does, with a
+warning, and nothing else is repaired (no recover mode).
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+import re
+
+from lxml import etree
+
+from .catalogue import finding, merge_repeats
+from .errors import Finding, Location, URDFSyntaxError
+
+MAX_FILE_BYTES = 256 * 1024 * 1024  # far above any real URDF; keeps memory bounded
+_NUMBER = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|[+-]?(?:inf|infinity|nan)"
+# A whole attribute of ASCII numbers separated by XML whitespace (float() alone would take '1_0'
+# as 10 and Arabic-Indic or fullwidth digits as numbers).
+NUMBERS = re.compile(rf"[ \t\r\n]*(?:(?:{_NUMBER})(?:[ \t\r\n]+(?:{_NUMBER}))*)?[ \t\r\n]*", re.IGNORECASE)
+_XML_OPTIONS = dict(
+    resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False, remove_comments=True, remove_pis=True
+)
+# The XML declaration's version: libxml2 refuses anything but 1.x, TinyXML (urdfdom) ignores it.
+_DECLARED_VERSION = re.compile(rb"""(\xef\xbb\xbf)?<\?xml[ \t\r\n]+version[ \t\r\n]*=[ \t\r\n]*(["'])([^"'<>]{0,64})\2""")
+_UNDECLARED_PREFIX = re.compile(r"^Namespace prefix (\S+) (?:on|for) ")
+_UNDECLARED_URI = "urn:kinfk:undeclared:"  # where kinfk puts a prefix the file never declares
+_ROOT_NAME = re.compile(rb"<[^ \t\r\n/>]+")
+# An attribute whose quoted value holds a TAB, CR or LF (one pass over the bytes, no backtracking
+# across values: a value cannot hold its own quote or '<').
+_WHITESPACE_VALUE = re.compile(rb"""([A-Za-z_][\w.-]*)[ \t\r\n]*=[ \t\r\n]*(["'])((?:(?!\2)[^<])*?[\t\r\n](?:(?!\2)[^<])*)\2""")
+_COMMENT = re.compile(rb"<!--.*?-->", re.DOTALL)
+_NEWLINE_IN_VALUE = re.compile(rb"""="[^"<\n]*\n|='[^'<\n]*\n""")
+_NUMBER_LISTS = {
+    "origin": ("xyz", "rpy", "quat_xyzw"),
+    "axis": ("xyz",),
+    "box": ("size",),
+    "mesh": ("scale",),
+    "color": ("rgba",),
+}
+
+
+def read_xml(data: bytes, file: str) -> tuple[etree._Element, list[Finding]]:
+    """The root element of ``data`` and the warnings about its XML (a version other than 1.0,
+    undeclared namespace prefixes, a default namespace), or :class:`URDFSyntaxError` with one finding.
+
+    What libxml2 refuses but urdfdom reads is read the way urdfdom reads it, each time with a
+    warning: the declaration is read as version 1.0, an undeclared prefix is declared on the root
+    element (its elements and attributes then count as a namespaced extension), and URDF elements in
+    a default namespace lose it. Everything else libxml2 refuses stays refused (no recover mode).
+    """
+
+    def refuse(code: str, line: int, message: str, hint: str = "") -> URDFSyntaxError:
+        return URDFSyntaxError(finding(code, Location(file, line, ""), message, hint))
+
+    if len(data) > MAX_FILE_BYTES:
+        raise refuse("file-too-large", 0, f"file is {len(data)} bytes", f"expected at most {MAX_FILE_BYTES}")
+    if not data.strip():
+        raise refuse("xml-invalid", 0, "file is empty", "expected a URDF <robot> document")
+    prolog_end = _prolog_end(data)
+    if prolog_end is not None and data.startswith(b"<!DOCTYPE", prolog_end):
+        line = data.count(b"\n", 0, prolog_end) + 1  # refused before parsing: libxml2 would start expanding entities
+        raise refuse("xml-doctype", line, "<!DOCTYPE> is not allowed in URDF (DTDs and entities are refused)", "remove it")
+    warnings: list[Finding] = []
+
+    def warn(code: str, line: int, message: str, hint: str) -> None:
+        warnings.append(finding(code, Location(file, line, ""), message, hint))
+
+    declared = _DECLARED_VERSION.match(data)
+    if declared and declared.group(3) != b"1.0":
+        version = declared.group(3).decode("ascii", "replace")
+        warn("xml-version", 1, f'XML declaration says version="{version}"', 'write <?xml version="1.0"?>; it is read as 1.0')
+        data = data[: declared.start(3)] + b"1.0" + data[declared.end(3) :]
+    try:
+        root, undeclared = _parse(data, prolog_end)
+    except _RefusedError as refused:
+        raise _syntax_error(data, file, refused) from None
+    except ValueError as err:  # e.g. an encoding declaration lxml cannot honour
+        raise refuse("xml-invalid", 0, f"not readable XML: {err}") from None
+    doc = root.getroottree()
+    if doc.docinfo.doctype or doc.docinfo.internalDTD is not None:  # e.g. a UTF-16 file the scan cannot read
+        raise refuse("xml-doctype", 1, "<!DOCTYPE> is not allowed in URDF (DTDs and entities are refused)", "remove it")
+    for prefix, line in undeclared.items():
+        if prefix != "xacro":  # unexpanded xacro has a finding of its own
+            warn(
+                "xml-namespace-undeclared",
+                line,
+                f"namespace prefix '{prefix}' is used but never declared; its elements and attributes are read as an extension",
+                f'declare it: <robot xmlns:{prefix}="..." ...>',
+            )
+    warnings.extend(_separators(data, file))
+    for uri, line in (_drop_default_namespaces(root) if b"xmlns=" in data or b"xmlns =" in data else {}).items():
+        warn(
+            "xml-namespace-default",
+            line,
+            f'URDF elements in the default namespace "{uri}" are read as plain URDF (as urdfdom reads them)',
+            "remove the xmlns attribute; URDF has no namespace",
+        )
+    return root, warnings
+
+
+class _RefusedError(Exception):
+    """libxml2 refused the text: what it said (this parse's own error log)."""
+
+    def __init__(self, error: etree.XMLSyntaxError, entries: list[etree._LogEntry]) -> None:
+        self.error, self.entries = error, [e for e in entries if e.level_name != "WARNING"]
+
+
+def _parse(data: bytes, prolog_end: int | None) -> tuple[etree._Element, dict[str, int]]:
+    """Parse ``data``. When the only errors are undeclared namespace prefixes, declare them on the
+    root element and parse again; returns the root and each such prefix with the line of its
+    first use. Raises :class:`_RefusedError`."""
+    parser = etree.XMLParser(**_XML_OPTIONS)  # a fresh parser: its error log holds this parse alone
+    try:
+        return etree.fromstring(data, parser), {}
+    except etree.XMLSyntaxError as err:
+        refused = _RefusedError(err, list(parser.error_log))
+    undeclared: dict[str, int] = {}
+    for entry in refused.entries:
+        match = _UNDECLARED_PREFIX.match(entry.message or "")
+        if entry.type_name != "NS_ERR_UNDEFINED_NAMESPACE" or match is None:
+            raise refused
+        undeclared.setdefault(match.group(1), entry.line)
+    name = _ROOT_NAME.match(data, prolog_end) if prolog_end is not None else None
+    if not undeclared or name is None or data[:2] in (b"\xff\xfe", b"\xfe\xff"):
+        raise refused
+    declarations = "".join(f' xmlns:{p}="{_UNDECLARED_URI}{p}"' for p in undeclared).encode("ascii")
+    fixed = data[: name.end()] + declarations + data[name.end() :]  # on the same line: line numbers stay
+    parser = etree.XMLParser(**_XML_OPTIONS)
+    try:
+        return etree.fromstring(fixed, parser), undeclared
+    except etree.XMLSyntaxError as err:
+        raise _RefusedError(err, list(parser.error_log)) from None
+
+
+def _separators(data: bytes, file: str) -> list[Finding]:
+    """A number list of a URDF element with a TAB or line break after its first number in the raw
+    text (the parser turns them into spaces, so only the bytes show them; urdfdom splits on spaces
+    and skips only leading whitespace); all of a file's are one finding."""
+    if b"\t" not in data and b"\r" not in data and not _NEWLINE_IN_VALUE.search(data):
+        return []
+    found = []
+    comments = [(m.start(), m.end()) for m in _COMMENT.finditer(data)]
+    for match in _WHITESPACE_VALUE.finditer(data):
+        at = bisect.bisect(comments, (match.start(), math.inf)) - 1
+        if at >= 0 and comments[at][0] <= match.start() < comments[at][1]:
+            continue  # inside a comment
+        attr, value = match.group(1).decode("ascii"), match.group(3)
+        start = data.rfind(b"<", 0, match.start())
+        tag = _ROOT_NAME.match(data, start)
+        element = tag.group()[1:].decode("ascii", "replace") if tag else ""
+        if attr not in _NUMBER_LISTS.get(element, ()) or not NUMBERS.fullmatch(value.decode("ascii", "replace")):
+            continue  # not a number list anyway: its own finding says so
+        if not re.search(rb"[\t\r\n]", value.lstrip(b" \t\r\n")):
+            continue  # leading whitespace of any kind is skipped by urdfdom too
+        line = data.count(b"\n", 0, match.start(3) + value.find(b"\n") + 1 if b"\n" in value else match.start(3)) + 1
+        shown = value.decode("utf-8", "replace").replace("\t", "\\t").replace("\n", "\\n").replace("\r", "\\r")
+        message = f'<{element} {attr}="{shown}"> separates numbers with a TAB or line break'
+        hint = "urdfdom (ROS, pinocchio) splits numbers on spaces only and refuses the file; use single spaces"
+        found.append(finding("number-separator", Location(file, line, f"<{element}>"), message, hint))
+    return merge_repeats(found, ["separator"] * len(found))
+
+
+def _drop_default_namespaces(root: etree._Element) -> dict[str, int]:
+    """Take elements in a default (unprefixed) namespace out of it; returns each such namespace
+    with the line of its first element. Prefixed elements stay namespaced: they are extensions."""
+    found: dict[str, int] = {}
+    for el in root.iter():
+        tag = el.tag
+        if isinstance(tag, str) and tag.startswith("{") and el.prefix is None:
+            uri, _, local = tag[1:].partition("}")
+            found.setdefault(uri, el.sourceline or 0)
+            el.tag = local
+    return found
+
+
+def _syntax_error(data: bytes, file: str, refused: _RefusedError) -> URDFSyntaxError:
+    """One finding for XML libxml2 refuses: its line and column, a NUL byte named as such."""
+    # The first error that is not an undeclared prefix (those alone are read, see _parse).
+    entries = refused.entries
+    entry = next((e for e in entries if e.type_name != "NS_ERR_UNDEFINED_NAMESPACE"), entries[0] if entries else None)
+    if entry is not None:
+        message, line, column = entry.message or "", entry.line, entry.column
+    else:
+        err = refused.error
+        message = re.sub(r", line \d+, column \d+$", "", str(err.msg or err))
+        line, column = err.position if err.position else (err.lineno or 0, 0)
+    nul = data.find(b"\x00")
+    utf16 = data[:2] in (b"\xff\xfe", b"\xfe\xff") or data[1:2] == b"\x00"
+    if nul >= 0 and not utf16 and line >= data.count(b"\n", 0, nul) + 1:  # the parser got as far as the NUL
+        line = data.count(b"\n", 0, nul) + 1
+        column = nul - (data.rfind(b"\n", 0, nul) + 1) + 1
+        end = data.rfind(b"</robot>", 0, nul)
+        after = ", after </robot>" if end >= 0 and not data[end + 8 : nul].strip() else ""
+        message = f"not well-formed XML: a NUL byte (0x00) at column {column}{after}"
+        return URDFSyntaxError(
+            finding("xml-invalid", Location(file, line, ""), message, "remove it; XML text holds no NUL bytes")
+        )
+    if "Namespace prefix xacro" in message:
+        return URDFSyntaxError(
+            finding("xacro-unexpanded", Location(file, line, ""), f"xacro element: {message}", "expand the file with xacro first")
+        )
+    at = f" at column {column}" if column else ""
+    return URDFSyntaxError(finding("xml-invalid", Location(file, line, ""), f"not well-formed XML{at}: {message}"))
+
+
+def _prolog_end(data: bytes) -> int | None:
+    """Offset just after the prolog (the BOM, whitespace, the XML declaration, processing
+    instructions and comments): where a ``<!DOCTYPE`` or the root element starts; None when the
+    prolog is unterminated (the parser reports it)."""
+    at = 3 if data.startswith(b"\xef\xbb\xbf") else 0
+    while True:
+        while at < len(data) and data[at : at + 1] in (b" ", b"\t", b"\r", b"\n"):
+            at += 1
+        for opener, closer in ((b"<?", b"?>"), (b"<!--", b"-->")):
+            if data.startswith(opener, at):
+                end = data.find(closer, at + len(opener))
+                if end < 0:
+                    return None
+                at = end + len(closer)
+                break
+        else:
+            return at
