@@ -83,7 +83,7 @@ def load_robot(args: argparse.Namespace) -> Robot:
     errors = sum(f.severity == "error" for f in robot.findings)
     if errors:
         flag = " --xacro" if args.xacro else ""
-        note(f"{file} has {plural(errors, 'error')} outside its kinematics; kinfk check{flag} {file} lists them")
+        note(f"{file} has {plural(errors, 'error')} (none blocks posing); kinfk check{flag} {file} lists them")
     return robot
 
 

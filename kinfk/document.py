@@ -44,10 +44,13 @@ class Reader:
     ) -> None:
         """Add a finding of rule ``code`` at ``el``'s line about ``element`` (e.g. ``joint 'elbow'``);
         findings with the same ``cause`` are merged into one by :meth:`merged_findings`."""
+        self.report_line(code, el.sourceline or 0, element, message, hint, cause=cause)
+
+    def report_line(self, code: str, line: int, element: str, message: str, hint: str = "", *, cause: Hashable = None) -> None:
+        """:meth:`report` for a finding located by its line."""
         if cause is not None:
             self._repeats[len(self.findings)] = (code, cause)
-        location = Location(self.file, el.sourceline or 0, element)
-        self.findings.append(finding(code, location, message, hint, kinematic=self.kinematic))
+        self.findings.append(finding(code, Location(self.file, line, element), message, hint, kinematic=self.kinematic))
 
     @contextlib.contextmanager
     def kinematics(self) -> Iterator[None]:

@@ -29,6 +29,7 @@ _XML_OPTIONS = dict(
 )
 # The XML declaration's version: libxml2 refuses anything but 1.x, TinyXML (urdfdom) ignores it.
 _DECLARED_VERSION = re.compile(rb"""(\xef\xbb\xbf)?<\?xml[ \t\r\n]+version[ \t\r\n]*=[ \t\r\n]*(["'])([^"'<>]{0,64})\2""")
+_LATE_DECLARATION = re.compile(rb"(\xef\xbb\xbf|)([ \t\r\n]+)(<\?xml[ \t\r\n][^<>]{0,200}\?>)")
 _UNDECLARED_PREFIX = re.compile(r"^Namespace prefix (\S+) (?:on|for) ")
 _UNDECLARED_URI = "urn:kinfk:undeclared:"  # where kinfk puts a prefix the file never declares
 _ROOT_NAME = re.compile(rb"<[^ \t\r\n/>]+")
@@ -72,10 +73,20 @@ def read_xml(data: bytes, file: str) -> tuple[etree._Element, list[Finding]]:
     def warn(code: str, line: int, message: str, hint: str) -> None:
         warnings.append(finding(code, Location(file, line, ""), message, hint))
 
+    late = _LATE_DECLARATION.match(data)
+    if late:  # the declaration moves to the start; the whitespace after it keeps every line number
+        bom, space, declaration = late.groups()
+        warn(
+            "xml-declaration",
+            data.count(b"\n", 0, late.start(3)) + 1,
+            "whitespace before the XML declaration",
+            "start the file with <?xml",
+        )
+        data = bom + declaration + space + data[late.end() :]
     declared = _DECLARED_VERSION.match(data)
     if declared and declared.group(3) != b"1.0":
         version = declared.group(3).decode("ascii", "replace")
-        warn("xml-version", 1, f'XML declaration says version="{version}"', 'write <?xml version="1.0"?>; it is read as 1.0')
+        warn("xml-declaration", 1, f'XML declaration says version="{version}"', 'write <?xml version="1.0"?>; it is read as 1.0')
         data = data[: declared.start(3)] + b"1.0" + data[declared.end(3) :]
     try:
         root, undeclared = _parse(data, prolog_end)

@@ -40,6 +40,17 @@ def build_model(
             )
         elif link.name:
             link_by_name[link.name] = link
+    implicit = _implicit_root(link_by_name, joints)
+    if implicit is not None:
+        joint = next(j for j in joints if j.parent == implicit)
+        report(
+            "link-implicit-root",
+            joint.line,
+            f"joint '{joint.name}'",
+            f"parent link '{implicit}' is not defined; kinfk takes it as the root, as yourdfpy and Drake do",
+            f'define it: <link name="{implicit}"/> (urdfdom and pinocchio refuse the file)',
+        )
+        link_by_name = {implicit: Link(implicit), **link_by_name}
     joint_by_name: dict[str, Joint] = {}
     parent_joint: dict[str, Joint] = {}
     for joint in joints:
@@ -79,7 +90,7 @@ def build_model(
         children.setdefault(joint.parent, []).append(joint)
     roots = [link for link in link_by_name.values() if link.name not in parent_joint]
     order = _depth_first(roots[0].name, children) if roots else []
-    if structure and not findings:  # after a naming error, roots and cycles would be made up
+    if structure and not any(f.blocking for f in findings):  # after a naming error, roots and cycles would be made up
         if len(roots) > 1:
             names = ", ".join(f"'{r.name}'" for r in roots[:6]) + (", ..." if len(roots) > 6 else "")
             report(
@@ -102,11 +113,22 @@ def build_model(
             )
 
     mimic_of = _resolve_mimics(joint_by_name, report)
-    if not roots or any(f.severity == "error" for f in findings):
+    if not roots or any(f.blocking for f in findings):
         return None, findings
     _pinocchio_mimics(roots[0].name, children, mimic_of, report)
     independent = tuple(j.name for j in joints if j.type in ONE_DOF_TYPES and j.name not in mimic_of)
     return RobotModel(name, file, roots[0].name, tuple(link_by_name.values()), tuple(order), independent, mimic_of), findings
+
+
+def _implicit_root(link_by_name: dict[str, Link], joints: Sequence[Joint]) -> str | None:
+    """The one undefined link that only ever is a parent, when no defined link is a root: it is
+    then the root of the tree (Drake's ``world``; yourdfpy reads any such name so). None otherwise:
+    an undefined link anywhere else is an error that leaves the tree undefined."""
+    children = {j.child for j in joints}
+    undefined = {j.parent for j in joints if j.parent not in link_by_name} - children
+    if len(undefined) != 1 or any(name not in children for name in link_by_name):
+        return None
+    return undefined.pop()
 
 
 def _close(name: str, valid: Iterable[str], kind: str) -> str:

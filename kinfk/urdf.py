@@ -228,14 +228,13 @@ class _RobotReader(Reader):
                 material = visual.material
                 if material is None or material.rgba or material.texture or material.name in defined:
                     continue
-                where = Location(self.file, material.line, f"link '{link.name}'")
-                self.findings.append(
-                    finding(
-                        "material-undefined",
-                        where,
-                        f"material '{material.name}' is not defined",
-                        "define it at robot level with <color rgba> or <texture>",
-                    )
+                self.report_line(
+                    "material-undefined",
+                    material.line,
+                    f"link '{link.name}'",
+                    f"material '{material.name}' is not defined",
+                    "define it at robot level with <color rgba> or <texture>",
+                    cause=material.name,
                 )
 
     def joint(self, el: etree._Element) -> Joint | None:

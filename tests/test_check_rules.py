@@ -31,7 +31,7 @@ B = "link 'b'"
 ELEMENT = {
     "xml-invalid": "",
     "xml-doctype": "",
-    "xml-version": "",
+    "xml-declaration": "",
     "xml-namespace-undeclared": "",
     "xml-namespace-default": "",
     "xacro-unexpanded": "<origin>",
@@ -47,7 +47,9 @@ ELEMENT = {
     **dict.fromkeys(
         ["attribute-missing", "number-invalid", "vector-size", "number-not-finite", "joint-duplicate", "link-undefined"], J
     ),
-    **dict.fromkeys(["joint-self", "link-two-parents", "joint-type-missing", "joint-type-unknown", "joint-floating"], J),
+    **dict.fromkeys(
+        ["link-implicit-root", "joint-self", "link-two-parents", "joint-type-missing", "joint-type-unknown", "joint-floating"], J
+    ),
     **dict.fromkeys(["limit-missing", "limit-inverted", "limit-negative", "axis-zero", "axis-not-unit", "joint-planar"], J),
     **dict.fromkeys(["mimic-undefined", "mimic-cycle", "mimic-leader-type", "mimic-joint-type"], J),
     "number-separator": "<origin>",

@@ -70,7 +70,7 @@ def codes(robot: kinfk.Robot) -> list[tuple[str, int]]:
 def test_xml_version_0_0_loads_with_one_warning(tmp_path: pathlib.Path) -> None:
     path = write(tmp_path, '<?xml version="0.0" ?>\n' + PLANAR)
     robot = kinfk.load(path)
-    assert codes(robot) == [("xml-version", 1)]
+    assert codes(robot) == [("xml-declaration", 1)]
     assert 'version="0.0"' in robot.findings[0].message and "1.0" in robot.findings[0].hint
     assert_poses_equal_pinocchio(path, robot)
 
@@ -231,13 +231,13 @@ def test_placeholder_shapes_are_warnings_not_errors() -> None:
 
 
 # --- the subcommands say once what the file has -------------------------------------------------
-def test_pose_on_a_file_with_errors_outside_the_kinematics_says_so_once(tmp_path: pathlib.Path) -> None:
+def test_pose_on_a_file_with_errors_that_do_not_block_says_so_once(tmp_path: pathlib.Path) -> None:
     text = PLANAR.replace('<link name="tool"/>', '<link name="tool"><inertial><mass value="-1"/></inertial></link>')
     path = write(tmp_path, text)
     result = run_cli("pose", str(path), "-q", "shoulder=0", "-q", "elbow=0")
     assert result.returncode == 0 and "tool" in result.stdout
     assert one_line(result.stderr)
-    assert result.stderr == f"kinfk: {path} has 2 errors outside its kinematics; kinfk check {path} lists them\n"
+    assert result.stderr == f"kinfk: {path} has 2 errors (none blocks posing); kinfk check {path} lists them\n"
     check = run_cli("check", str(path))
     assert check.returncode == 1
     assert {line.split()[2] for line in check.stdout.splitlines()[:-1]} == {"mass-negative", "inertia-missing"}

@@ -1,5 +1,5 @@
 <?xml version="0.0" ?> <!-- HERE -->
-<!-- xml-version: the XML declaration says version 0.0 (a simulator's bundled robots start so) -->
+<!-- xml-declaration: the XML declaration says version 0.0 (a simulator's bundled robots start so) -->
 <robot name="r">
   <link name="a"/>
   <link name="b"/>
