@@ -70,3 +70,16 @@ def pinocchio_q(pin, model, values: dict[str, float]) -> np.ndarray:  # type: ig
             assert joint.nq == 2, name
             q[joint.idx_q : joint.idx_q + 2] = np.cos(values[name]), np.sin(values[name])
     return q
+
+
+def pinocchio_poses(path: pathlib.Path, joint_names: tuple[str, ...], links: tuple[str, ...], qs: np.ndarray) -> list[dict]:
+    """pinocchio's T_root_link of ``links`` at each row of ``qs`` (values of ``joint_names``), the file
+    read by ``buildModelFromUrdf(path, mimic=True)``; skips the test where pinocchio is missing."""
+    pin = pytest.importorskip("pinocchio")
+    model = pin.buildModelFromUrdf(str(path), mimic=True)
+    data = model.createData()
+    poses = []
+    for q in qs:
+        pin.framesForwardKinematics(model, data, pinocchio_q(pin, model, dict(zip(joint_names, q, strict=True))))
+        poses.append({link: data.oMf[model.getFrameId(link, pin.BODY)].homogeneous.copy() for link in links})
+    return poses

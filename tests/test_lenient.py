@@ -12,7 +12,7 @@ import kinfk
 from kinfk.check import check_file
 from kinfk.cli import main
 
-from conftest import ORACLE_TOL, SEED, one_line, pinocchio_q, run_cli
+from conftest import ORACLE_TOL, SEED, one_line, pinocchio_poses, run_cli
 
 # A planar 2R arm (l1 = 1.0 m, l2 = 0.5 m to the tool) with no XML declaration and bare links.
 PLANAR = """\
@@ -51,15 +51,11 @@ def write(tmp_path: pathlib.Path, text: str | bytes, name: str = "robot.urdf") -
 
 
 def assert_poses_equal_pinocchio(path: pathlib.Path, robot: kinfk.Robot) -> None:
-    pin = pytest.importorskip("pinocchio")
-    model = pin.buildModelFromUrdf(str(path), mimic=True)
-    data = model.createData()
-    for q in np.random.default_rng(SEED).uniform(-1.0, 1.0, size=(3, robot.dof)):
-        pin.framesForwardKinematics(model, data, pinocchio_q(pin, model, dict(zip(robot.joint_names, q, strict=True))))
+    qs = np.random.default_rng(SEED).uniform(-1.0, 1.0, size=(3, robot.dof))
+    for q, expected in zip(qs, pinocchio_poses(path, robot.joint_names, robot.link_names, qs), strict=True):
         poses = robot.fk(q)
         for link in robot.link_names:
-            expected = data.oMf[model.getFrameId(link, pin.BODY)].homogeneous
-            np.testing.assert_allclose(poses[link], expected, rtol=0, atol=ORACLE_TOL, err_msg=link)
+            np.testing.assert_allclose(poses[link], expected[link], rtol=0, atol=ORACLE_TOL, err_msg=link)
 
 
 def codes(robot: kinfk.Robot) -> list[tuple[str, int]]:

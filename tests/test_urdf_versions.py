@@ -12,7 +12,7 @@ import pytest
 
 import kinfk
 
-from conftest import ORACLE_TOL, ROBOTS, SEED, pinocchio_q
+from conftest import ORACLE_TOL, ROBOTS, SEED, pinocchio_poses
 
 WRIST = ROBOTS / "wrist_quat.urdf"  # version 1.2: quat_xyzw origins, a capsule, limit acceleration/jerk
 
@@ -23,17 +23,6 @@ def with_version(tmp_path: pathlib.Path, version: str | None) -> pathlib.Path:
     path = tmp_path / "wrist.urdf"
     path.write_text(WRIST.read_text().replace(' version="1.2"', attribute))
     return path
-
-
-def pinocchio_poses(path: pathlib.Path, robot: kinfk.Robot, qs: np.ndarray) -> list[dict[str, np.ndarray]]:
-    pin = pytest.importorskip("pinocchio")
-    model = pin.buildModelFromUrdf(str(path), mimic=True)
-    data = model.createData()
-    poses = []
-    for q in qs:
-        pin.framesForwardKinematics(model, data, pinocchio_q(pin, model, dict(zip(robot.joint_names, q, strict=True))))
-        poses.append({link: data.oMf[model.getFrameId(link, pin.BODY)].homogeneous.copy() for link in robot.link_names})
-    return poses
 
 
 def configurations(robot: kinfk.Robot, n: int = 6) -> np.ndarray:
@@ -48,7 +37,7 @@ def test_poses_equal_pinocchio_for_each_version(version: str | None, tmp_path: p
     robot = kinfk.load(path)
     qs = configurations(robot)
     batch = robot.fk(qs)
-    for i, expected in enumerate(pinocchio_poses(path, robot, qs)):
+    for i, expected in enumerate(pinocchio_poses(path, robot.joint_names, robot.link_names, qs)):
         for link in robot.link_names:
             np.testing.assert_allclose(batch[link][i], expected[link], rtol=0, atol=ORACLE_TOL, err_msg=f"{version} {link}")
     features = [f for f in robot.findings if f.code == "urdf-version-feature"]
