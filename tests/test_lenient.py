@@ -71,6 +71,16 @@ def test_xml_version_0_0_loads_with_one_warning(tmp_path: pathlib.Path) -> None:
     assert_poses_equal_pinocchio(path, robot)
 
 
+def test_whitespace_before_the_xml_declaration_loads_and_keeps_line_numbers(tmp_path: pathlib.Path) -> None:
+    """PyBullet's data has files that start with a blank line; libxml2 refuses them, urdfdom does not."""
+    text = '\n\n  <?xml version="1.0"?>\n' + PLANAR.replace('<axis xyz="0 0 1"/>', '<axis xyz="0 0 1" rpY="1"/>', 1)
+    path = write(tmp_path, text)
+    robot = kinfk.load(path)
+    rpy_line = next(n for n, row in enumerate(text.splitlines(), start=1) if "rpY" in row)
+    assert codes(robot) == [("xml-declaration", 3), ("attribute-unknown", rpy_line)]
+    assert_poses_equal_pinocchio(path, robot)
+
+
 def test_undeclared_prefixes_load_as_extensions_one_warning_each(tmp_path: pathlib.Path) -> None:
     text = PLANAR.replace("<robot ", "<robot ", 1)
     text = text.replace('<link name="tool"', '<drake:collision_filter_group name="g"/>\n<link name="tool"', 1)
@@ -183,6 +193,18 @@ def test_repeats_of_one_unknown_attribute_are_one_finding() -> None:
     assert repeats >= 2
     (finding,) = kinfk.load_string(text).findings
     assert f"(and {repeats - 1} more like it, lines " in finding.message
+
+
+def test_uses_of_one_undefined_material_are_one_finding() -> None:
+    visual = '<visual><geometry><sphere radius="0.1"/></geometry><material name="DarkGrey"/></visual>'
+    text = PLANAR.replace('<link name="link1"/>', f'<link name="link1">{visual}</link>').replace(
+        '<link name="link2"/>', f'<link name="link2">{visual}</link>'
+    )
+    (finding,) = kinfk.load_string(text).findings
+    assert finding.code == "material-undefined" and "'DarkGrey'" in finding.message
+    assert finding.message.endswith(
+        f"(and 1 more like it, lines {text.splitlines().index(next(r for r in text.splitlines() if 'link2' in r and 'DarkGrey' in r)) + 1})"
+    )
 
 
 def test_meshes_of_one_missing_package_are_one_finding(tmp_path: pathlib.Path) -> None:
