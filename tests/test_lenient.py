@@ -202,9 +202,8 @@ def test_uses_of_one_undefined_material_are_one_finding() -> None:
     )
     (finding,) = kinfk.load_string(text).findings
     assert finding.code == "material-undefined" and "'DarkGrey'" in finding.message
-    assert finding.message.endswith(
-        f"(and 1 more like it, lines {text.splitlines().index(next(r for r in text.splitlines() if 'link2' in r and 'DarkGrey' in r)) + 1})"
-    )
+    link2_line = next(n for n, row in enumerate(text.splitlines(), start=1) if 'name="link2"' in row)
+    assert finding.message.endswith(f"(and 1 more like it, lines {link2_line})")
 
 
 def test_meshes_of_one_missing_package_are_one_finding(tmp_path: pathlib.Path) -> None:
