@@ -42,8 +42,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     if args.rules:
+        blocks = {"yes": "blocks", "no": "", "kinematic": "blocks in the kinematics"}
         for rule in RULES.values():
-            print(f"{rule.code:30} {rule.severity:8} {rule.title}: {rule.rationale}")
+            print(f"{rule.code:30} {rule.severity:8} {blocks[rule.blocks]:24} {rule.title}: {rule.rationale}")
         return 0
     if not args.files:
         raise UsageError("check: no FILE given; e.g. kinfk check robots/*.urdf")

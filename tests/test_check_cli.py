@@ -192,6 +192,8 @@ def test_rules_lists_the_catalogue(check: Run) -> None:
     assert code == 0
     listed = {line.split()[0]: line.split()[1] for line in out.splitlines()}
     assert listed == {code: rule.severity for code, rule in RULES.items()}
+    blocking = {line.split()[0] for line in out.splitlines() if line.split()[2] == "blocks"}
+    assert blocking == {code for code, rule in RULES.items() if rule.blocks != "no"}
 
 
 # --- machine formats ----------------------------------------------------------------------------
