@@ -33,11 +33,13 @@ _LATE_DECLARATION = re.compile(rb"(\xef\xbb\xbf|)([ \t\r\n]+)(<\?xml[ \t\r\n][^<
 _UNDECLARED_PREFIX = re.compile(r"^Namespace prefix (\S+) (?:on|for) ")
 _UNDECLARED_URI = "urn:kinfk:undeclared:"  # where kinfk puts a prefix the file never declares
 _ROOT_NAME = re.compile(rb"<[^ \t\r\n/>]+")
-# An attribute whose quoted value holds a TAB, CR or LF (one pass over the bytes, no backtracking
-# across values: a value cannot hold its own quote or '<').
-_WHITESPACE_VALUE = re.compile(rb"""([A-Za-z_][\w.-]*)[ \t\r\n]*=[ \t\r\n]*(["'])((?:(?!\2)[^<])*?[\t\r\n](?:(?!\2)[^<])*)\2""")
+# A quoted attribute value holding a TAB, CR or LF, anchored at its '=' (the engine looks for '='
+# first; a value holds neither its quote nor '<'), the attribute's name just before the '='.
+_WHITESPACE_VALUE = re.compile(rb"""=[ \t\r\n]*(?:"([^"<]*[\t\r\n][^"<]*)"|'([^'<]*[\t\r\n][^'<]*)')""")
+_ATTRIBUTE_NAME = re.compile(rb"([A-Za-z_][\w.:-]*)[ \t\r\n]*$")
+_SEPARATOR = re.compile(rb"[\t\r\n]")
 _COMMENT = re.compile(rb"<!--.*?-->", re.DOTALL)
-_NEWLINE_IN_VALUE = re.compile(rb"""="[^"<\n]*\n|='[^'<\n]*\n""")
+_NEWLINE_IN_VALUE = re.compile(rb"""="[^"<\n]*\n""")  # a double-quoted value with a line break in it
 _NUMBER_LISTS = {
     "origin": ("xyz", "rpy", "quat_xyzw"),
     "axis": ("xyz",),
@@ -154,26 +156,29 @@ def _separators(data: bytes, file: str) -> list[Finding]:
     """A number list of a URDF element with a TAB or line break after its first number in the raw
     text (the parser turns them into spaces, so only the bytes show them; urdfdom splits on spaces
     and skips only leading whitespace); all of a file's are one finding."""
-    if b"\t" not in data and b"\r" not in data and not _NEWLINE_IN_VALUE.search(data):
-        return []
-    found = []
-    comments = [(m.start(), m.end()) for m in _COMMENT.finditer(data)]
+    found: list[Finding] = []
+    comments: list[tuple[int, int]] | None = None
+    if b"\t" not in data and b"\r" not in data and b'="\n' not in data and not _NEWLINE_IN_VALUE.search(data):
+        return found  # the common case, decided by fast scans
     for match in _WHITESPACE_VALUE.finditer(data):
-        at = bisect.bisect(comments, (match.start(), math.inf)) - 1
-        if at >= 0 and comments[at][0] <= match.start() < comments[at][1]:
-            continue  # inside a comment
-        attr, value = match.group(1).decode("ascii"), match.group(3)
-        start = data.rfind(b"<", 0, match.start())
-        tag = _ROOT_NAME.match(data, start)
+        value = match.group(1) if match.group(1) is not None else match.group(2)
+        if not _SEPARATOR.search(value.lstrip(b" \t\r\n")):
+            continue  # leading whitespace of any kind is skipped by urdfdom too
+        name = _ATTRIBUTE_NAME.search(data, max(0, match.start() - 100), match.start())
+        tag = _ROOT_NAME.match(data, data.rfind(b"<", 0, match.start()))
+        attr = name.group(1).decode("ascii") if name else ""
         element = tag.group()[1:].decode("ascii", "replace") if tag else ""
         if attr not in _NUMBER_LISTS.get(element, ()) or not NUMBERS.fullmatch(value.decode("ascii", "replace")):
             continue  # not a number list anyway: its own finding says so
-        if not re.search(rb"[\t\r\n]", value.lstrip(b" \t\r\n")):
-            continue  # leading whitespace of any kind is skipped by urdfdom too
-        line = data.count(b"\n", 0, match.start(3) + value.find(b"\n") + 1 if b"\n" in value else match.start(3)) + 1
+        if comments is None:
+            comments = [(m.start(), m.end()) for m in _COMMENT.finditer(data)]
+        at = bisect.bisect(comments, (match.start(), math.inf)) - 1
+        if at >= 0 and comments[at][0] <= match.start() < comments[at][1]:
+            continue  # inside a comment
         shown = value.decode("utf-8", "replace").replace("\t", "\\t").replace("\n", "\\n").replace("\r", "\\r")
         message = f'<{element} {attr}="{shown}"> separates numbers with a TAB or line break'
         hint = "urdfdom (ROS, pinocchio) splits numbers on spaces only and refuses the file; use single spaces"
+        line = data.count(b"\n", 0, match.start()) + 1
         found.append(finding("number-separator", Location(file, line, f"<{element}>"), message, hint))
     return merge_repeats(found, ["separator"] * len(found))
 

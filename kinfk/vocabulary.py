@@ -104,20 +104,21 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
                 )
                 continue
             first.setdefault(tag, sub)
-            inner = _owner(sub, owner) if tag in ("link", "joint", "material") else owner
-            _check_attributes(reader, sub, inner)
+            inner = _owner(sub, owner) if tag in _NAMED else owner
+            if not URDF[tag][0].issuperset(sub.keys()):  # inline: this runs for every element
+                _check_attributes(reader, sub, inner)
             if len(sub):  # leaves (origin, axis, ...) have nothing more to look at
                 stack.append((sub, inner))
+
+
+_NAMED = frozenset(("link", "joint", "material"))
 
 
 def _check_attributes(reader: Reader, el: etree._Element, owner: str) -> None:
     """One finding for the attributes of ``el`` URDF does not define (namespaced ones are extensions);
     elements with the same unknown attributes are merged into one."""
-    keys = el.keys()
     attributes = URDF[el.tag][0]
-    if not keys or attributes.issuperset(keys):
-        return
-    unknown = [a for a in keys if a not in attributes and a[0] != "{"]
+    unknown = [a for a in el.keys() if a not in attributes and a[0] != "{"]
     if unknown:
         names = ", ".join(f"'{a}'" for a in unknown)
         reader.report(
