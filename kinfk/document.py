@@ -38,6 +38,7 @@ class Reader:
         self.version = (1, 0)  # the <robot version> being read: URDF 1.1 and 1.2 add attributes
         self.features: dict[str, int] = {}
         self._repeats: dict[int, Hashable] = {}  # index in findings -> cause shared by its repeats
+        self._valid: dict[tuple[str, int], tuple[float, ...]] = {}  # number texts read without a finding
 
     def report(
         self, code: str, el: etree._Element, element: str, message: str, hint: str = "", *, cause: Hashable = None
@@ -95,15 +96,18 @@ class Reader:
                             cause=expressions,
                         )
 
-    def floats(self, el: etree._Element, what: str, attr: str, count: int, default: str) -> list[float] | None:
+    def floats(self, el: etree._Element, what: str, attr: str, count: int, default: str) -> tuple[float, ...] | None:
         """``count`` finite numbers from attribute ``attr`` of ``el`` (``default`` when absent)."""
         text = el.get(attr)
         if text is None:
             text = default
-        elif self.xacro and XACRO_MARK.search(text):
+        known = self._valid.get((text, count))
+        if known is not None:  # files repeat "0 0 0" and "1" thousands of times; a valid text stays valid
+            return known
+        if self.xacro and XACRO_MARK.search(text):
             return None  # reported once by scan_xacro
         if NUMBERS.fullmatch(text):
-            values = [float(w) for w in text.split()]  # only XML whitespace is left to split on
+            values = tuple(float(w) for w in text.split())  # only XML whitespace is left to split on
         else:
             self.report(
                 "number-invalid",
@@ -128,6 +132,8 @@ class Reader:
                 "urdfdom (ROS, pinocchio) refuses a number followed by spaces; remove them",
                 cause="separator",
             )
+        else:
+            self._valid[(text, count)] = values
         return values
 
     def number(self, el: etree._Element, what: str, attr: str, required: bool, default: float = 0.0) -> float | None:

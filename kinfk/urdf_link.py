@@ -54,7 +54,7 @@ def read_link(reader: Reader, el: etree._Element) -> Link:
                 visuals.append(Visual(origin, geometry, material, sub.get("name"), sub.sourceline or 0))
             else:
                 collisions.append(Collision(origin, geometry, sub.get("name"), sub.sourceline or 0))
-    frame = not el.findall("visual") and not el.findall("collision")  # a massless frame link is an idiom
+    frame = not any(sub.tag in ("visual", "collision") for sub in el)  # a massless frame link is an idiom
     inertial = _inertial(reader, inertial_el, what, frame) if inertial_el is not None else None
     return Link(name or "", el.sourceline or 0, inertial, tuple(visuals), tuple(collisions))
 
