@@ -58,6 +58,7 @@ _RULES = [
     Rule("attribute-missing", "error", "required attribute missing", "the URDF spec requires it; a default would be a guess", "kinematic"),
     Rule("number-invalid", "error", "not a number", "an attribute that must hold numbers holds something else", "kinematic"),
     Rule("vector-size", "error", "wrong count of numbers", "xyz, rpy and axis take 3 numbers, quat_xyzw and rgba 4; a short vector is not padded silently", "kinematic"),
+    Rule("number-too-long", "error", "number attribute too long", "a number list of more than 1,000 characters is no URDF vector; refusing it bounds time and memory", "kinematic"),
     Rule("number-not-finite", "error", "NaN or infinity", "NaN and inf propagate into every pose below them", "kinematic"),
     Rule("number-separator", "warning", "whitespace urdfdom refuses in a number", "urdfdom splits number lists on spaces only and reads single numbers strictly: a TAB or line break in a list, or spaces after a number, make it refuse the file; kinfk and yourdfpy read it"),
     Rule("attribute-unknown", "warning", "attribute URDF does not define", "urdfdom and yourdfpy ignore it silently: a misspelt rpy loses a rotation"),

@@ -20,6 +20,7 @@ XACRO_MARK = re.compile(r"\$\{|\$\(")
 _XACRO_EXPRESSION = re.compile(r"\$\{[^}]*\}|\$\([^)]*\)")
 KINEMATIC_PARTS = ("origin", "axis", "parent", "child", "mimic")  # a joint's children that decide the poses
 _UNIT_TOL = 1e-9  # float noise of exporters that print 17 digits
+MAX_NUMBER_TEXT = 1000  # characters of a number attribute: four 17-digit numbers take 100
 
 
 class Reader:
@@ -104,6 +105,15 @@ class Reader:
         known = self._valid.get((text, count))
         if known is not None:  # files repeat "0 0 0" and "1" thousands of times; a valid text stays valid
             return known
+        if len(text) > MAX_NUMBER_TEXT:  # bounds time and memory: no URDF vector is that long
+            self.report(
+                "number-too-long",
+                el,
+                what,
+                f'<{el.tag} {attr}="{text[:40]}..."> is {len(text)} characters long',
+                f"expected {count} number{'s' if count > 1 else ''}; kinfk reads at most {MAX_NUMBER_TEXT} characters",
+            )
+            return None
         if self.xacro and XACRO_MARK.search(text):
             return None  # reported once by scan_xacro
         if NUMBERS.fullmatch(text):

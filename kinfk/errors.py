@@ -7,6 +7,7 @@ and inspect the parts.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
@@ -24,8 +25,8 @@ class Location:
     element: str
 
     def __str__(self) -> str:
-        where = f"{self.file}:{self.line}" if self.line else self.file
-        return f"{where}: {self.element}" if self.element else where
+        where = f"{printable(self.file)}:{self.line}" if self.line else printable(self.file)
+        return f"{where}: {printable(self.element)}" if self.element else where
 
 
 @dataclass(frozen=True)
@@ -45,8 +46,19 @@ class Finding:
     blocking: bool = False
 
     def __str__(self) -> str:
-        text = f"{self.location}: {self.message}"
-        return f"{text}; {self.hint}" if self.hint else text
+        text = f"{self.location}: {printable(self.message)}"
+        return f"{text}; {printable(self.hint)}" if self.hint else text
+
+
+_CONTROL = re.compile(r"[\x00-\x1f\x7f\u2028\u2029]")
+MAX_SHOWN = 2000  # characters of a message shown: a file's text can hold a megabyte "name"
+
+
+def printable(text: str, limit: int = MAX_SHOWN) -> str:
+    """``text`` safe on one line of a log: control characters (a newline in a name could forge a
+    finding line) written as escapes, and no more than ``limit`` characters of it."""
+    shown = _CONTROL.sub(lambda m: repr(m.group())[1:-1], text[: limit + 1])
+    return shown[:limit] + f"...({len(text) - limit} more characters)" if len(text) > limit else shown
 
 
 class InputFileError(KinfkError, OSError):

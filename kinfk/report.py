@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .catalogue import RULES
-from .errors import Finding
+from .errors import Finding, printable
 
 FORMATS = ("text", "json", "github", "sarif")
 _SARIF_LEVEL = {"error": "error", "warning": "warning", "info": "note"}
@@ -19,10 +19,10 @@ _GITHUB_LEVEL = {"error": "error", "warning": "warning", "info": "notice"}
 
 def line(f: Finding) -> str:
     """``file:line: severity CODE element: message; hint``."""
-    where = f"{f.location.file}:{f.location.line}" if f.location.line else f.location.file
-    element = f" {f.location.element}:" if f.location.element else ""
-    hint = f"; {f.hint}" if f.hint else ""
-    return f"{where}: {f.severity} {f.code}{element} {f.message}{hint}"
+    where = f"{printable(f.location.file)}:{f.location.line}" if f.location.line else printable(f.location.file)
+    element = f" {printable(f.location.element)}:" if f.location.element else ""
+    hint = f"; {printable(f.hint)}" if f.hint else ""
+    return f"{where}: {f.severity} {f.code}{element} {printable(f.message)}{hint}"
 
 
 def as_dict(f: Finding) -> dict[str, object]:

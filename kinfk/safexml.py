@@ -20,7 +20,9 @@ from .catalogue import finding, merge_repeats
 from .errors import Finding, Location, URDFSyntaxError
 
 MAX_FILE_BYTES = 256 * 1024 * 1024  # far above any real URDF; keeps memory bounded
-_NUMBER = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|[+-]?(?:inf|infinity|nan)"
+# Unambiguous on purpose: "[0-9]+\.?[0-9]*" could split a run of digits in n ways and backtrack
+# quadratically on "111...1x" (30,000 digits took 32 s); each digit here has one place to go.
+_NUMBER = r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|[+-]?(?:inf|infinity|nan)"
 # A whole attribute of ASCII numbers separated by XML whitespace (float() alone would take '1_0'
 # as 10 and Arabic-Indic or fullwidth digits as numbers).
 NUMBERS = re.compile(rf"[ \t\r\n]*(?:(?:{_NUMBER})(?:[ \t\r\n]+(?:{_NUMBER}))*)?[ \t\r\n]*", re.IGNORECASE)

@@ -11,9 +11,9 @@ import dataclasses
 import math
 import os
 import re
+import stat
 from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from lxml import etree
@@ -38,21 +38,48 @@ _FEATURES = {  # feature -> (the version that brings it, what happens in an olde
 
 
 def read_file(path: str | os.PathLike[str]) -> bytes:
-    """The bytes of a robot file, or :class:`InputFileError` (missing, a directory, unreadable)."""
+    """The bytes of a robot file, or :class:`InputFileError` (missing, a directory, a FIFO or
+    device, unreadable). Only regular files are read, and never more than the size limit: the file
+    is opened without blocking (a FIFO would wait for a writer) and checked on the open descriptor."""
     name = os.fspath(path)
     try:
-        size = os.path.getsize(name)
-        if size > MAX_FILE_BYTES:
-            raise InvalidRobotError(
-                [finding("file-too-large", Location(name, 0, ""), f"file is {size} bytes", f"expected at most {MAX_FILE_BYTES}")]
-            )
-        return Path(name).read_bytes()
+        fd = os.open(name, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
     except FileNotFoundError:
         raise InputFileError(name, "no such file") from None
     except IsADirectoryError:
         raise InputFileError(name, "is a directory, not a URDF file") from None
     except OSError as err:
         raise InputFileError(name, f"cannot be read: {err.strerror or err}") from None
+    try:
+        info = os.fstat(fd)
+        if stat.S_ISDIR(info.st_mode):
+            raise InputFileError(name, "is a directory, not a URDF file")
+        if not stat.S_ISREG(info.st_mode):
+            raise InputFileError(name, f"is not a regular file (a {_file_kind(info.st_mode)}); expected a URDF file")
+        if info.st_size <= MAX_FILE_BYTES:
+            with open(fd, "rb", closefd=False) as file:
+                data = file.read(MAX_FILE_BYTES + 1)  # bounded even if the file grows meanwhile
+    except InputFileError:
+        raise
+    except OSError as err:
+        raise InputFileError(name, f"cannot be read: {err.strerror or err}") from None
+    finally:
+        os.close(fd)
+    if info.st_size > MAX_FILE_BYTES or len(data) > MAX_FILE_BYTES:
+        size = max(info.st_size, len(data) if info.st_size <= MAX_FILE_BYTES else 0)
+        where = Location(name, 0, "")
+        raise InvalidRobotError([finding("file-too-large", where, f"file is {size} bytes", f"expected at most {MAX_FILE_BYTES}")])
+    return data
+
+
+def _file_kind(mode: int) -> str:
+    kinds = (
+        (stat.S_ISFIFO, "FIFO"),
+        (stat.S_ISCHR, "character device"),
+        (stat.S_ISBLK, "block device"),
+        (stat.S_ISSOCK, "socket"),
+    )
+    return next((kind for test, kind in kinds if test(mode)), "special file")
 
 
 def load(

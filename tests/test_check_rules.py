@@ -53,6 +53,7 @@ ELEMENT = {
     **dict.fromkeys(["limit-missing", "limit-inverted", "limit-negative", "axis-zero", "axis-not-unit", "joint-planar"], J),
     **dict.fromkeys(["mimic-undefined", "mimic-cycle", "mimic-leader-type", "mimic-joint-type"], J),
     "number-separator": "<origin>",
+    "number-too-long": J,
     **dict.fromkeys(["mimic-type-mismatch", "mimic-on-fixed", "mimic-portability", "attribute-unknown"], J),
     **dict.fromkeys(["element-unknown", "element-duplicate", "origin-rpy-and-quat", "quat-zero", "quat-not-unit"], J),
     **dict.fromkeys(["limit-bounds-missing"], J),

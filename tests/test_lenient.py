@@ -282,3 +282,48 @@ def test_xacro_in_a_urdf_file_says_kinfk_expands_it_and_xacro_flag_does(tmp_path
     np.testing.assert_allclose(expanded.pose("tool", [0.0, 0.0])[:3, 3], [1.5, 0.0, 0.0], atol=1e-15)  # l1 + l2
     result = run_cli("pose", str(path), "--xacro", "-q", "shoulder=0", "-q", "elbow=0")
     assert result.returncode == 0 and "1.500000" in result.stdout
+
+
+# --- bounded work on hostile text -----------------------------------------------------------------
+def test_a_30000_digit_number_is_refused_at_once() -> None:
+    """The number grammar is unambiguous: '111...1x' cannot backtrack quadratically (it took 32 s)."""
+    text = PLANAR.replace('<origin xyz="1.0 0 0" rpy="0 0 0"/>', f'<origin xyz="{"1" * 30_000}x 0 0"/>', 1)
+    with pytest.raises(kinfk.InvalidRobotError) as info:
+        kinfk.load_string(text)
+    assert [f.code for f in info.value.findings] == ["number-too-long"]
+    assert len(str(info.value)) < 500  # the attribute is not echoed whole
+
+
+def test_the_number_grammar_is_linear_in_the_text() -> None:
+    from kinfk.safexml import NUMBERS
+
+    assert NUMBERS.fullmatch("1" * 300_000 + "x 0 0") is None  # returns at once (was quadratic)
+    assert NUMBERS.fullmatch(" 1.5 -2 .5 3. 1e-3 +4E+2 inf -nan ")
+
+
+def test_a_newline_in_a_name_cannot_forge_a_finding_line(tmp_path: pathlib.Path) -> None:
+    forged = "a&#10;robot.urdf:1: error fake-rule nothing"
+    path = write(
+        tmp_path, PLANAR.replace('<link name="tool"/>', f'<link name="tool"/><link name="{forged}"/><link name="{forged}"/>')
+    )
+    result = run_cli("check", str(path))
+    assert result.returncode == 1
+    lines = result.stdout.splitlines()
+    assert len(lines) == 2 and "fake-rule" not in lines[0].split(": error ")[1].split()[0]  # one finding, escaped
+    assert "\\n" in lines[0]
+
+
+@pytest.mark.parametrize("kind", ["fifo", "device"])
+def test_only_regular_files_are_read(kind: str, tmp_path: pathlib.Path) -> None:
+    import os
+
+    path = tmp_path / "robot.urdf"
+    if kind == "fifo":
+        os.mkfifo(path)  # opening it for reading would wait for a writer forever
+    else:
+        path.symlink_to("/dev/zero")  # reading it would never end
+    result = run_cli("check", str(path))
+    assert result.returncode == 2
+    assert f"{path}: error file-unreadable is not a regular file" in result.stdout
+    with pytest.raises(kinfk.InputFileError, match="not a regular file"):
+        kinfk.load(path)
