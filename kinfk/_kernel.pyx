@@ -12,7 +12,8 @@ For each configuration n and each link k > 0 in topological order:
 - kind 5 (prismatic): A[:3, 3] += phi * A[:3, :3] @ axis[k]
 - kind 6 (floating/planar): A @ free[n, slot[k]] (a motion matrix given by the caller)
 
-Configurations are independent, so the loop over n runs in parallel threads for large batches.
+Configurations are independent, so the loop over n runs in parallel threads for large batches
+(or, asked for one thread, as a plain loop that never enters OpenMP).
 Each 4 x 4 is addressed through a pointer to its first element (row-major, 16 doubles).
 """
 
@@ -163,16 +164,24 @@ cdef class Kernel:
 
     def solve(self, const double[:, ::1] q, const double[:, :, :, ::1] free, double[:, :, :, ::1] out, int threads):
         """Fill ``out`` (N, L, 4, 4) for configurations ``q`` (N, dof) and free-joint motions
-        ``free`` (N, F, 4, 4); returns how many rows hold a NaN or infinite joint value that reaches
-        a link (those rows' poses are meaningless)."""
+        ``free`` (N, F, 4, 4) on ``threads`` OpenMP threads (1: without OpenMP); returns how many
+        rows hold a NaN or infinite joint value that reaches a link (those rows' poses are meaningless)."""
         cdef Program p = self._program(out.shape[1])
         cdef Py_ssize_t N = out.shape[0], n, dof = q.shape[1]
         cdef Py_ssize_t bad = 0
         cdef const double* q0 = &q[0, 0] if dof else NULL
         cdef const double* f0 = &free[0, 0, 0, 0]
         cdef Py_ssize_t fstride = 16 * free.shape[1] if free.shape[0] == N else 0  # one set for all rows
-        for n in prange(N, nogil=True, schedule="static", num_threads=threads):
-            bad += _solve_one(&p, q0 + n * dof, f0 + n * fstride, &out[n, 0, 0, 0])
+        if threads > 1:
+            for n in prange(N, nogil=True, schedule="static", num_threads=threads):
+                bad += _solve_one(&p, q0 + n * dof, f0 + n * fstride, &out[n, 0, 0, 0])
+        else:
+            # A plain loop, no OpenMP call at all: the path for a process forked after a threaded
+            # batch, where GNU OpenMP's thread pool is a copy whose threads do not exist (fk.py).
+            # Each row is the same _solve_one as in the threaded loop, so the values are identical.
+            with nogil:
+                for n in range(N):
+                    bad += _solve_one(&p, q0 + n * dof, f0 + n * fstride, &out[n, 0, 0, 0])
         return bad
 
     def solve_one(self, const double[::1] q, double[:, :, ::1] out):

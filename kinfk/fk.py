@@ -34,6 +34,14 @@ KIND = {Motion.FIXED: 0, Motion.R_X: 1, Motion.R_Y: 2, Motion.R_Z: 3, Motion.R_A
 THREADED_FROM = 4096  # configurations; below this one thread is faster than starting more
 THREADS = min(os.cpu_count() or 1, 8)
 _NO_FREE = np.zeros((1, 1, 4, 4))
+# The process whose threads the kernel has started (None: none yet). GNU OpenMP keeps its worker
+# threads in a pool, parked between batches; fork() copies only the calling thread, but the child
+# inherits the pool's bookkeeping, so its next threaded batch hands rows to threads that do not
+# exist and waits for them forever (a default multiprocessing.Pool on Linux forks). A process whose
+# PID differs from this one was forked after a threaded batch: there the kernel runs its plain loop
+# (no OpenMP call, identical values). os.getpid() rather than os.register_at_fork: it also sees
+# forks made outside Python's os.fork, and costs a system call only for batches that would thread.
+_threads_pid: int | None = None
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
@@ -134,11 +142,21 @@ def run(program: Program, q: Array, free: Mapping[str, Array] | None = None, out
         for f, joint in enumerate(program.free_joints):
             if free and joint.name in free:
                 motions[:, f] = free_motion(joint, free[joint.name])
-    threads = THREADS if n >= THREADED_FROM else 1
-    if program.kernel.solve(q, motions, out, threads):
+    if program.kernel.solve(q, motions, out, _threads(n)):
         row = int(np.argmax(~np.isfinite(q).all(axis=1)))
         raise ConfigurationError(f"q holds NaN or infinite values (configuration {row})")
     return out
+
+
+def _threads(n: int) -> int:
+    """How many threads the kernel may use for a batch of ``n`` configurations in this process."""
+    global _threads_pid
+    if n < THREADED_FROM or THREADS == 1:
+        return 1
+    pid = os.getpid()
+    if _threads_pid is None:
+        _threads_pid = pid
+    return THREADS if _threads_pid == pid else 1
 
 
 def free_motion(joint: Joint, value: Array) -> Array:

@@ -67,6 +67,11 @@ class Robot:
         self._position = {name: k for k, name in enumerate(self._program.link_names)}
         self._link_by_name = {link.name: link for link in model.links}
 
+    def __reduce__(self) -> tuple[type[Robot], tuple[RobotModel]]:
+        # Pickled as its model (frozen values), the compiled kernel rebuilt on loading: the kernel
+        # holds typed views Cython cannot pickle, and what it holds follows from the model anyway.
+        return type(self), (self.model,)
+
     def __repr__(self) -> str:
         return f"<kinfk.Robot '{self.name}': {len(self.link_names)} links, {self.dof} dof, root '{self.root}'>"
 
@@ -122,9 +127,11 @@ class Robot:
 
     @cached_property
     def limits(self) -> tuple[Array, Array]:
-        """``(lower, upper)`` arrays in ``joint_names`` order; -inf/inf for continuous joints."""
+        """``(lower, upper)`` read-only arrays in ``joint_names`` order; -inf/inf for continuous joints."""
         lower = np.array([self._bound(n, 0) for n in self.joint_names], dtype=float)
         upper = np.array([self._bound(n, 1) for n in self.joint_names], dtype=float)
+        lower.setflags(write=False)  # cached and shared by every caller: writing would change the robot
+        upper.setflags(write=False)
         return lower, upper
 
     def _bound(self, name: str, which: int) -> float:
@@ -166,7 +173,8 @@ class Robot:
                 ``u e1 + v e2`` in the plane normal to the axis then a rotation about it
                 (for axis z, e1 = x and e2 = y). Planar joints not named sit at identity.
             out: a preallocated C-contiguous float64 array of shape (N, len(link_names), 4, 4) to
-                write into (only with ``links`` None): repeated batches then allocate nothing.
+                write into (only with ``links`` None): repeated batches then allocate nothing. It
+                must not share memory with ``q``, ``floating`` or ``planar``.
         Returns:
             a read-only mapping link name -> (4, 4) array, or (N, 4, 4) for a batch, viewing one
             array (``.array``).
@@ -252,6 +260,7 @@ class Robot:
         out: Array | None = None,
     ) -> tuple[Array, bool]:
         q_batch, single = self._batch(q)
+        q_given = q_batch  # a view of the caller's q when it was a float64 array already
         free: dict[str, Array] = {}
         for kind, values, tail in (("floating", floating, (4, 4)), ("planar", planar, (3,))):
             for name, value in (values or {}).items():
@@ -287,6 +296,8 @@ class Robot:
             or not out.flags.c_contiguous or not out.flags.writeable
         ):  # fmt: skip
             raise ConfigurationError(f"out must be a writeable C-contiguous float64 array of shape {shape}")
+        if out is not None:
+            _apart(out, {"q": q_given} | {f"{self.joint(name).type} joint '{name}'": a for name, a in free.items()})
         return run(program, q_batch, free, out), single
 
     def _batch(self, q: Configuration) -> tuple[Array, bool]:
@@ -323,6 +334,17 @@ def _numbers(value: object, what: str) -> Array:
         return np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise ConfigurationError(f"{what} is not numbers: {value!r:.60}; expected numbers or arrays of numbers") from None
+
+
+def _apart(out: Array, inputs: Mapping[str, Array]) -> None:
+    """Raise unless ``out`` shares no memory with any of ``inputs`` (name -> array fk reads).
+
+    The kernel writes row n of ``out`` while later rows of ``q`` are still to be read, so an ``out``
+    over q's buffer gives wrong poses without an error; the rule covers the free joints too.
+    """
+    for what, array in inputs.items():
+        if np.shares_memory(out, array):
+            raise ConfigurationError(f"out shares memory with {what}; out must be an array of its own, not a view of the input")
 
 
 def _rigid(Ts: Array, tol: float = 1e-9) -> bool:
