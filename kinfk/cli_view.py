@@ -42,7 +42,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--collision", action="store_true", help="draw collision geometry instead of visuals")
     parser.add_argument("--frames", action="store_true", help="draw every link frame (axis triads) and joint axes")
     parser.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1: this machine only)")
-    parser.add_argument("--port", type=int, help="port for the page (default 7000, or the next free one)")
+    parser.add_argument(
+        "--port", type=int, help="port for the page, 0 to 65535 (default 7000 or the next free one; 0 any free one)"
+    )
     parser.add_argument(
         "--trajectory", metavar="FILE", help="animate configurations from a .csv or .npy file (as pose --configs)"
     )
@@ -53,6 +55,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.port is not None and not 0 <= args.port <= 65535:  # the OS would take 99999 as 34463
+        raise UsageError(f"--port {args.port}: expected 0 to 65535 (0 picks a free port)")
     robot = load_robot(args)
     packages = parse_packages(args.package)
     if args.fps <= 0:
