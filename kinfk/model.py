@@ -9,7 +9,7 @@ axis, ``R_axis`` about any other unit axis, ``T_x``/``T_y``/``T_z``/``T_axis`` a
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from enum import Enum
 from functools import cached_property
 from typing import TYPE_CHECKING
@@ -51,6 +51,14 @@ class Motion(str, Enum):
         return self.value
 
 
+class _Rebuilt:
+    """Pickles through ``__init__``, so ``__post_init__`` makes the arrays read-only again (the
+    default pickling would restore them writeable)."""
+
+    def __reduce__(self) -> tuple[type, tuple[object, ...]]:
+        return type(self), tuple(getattr(self, f.name) for f in fields(self))  # type: ignore[arg-type]
+
+
 def _readonly(a: NDArray[np.float64]) -> NDArray[np.float64]:
     a = np.array(a, dtype=float)
     a.setflags(write=False)
@@ -82,7 +90,7 @@ class Mimic:
 
 
 @dataclass(frozen=True)
-class Joint:
+class Joint(_Rebuilt):
     """One URDF joint. ``origin`` is C_i = T_parent_jointframe (4, 4, read-only); ``axis`` is unit."""
 
     name: str
@@ -144,7 +152,7 @@ class Geometry:
 
 
 @dataclass(frozen=True)
-class Visual:
+class Visual(_Rebuilt):
     """A ``<visual>``: geometry placed at ``origin`` (T_link_visual, (4, 4)) with a material."""
 
     origin: NDArray[np.float64]
@@ -158,7 +166,7 @@ class Visual:
 
 
 @dataclass(frozen=True)
-class Collision:
+class Collision(_Rebuilt):
     """A ``<collision>``: geometry placed at ``origin`` (T_link_collision, (4, 4))."""
 
     origin: NDArray[np.float64]
@@ -171,7 +179,7 @@ class Collision:
 
 
 @dataclass(frozen=True)
-class Inertial:
+class Inertial(_Rebuilt):
     """An ``<inertial>``: mass (kg), centre-of-mass frame ``origin`` (4, 4), inertia (3, 3) kg m^2."""
 
     mass: float

@@ -110,3 +110,14 @@ def test_out_beside_q_in_one_buffer_is_accepted() -> None:
     for T in poses["tool0"]:
         assert np.abs(T - _zero_pose_by_hand(robot)).max() < TOL
     assert not buffer[: robot.dof].any() and not buffer[-robot.dof :].any(), "q is left as it was"
+
+
+def test_an_unpickled_robot_keeps_its_model_read_only() -> None:
+    import pickle
+
+    robot = pickle.loads(pickle.dumps(kinfk.load(ROBOTS / "planar_2r.urdf")))
+    arrays = [j.origin for j in robot.joints] + [j.axis for j in robot.joints]
+    arrays += [v.origin for link in robot.model.links for v in link.visuals]
+    assert arrays and not any(a.flags.writeable for a in arrays)
+    with pytest.raises(ValueError):
+        robot.joints[0].origin[0, 3] = 1.0
