@@ -27,7 +27,8 @@ import pytest
 import kinfk
 from kinfk.cli import main
 from kinfk.errors import UsageError
-from kinfk.viewer import REFUSED_HOST, Viewer, host_allowed
+from kinfk.viewer import Viewer
+from kinfk.viewer_server import REFUSED_HOST, host_allowed
 
 from conftest import REPO, ROBOTS, one_line
 
