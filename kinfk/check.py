@@ -8,7 +8,7 @@ files resolved by :mod:`kinfk.meshes` must exist, be readable and be of a format
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from pathlib import Path
 
 from . import meshes, urdf
@@ -22,12 +22,15 @@ def check_file(
     packages: Mapping[str, str] | None = None,
     xacro_args: Mapping[str, str] | None = None,
     xacro: bool | None = None,
+    *,
+    trust_xacro: bool = False,
+    xacro_env: Collection[str] = (),
 ) -> list[Finding]:
     """Every finding for the robot file at ``path`` (``.xacro``, or any file with ``xacro=True``,
     expanded first), in file order; never raises for a bad file."""
     name = os.fspath(path)
     try:
-        data, label = urdf.read_robot_file(name, xacro_args, packages, xacro)
+        data, label = urdf.read_robot_file(name, xacro_args, packages, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env)
     except InputFileError as err:
         return [finding("file-unreadable", Location(name, 0, ""), err.reason)]
     except InvalidRobotError as err:

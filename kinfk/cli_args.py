@@ -16,7 +16,7 @@ from .robot import Robot, load
 
 
 def add_robot_options(parser: argparse.ArgumentParser) -> None:
-    """--xacro-arg and --package, for every subcommand that reads a robot file (or name)."""
+    """--xacro-arg, --package, --xacro, --xacro-env and --trust-xacro, for every subcommand that reads a robot file (or name)."""
     parser.add_argument(
         "--xacro-arg",
         action="append",
@@ -36,6 +36,18 @@ def add_robot_options(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         default=None,
         help="expand the file with xacro whatever its name (files named *.xacro always are)",
+    )
+    parser.add_argument(
+        "--xacro-env",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="environment variable that $(env NAME) and $(optenv NAME) may read (repeatable; default none)",
+    )
+    parser.add_argument(
+        "--trust-xacro",
+        action="store_true",
+        help="run xacro with its full behaviour (Python expressions, any file, any environment variable): only for files you trust",
     )
 
 
@@ -79,10 +91,17 @@ def load_robot(args: argparse.Namespace) -> Robot:
     """The robot of ``args.file`` (a path or a robot name), xacro expanded with ``--xacro-arg``.
     Errors that leave the poses defined are said once on stderr, with where to see them."""
     file = robot_file(args.file)
-    robot = load(file, xacro_args=parse_xacro_args(args.xacro_arg), packages=parse_packages(args.package), xacro=args.xacro)
+    robot = load(
+        file,
+        xacro_args=parse_xacro_args(args.xacro_arg),
+        packages=parse_packages(args.package),
+        xacro=args.xacro,
+        trust_xacro=args.trust_xacro,
+        xacro_env=tuple(args.xacro_env),
+    )
     errors = sum(f.severity == "error" for f in robot.findings)
     if errors:
-        flag = " --xacro" if args.xacro else ""
+        flag = (" --xacro" if args.xacro else "") + (" --trust-xacro" if args.trust_xacro else "")
         note(f"{file} has {plural(errors, 'error')} (none blocks posing); kinfk check{flag} {file} lists them")
     return robot
 

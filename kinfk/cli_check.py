@@ -49,7 +49,10 @@ def run(args: argparse.Namespace) -> int:
     if not args.files:
         raise UsageError("check: no FILE given; e.g. kinfk check robots/*.urdf")
     packages, xacro_args = parse_packages(args.package), parse_xacro_args(args.xacro_arg)
-    findings = [f for path in args.files for f in check_file(_robot_file_or_path(path), packages, xacro_args, args.xacro)]
+    trust = {"trust_xacro": args.trust_xacro, "xacro_env": args.xacro_env}
+    findings = [
+        f for path in args.files for f in check_file(_robot_file_or_path(path), packages, xacro_args, args.xacro, **trust)
+    ]
     sys.stdout.write(render(findings, args.format, __version__))
     print(summary(len(args.files), findings), file=sys.stdout if args.format == "text" else sys.stderr)
     if any(f.code == "file-unreadable" for f in findings):

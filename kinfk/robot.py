@@ -10,7 +10,7 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable, Mapping
+from collections.abc import Collection, Iterable, Mapping
 from functools import cached_property
 from typing import TYPE_CHECKING
 
@@ -36,18 +36,23 @@ def load(
     packages: Mapping[str, str] | None = None,
     strict: bool = False,
     xacro: bool | None = None,
+    trust_xacro: bool = False,
+    xacro_env: Collection[str] = (),
 ) -> Robot:
     """Load the robot file at ``path``: URDF, or ``.xacro`` (expanded with the xacro package,
     ``xacro_args`` giving ``<xacro:arg>`` values, ``$(find pkg)`` and ``package://`` resolved
     with ``packages`` (name -> folder) and kinfk's resolver); ``xacro=True`` expands a file of any
-    name, ``xacro=False`` reads even a ``.xacro`` file as URDF.
+    name, ``xacro=False`` reads even a ``.xacro`` file as URDF. xacro runs without code execution,
+    reading files only below the file's folder (or package) and the package folders, and
+    ``$(env NAME)`` only for the names in ``xacro_env``; ``trust_xacro=True`` gives xacro's full
+    behaviour for a file you trust (README, Safety).
 
     Lenient by default: a file loads when its kinematics is defined, and every finding about the
     rest (inertials, geometry, limits, ...) is kept in ``robot.findings``. Raises
     :class:`~kinfk.InvalidRobotError` (every error in ``.findings``) when a blocking error leaves
     the poses undefined, or with ``strict=True`` on any error; other
     :class:`~kinfk.KinfkError` subclasses for files that cannot be read."""
-    return Robot(urdf.load(path, xacro_args, packages, strict, xacro))
+    return Robot(urdf.load(path, xacro_args, packages, strict, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env))
 
 
 def load_string(text: str | bytes, file: str = "<string>", *, strict: bool = False) -> Robot:

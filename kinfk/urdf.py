@@ -12,7 +12,7 @@ import math
 import os
 import re
 import stat
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -88,10 +88,13 @@ def load(
     packages: Mapping[str, str] | None = None,
     strict: bool = False,
     xacro: bool | None = None,
+    *,
+    trust_xacro: bool = False,
+    xacro_env: Collection[str] = (),
 ) -> RobotModel:
     """Read and validate the robot file at ``path`` (a ``.xacro`` file, or any with ``xacro=True``,
     is expanded first); see :func:`parse` for what is refused."""
-    data, label = read_robot_file(path, xacro_args, packages, xacro)
+    data, label = read_robot_file(path, xacro_args, packages, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env)
     return parse(data, label, strict)
 
 
@@ -100,15 +103,20 @@ def read_robot_file(
     xacro_args: Mapping[str, str] | None = None,
     packages: Mapping[str, str] | None = None,
     xacro: bool | None = None,
+    *,
+    trust_xacro: bool = False,
+    xacro_env: Collection[str] = (),
 ) -> tuple[bytes, str]:
     """URDF bytes of a robot file and the name messages use for them: the path itself, or for a
     ``.xacro`` file (or any file with ``xacro=True``) ``PATH#expanded``, since line numbers then
-    count in xacro's output. ``xacro=False`` reads even a ``.xacro`` file as URDF."""
+    count in xacro's output. ``xacro=False`` reads even a ``.xacro`` file as URDF. xacro runs
+    sandboxed (see :mod:`kinfk.xacro_files`) unless ``trust_xacro``; ``$(env NAME)`` reads only
+    the variables in ``xacro_env``."""
     name = os.fspath(path)
     if not (is_xacro(name) if xacro is None else xacro):
         return read_file(name), name
     read_file(name)  # the same one-line errors for a missing or unreadable file
-    return expand(name, xacro_args, packages), f"{name}#expanded"
+    return expand(name, xacro_args, packages, trust=trust_xacro, env=xacro_env), f"{name}#expanded"
 
 
 def parse(data: bytes | str, file: str = "<string>", strict: bool = False) -> RobotModel:

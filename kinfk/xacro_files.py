@@ -3,20 +3,34 @@
 ``$(find pkg)`` is resolved by kinfk's package resolver (:func:`kinfk.meshes.package_roots`, the
 one ``package://`` meshes use) instead of ROS's ament index, so no ROS installation is needed.
 xacro is imported only when a ``.xacro`` file is loaded.
+
+By default a xacro file cannot run code (issue 11): while kinfk expands it, xacro's ``eval`` (of
+``${...}``, yaml units and ``$(eval ...)``) is replaced by :mod:`kinfk.xacro_eval`, files are read
+only below the file's folder (or its package) and the package folders, ``$(env NAME)`` reads only
+the variables named in ``env``, and the expansion is bounded in time, calls and size. ``trust=True``
+gives xacro's own behaviour. xacro keeps its state in module globals, so expansions take turns.
 """
 
 from __future__ import annotations
 
+import builtins
 import contextlib
 import io
 import os
 import re
-from collections.abc import Iterator, Mapping
+import threading
+from collections.abc import Callable, Collection, Iterator, Mapping
 from pathlib import Path
+from typing import Any
 
 from .catalogue import finding
 from .errors import Location, URDFSyntaxError, UsageError
 from .meshes import package_roots
+from .safexml import MAX_FILE_BYTES
+from .xacro_eval import REFUSED_PYTHON, Budget, Evaluator, Namespace, Refused, bounded, math_functions, python_functions
+
+_TURNS = threading.Lock()
+TRUST_HINT = "--trust-xacro (trust_xacro=True) expands a file you trust with xacro's full behaviour"
 
 
 def is_xacro(path: str | os.PathLike[str]) -> bool:
@@ -24,24 +38,37 @@ def is_xacro(path: str | os.PathLike[str]) -> bool:
 
 
 def expand(
-    path: str | os.PathLike[str], args: Mapping[str, str] | None = None, packages: Mapping[str, str] | None = None
+    path: str | os.PathLike[str],
+    args: Mapping[str, str] | None = None,
+    packages: Mapping[str, str] | None = None,
+    *,
+    trust: bool = False,
+    env: Collection[str] = (),
 ) -> bytes:
-    """The URDF that xacro makes of ``path`` with ``args`` (``<xacro:arg>`` values); raises
-    :class:`URDFSyntaxError` (code ``xacro-error``) naming the file when expansion fails."""
+    """The URDF that xacro makes of ``path`` with ``args`` (``<xacro:arg>`` values); ``env`` names the
+    environment variables ``$(env)`` may read, ``trust`` lifts the sandbox. Raises
+    :class:`URDFSyntaxError` (code ``xacro-error``) naming the file when expansion fails or is refused."""
     import xacro  # only for .xacro files
 
     name = os.fspath(path)
     given = _Arguments({k: str(v) for k, v in (args or {}).items()})
-    with _find_through(Path(name), packages or {}), contextlib.redirect_stderr(io.StringIO()) as noise:
+    budget = Budget(MAX_FILE_BYTES)
+    home = _home(Path(name))
+    with _TURNS, _find_through(Path(name), packages or {}) as found, contextlib.redirect_stderr(_Tail()) as noise:
+        sandbox = contextlib.nullcontext() if trust else _sandbox(xacro, budget, _Confinement(home, packages or {}, found), env)
         try:
-            doc = xacro.process_file(name, mappings=given)
+            with sandbox:
+                doc = xacro.process_file(name, mappings=given)
+                text = _serialise(doc)
+        except Refused as refusal:
+            hint = "" if trust else TRUST_HINT
+            where = Location(refusal.file or _where(xacro, name), 0, "")
+            raise URDFSyntaxError(finding("xacro-error", where, f"kinfk refused to expand it: {refusal}", hint)) from None
         except Exception as err:  # xacro raises XacroException, ExpatError, OSError, NameError, ...
-            where = _where(xacro, name)
+            where = Location(_where(xacro, name), _line(err), "")
             message = _sentence(err)
             raise URDFSyntaxError(
-                finding(
-                    "xacro-error", Location(where, _line(err), ""), f"xacro cannot expand it: {message}", _hint(noise.getvalue())
-                )
+                finding("xacro-error", where, f"xacro cannot expand it: {message}", _hint(noise.text))
             ) from None
     unknown = sorted(set(given.provided) - given.seen)
     if unknown:
@@ -52,7 +79,7 @@ def expand(
             f"did you mean '{close[0]}'?" if close else f"the file declares: {', '.join(sorted(given.seen)) or 'no <xacro:arg>'}"
         )
         raise UsageError(f'{name}: --xacro-arg {unknown[0]}: the file declares no <xacro:arg name="{unknown[0]}">; {hint}')
-    return str(doc.toprettyxml(indent="  ")).encode("utf-8")
+    return text.encode("utf-8")
 
 
 class _Arguments(dict[str, str]):
@@ -73,9 +100,12 @@ class _Arguments(dict[str, str]):
 
 
 @contextlib.contextmanager
-def _find_through(base: Path, packages: Mapping[str, str]) -> Iterator[None]:
-    """Make xacro's ``$(find pkg)`` use kinfk's package resolver while expanding."""
+def _find_through(base: Path, packages: Mapping[str, str]) -> Iterator[list[Path]]:
+    """Make xacro's ``$(find pkg)`` use kinfk's package resolver while expanding; yields the list
+    of package folders found so far (files below them may be read)."""
     from xacro import substitution_args
+
+    found: list[Path] = []
 
     def find(package: str) -> str:
         roots = package_roots(package, base.resolve().parent, packages)
@@ -83,14 +113,204 @@ def _find_through(base: Path, packages: Mapping[str, str]) -> Iterator[None]:
             raise OSError(
                 f"$(find {package}): package '{package}' not found above the file, on ROS_PACKAGE_PATH, AMENT_PREFIX_PATH or in installed packages; pass --package {package}=PATH"
             )
+        found.append(roots[0].resolve())
         return str(roots[0])
 
-    original = substitution_args._eval_find
-    substitution_args._eval_find = find
+    with _patched(substitution_args, _eval_find=find):
+        yield found
+
+
+@contextlib.contextmanager
+def _patched(module: object, **replacements: object) -> Iterator[None]:
+    """Set attributes of ``module`` for the duration, then restore them (deleting the ones it lacked),
+    also when the body raises."""
+    missing = object()
+    saved = {name: vars(module).get(name, missing) for name in replacements}
+    for name, value in replacements.items():
+        setattr(module, name, value)
     try:
         yield
     finally:
-        substitution_args._eval_find = original
+        for name, value in saved.items():
+            if value is missing:
+                delattr(module, name)
+            else:
+                setattr(module, name, value)
+
+
+def _home(top: Path) -> Path:
+    """The folder tree a xacro file may read: its folder, or the ROS package (a folder with a
+    package.xml, up to three levels up) it is part of, so that ``../meshes/x.xacro`` in
+    ``pkg/urdf/`` works."""
+    folder = top.resolve().parent
+    for candidate in (folder, *folder.parents)[:4]:
+        if candidate.parent != candidate and (candidate / "package.xml").is_file():
+            return candidate
+    return folder
+
+
+class _Confinement:
+    """Which files a sandboxed expansion may open: below the file's home, a --package folder or a
+    folder ``$(find)`` resolved. Paths are resolved (``..`` and symlinks) before the check."""
+
+    def __init__(self, home: Path, packages: Mapping[str, str], found: list[Path]) -> None:
+        self.home, self.found = home, found
+        self.packages = [Path(p).expanduser().resolve() for p in packages.values()]
+
+    def check(self, filename: str, by: str | None = None) -> None:
+        real = Path(filename).resolve()
+        if not any(real.is_relative_to(root) for root in (self.home, *self.packages, *self.found)):
+            raise Refused(
+                f"reading '{filename}': it is outside {self.home} and the package folders (--package NAME=PATH adds one)", by
+            )
+
+
+@contextlib.contextmanager
+def _sandbox(xacro: Any, budget: Budget, confinement: _Confinement, env: Collection[str]) -> Iterator[None]:
+    """Patch xacro for one sandboxed expansion (see the module docstring), restored after."""
+    from xacro import substitution_args as subst
+
+    evaluator = Evaluator(budget, namespaces=(xacro.Table,), records=(xacro.YamlDictWrapper,))
+    safe = bounded(evaluator.check, budget)
+
+    def open_(file: Any, *args: Any, **kwargs: Any) -> Any:
+        filename = os.fspath(file)
+        stack = [f for f in xacro.filestack or () if f]
+        if stack and os.path.normpath(stack[-1]) == os.path.normpath(filename):
+            stack.pop()  # an include: xacro names the file before opening it; the includer asked
+        confinement.check(filename, stack[-1] if stack else None)
+        with contextlib.suppress(OSError):  # a missing file: open says so
+            budget.spend(os.stat(filename).st_size)
+        return builtins.open(file, *args, **kwargs)
+
+    class Glob:
+        @staticmethod
+        def glob(pattern: str) -> list[str]:
+            confinement.check(os.path.dirname(re.split(r"[*?[]", pattern)[0]) or ".")
+            import glob
+
+            return glob.glob(pattern)
+
+    def load_yaml(filename: str) -> object:
+        return evaluator.check(xacro.load_yaml(filename))  # yaml aliases can nest a billion items
+
+    def env_(name: str) -> str:
+        if name not in env:
+            raise Refused(
+                f"$(env {name}): kinfk passes no environment variable to a xacro file unless named (--xacro-env {name})"
+            )
+        return original_env(name)
+
+    def optenv(name: str, default: str = "") -> str:
+        return os.environ.get(name, default) if name in env else default
+
+    python = python_functions(safe)
+    maths = math_functions(safe)
+    members = dict.items(xacro._global_symbols["xacro"])
+    xacro_members = {name: value for name, value in members} | {"load_yaml": load_yaml}
+    spaces = {
+        "python": Namespace("python", python, REFUSED_PYTHON),
+        "math": Namespace("math", maths),
+        "xacro": Namespace("xacro", xacro_members),
+    }
+    top = maths | python | {name: xacro_members[name] for name in ("load_yaml", "abs_filename", "dotify")}
+    for name, original in xacro._global_symbols.items():
+        evaluator.replace(original, spaces.get(name, top.get(name, original)))
+    evaluator.allow([*python.values(), *maths.values(), *xacro_members.values()])
+
+    def safe_eval(expr: str, symbols: Mapping[str, object], locals: object = None) -> object:
+        return evaluator.evaluate(str(expr), _reader(symbols))
+
+    state: dict[str, Any] = {"context": {}}
+    functions: dict[str, object] = {
+        "arg": lambda name: subst.convert_value(subst._eval_arg(name, args=state["context"]["arg"]), "auto"),
+        "dirname": lambda: subst._eval_dirname(state["context"]["filename"]),
+        "env": env_, "optenv": optenv, "find": subst._eval_find,
+        "true": True, "false": False, "True": True, "False": False,
+        **maths, "list": list, "dict": dict, "map": safe["map"], "str": str, "float": float, "int": int,
+    }  # fmt: skip
+    evaluator.allow(functions.values())
+
+    def eval_(text: str, context: dict[str, Any]) -> str:
+        """``$(eval ...)``: xacro's names (functions first, then arguments, typed), no ``eval``."""
+        state["context"] = context
+        args = context.setdefault("arg", {})
+
+        def lookup(name: str) -> object:
+            if name in functions:
+                return functions[name]
+            if name not in args:
+                raise NameError(f"name '{name}' is not defined")
+            return subst.convert_value(args[name], "auto")
+
+        return str(evaluator.evaluate(text, lookup))
+
+    original_env = subst._eval_env
+    eval_all, macro_call, eval_text = xacro.eval_all, xacro.handle_macro_call, xacro.eval_text
+
+    def counted_eval_all(node: Any, *rest: Any) -> None:
+        budget.element()
+        eval_all(node, *rest)
+
+    def counted_macro_call(node: Any, *rest: Any) -> bool:
+        if node.tagName.startswith("xacro:"):
+            budget.macro_call()
+        return bool(macro_call(node, *rest))
+
+    def counted_eval_text(text: Any, symbols: Any) -> Any:
+        result = eval_text(text, symbols)
+        if isinstance(result, str):
+            budget.spend(len(result))
+        return result
+
+    with (
+        _patched(
+            xacro, safe_eval=safe_eval, open=open_, glob=Glob, eval_all=counted_eval_all,
+            handle_macro_call=counted_macro_call, eval_text=counted_eval_text,
+        ),
+        _patched(subst, _eval=eval_, _eval_env=env_, _eval_optenv=optenv),
+    ):  # fmt: skip
+        yield
+
+
+def _reader(symbols: Mapping[str, object]) -> Callable[[str], object]:
+    def lookup(name: str) -> object:
+        try:
+            return symbols[name]
+        except KeyError:
+            raise NameError(f"name '{name}' is not defined") from None
+
+    return lookup
+
+
+def _serialise(doc: Any) -> str:
+    """``doc.toprettyxml(indent="  ")``, refused once it grows over kinfk's file size limit."""
+    out = _Bounded()
+    doc.writexml(out, "", "  ", "\n")
+    return "".join(out.parts)
+
+
+class _Bounded:
+    def __init__(self) -> None:
+        self.parts: list[str] = []
+        self.size = 0
+
+    def write(self, text: str) -> None:
+        self.size += len(text)
+        if self.size > MAX_FILE_BYTES:
+            raise Refused(f"the expanded URDF is over {MAX_FILE_BYTES} bytes")
+        self.parts.append(text)
+
+
+class _Tail(io.TextIOBase):
+    """xacro's stderr, of which only the end is kept (the last line is the finding's hint)."""
+
+    def __init__(self) -> None:
+        self.text = ""
+
+    def write(self, text: str) -> int:
+        self.text = (self.text + text)[-4096:]
+        return len(text)
 
 
 def _sentence(err: BaseException) -> str:
