@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Iterator
 
 import numpy as np
 
 from . import transforms
 from .cli_args import add_q_options, add_robot_options, configuration, fmt, load_robot
-from .describe import joint_summary, matrix_lines, motion_term, value_source
+from .describe import joint_summary, matrix_lines, motion_term, value_source, write_lines
 from .model import Joint
 from .robot import Robot
 
@@ -77,43 +78,59 @@ def run(args: argparse.Namespace) -> int:
         robot.model.mimic_of[j.name][0] for j in climb + descend if j.name in robot.model.mimic_of
     }
     q = configuration(robot, args, relevant=on_path) if args.q else None
+    write_lines(chain_lines(robot, start, end, climb, descend, q, args.matrix))
+    return 0
+
+
+def chain_lines(
+    robot: Robot,
+    start: str,
+    end: str,
+    climb: list[Joint],
+    descend: list[Joint],
+    q: dict[str, float] | None,
+    matrix: bool,
+) -> Iterator[str]:
+    """The explanation of the path ``climb`` then ``descend`` (from :func:`path`), a line at a time;
+    with ``q`` (every independent joint's value) the partial products too. Linear in the path's length."""
     steps = [(j, True) for j in climb] + [(j, False) for j in descend]
-    factors = []
-    for i, (joint, inverse) in enumerate(steps, start=1):
-        term = f"C_{i} {motion_term(joint, i)}".strip()
-        factors.append(f"({term})⁻¹" if inverse else term)
-    print(f"{robot.name}: chain {start} -> {end}, W = {start}, {len(steps)} joint{'s' if len(steps) != 1 else ''}")
-    print(f"^W T_{end} = " + (" ".join(factors) if factors else "I"))
+    yield f"{robot.name}: chain {start} -> {end}, W = {start}, {len(steps)} joint{'s' if len(steps) != 1 else ''}"
+    terms = (f"C_{i} {motion_term(joint, i)}".strip() for i, (joint, _) in enumerate(steps, start=1))
+    factors = (f"({term})⁻¹" if inverse else term for term, (_, inverse) in zip(terms, steps, strict=True))
+    yield f"^W T_{end} = " + (" ".join(factors) if steps else "I")
     if climb:
         then = f", then descends to {end}" if descend else ""
-        print(f"(climbs from {start} up to {climb[-1].parent}: those factors enter inverted{then})")
+        yield f"(climbs from {start} up to {climb[-1].parent}: those factors enter inverted{then})"
     values = _joint_values(robot, q) if q is not None else {}
+    reached = [joint.parent if inverse else joint.child for joint, inverse in steps]
+    if q is not None:
+        # Every ^W T_i from one solve of the links on the path (one program, linear in its length),
+        # not a robot.transform per step, whose path programs would make a long chain quadratic.
+        poses = robot.fk(np.array(list(q.values()), dtype=float), links=(start, *reached))
+        T_W_root = transforms.inverse(poses[start])
     previous = np.zeros(3)
-    for i, (joint, inverse) in enumerate(steps, start=1):
+    for i, (joint, _) in enumerate(steps, start=1):
         C = joint.origin
-        print(f"\n{i}. {joint.name}: {joint.parent} -> {joint.child}  ({joint_summary(robot, joint)})")
-        print(f"   C_{i}: xyz {fmt(C[:3, 3])}   rpy {fmt(transforms.as_rpy(C[:3, :3]))}")
-        if args.matrix:
-            print("\n".join(matrix_lines(C, "      ")))
+        yield ""
+        yield f"{i}. {joint.name}: {joint.parent} -> {joint.child}  ({joint_summary(robot, joint)})"
+        yield f"   C_{i}: xyz {fmt(C[:3, 3])}   rpy {fmt(transforms.as_rpy(C[:3, :3]))}"
+        if matrix:
+            yield from matrix_lines(C, "      ")
         term = motion_term(joint, i)
         if joint.type in ("floating", "planar"):
-            print(
-                f"   M_{i}: the {joint.type} joint's own motion (identity here; set it from Python with fk(..., {joint.type}=...))"
-            )
+            yield f"   M_{i}: the {joint.type} joint's own motion (identity here; set it from Python with fk(..., {joint.type}=...))"
         elif term:
             source = value_source(robot, joint)
             value = f" = {values[joint.name]:.6g}" if joint.name in values else ""
             symbol = term[term.index("(") + 1 : -1].lstrip("-")
-            print(f"   M_{i} = {term}, {symbol} = {source}{value}")
+            yield f"   M_{i} = {term}, {symbol} = {source}{value}"
         if q is not None:
-            reached = joint.parent if inverse else joint.child
-            T = robot.transform(start, reached, q)
-            print(f"   ^W T_{i} (pose of {reached} in W): xyz {fmt(T[:3, 3])}   rpy {fmt(transforms.as_rpy(T[:3, :3]))}")
-            print("\n".join(matrix_lines(T, "      ")))
+            T = T_W_root @ poses[reached[i - 1]]
+            yield f"   ^W T_{i} (pose of {reached[i - 1]} in W): xyz {fmt(T[:3, 3])}   rpy {fmt(transforms.as_rpy(T[:3, :3]))}"
+            yield from matrix_lines(T, "      ")
             # lecture eq. (16): the position is the sum of the steps, each expressed in W
-            print(f"   ^W r_O{i - 1}O{i} = {fmt(T[:3, 3] - previous)}  (the step this joint adds to ^W r)")
+            yield f"   ^W r_O{i - 1}O{i} = {fmt(T[:3, 3] - previous)}  (the step this joint adds to ^W r)"
             previous = T[:3, 3]
-    return 0
 
 
 def _joint_values(robot: Robot, q: dict[str, float]) -> dict[str, float]:

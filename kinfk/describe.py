@@ -1,6 +1,10 @@
-"""Words for joints: how a joint moves, written the way the lecture writes it (R_z(φ_i), T_x(d_i), ...)."""
+"""Words for joints: how a joint moves, written the way the lecture writes it (R_z(φ_i), T_x(d_i), ...),
+and the writer the describing subcommands (tree, chain) print their lines with."""
 
 from __future__ import annotations
+
+import sys
+from collections.abc import Iterable
 
 import numpy as np
 
@@ -70,3 +74,20 @@ def joint_summary(robot: Robot, joint: Joint) -> str:
 def matrix_lines(T: np.ndarray, indent: str = "    ") -> list[str]:
     """A 4x4 as aligned rows."""
     return [f"{indent}[{fmt(row, 10)} ]" for row in T]
+
+
+WRITE_LINES = 4096  # lines joined per write: a few hundred kilobytes, whatever the robot's size
+
+
+def write_lines(lines: Iterable[str]) -> None:
+    """Write ``lines`` to stdout as they are produced, a chunk of them per write: memory stays that
+    of one chunk, and a long output costs few writes even when stdout is unbuffered
+    (PYTHONUNBUFFERED makes every write a system call)."""
+    chunk: list[str] = []
+    for line in lines:
+        chunk.append(line)
+        if len(chunk) == WRITE_LINES:
+            sys.stdout.write("\n".join(chunk) + "\n")
+            chunk.clear()
+    if chunk:
+        sys.stdout.write("\n".join(chunk) + "\n")
