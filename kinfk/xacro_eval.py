@@ -27,7 +27,7 @@ MAX_WIDTH = 1_000  # field width or precision in a format ('%8.3f', f'{x:>8}')
 MAX_DEPTH = 100  # nesting of one expression
 MAX_EXPRESSION_CHARS = 100_000
 DEADLINE_S = 10.0  # one whole expansion
-MAX_MACRO_CALLS = 100_000
+MAX_MACRO_CALLS = 10_000  # the largest of 134 real descriptions makes 145; xacro slows down quadratically
 MAX_ELEMENTS = 1_000_000
 ITEM_BYTES = 8  # what one item of a list costs against the budget, in bytes (one pointer)
 

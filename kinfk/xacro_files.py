@@ -52,7 +52,7 @@ def expand(
 
     name = os.fspath(path)
     given = _Arguments({k: str(v) for k, v in (args or {}).items()})
-    budget = Budget(MAX_FILE_BYTES)
+    budget = Budget(2 * MAX_FILE_BYTES)  # the files read, and the text they expand to, each up to the file limit
     home = _home(Path(name))
     with _TURNS, _find_through(Path(name), packages or {}) as found, contextlib.redirect_stderr(_Tail()) as noise:
         sandbox = contextlib.nullcontext() if trust else _sandbox(xacro, budget, _Confinement(home, packages or {}, found), env)
