@@ -2,20 +2,43 @@
 
 :func:`main` is the one place that turns a :class:`~kinfk.KinfkError` into a one-line message on
 stderr and an exit code: 0 ok, 1 the robot file is bad, 2 bad usage (unknown joint or link,
-unparsable value, missing file). Nothing here computes kinematics or parses XML.
+unparsable value, missing or unreadable input file), 3 the output cannot be written (disk full, no
+permission, read-only folder, stdout closed with an error; a closed pipe such as ``| head`` is not
+an error). SIGINT, SIGTERM and SIGHUP end a command cleanly (an output being written is removed)
+with exit code 128 + the signal number: 130, 143, 129. Nothing here computes kinematics or parses XML.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
+import signal
 import sys
-from collections.abc import Sequence
+import threading
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from types import FrameType
+from typing import Any
 
 from . import __version__
+from .batch import OutputError
 from .errors import InvalidRobotError, KinfkError
 
-EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE = 0, 1, 2
+EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT = 0, 1, 2, 3
+EXIT_CODES = (
+    "exit codes: 0 ok, 1 the robot file is bad, 2 bad usage, 3 the output cannot be written (disk full, no permission),"
+    " 128+N stopped by signal N (130 SIGINT, 143 SIGTERM, 129 SIGHUP)"
+)
+STOP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))
+
+
+class Stopped(BaseException):
+    """SIGTERM or SIGHUP arrived: unwinds like KeyboardInterrupt, so outputs being written are removed."""
+
+    def __init__(self, signum: int) -> None:
+        self.signum = signum
+        super().__init__(signum)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -23,16 +46,94 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = _parser(argv)
     args = parser.parse_args(argv)
+    stdout = sys.stdout
     try:
-        return int(args.run(args))
+        with _stop_signals():
+            sys.stdout = _Stdout(stdout)
+            code = int(args.run(args))
+            sys.stdout.flush()  # a full disk behind stdout shows at the last flush
+            return code
     except InvalidRobotError as err:
-        print(f"kinfk: {err}", file=sys.stderr)
-        return EXIT_BAD_ROBOT
+        return _fail(err, EXIT_BAD_ROBOT)
+    except OutputError as err:
+        if err.file == "stdout":
+            _discard_stdout(stdout)
+        return _fail(err, EXIT_OUTPUT)
     except KinfkError as err:  # unknown names, bad values, missing files
-        print(f"kinfk: {err}", file=sys.stderr)
-        return EXIT_USAGE
+        return _fail(err, EXIT_USAGE)
     except BrokenPipeError:  # `kinfk pose ... | head`
+        _discard_stdout(stdout)
         return EXIT_OK
+    except KeyboardInterrupt:
+        print("kinfk: interrupted (SIGINT)", file=sys.stderr)
+        return 128 + signal.SIGINT
+    except Stopped as stop:
+        print(f"kinfk: stopped by {signal.Signals(stop.signum).name}", file=sys.stderr)
+        return 128 + stop.signum
+    finally:
+        sys.stdout = stdout
+
+
+def _fail(err: KinfkError, code: int) -> int:
+    print(f"kinfk: {err}", file=sys.stderr)
+    return code
+
+
+class _Stdout:
+    """sys.stdout while a command runs: a failed write is an :class:`OutputError` naming stdout."""
+
+    def __init__(self, stream: Any) -> None:
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        try:
+            return int(self._stream.write(text))
+        except BrokenPipeError:
+            raise
+        except OSError as err:
+            raise OutputError("stdout", err.strerror or str(err)) from None
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except BrokenPipeError:
+            raise
+        except OSError as err:
+            raise OutputError("stdout", err.strerror or str(err)) from None
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
+def _discard_stdout(stdout: Any) -> None:
+    """Point the real stdout at /dev/null, so the interpreter's flush at exit does not fail again."""
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # not a real file (captured in tests): nothing to flush at exit
+        pass
+
+
+@contextmanager
+def _stop_signals() -> Iterator[None]:
+    """SIGTERM and SIGHUP raise :class:`Stopped` while inside (once: a second signal during the
+    clean-up is ignored, so the clean-up finishes). A signal already ignored (``nohup`` ignores
+    SIGHUP) or handled by the caller is left so. Only the main thread can set handlers."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    stopping: list[int] = []
+
+    def handler(signum: int, frame: FrameType | None) -> None:
+        if not stopping:
+            stopping.append(signum)
+            raise Stopped(signum)
+
+    previous = {sig: signal.signal(sig, handler) for sig in STOP_SIGNALS if signal.getsignal(sig) is signal.SIG_DFL}
+    try:
+        yield
+    finally:
+        for sig, old in previous.items():
+            signal.signal(sig, old)
 
 
 # command -> module that defines it; only the module of the command being run is imported, so a
@@ -52,7 +153,7 @@ def _parser(argv: Sequence[str]) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="kinfk",
         description="Forward kinematics of URDF robots: where is every link at joint values q?",
-        epilog="exit codes: 0 ok, 1 the robot file is bad, 2 bad usage. Example: kinfk pose robots/ur5.urdf -q elbow_joint=90deg",
+        epilog=f"{EXIT_CODES}. Example: kinfk pose robots/ur5.urdf -q elbow_joint=90deg",
     )
     parser.add_argument("--version", action="version", version=f"kinfk {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")

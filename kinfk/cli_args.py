@@ -120,7 +120,10 @@ def add_q_options(parser: argparse.ArgumentParser) -> None:
 
 
 def parse_joint_values(robot: Robot, items: Sequence[str], all_degrees: bool) -> dict[str, float]:
-    """``["elbow=30deg", "slide=0.1"]`` -> ``{"elbow": 0.5235..., "slide": 0.1}`` (radians, metres)."""
+    """``["elbow=30deg", "slide=0.1"]`` -> ``{"elbow": 0.5235..., "slide": 0.1}`` (radians, metres).
+    Numbers follow the URDF reader's grammar (plain ASCII decimal), as batch files do."""
+    from .batch import NUMBER  # one number grammar for -q and --configs
+
     values: dict[str, float] = {}
     for item in items:
         name, sep, text = item.partition("=")
@@ -133,11 +136,10 @@ def parse_joint_values(robot: Robot, items: Sequence[str], all_degrees: bool) ->
         prismatic = robot.joint(name).type == "prismatic"
         suffixed = text.strip().endswith("deg")
         degrees = suffixed or (all_degrees and not prismatic)  # --deg is for angles; metres stay metres
-        number = text.strip().removesuffix("deg")
-        try:
-            value = float(number)
-        except ValueError:
-            raise UsageError(f"-q {item}: '{text}' is not a number; expected e.g. 0.5 or 30deg") from None
+        number = text.strip().removesuffix("deg").strip()
+        if not NUMBER.fullmatch(number):  # float() would also take '1_0' and non-ASCII digits
+            raise UsageError(f"-q {item}: '{text}' is not a number; expected e.g. 0.5 or 30deg")
+        value = float(number)
         if not math.isfinite(value):
             raise UsageError(f"-q {item}: value must be finite")
         if suffixed and prismatic:

@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import sys
 from collections.abc import Callable
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import transforms
+from . import batch, transforms
 from .cli_args import (
     LimitCheck,
     add_q_options,
@@ -26,9 +26,6 @@ from .cli_args import (
 from .errors import UsageError
 from .robot import Robot
 
-if TYPE_CHECKING:
-    from .batch import ConfigSource
-
 EPILOG = """\
 examples:
   kinfk pose robots/planar_2r.urdf -q shoulder=30deg -q elbow=0.5
@@ -36,9 +33,14 @@ examples:
   kinfk pose robots/ur5.urdf --all --relative-to base_link --csv
   kinfk pose robots/ur5.urdf --configs qs.csv --link tool0 -o tool.csv     # one row per configuration
 batches: a .csv with a header of joint names (joints not in it sit at 0), or a .npy of shape (N, dof)
-in joint_names order. Output by -o extension: .csv and .jsonl hold x y z qw qx qy qz per link, .npy
-the (N, links, 4, 4) matrices; without -o, CSV (or, with --json, JSON Lines) on stdout.
-exit codes: 0 ok, 1 the robot file is bad, 2 bad usage (unknown joint or link, bad value, missing file)."""
+in joint_names order; values are plain ASCII numbers (0.5, -1e-3; not 1_0). Output by -o extension:
+.csv and .jsonl hold x y z qw qx qy qz per link, .npy the (N, links, 4, 4) matrices; without -o, CSV
+(or, with --json, JSON Lines) on stdout. -o is written as OUT.kinfk-partial-PID and renamed when
+complete (a killed run's file is removed by the next run writing OUT). CSV is RFC 4180 (a name with
+a comma or quote is quoted; one starting with = + - @ gets a leading ' so spreadsheets keep it text);
+JSON is strict: a pose that overflows to infinity or NaN is written as null.
+exit codes: 0 ok, 1 the robot file is bad, 2 bad usage (unknown joint or link, bad value, missing file),
+3 the output cannot be written (disk full, no permission), 130/143/129 stopped by SIGINT/SIGTERM/SIGHUP."""
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -78,11 +80,13 @@ def run(args: argparse.Namespace) -> int:
     poses = _solver(robot, links, frame)(np.array([list(q.values())]))
     records = {link: pose_record(T[0]) for link, T in zip(links, poses, strict=True)}
     if args.json:
-        print(json.dumps({"robot": robot.name, "root": robot.root, "frame": frame, "joints": q, "poses": records}, indent=2))
+        document = {"robot": robot.name, "root": robot.root, "frame": frame, "joints": q, "poses": records}
+        print(json.dumps(batch.json_safe(document), indent=2, allow_nan=False))
     elif args.csv:
-        print("link,x,y,z,qw,qx,qy,qz,roll,pitch,yaw")
+        rows = csv.writer(sys.stdout, lineterminator="\n")
+        rows.writerow(["link", "x", "y", "z", "qw", "qx", "qy", "qz", "roll", "pitch", "yaw"])
         for link, rec in records.items():
-            print(",".join([link, *(repr(v) for v in rec["xyz"] + rec["quat_wxyz"] + rec["rpy"])]))
+            rows.writerow([batch.csv_text(link), *(repr(v) for v in rec["xyz"] + rec["quat_wxyz"] + rec["rpy"])])
     else:
         for i, (link, rec) in enumerate(records.items()):
             print(f"{'' if i == 0 else chr(10)}{link}  (in {frame})")
@@ -115,8 +119,6 @@ def _batch(robot: Robot, args: argparse.Namespace, links: list[str], frame: str)
         raise UsageError("--matrix applies to one configuration; with --configs use -o OUT.npy for the matrices")
     if args.output and (args.json or args.csv):
         raise UsageError("with -o the output format follows its extension (.csv, .npy, .jsonl); drop --json/--csv")
-    from . import batch  # only batches need the streaming machinery
-
     source = batch.ConfigSource(args.configs, robot.joint_names, robot.name)
     if source.missing:
         note(f"joints not in {args.configs} sit at 0: {', '.join(source.missing)}")
@@ -142,7 +144,7 @@ def _batch(robot: Robot, args: argparse.Namespace, links: list[str], frame: str)
     return 0
 
 
-def _progress(source: ConfigSource) -> tuple[Callable[[int], None], Callable[[], None]]:
+def _progress(source: batch.ConfigSource) -> tuple[Callable[[int], None], Callable[[], None]]:
     """A tqdm bar on stderr when it is a terminal (quiet otherwise, and tqdm is not even imported)."""
     if not sys.stderr.isatty():
         return (lambda n: None), (lambda: None)
