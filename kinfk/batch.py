@@ -26,7 +26,7 @@ from typing import IO, Any
 import numpy as np
 
 from . import transforms
-from .errors import InputFileError, KinfkError, UnknownNameError, UsageError
+from .errors import InputFileError, OutputError, UnknownNameError, UsageError
 
 CHUNK_ROWS = 16_384
 CONFIG_FORMATS = (".csv", ".npy")
@@ -40,17 +40,6 @@ NUMBER = re.compile(_NUMBER, re.IGNORECASE)
 _FIELD = re.compile(rb"[ \t\r\n]*(?:" + _NUMBER.encode() + rb")[ \t\r\n]*", re.IGNORECASE)  # blanks as in XML
 _PLAIN = b"0123456789.eE+-, \t\r\n"  # a chunk of only these bytes needs no per-field check (see _parse)
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")  # what spreadsheets read as the start of a formula
-
-
-class OutputError(KinfkError, OSError):
-    """The output cannot be written (disk full, no permission, read-only folder): exit code 3."""
-
-    def __init__(self, file: str, reason: str) -> None:
-        self.file, self.reason = file, reason
-        super().__init__(f"{file}: cannot write: {reason}")
-
-    def __str__(self) -> str:  # OSError would otherwise format its own way
-        return str(self.args[0])
 
 
 class ConfigSource:

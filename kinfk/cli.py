@@ -22,8 +22,7 @@ from types import FrameType
 from typing import Any
 
 from . import __version__
-from .batch import OutputError
-from .errors import InvalidRobotError, KinfkError
+from .errors import InvalidRobotError, KinfkError, OutputError
 
 EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT = 0, 1, 2, 3
 EXIT_CODES = (

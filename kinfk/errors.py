@@ -73,6 +73,17 @@ class InputFileError(KinfkError, OSError):
         return str(self.args[0])
 
 
+class OutputError(KinfkError, OSError):
+    """The output cannot be written (disk full, no permission, read-only folder): exit code 3."""
+
+    def __init__(self, file: str, reason: str) -> None:
+        self.file, self.reason = file, reason
+        super().__init__(f"{file}: cannot write: {reason}")
+
+    def __str__(self) -> str:  # OSError would otherwise format its own way
+        return str(self.args[0])
+
+
 class InvalidRobotError(KinfkError):
     """The file does not describe a robot kinfk can model (or, loaded with ``strict=True``, has an error).
 
