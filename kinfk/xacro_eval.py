@@ -354,9 +354,12 @@ def _precheck(op: type, left: Any, right: Any) -> None:
             raise Refused(f"value of more than {MAX_ITEMS} items or characters")
     elif op is ast.Mod and isinstance(left, str | bytes):
         text = left if isinstance(left, str) else left.decode("latin-1")
-        for width, precision in _PERCENT.findall(text):
+        fields = _PERCENT.findall(text)
+        for width, precision in fields:
             if "*" in (width, precision) or max(int(width or 0), int(precision or 0)) > MAX_WIDTH:
                 raise Refused(f"'%' format width or precision over {MAX_WIDTH} (or '*')")
+        if len(text) + len(fields) * size_of(right) > MAX_ITEMS:  # '%(k)s' * 10**5 % {'k': long_text}
+            raise Refused(f"'%' format of more than {MAX_ITEMS} characters")
 
 
 def _is_int(value: object) -> bool:

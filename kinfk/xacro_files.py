@@ -30,6 +30,7 @@ from .safexml import MAX_FILE_BYTES
 from .xacro_eval import REFUSED_PYTHON, Budget, Evaluator, Namespace, Refused, bounded, math_functions, python_functions
 
 _TURNS = threading.Lock()
+_PACKAGE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
 TRUST_HINT = "--trust-xacro (trust_xacro=True) expands a file you trust with xacro's full behaviour"
 
 
@@ -113,7 +114,8 @@ def _find_through(base: Path, packages: Mapping[str, str]) -> Iterator[list[Path
             raise OSError(
                 f"$(find {package}): package '{package}' not found above the file, on ROS_PACKAGE_PATH, AMENT_PREFIX_PATH or in installed packages; pass --package {package}=PATH"
             )
-        found.append(roots[0].resolve())
+        if _PACKAGE_NAME.fullmatch(package):  # not '.ssh' nor 'a/../../etc': those open nothing
+            found.append(roots[0].resolve())
         return str(roots[0])
 
     with _patched(substitution_args, _eval_find=find):
@@ -151,7 +153,11 @@ def _home(top: Path) -> Path:
 
 class _Confinement:
     """Which files a sandboxed expansion may open: below the file's home, a --package folder or a
-    folder ``$(find)`` resolved. Paths are resolved (``..`` and symlinks) before the check."""
+    folder ``$(find)`` resolved, never a hidden one (``.ssh``, ``.aws``: kinfk's resolver also finds
+    a folder of the package's name above the file, so ``$(find .ssh)`` would be ``~/.ssh``). A
+    ``$(find)`` folder that is the home directory, holds it or sits at the top of the file system
+    (``$(find alice)`` from ``/home/alice/robot.xacro``) opens nothing. Paths are resolved (``..``
+    and symlinks) before the check."""
 
     def __init__(self, home: Path, packages: Mapping[str, str], found: list[Path]) -> None:
         self.home, self.found = home, found
@@ -159,10 +165,19 @@ class _Confinement:
 
     def check(self, filename: str, by: str | None = None) -> None:
         real = Path(filename).resolve()
-        if not any(real.is_relative_to(root) for root in (self.home, *self.packages, *self.found)):
+        roots = (self.home, *self.packages, *(root for root in self.found if not _broad(root)))
+        inside = [real.relative_to(root).parts for root in roots if real.is_relative_to(root)]
+        if inside and all(any(part.startswith(".") for part in parts) for parts in inside):
+            raise Refused(f"reading '{filename}': kinfk does not read hidden files or folders for a xacro file", by)
+        if not inside:
             raise Refused(
                 f"reading '{filename}': it is outside {self.home} and the package folders (--package NAME=PATH adds one)", by
             )
+
+
+def _broad(root: Path) -> bool:
+    home = Path.home().resolve()
+    return len(root.parts) <= 2 or root == home or root in home.parents
 
 
 @contextlib.contextmanager
@@ -194,6 +209,11 @@ def _sandbox(xacro: Any, budget: Budget, confinement: _Confinement, env: Collect
     def load_yaml(filename: str) -> object:
         return evaluator.check(xacro.load_yaml(filename))  # yaml aliases can nest a billion items
 
+    def tokenize(text: str, sep: str = ",; ", skip_empty: bool = True) -> list[str]:
+        """xacro.tokenize, with ``sep`` taken as characters (xacro puts it into a regex unescaped:
+        a ReDoS no deadline can stop)."""
+        return xacro.tokenize(text, re.escape(sep), skip_empty)
+
     def env_(name: str) -> str:
         if name not in env:
             raise Refused(
@@ -207,7 +227,7 @@ def _sandbox(xacro: Any, budget: Budget, confinement: _Confinement, env: Collect
     python = python_functions(safe)
     maths = math_functions(safe)
     members = dict.items(xacro._global_symbols["xacro"])
-    xacro_members = {name: value for name, value in members} | {"load_yaml": load_yaml}
+    xacro_members = {name: value for name, value in members} | {"load_yaml": load_yaml, "tokenize": tokenize}
     spaces = {
         "python": Namespace("python", python, REFUSED_PYTHON),
         "math": Namespace("math", maths),

@@ -178,6 +178,38 @@ def test_find_then_dot_dot_out_of_the_package(tmp_path: Path, outside: Path) -> 
     assert FILE_CANARY not in refusal(path, packages={"tools": str(package)})
 
 
+def test_hidden_folders_are_not_read(tmp_path: Path) -> None:
+    write(tmp_path / ".keys" / "secret.yaml", f"token: {FILE_CANARY}\n")  # $(find .keys) finds it, next to the robot
+    write(tmp_path / "robot" / ".env.yaml", f"token: {FILE_CANARY}\n")
+    for spec, why in (
+        ("$(find .keys)/secret.yaml", "outside"),
+        ("$(find robot/../.keys)/secret.yaml", "outside"),
+        (".env.yaml", "hidden"),
+    ):
+        path = write(tmp_path / "robot" / "robot.urdf.xacro", robot(f"<link name=\"${{xacro.load_yaml('{spec}').token}}\"/>"))
+        message = refusal(path)
+        assert why in message and FILE_CANARY not in message
+
+
+def test_find_of_the_home_directory_opens_nothing(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    home = tmp_path / "home" / "alice"
+    monkeypatch.setenv("HOME", str(home))
+    write(home / "notes.yaml", f"token: {FILE_CANARY}\n")
+    body = "<link name=\"${xacro.load_yaml('$(find alice)/notes.yaml').token}\"/>"  # the folder named 'alice' above the file
+    message = refusal(write(home / "robots" / "robot.urdf.xacro", robot(body)))
+    assert "outside" in message and FILE_CANARY not in message
+
+
+def test_tokenize_separators_are_characters_not_a_regex(tmp_path: Path) -> None:
+    # xacro puts the separators into a regex: '(x+x+)+z' would backtrack for hours on 'xxx...y'
+    body = "<link name=\"n${len(xacro.tokenize('x' * 40 + 'y', 'a]|(x+x+)+z|[b'))}\"/>"
+    path = write(tmp_path / "robot.urdf.xacro", robot(body))
+    result = subprocess.run(
+        [sys.executable, "-m", "kinfk", "tree", str(path)], capture_output=True, text=True, cwd=REPO, timeout=BOMB_TIMEOUT_S
+    )
+    assert result.returncode == 0 and "n1" in result.stdout, result.stderr
+
+
 # --- environment ---------------------------------------------------------------------------------
 def test_env_is_not_read_unless_named(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
@@ -258,6 +290,7 @@ BOMBS = {
     "round": '<link name="${round(5, -10**9)}"/>',
     "range": '<link name="${python.sum(python.range(10**12))}"/>',
     "nested-lists": '<link name="${len(str([[[0]*1000]*1000]*1000))}"/>',
+    "percent-output": "<link name=\"${'%(k)s' * 10**5 % python.dict(k='a' * 10**5)}\"/>",
     "percent-width": "<link name=\"${'%999999999d' % 1}\"/>",
     "f-string-width": "<link name=\"$(eval f'{1:>999999999}')\"/>",  # '}' would end a ${...}
     "factorial": '<link name="${len(str(math.factorial(10**7)))}"/>',
