@@ -173,6 +173,12 @@ def _parse(text: str) -> ast.expr:
         raise Refused(f"expression nested deeper than {MAX_DEPTH} levels") from None
 
 
+def _short(value: object) -> str:
+    """``repr(value)`` cut to a length a one-line message can carry."""
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 def _describe(value: object) -> str:
     name = getattr(value, "__name__", None)
     return f"'{name}'" if isinstance(name, str) else f"a {type(value).__name__}"
@@ -233,7 +239,7 @@ class _Run:
 
     def member(self, obj: object, name: object) -> Any:
         if not isinstance(name, str) or not name.isidentifier() or name.startswith("_"):
-            raise Refused(f"attribute {name!r}: only names not starting with '_' are allowed")
+            raise Refused(f"attribute {_short(name)}: only names not starting with '_' are allowed")
         if isinstance(obj, Namespace):
             return obj.member(name)
         if isinstance(obj, self.ev.namespaces + self.ev.records):
@@ -313,7 +319,7 @@ class _Run:
             value = _CONVERSIONS[node.conversion](value)
         spec = "" if node.format_spec is None else self.value(node.format_spec, depth)
         if any(int(n) > MAX_WIDTH for n in _NUMBERS.findall(spec)):
-            raise Refused(f"format width or precision over {MAX_WIDTH} in '{spec}'")
+            raise Refused(f"format width or precision over {MAX_WIDTH} in {_short(spec)}")
         return format(value, spec)
 
     def Call(self, node: ast.Call, depth: int) -> Any:
