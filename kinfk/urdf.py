@@ -1,6 +1,6 @@
 """URDF text -> robot model: the robot element, its joints, materials and links.
 
-:func:`analyse` collects every finding (element-level here and in :mod:`kinfk.urdf_link`,
+:func:`analyse` collects every finding (element-level here, in :mod:`kinfk.urdf_link` and :mod:`kinfk.urdf_joint`,
 structural in :mod:`kinfk.tree`) and never raises for a bad file; :func:`parse` and :func:`load`
 refuse a file with any error, with the same findings ``kinfk check`` reports.
 """
@@ -8,22 +8,21 @@ refuse a file with any error, with the same findings ``kinfk check`` reports.
 from __future__ import annotations
 
 import dataclasses
-import math
 import os
 import re
 import stat
 from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 
-import numpy as np
 from lxml import etree
 
 from .catalogue import finding
-from .document import Reader, children_by_tag, length_text, may_hold_xacro, not_unit
+from .document import Reader, may_hold_xacro
 from .errors import Finding, InputFileError, InvalidRobotError, Location
-from .model import JOINT_TYPES, Joint, Limit, Link, Material, Mimic, RobotModel
+from .model import Link, Material, RobotModel
 from .safexml import MAX_FILE_BYTES, read_xml
 from .tree import build_model
+from .urdf_joint import read_joint
 from .urdf_link import read_link, read_material
 from .vocabulary import check_vocabulary
 from .xacro_files import expand, is_xacro
@@ -181,7 +180,7 @@ class _RobotReader(Reader):
         self.version = version or (1, 0)
         materials = self.materials(root)
         self.links = links = [read_link(self, el) for el in root if el.tag == "link"]
-        joints = [self.joint(el) for el in root if el.tag == "joint"]
+        joints = [read_joint(self, el) for el in root if el.tag == "joint"]
         if not links:
             self.report("no-links", root, f"robot '{name or ''}'", "robot has no <link> elements", "expected at least one")
         self.material_references(links, materials)
@@ -271,156 +270,3 @@ class _RobotReader(Reader):
                     "define it at robot level with <color rgba> or <texture>",
                     cause=material.name,
                 )
-
-    def joint(self, el: etree._Element) -> Joint | None:
-        """A joint; None only when it cannot take part in the tree (no name, parent or child)."""
-        name = el.get("name")
-        what = f"joint '{name}'" if name else "<joint>"
-        parts = children_by_tag(el)
-        with self.kinematics():  # an error in what follows leaves the poses undefined
-            if not name:
-                self.report("attribute-missing", el, what, "joint has no name attribute", 'expected <joint name="...">')
-            jtype = self.joint_type(el, what)
-            parent = self.link_ref(el, parts.get("parent"), what, "parent")
-            child = self.link_ref(el, parts.get("child"), what, "child")
-            origin = self.origin(parts.get("origin"), what)
-            axis = self.axis(parts.get("axis"), what, jtype)
-            mimic = self.mimic(parts.get("mimic"), what)
-        self.free_joint(el, what, jtype, axis)
-        limit = self.limit(parts.get("limit"), what, jtype)
-        if jtype in ("revolute", "prismatic") and "limit" not in parts:
-            self.report(
-                "limit-missing",
-                el,
-                what,
-                f"{jtype} joint has no <limit>; kinfk leaves it unbounded",
-                "expected <limit lower upper effort velocity>",
-            )
-        if not (name and parent and child):
-            return None
-        # A joint with a blocking error still takes part in the tree checks; the file is refused anyway.
-        kind = jtype if jtype in JOINT_TYPES else "fixed"
-        origin = np.eye(4) if origin is None else origin
-        axis = np.array([1.0, 0.0, 0.0]) if axis is None else axis
-        return Joint(name, kind, parent, child, origin, axis, limit, mimic, el.sourceline or 0)
-
-    def joint_type(self, el: etree._Element, what: str) -> str | None:
-        jtype = el.get("type")
-        if jtype is None:
-            self.report("joint-type-missing", el, what, "joint has no type", f"expected one of {', '.join(JOINT_TYPES)}")
-        elif jtype not in JOINT_TYPES:
-            self.report(
-                "joint-type-unknown", el, what, f"unknown joint type '{jtype}'", f"expected one of {', '.join(JOINT_TYPES)}"
-            )
-        return jtype
-
-    def free_joint(self, el: etree._Element, what: str, jtype: str | None, axis: np.ndarray | None) -> None:
-        """The info on a floating or planar joint; a planar joint's plane is normal to its axis,
-        which pinocchio ignores (measured: it always moves in the joint frame's xy plane)."""
-        if jtype not in ("floating", "planar"):
-            return
-        tilted = jtype == "planar" and axis is not None and (axis[0] != 0.0 or axis[1] != 0.0)
-        self.report(
-            f"joint-{jtype}",
-            el,
-            what,
-            f"{jtype} joint" + (" whose plane is not the xy plane of its frame" if tilted else ""),
-            f"kinfk sets it through fk(..., {jtype}=...); many consumers treat it as fixed"
-            + ("; pinocchio ignores the axis and moves it in that xy plane" if tilted else ""),
-        )
-
-    def link_ref(self, el: etree._Element, sub: etree._Element | None, what: str, tag: str) -> str | None:
-        if sub is None or not sub.get("link"):
-            self.report(
-                "attribute-missing",
-                sub if sub is not None else el,
-                what,
-                f"<{tag}> link is missing",
-                f'expected <{tag} link="..."/>',
-            )
-            return None
-        return sub.get("link")
-
-    def axis(self, el: etree._Element | None, what: str, jtype: str | None) -> np.ndarray | None:
-        if el is None or jtype in ("fixed", "floating"):  # the axis means nothing to these types
-            return np.array([1.0, 0.0, 0.0])
-        if el.get("xyz") is None:  # measured: urdfdom reads a zero axis, yourdfpy 1 0 0
-            self.report(
-                "attribute-missing",
-                el,
-                what,
-                "<axis> has no xyz: urdfdom reads a zero axis (pinocchio then poses with a non-rotation), yourdfpy 1 0 0",
-                'write <axis xyz="..."/>, or leave <axis> out for the default 1 0 0',
-            )
-            return None
-        xyz = self.floats(el, what, "xyz", 3, "1 0 0")
-        if xyz is None:
-            return None
-        norm = math.hypot(*xyz)
-        if norm == 0.0:
-            self.report("axis-zero", el, what, f"axis [{el.get('xyz')}] has zero length", "expected a non-zero 3-vector")
-            return None
-        if not_unit(norm, el.get("xyz", "")):
-            self.report(
-                "axis-not-unit",
-                el,
-                what,
-                f"axis [{el.get('xyz')}] has length {length_text(norm)}",
-                "it is normalised; write a unit vector",
-            )
-        return np.array([xyz[0] / norm, xyz[1] / norm, xyz[2] / norm])
-
-    def limit(self, el: etree._Element | None, what: str, jtype: str | None) -> Limit | None:
-        """A ``<limit>``. What cannot be read is reported and left out: an unreadable or inverted
-        bound leaves the joint unbounded; a missing bound is 0, as urdfdom reads it."""
-        if el is None:
-            return None
-        effort = self.number(el, what, "effort", required=True)
-        velocity = self.number(el, what, "velocity", required=True)
-        for attr, value in (("effort", effort), ("velocity", velocity)):
-            if value is not None and value < 0.0:
-                self.report("limit-negative", el, what, f"<limit> {attr} {value} is negative", f"expected {attr} >= 0")
-        rates: dict[str, float | None] = {"effort": effort or 0.0, "velocity": velocity or 0.0}
-        for attr in ("acceleration", "deceleration", "jerk"):
-            if el.get(attr) is not None:
-                self.feature("<limit> acceleration, deceleration or jerk", el)
-                if self.version >= (1, 2):  # urdfdom reads them from 1.2 on
-                    rates[attr] = value = self.number(el, what, attr, required=False)
-                    if value is not None and value < 0.0:
-                        self.report("limit-negative", el, what, f"<limit> {attr} {value} is negative", f"expected {attr} >= 0")
-        if jtype not in ("revolute", "prismatic"):  # continuous, or a type whose bounds mean nothing
-            return Limit(None, None, **rates)  # type: ignore[arg-type]
-        missing = [attr for attr in ("lower", "upper") if el.get(attr) is None]
-        if missing:
-            self.report(
-                "limit-bounds-missing",
-                el,
-                what,
-                f"<limit> has no {' and no '.join(missing)}, which is then 0",
-                "write both bounds; a joint with limits [0, 0] is locked in several simulators",
-            )
-        lower = self.number(el, what, "lower", required=False)
-        upper = self.number(el, what, "upper", required=False)
-        if lower is not None and upper is not None and lower > upper:
-            self.report(
-                "limit-inverted",
-                el,
-                what,
-                f"<limit> lower {lower} > upper {upper}; kinfk reads it as no limit",
-                "write lower <= upper (one simulator writes lower > upper for no limit; urdfdom keeps the inverted bounds)",
-            )
-            lower = upper = None
-        return Limit(lower, upper, **rates)  # type: ignore[arg-type]
-
-    def mimic(self, el: etree._Element | None, what: str) -> Mimic | None:
-        if el is None:
-            return None
-        leader = el.get("joint")
-        if not leader:
-            self.report("attribute-missing", el, what, "<mimic> has no joint", 'expected <mimic joint="...">')
-            return None
-        multiplier = self.number(el, what, "multiplier", required=False, default=1.0)
-        offset = self.number(el, what, "offset", required=False, default=0.0)
-        if multiplier is None or offset is None:
-            return None
-        return Mimic(leader, multiplier, offset, el.sourceline or 0)
