@@ -6,7 +6,7 @@ xacro evaluates expressions with ``eval`` behind a filter on names that start wi
 ``python.type`` and ``python.vars`` still reach every object of the process (issue 11). Here only
 data and a fixed table of functions are reachable: constants, names of the symbol table, operators,
 literals, subscripts, attributes of namespaces (``math.``, ``python.``, ``xacro.``, include
-namespaces) and of yaml dictionaries, and calls to the functions below. Anything else, and any value
+namespaces) and of yaml dictionaries, and calls to the functions of :mod:`kinfk.xacro_calls`. Anything else, and any value
 over a bound, is :class:`Refused`.
 """
 
@@ -14,11 +14,10 @@ from __future__ import annotations
 
 import ast
 import functools
-import math
 import operator
 import re
 import time
-from collections.abc import Callable, Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 MAX_INT_BITS = 10_000  # 3,000 decimal digits: far above any robot's arithmetic
@@ -266,7 +265,7 @@ class _Run:
         op = type(node.op)
         if op not in _BINARY:
             raise Refused(f"operator {_construct(node.op)} is not allowed")
-        _precheck(op, left, right)
+        precheck(op, left, right)
         return self.ev.check(_BINARY[op](left, right))
 
     def UnaryOp(self, node: ast.UnaryOp, depth: int) -> Any:
@@ -343,7 +342,7 @@ def _construct(node: ast.AST) -> str:
     return names.get(type(node).__name__, type(node).__name__)
 
 
-def _precheck(op: type, left: Any, right: Any) -> None:
+def precheck(op: type, left: Any, right: Any) -> None:
     """Refuse operations whose result would be over a bound before computing it (``2**10**10``
     and ``'a'*10**10`` would run out of memory or time first)."""
     if op is ast.Pow and _is_int(left) and _is_int(right) and right > 0 and abs(left) > 1:
@@ -370,88 +369,3 @@ def _precheck(op: type, left: Any, right: Any) -> None:
 
 def _is_int(value: object) -> bool:
     return isinstance(value, int)
-
-
-# --- the functions an expression may call ---------------------------------------------------------
-def bounded(evaluator_check: Callable[[object], object], budget: Budget) -> dict[str, object]:
-    """The functions whose plain versions could run for hours (``round(5, -10**9)``, ``sum`` of lists,
-    ``math.factorial(10**7)``, ``range(10**12)``) or call back without a deadline (``map``)."""
-
-    def range_(*args: int) -> range:
-        result = range(*args)
-        try:
-            length = len(result)
-        except OverflowError:
-            length = MAX_ITEMS + 1
-        if length > MAX_ITEMS:
-            raise Refused(f"range of more than {MAX_ITEMS} items")
-        return result
-
-    def round_(number: Any, ndigits: int | None = None) -> Any:
-        if ndigits is not None and abs(ndigits) > MAX_WIDTH:
-            raise Refused(f"round() to more than {MAX_WIDTH} digits")
-        return round(number, ndigits)
-
-    def fold(values: Iterable[Any], start: Any, op: Callable[[Any, Any], Any], ast_op: type) -> Any:
-        total = start
-        for value in values:
-            budget.tick()
-            _precheck(ast_op, total, value)
-            total = evaluator_check(op(total, value))
-        return total
-
-    def sum_(values: Iterable[Any], start: Any = 0) -> Any:
-        return fold(values, start, operator.add, ast.Add)
-
-    def prod(values: Iterable[Any], *, start: Any = 1) -> Any:
-        return fold(values, start, operator.mul, ast.Mult)
-
-    def map_(function: Callable[..., Any], *iterables: Iterable[Any]) -> Iterator[Any]:
-        for args in zip(*iterables, strict=False):
-            budget.tick()
-            yield evaluator_check(function(*args))
-
-    def filter_(function: Callable[[Any], Any] | None, iterable: Iterable[Any]) -> Iterator[Any]:
-        for item in iterable:
-            budget.tick()
-            if (function or bool)(item):
-                yield item
-
-    def factorial(n: int) -> int:
-        if n > 1 and n * n.bit_length() > MAX_INT_BITS:
-            raise Refused(f"factorial over {MAX_INT_BITS} bits")
-        return math.factorial(n)
-
-    def comb(n: int, k: int) -> int:
-        if n > MAX_INT_BITS:
-            raise Refused(f"comb() over {MAX_INT_BITS} bits")
-        return math.comb(n, k)
-
-    def perm(n: int, k: int | None = None) -> int:
-        if n > 1 and (n if k is None else k) * n.bit_length() > MAX_INT_BITS:
-            raise Refused(f"perm() over {MAX_INT_BITS} bits")
-        return math.perm(n, k)
-
-    def lcm(*integers: int) -> int:
-        return fold(integers, 1, math.lcm, ast.Mult)
-
-    return {"range": range_, "round": round_, "sum": sum_, "map": map_, "filter": filter_, "prod": prod,
-            "factorial": factorial, "comb": comb, "perm": perm, "lcm": lcm}  # fmt: skip
-
-
-PYTHON_NAMES = ("list", "dict", "map", "len", "str", "float", "int", "bool", "True", "False", "min", "max", "round", "abs",
-                "all", "any", "complex", "divmod", "enumerate", "filter", "frozenset", "hash", "isinstance", "issubclass",
-                "ord", "repr", "reversed", "slice", "set", "sum", "tuple", "zip", "sorted", "range")  # fmt: skip
-REFUSED_PYTHON = {name: "it reaches every object of the process" for name in ("type", "vars")}
-
-
-def python_functions(safe: Mapping[str, object]) -> dict[str, object]:
-    """``python.NAME``: the builtins xacro exposes, each replaced by its bounded version in ``safe``."""
-    import builtins
-
-    return {name: safe.get(name, getattr(builtins, name)) for name in PYTHON_NAMES}
-
-
-def math_functions(safe: Mapping[str, object]) -> dict[str, object]:
-    """``math.NAME``: the math module, with the bounded versions in ``safe``."""
-    return {name: safe.get(name, value) for name, value in vars(math).items() if not name.startswith("_")}

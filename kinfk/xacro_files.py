@@ -27,7 +27,8 @@ from .catalogue import finding
 from .errors import Location, URDFSyntaxError, UsageError
 from .meshes import package_roots
 from .safexml import MAX_FILE_BYTES
-from .xacro_eval import REFUSED_PYTHON, Budget, Evaluator, Namespace, Refused, bounded, math_functions, python_functions
+from .xacro_calls import REFUSED_PYTHON, bounded, math_functions, python_functions
+from .xacro_eval import Budget, Evaluator, Namespace, Refused
 
 _TURNS = threading.Lock()
 _PACKAGE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")

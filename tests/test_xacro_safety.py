@@ -20,7 +20,8 @@ import pytest
 import kinfk
 from kinfk.cli import main
 from kinfk.safexml import MAX_FILE_BYTES
-from kinfk.xacro_eval import Budget, Evaluator, Namespace, Refused, bounded, math_functions, python_functions
+from kinfk.xacro_calls import bounded, math_functions, python_functions
+from kinfk.xacro_eval import Budget, Evaluator, Namespace, Refused
 
 from conftest import REPO
 
