@@ -25,7 +25,7 @@ ROBOT_FILES = sorted(ROBOTS.glob("*.urdf"))
 DEEP_LINKS = 3_000  # links after the root in the generated chain: deeper than Python's default recursion limit
 
 EXAMPLE_LINE = r"^(?:\s+|examples?: )(kinfk {command} .*)$"  # an example command in --help (not the usage line)
-TREE_PREFIX = re.compile(r"^(?:[│ ] {3})*(?:├── |└── )")  # the drawing in front of a link name
+TREE_PREFIX = re.compile(r"^(?:[│ ] {3})*(?:… \(depth \d+\) )?(?:├── |└── )")  # the drawing in front of a link name
 
 GRIPPER_TREE = """\
 gripper: 5 links, 2 degrees of freedom
@@ -140,7 +140,11 @@ def test_deep_chain_draws_without_recursion(tmp_path: Path) -> None:
     assert lines[0] == f"deep: {DEEP_LINKS + 1} links, {DEEP_LINKS} degrees of freedom"
     assert len(lines) == 1 + DEEP_LINKS + 1  # the summary, the root, one line per joint
     assert drawn_links(result.stdout) == [f"l{i}" for i in range(DEEP_LINKS + 1)]
-    assert lines[-1] == " " * 4 * (DEEP_LINKS - 1) + f"└── l{DEEP_LINKS}  ← j{DEEP_LINKS - 1}: revolute about +z, [-1, 1] rad"
+    # Indentation stops at 32 levels (128 columns); deeper lines say their depth instead.
+    assert lines[34] == " " * 4 * 32 + "└── l33  ← j32: revolute about +z, [-1, 1] rad"
+    tip = f"… (depth {DEEP_LINKS}) └── l{DEEP_LINKS}  ← j{DEEP_LINKS - 1}: revolute about +z, [-1, 1] rad"
+    assert lines[-1] == " " * 4 * 32 + tip
+    assert max(map(len, lines)) < 250  # linear output: a 3,000-deep chain once printed 18 MB
 
 
 # --- info ----------------------------------------------------------------------------------------
