@@ -18,6 +18,7 @@ import contextlib
 import io
 import os
 import re
+import stat
 import threading
 from collections.abc import Callable, Collection, Iterator, Mapping
 from pathlib import Path
@@ -196,7 +197,10 @@ def _sandbox(xacro: Any, budget: Budget, confinement: _Confinement, env: Collect
             stack.pop()  # an include: xacro names the file before opening it; the includer asked
         confinement.check(filename, stack[-1] if stack else None)
         with contextlib.suppress(OSError):  # a missing file: open says so
-            budget.spend(os.stat(filename).st_size)
+            info = os.stat(filename)
+            if not stat.S_ISREG(info.st_mode):  # a FIFO would block open() for ever, /dev/zero never end
+                raise Refused(f"{filename} is not a regular file")
+            budget.spend(info.st_size)
         return builtins.open(file, *args, **kwargs)
 
     class Glob:

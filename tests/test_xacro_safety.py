@@ -143,6 +143,24 @@ def test_include_outside_the_tree(spec: str, tmp_path: Path, outside: Path, caps
     assert path.name in message  # the including file is named, not the one refused
 
 
+@pytest.mark.parametrize("kind", ["fifo", "device"])
+def test_an_include_that_is_no_regular_file_is_refused(kind: str, tmp_path: Path) -> None:
+    """A FIFO in the tree would block xacro's open() for ever; a link to /dev/zero would never end."""
+    import os
+
+    special = tmp_path / "robot" / "parts.xacro"
+    special.parent.mkdir()
+    if kind == "fifo":
+        os.mkfifo(special)
+    else:
+        special.symlink_to("/dev/zero")
+    path = write(tmp_path / "robot" / "robot.urdf.xacro", robot('<xacro:include filename="parts.xacro"/><link name="a"/>'))
+    script = f"import kinfk\ntry:\n    kinfk.load({str(path)!r})\nexcept kinfk.KinfkError as err:\n    print(err)"
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=BOMB_TIMEOUT_S, cwd=REPO)
+    assert "xacro-error" not in result.stderr and result.returncode == 0
+    assert "not a regular file" in result.stdout or "outside" in result.stdout  # /dev/zero is also outside the tree
+
+
 def test_optional_include_outside_is_still_refused(tmp_path: Path, outside: Path) -> None:
     body = f'<xacro:include filename="{outside / "secret.xacro"}" optional="true"/><link name="a"/>'
     assert "outside" in refusal(write(tmp_path / "robot" / "robot.urdf.xacro", robot(body)))
