@@ -106,6 +106,8 @@ def _geometry(
 def load_mesh(path: Path, scale: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray | None] | str:
     """Vertices (scaled), faces and per-vertex RGB colours (None when the file has none) of a mesh
     file, every part of a scene placed by its scene graph; or a one-line reason it cannot be drawn."""
+    if not path.is_file():  # a FIFO would block trimesh's open for ever, a device never end
+        return "not a regular file"
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")

@@ -166,3 +166,11 @@ def test_trimesh_failing_on_a_mesh_is_one_warning(tmp_path: Path, monkeypatch: p
     _assert_box(parts["base"])
     assert len(warn) == 1
     assert "link 'arm'" in warn[0] and "cube.obj: cannot be drawn: " in warn[0] and "TypeError" in warn[0]
+
+
+def test_a_mesh_that_is_no_regular_file_is_not_opened(tmp_path: Path) -> None:
+    import os
+
+    fifo = tmp_path / "part.stl"
+    os.mkfifo(fifo)  # trimesh would wait for a writer for ever
+    assert scene.load_mesh(fifo, (1.0, 1.0, 1.0)) == "not a regular file"
