@@ -11,7 +11,7 @@ generated robots into a temporary folder and runs every subcommand on each as a 
 Subcommands: ``check``, ``tree``, ``info`` (text and ``--json``), ``chain --to LASTLINK`` (without
 and with ``-q j1=0.5``, which prints every partial product), ``pose --link LASTLINK`` and, for the
 chain, ``pose --all --csv``. Standard output goes to /dev/null (its size in bytes is
-counted through a pipe for the table). Peak memory comes from ``/usr/bin/time -f %M`` when
+counted in a temporary file for the table). Peak memory comes from ``/usr/bin/time -f %M`` when
 present, else ``resource.getrusage(RUSAGE_CHILDREN)`` (the maximum over every child so far, so
 it is only an upper bound after the first row).
 
@@ -27,6 +27,7 @@ import os
 import pathlib
 import resource
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -82,31 +83,32 @@ class Row:
 
 def measure(repo: pathlib.Path, robot: str, label: str, args: list[str], timeout: float, max_gb: float) -> Row:
     """Run ``python -m kinfk ARGS`` with at most ``max_gb`` of address space (so a blow-up ends in
-    a MemoryError instead of taking the machine); stdout is counted then dropped."""
+    a MemoryError instead of taking the machine) and at most ``timeout`` seconds; stdout goes to
+    a temporary file that is only measured."""
     cmd = [sys.executable, "-m", "kinfk", *args]
     cap = int(max_gb * 2**30)
 
     def limit() -> None:
         resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
 
-    with tempfile.NamedTemporaryFile("r", suffix=".time") as report, tempfile.TemporaryFile("w+b") as err:
+    with (
+        tempfile.NamedTemporaryFile("r", suffix=".time") as report,
+        tempfile.TemporaryFile("w+b") as err,
+        tempfile.TemporaryFile("w+b") as out,
+    ):
         if os.path.exists(TIME):
             cmd = [TIME, "-f", "%M", "-o", report.name, *cmd]
         start = time.perf_counter()
-        proc = subprocess.Popen(cmd, cwd=repo, stdout=subprocess.PIPE, stderr=err, preexec_fn=limit)
-        assert proc.stdout is not None
-        out_bytes = 0
+        # a session of its own, so a timeout ends /usr/bin/time and the kinfk under it together
+        proc = subprocess.Popen(cmd, cwd=repo, stdout=out, stderr=err, preexec_fn=limit, start_new_session=True)
         code: int | str
         try:
-            while chunk := proc.stdout.read(1 << 20):
-                out_bytes += len(chunk)
-                if time.perf_counter() - start > timeout:
-                    raise subprocess.TimeoutExpired(cmd, timeout)
-            code = proc.wait(timeout=max(1.0, timeout - (time.perf_counter() - start)))
+            code = proc.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
-            proc.kill()
+            os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
             code = "timeout"
+        out_bytes = out.seek(0, os.SEEK_END)
         seconds = time.perf_counter() - start
         peak_kb: float | None = None
         if os.path.exists(TIME):
