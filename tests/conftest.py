@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import importlib.metadata
 import pathlib
+import queue
+import re
 import subprocess
 import sys
+import threading
 
 import numpy as np
 import pytest
@@ -83,3 +86,27 @@ def pinocchio_poses(path: pathlib.Path, joint_names: tuple[str, ...], links: tup
         pin.framesForwardKinematics(model, data, pinocchio_q(pin, model, dict(zip(joint_names, q, strict=True))))
         poses.append({link: data.oMf[model.getFrameId(link, pin.BODY)].homogeneous.copy() for link in links})
     return poses
+
+
+def serve_view(robot: pathlib.Path, *options: str, timeout_s: float = 10.0) -> tuple[subprocess.Popen[str], str]:
+    """``python -m kinfk view ROBOT OPTIONS`` as a real process and the URL it prints (fails the
+    test without one); the caller stops it."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "kinfk", "view", str(robot), *options],
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    lines: queue.Queue[str] = queue.Queue()
+    threading.Thread(target=lambda: lines.put(proc.stdout.readline() if proc.stdout else ""), daemon=True).start()
+    try:
+        line = lines.get(timeout=30)
+    except queue.Empty:
+        line = ""
+    found = re.search(r"open (http://\S+)", line)
+    if found is None:
+        proc.kill()
+        _, err = proc.communicate(timeout=timeout_s)
+        pytest.fail(f"kinfk view printed {line!r} instead of a URL; stderr: {err}")
+    return proc, found.group(1)

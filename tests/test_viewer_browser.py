@@ -15,12 +15,10 @@ a burst of updates reaches the screen seconds later.
 
 from __future__ import annotations
 
-import queue
 import re
 import signal
 import socket
 import subprocess
-import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -51,7 +49,7 @@ import kinfk
 from kinfk.cli import main
 from kinfk.viewer import Viewer
 
-from conftest import REPO, ROBOTS, SEED, erd_share
+from conftest import ROBOTS, SEED, erd_share, serve_view
 
 UR5 = ROBOTS / "ur5.urdf"
 PANDA = "example-robot-data/robots/panda_description/urdf/panda.urdf"
@@ -294,25 +292,7 @@ def test_zmq_command_socket_stays_on_loopback_whatever_the_page_host(monkeypatch
 # --- `kinfk view` as a process -------------------------------------------------------------------
 def start_view(port: int) -> tuple[subprocess.Popen[str], str]:
     """``python -m kinfk view robots/ur5.urdf --port PORT`` and the URL it prints."""
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "kinfk", "view", str(UR5), "--port", str(port)],
-        cwd=REPO,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    lines: queue.Queue[str] = queue.Queue()
-    threading.Thread(target=lambda: lines.put(proc.stdout.readline() if proc.stdout else ""), daemon=True).start()
-    try:
-        line = lines.get(timeout=30)
-    except queue.Empty:
-        line = ""
-    found = re.search(r"open (http://\S+)", line)
-    if found is None:
-        proc.kill()
-        _, err = proc.communicate(timeout=PROCESS_TIMEOUT_S)
-        pytest.fail(f"kinfk view printed {line!r} instead of a URL; stderr: {err}")
-    return proc, found.group(1)
+    return serve_view(UR5, "--port", str(port), timeout_s=PROCESS_TIMEOUT_S)
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])

@@ -9,12 +9,9 @@ from __future__ import annotations
 
 import http.client
 import os
-import queue
-import re
 import signal
 import socket
 import subprocess
-import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -30,7 +27,7 @@ from kinfk.errors import UsageError
 from kinfk.viewer import Viewer
 from kinfk.viewer_server import REFUSED_HOST, host_allowed
 
-from conftest import REPO, ROBOTS, one_line
+from conftest import ROBOTS, one_line, serve_view
 
 UR5 = ROBOTS / "ur5.urdf"
 TIMEOUT_S = 10  # for a socket answer or a process to end; a time-out is a failure, never a pass
@@ -217,26 +214,8 @@ def test_a_taken_port_is_a_usage_error(capsys: pytest.CaptureFixture[str]) -> No
 
 
 def serve(*options: str) -> tuple[subprocess.Popen[str], str]:
-    """``python -m kinfk view robots/ur5.urdf OPTIONS`` and the URL it prints (fails the test without one)."""
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "kinfk", "view", str(UR5), *options],
-        cwd=REPO,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    lines: queue.Queue[str] = queue.Queue()
-    threading.Thread(target=lambda: lines.put(proc.stdout.readline() if proc.stdout else ""), daemon=True).start()
-    try:
-        line = lines.get(timeout=30)
-    except queue.Empty:
-        line = ""
-    found = re.search(r"open (http://\S+)", line)
-    if found is None:
-        proc.kill()
-        _, err = proc.communicate(timeout=TIMEOUT_S)
-        pytest.fail(f"kinfk view printed {line!r} instead of a URL; stderr: {err}")
-    return proc, found.group(1)
+    """``python -m kinfk view robots/ur5.urdf OPTIONS`` and the URL it prints."""
+    return serve_view(UR5, *options, timeout_s=TIMEOUT_S)
 
 
 def test_kinfk_view_port_zero_prints_the_port_it_listens_on() -> None:
