@@ -125,11 +125,12 @@ def parse_joint_values(robot: Robot, items: Sequence[str], all_degrees: bool) ->
     from .batch import NUMBER  # one number grammar for -q and --configs
 
     values: dict[str, float] = {}
+    independent = frozenset(robot.joint_names)  # a set: many -q items on a big robot stay linear
     for item in items:
         name, sep, text = item.partition("=")
         if not sep or not name:
             raise UsageError(f"-q {item}: expected NAME=VALUE, e.g. -q elbow=0.5 or -q elbow=30deg")
-        if name not in robot.joint_names:
+        if name not in independent:
             if name not in {j.name for j in robot.joints}:
                 raise UnknownNameError("joint", name, robot.joint_names, robot.name)
             raise UsageError(f"-q {item}: joint '{name}' is not an independent joint (mimic or fixed); set its leader instead")
@@ -156,7 +157,8 @@ def configuration(robot: Robot, args: argparse.Namespace, relevant: set[str] | N
     given = parse_joint_values(robot, args.q, args.deg)
     unset = [name for name in robot.joint_names if name not in given and (relevant is None or name in relevant)]
     if unset:
-        note(f"joints not given sit at 0: {', '.join(unset)}")
+        more = f" and {len(unset) - 20} more" if len(unset) > 20 else ""  # one line, even for 10^5 joints
+        note(f"joints not given sit at 0: {', '.join(unset[:20])}{more}")
     free = [n for n in (*robot.floating_joints, *robot.planar_joints) if relevant is None or n in relevant]
     if free:
         note(f"floating and planar joints sit at identity on the command line: {', '.join(free)} (set them from Python)")

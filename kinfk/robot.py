@@ -69,6 +69,7 @@ class Robot:
         self._paths: dict[frozenset[str], Program] = {}
         self._selections: dict[tuple[str, ...], tuple[Program, tuple[str, ...], dict[str, int]]] = {}
         self._joint_by_name = {j.name: j for j in model.joints}
+        self._joint_set = frozenset(model.joint_names)
         self._position = {name: k for k, name in enumerate(self._program.link_names)}
         self._link_by_name = {link.name: link for link in model.links}
 
@@ -308,13 +309,14 @@ class Robot:
     def _batch(self, q: Configuration) -> tuple[Array, bool]:
         """q as an (N, dof) float array, and whether it was a single configuration."""
         if isinstance(q, Mapping):
-            unknown = [name for name in q if name not in self.joint_names]
+            unknown = [name for name in q if name not in self._joint_set]  # a set: 10^5 joints stay linear
             if unknown:
                 raise UnknownNameError("joint", str(unknown[0]), self.joint_names, self.name)
             missing = [name for name in self.joint_names if name not in q]
             if missing:
+                shown = ", ".join(repr(m) for m in missing[:10]) + (f" and {len(missing) - 10} more" if len(missing) > 10 else "")
                 raise ConfigurationError(
-                    f"q has no value for joint{'s' if len(missing) > 1 else ''} {', '.join(repr(m) for m in missing)}; a mapping must name every joint in joint_names"
+                    f"q has no value for joint{'s' if len(missing) > 1 else ''} {shown}; a mapping must name every joint in joint_names"
                 )
             columns = [_numbers(q[name], f"q['{name}']") for name in self.joint_names]
             if any(c.ndim > 1 for c in columns):
