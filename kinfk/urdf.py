@@ -25,7 +25,6 @@ from .tree import build_model
 from .urdf_joint import read_joint
 from .urdf_link import read_link, read_material
 from .vocabulary import check_vocabulary
-from .xacro_files import expand, is_xacro
 
 _VERSION_PART = re.compile(r"[ \t\n\r\f\v]*\+?[0-9]+")  # what urdfdom's integer parse takes
 _VERSIONS = ((1, 0), (1, 1), (1, 2))  # what urdfdom 6 accepts
@@ -112,8 +111,10 @@ def read_robot_file(
     sandboxed (see :mod:`kinfk.xacro_files`) unless ``trust_xacro``; ``$(env NAME)`` reads only
     the variables in ``xacro_env``."""
     name = os.fspath(path)
-    if not (is_xacro(name) if xacro is None else xacro):
+    if not (name.endswith(".xacro") if xacro is None else xacro):
         return read_file(name), name
+    from .xacro_files import expand  # the xacro machinery (and its sandbox) loads only for xacro files
+
     read_file(name)  # the same one-line errors for a missing or unreadable file
     return expand(name, xacro_args, packages, trust=trust_xacro, env=xacro_env), f"{name}#expanded"
 
