@@ -36,10 +36,6 @@ _PACKAGE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
 TRUST_HINT = "--trust-xacro (trust_xacro=True) expands a file you trust with xacro's full behaviour"
 
 
-def is_xacro(path: str | os.PathLike[str]) -> bool:
-    return os.fspath(path).endswith(".xacro")
-
-
 def expand(
     path: str | os.PathLike[str],
     args: Mapping[str, str] | None = None,
