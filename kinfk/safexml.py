@@ -41,7 +41,6 @@ _WHITESPACE_VALUE = re.compile(rb"""=[ \t\r\n]*(?:"([^"<]*[\t\r\n][^"<]*)"|'([^'
 _ATTRIBUTE_NAME = re.compile(rb"([A-Za-z_][\w.:-]*)[ \t\r\n]*$")
 _SEPARATOR = re.compile(rb"[\t\r\n]")
 _COMMENT = re.compile(rb"<!--.*?-->", re.DOTALL)
-_NEWLINE_IN_VALUE = re.compile(rb"""="[^"<\n]*\n""")  # a double-quoted value with a line break in it
 _NUMBER_LISTS = {
     "origin": ("xyz", "rpy", "quat_xyzw"),
     "axis": ("xyz",),
@@ -160,8 +159,6 @@ def _separators(data: bytes, file: str) -> list[Finding]:
     and skips only leading whitespace); all of a file's are one finding."""
     found: list[Finding] = []
     comments: list[tuple[int, int]] | None = None
-    if b"\t" not in data and b"\r" not in data and b'="\n' not in data and not _NEWLINE_IN_VALUE.search(data):
-        return found  # the common case, decided by fast scans
     for match in _WHITESPACE_VALUE.finditer(data):
         value = match.group(1) if match.group(1) is not None else match.group(2)
         if not _SEPARATOR.search(value.lstrip(b" \t\r\n")):
