@@ -16,8 +16,8 @@ from .errors import (
     UsageError,
 )
 from .model import Joint, Limit, Link, Mimic, Motion, RobotModel
-from .names import find_robot
 from .robot import Robot, load, load_string
+from .urdf.names import find_robot
 
 __version__ = "0.1.0"
 

@@ -36,8 +36,8 @@ REPO = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 import kinfk  # noqa: E402
-import kinfk.safexml  # noqa: E402
-import kinfk.urdf  # noqa: E402
+import kinfk.urdf.reader  # noqa: E402
+import kinfk.urdf.safexml  # noqa: E402
 from kinfk.catalogue import RULES  # noqa: E402
 from kinfk.check import check_file  # noqa: E402
 
@@ -107,13 +107,13 @@ def inline_cases(tmp: pathlib.Path) -> list[Case]:
 # --- the validators ------------------------------------------------------------------------------
 @contextlib.contextmanager
 def size_limit(limit: int | None) -> Iterator[None]:
-    saved = kinfk.safexml.MAX_FILE_BYTES, kinfk.urdf.MAX_FILE_BYTES
+    saved = kinfk.urdf.safexml.MAX_FILE_BYTES, kinfk.urdf.reader.MAX_FILE_BYTES
     if limit is not None:
-        kinfk.safexml.MAX_FILE_BYTES = kinfk.urdf.MAX_FILE_BYTES = limit
+        kinfk.urdf.safexml.MAX_FILE_BYTES = kinfk.urdf.reader.MAX_FILE_BYTES = limit
     try:
         yield
     finally:
-        kinfk.safexml.MAX_FILE_BYTES, kinfk.urdf.MAX_FILE_BYTES = saved
+        kinfk.urdf.safexml.MAX_FILE_BYTES, kinfk.urdf.reader.MAX_FILE_BYTES = saved
 
 
 def run_kinfk(case: Case) -> tuple[str, str]:

@@ -41,7 +41,7 @@ FLAGS = (
 )
 VIEWPORT = {"width": 640, "height": 480}
 WAIT_MS = 20_000  # generous: a wait that times out is a failure, never a pass
-ROOT_PATH = ("meshcat", "kinfk")  # meshcat.Visualizer's own "/meshcat" prefix, then kinfk.viewer.ROOT
+ROOT_PATH = ("meshcat", "kinfk")  # meshcat.Visualizer's own "/meshcat" prefix, then kinfk.view.viewer.ROOT
 
 # -(pi/2) about x, as meshcat's create_default_scene() rotates the scene.
 R_THREE_SCENE = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, -1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
@@ -129,7 +129,7 @@ def launch(playwright: Playwright, user_data_dir: Path) -> BrowserContext:
 
 
 def visual_parts(model: RobotModel) -> dict[str, list[str]]:
-    """Link -> the scene names kinfk.viewer gives its visuals (``visual_<i>``, in URDF order)."""
+    """Link -> the scene names kinfk.view.viewer gives its visuals (``visual_<i>``, in URDF order)."""
     return {link.name: [f"visual_{i}" for i in range(len(link.visuals))] for link in model.links}
 
 

@@ -28,9 +28,8 @@ import numpy as np
 import pytest
 
 import kinfk.cli
-from kinfk import batch
-from kinfk.cli import main
-from kinfk.safexml import NUMBERS
+from kinfk.cli import batch, main
+from kinfk.urdf.safexml import NUMBERS
 
 from conftest import REPO, ROBOTS, one_line
 

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from kinfk.cli import main
-from kinfk.cli_tree import MAX_INDENT, NAMES_SHOWN
+from kinfk.cli.tree import MAX_INDENT, NAMES_SHOWN
 
 from conftest import REPO, ROBOTS
 

@@ -13,11 +13,10 @@ import pathlib
 import pytest
 
 import kinfk
-import kinfk.safexml
-import kinfk.urdf
-from kinfk import report
+import kinfk.urdf.reader
+import kinfk.urdf.safexml
 from kinfk.catalogue import RULES
-from kinfk.check import check_file
+from kinfk.check import check_file, report
 
 from conftest import REPO, ROBOTS, erd_id, erd_urdfs
 
@@ -92,7 +91,7 @@ def make_case(code: str, tmp_path: pathlib.Path, monkeypatch: pytest.MonkeyPatch
     if code == "file-too-large":
         path = tmp_path / "robot.urdf"
         path.write_bytes((VALID / "unusual.urdf").read_bytes())
-        for module in (kinfk.safexml, kinfk.urdf):  # urdf.read_file checks the size before reading
+        for module in (kinfk.urdf.safexml, kinfk.urdf.reader):  # urdf.read_file checks the size before reading
             monkeypatch.setattr(module, "MAX_FILE_BYTES", 64)
         return path, 0, ""
     if code == "mesh-unreadable":

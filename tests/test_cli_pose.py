@@ -22,8 +22,8 @@ import numpy as np
 import pytest
 
 import kinfk
-from kinfk import batch, transforms
-from kinfk.cli import main
+from kinfk import transforms
+from kinfk.cli import batch, main
 
 from conftest import REPO, ROBOTS, SEED, one_line, run_cli
 

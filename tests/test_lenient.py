@@ -295,7 +295,7 @@ def test_a_30000_digit_number_is_refused_at_once() -> None:
 
 
 def test_the_number_grammar_is_linear_in_the_text() -> None:
-    from kinfk.safexml import NUMBERS
+    from kinfk.urdf.safexml import NUMBERS
 
     assert NUMBERS.fullmatch("1" * 300_000 + "x 0 0") is None  # returns at once (was quadratic)
     assert NUMBERS.fullmatch(" 1.5 -2 .5 3. 1e-3 +4E+2 inf -nan ")

@@ -1,5 +1,5 @@
-"""kinfk.meshes: ``package://``, ``file://`` and relative mesh names through every documented source,
-and :func:`kinfk.meshes.sniff` held to what trimesh itself loads.
+"""kinfk.urdf.meshes: ``package://``, ``file://`` and relative mesh names through every documented source,
+and :func:`kinfk.urdf.meshes.sniff` held to what trimesh itself loads.
 
 Every package layout is built in ``tmp_path``; ROS_PACKAGE_PATH and AMENT_PREFIX_PATH are cleared
 for each test, so the machine's own environment cannot decide a result.
@@ -16,7 +16,7 @@ import pytest
 import trimesh
 from lxml import etree
 
-from kinfk.meshes import MESH_FORMATS, Resolution, resolve, sniff
+from kinfk.urdf.meshes import MESH_FORMATS, Resolution, resolve, sniff
 
 from conftest import REPO, erd_share, erd_urdfs
 
@@ -166,7 +166,7 @@ def test_an_extra_slash_names_the_next_segment_and_an_empty_name_matches_nothing
 
 def test_package_named_like_a_module_without_spec_does_not_crash(tmp_path: pathlib.Path) -> None:
     robot = urdf_at(tmp_path / "r.urdf")
-    code = f"from kinfk.meshes import resolve; print(resolve('package://__main__/{MESH}', {str(robot)!r}).path)"
+    code = f"from kinfk.urdf.meshes import resolve; print(resolve('package://__main__/{MESH}', {str(robot)!r}).path)"
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, timeout=60)
     assert (result.returncode, result.stdout, result.stderr) == (0, "None\n", "")
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import kinfk
-from kinfk import scene
+from kinfk.view import scene
 
 # A unit cube, corners at 0 and 1: 8 vertices, 12 triangles wound outwards.
 CUBE_V = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]

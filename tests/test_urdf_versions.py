@@ -137,7 +137,7 @@ def test_a_quaternion_that_is_not_unit_is_normalised_with_its_length_said(tmp_pa
 
 def test_a_capsule_is_drawn_with_its_length_between_the_centres() -> None:
     """URDF's capsule length is the cylinder's, between the two half-sphere centres: 0.3 + 2 * 0.04."""
-    from kinfk.scene import link_parts
+    from kinfk.view.scene import link_parts
 
     robot = kinfk.load(WRIST)
     warn: list[str] = []

@@ -47,7 +47,7 @@ from playwright.sync_api import Browser, Page, sync_playwright
 
 import kinfk
 from kinfk.cli import main
-from kinfk.viewer import Viewer
+from kinfk.view import Viewer
 
 from conftest import ROBOTS, SEED, erd_share, serve_view
 

@@ -24,8 +24,8 @@ import pytest
 import kinfk
 from kinfk.cli import main
 from kinfk.errors import UsageError
-from kinfk.viewer import Viewer
-from kinfk.viewer_server import REFUSED_HOST, host_allowed
+from kinfk.view import Viewer
+from kinfk.view.server import REFUSED_HOST, host_allowed
 
 from conftest import ROBOTS, one_line, serve_view
 

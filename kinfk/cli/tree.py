@@ -14,10 +14,10 @@ import json
 from collections import Counter
 from collections.abc import Iterator, Sequence
 
-from .cli_args import add_robot_options, load_robot, plural
+from ..model import JOINT_TYPES, Joint
+from ..robot import Robot
+from .args import add_robot_options, load_robot, plural
 from .describe import joint_summary, write_lines
-from .model import JOINT_TYPES, Joint
-from .robot import Robot
 
 MAX_INDENT = 32  # levels drawn with │ / spaces (128 columns); deeper links carry "… (depth d)" instead
 NAMES_SHOWN = 20  # names of one info row before "… and N more"

@@ -17,8 +17,9 @@ import meshcat.geometry as mg
 import numpy as np
 import trimesh
 
-from . import meshes, transforms
-from .model import Collision, Geometry, Link, Material, RobotModel, Visual
+from .. import transforms
+from ..model import Collision, Geometry, Link, Material, RobotModel, Visual
+from ..urdf import meshes
 
 DEFAULT_RGBA = (0.7, 0.7, 0.72, 1.0)  # drawn when a visual has no colour of its own
 # three.js cylinders run along y; URDF cylinders and capsules along z.

@@ -8,9 +8,9 @@ from collections.abc import Iterable
 
 import numpy as np
 
-from .cli_args import fmt
-from .model import Joint, Motion
-from .robot import Robot
+from ..model import Joint, Motion
+from ..robot import Robot
+from .args import fmt
 
 
 def axis_label(joint: Joint) -> str:

@@ -21,11 +21,11 @@ import meshcat.geometry as mg
 import meshcat.visualizer
 import numpy as np
 
-from . import transforms
-from .errors import UsageError
-from .robot import Robot
+from .. import transforms
+from ..errors import UsageError
+from ..robot import Robot
 from .scene import Part, lambert, link_parts
-from .viewer_server import Server
+from .server import Server
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike

@@ -11,10 +11,11 @@ import os
 from collections.abc import Collection, Mapping
 from pathlib import Path
 
-from . import meshes, urdf
-from .catalogue import finding, merge_repeats
-from .errors import Finding, InputFileError, InvalidRobotError, Location
-from .model import Geometry, Link
+from .. import urdf
+from ..catalogue import finding, merge_repeats
+from ..errors import Finding, InputFileError, InvalidRobotError, Location
+from ..model import Geometry, Link
+from ..urdf import meshes
 
 
 def check_file(

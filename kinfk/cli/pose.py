@@ -10,8 +10,11 @@ from collections.abc import Callable
 
 import numpy as np
 
-from . import batch, transforms
-from .cli_args import (
+from .. import transforms
+from ..errors import UsageError
+from ..robot import Robot
+from . import batch
+from .args import (
     LimitCheck,
     add_q_options,
     add_robot_options,
@@ -23,8 +26,6 @@ from .cli_args import (
     pose_record,
     tips,
 )
-from .errors import UsageError
-from .robot import Robot
 
 EPILOG = """\
 examples:

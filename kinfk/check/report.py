@@ -9,8 +9,8 @@ from collections import Counter
 from collections.abc import Sequence
 from pathlib import Path
 
-from .catalogue import RULES
-from .errors import Finding, printable
+from ..catalogue import RULES
+from ..errors import Finding, printable
 
 FORMATS = ("text", "json", "github", "sarif")
 _SARIF_LEVEL = {"error": "error", "warning": "warning", "info": "note"}

@@ -24,7 +24,7 @@ import tornado.web
 import zmq
 from meshcat.servers import zmqserver
 
-from .errors import UsageError
+from ..errors import UsageError
 
 LOOPBACK_NAMES = ("127.0.0.1", "localhost", "::1")
 WILDCARD_HOSTS = ("", "0.0.0.0", "::")  # bound to every interface

@@ -5,12 +5,12 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import __version__
-from .catalogue import RULES
-from .check import check_file
-from .cli_args import add_robot_options, parse_packages, parse_xacro_args, robot_file
-from .errors import KinfkError, UsageError
-from .report import FORMATS, render, summary
+from .. import __version__
+from ..catalogue import RULES
+from ..check.engine import check_file
+from ..check.report import FORMATS, render, summary
+from ..errors import KinfkError, UsageError
+from .args import add_robot_options, parse_packages, parse_xacro_args, robot_file
 
 EPILOG = """\
 exit codes: 0 no errors (warnings allowed), 1 a file has an error (--strict: or a warning),

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
 
-from .catalogue import finding
-from .errors import Finding, Location
-from .model import ONE_DOF_TYPES, Joint, Link, RobotModel
+from ..catalogue import finding
+from ..errors import Finding, Location
+from ..model import ONE_DOF_TYPES, Joint, Link, RobotModel
 
 
 def build_model(

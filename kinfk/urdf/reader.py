@@ -16,14 +16,14 @@ from dataclasses import dataclass
 
 from lxml import etree
 
-from .catalogue import finding
+from ..catalogue import finding
+from ..errors import Finding, InputFileError, InvalidRobotError, Location
+from ..model import Link, Material, RobotModel
 from .document import Reader, may_hold_xacro
-from .errors import Finding, InputFileError, InvalidRobotError, Location
-from .model import Link, Material, RobotModel
+from .joint import read_joint
+from .link import read_link, read_material
 from .safexml import MAX_FILE_BYTES, read_xml
 from .tree import build_model
-from .urdf_joint import read_joint
-from .urdf_link import read_link, read_material
 from .vocabulary import check_vocabulary
 
 _VERSION_PART = re.compile(r"[ \t\n\r\f\v]*\+?[0-9]+")  # what urdfdom's integer parse takes

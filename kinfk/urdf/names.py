@@ -14,7 +14,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from .errors import UnknownNameError, UsageError
+from ..errors import UnknownNameError, UsageError
 from .meshes import ament_shares, installed_shares, ros_package_path
 
 SUFFIXES = (".urdf.xacro", ".urdf")  # a bare .xacro is usually a fragment (materials, macros)

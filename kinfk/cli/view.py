@@ -14,10 +14,10 @@ from types import FrameType
 
 import numpy as np
 
+from ..errors import UsageError
+from ..robot import Robot
 from . import batch
-from .cli_args import add_q_options, add_robot_options, configuration, load_robot, note, parse_packages
-from .errors import UsageError
-from .robot import Robot
+from .args import add_q_options, add_robot_options, configuration, load_robot, note, parse_packages
 
 EPILOG = """\
 examples:
@@ -67,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
     q = configuration(robot, args) if trajectory is None else None
     if args.html and Path(args.html).suffix.lower() not in (".html", ".htm"):
         raise UsageError(f"--html {args.html}: expected a file name ending in .html")
-    from .viewer import Viewer  # the viewer stack (meshcat, trimesh) loads only here
+    from ..view.viewer import Viewer  # the viewer stack (meshcat, trimesh) loads only here
 
     viewer = Viewer(robot, host=args.host, port=args.port, collision=args.collision, frames=args.frames, packages=packages)
     try:

@@ -11,8 +11,8 @@ import math
 import numpy as np
 from lxml import etree
 
+from ..model import JOINT_TYPES, Joint, Limit, Mimic
 from .document import Reader, children_by_tag, length_text, not_unit
-from .model import JOINT_TYPES, Joint, Limit, Mimic
 
 
 def read_joint(reader: Reader, el: etree._Element) -> Joint | None:

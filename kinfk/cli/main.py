@@ -1,12 +1,5 @@
-"""The ``kinfk`` command line: argparse subcommands, one small function each.
-
-:func:`main` is the one place that turns a :class:`~kinfk.KinfkError` into a one-line message on
-stderr and an exit code: 0 ok, 1 the robot file is bad, 2 bad usage (unknown joint or link,
-unparsable value, missing or unreadable input file), 3 the output cannot be written (disk full, no
-permission, read-only folder, stdout closed with an error; a closed pipe such as ``| head`` is not
-an error). SIGINT, SIGTERM and SIGHUP end a command cleanly (an output being written is removed)
-with exit code 128 + the signal number: 130, 143, 129. Nothing here computes kinematics or parses XML.
-"""
+"""``kinfk``'s entry point: the parser of the subcommands, and the one place that turns an error into
+its one line on stderr and its exit code (listed in :mod:`kinfk.cli`)."""
 
 from __future__ import annotations
 
@@ -21,8 +14,8 @@ from contextlib import contextmanager
 from types import FrameType
 from typing import Any
 
-from . import __version__
-from .errors import InvalidRobotError, KinfkError, OutputError
+from .. import __version__
+from ..errors import InvalidRobotError, KinfkError, OutputError
 
 EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT = 0, 1, 2, 3
 EXIT_CODES = (
@@ -138,13 +131,13 @@ def _stop_signals() -> Iterator[None]:
 # command -> module that defines it; only the module of the command being run is imported, so a
 # `kinfk pose` query does not pay for `check` or `view` (the top-level --help imports them all).
 COMMANDS = {
-    "pose": "kinfk.cli_pose",
-    "check": "kinfk.cli_check",
-    "view": "kinfk.cli_view",
-    "tree": "kinfk.cli_tree",
-    "info": "kinfk.cli_tree",
-    "chain": "kinfk.cli_chain",
-    "robots": "kinfk.cli_robots",
+    "pose": "kinfk.cli.pose",
+    "check": "kinfk.cli.check",
+    "view": "kinfk.cli.view",
+    "tree": "kinfk.cli.tree",
+    "info": "kinfk.cli.tree",
+    "chain": "kinfk.cli.chain",
+    "robots": "kinfk.cli.robots",
 }
 
 

@@ -11,9 +11,9 @@ from collections.abc import Hashable, Iterable, Iterator
 import numpy as np
 from lxml import etree
 
-from . import transforms
-from .catalogue import finding, merge_repeats
-from .errors import Finding, Location
+from .. import transforms
+from ..catalogue import finding, merge_repeats
+from ..errors import Finding, Location
 from .safexml import NUMBERS
 
 XACRO_MARK = re.compile(r"\$\{|\$\(")

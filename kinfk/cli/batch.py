@@ -25,8 +25,8 @@ from typing import IO, Any
 
 import numpy as np
 
-from . import transforms
-from .errors import InputFileError, OutputError, UnknownNameError, UsageError
+from .. import transforms
+from ..errors import InputFileError, OutputError, UnknownNameError, UsageError
 
 CHUNK_ROWS = 16_384
 CONFIG_FORMATS = (".csv", ".npy")

@@ -7,11 +7,11 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from . import transforms
-from .cli_args import add_q_options, add_robot_options, configuration, fmt, load_robot
+from .. import transforms
+from ..model import Joint
+from ..robot import Robot
+from .args import add_q_options, add_robot_options, configuration, fmt, load_robot
 from .describe import joint_summary, matrix_lines, motion_term, value_source, write_lines
-from .model import Joint
-from .robot import Robot
 
 EPILOG = """\
 Each joint i is T_parent_child = C_i M_i(φ_i): C_i is the constant offset (the joint's <origin>),

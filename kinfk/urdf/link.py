@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 from lxml import etree
 
+from ..model import Collision, Geometry, Inertial, Link, Material, Visual
 from .document import Reader, children_by_tag, rounding
-from .model import Collision, Geometry, Inertial, Link, Material, Visual
 
 SHAPES = {"box": ("size",), "cylinder": ("radius", "length"), "capsule": ("radius", "length"), "sphere": ("radius",), "mesh": ()}
 INERTIA_ATTRS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")

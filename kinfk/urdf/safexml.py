@@ -16,8 +16,8 @@ import re
 
 from lxml import etree
 
-from .catalogue import finding, merge_repeats
-from .errors import Finding, Location, URDFSyntaxError
+from ..catalogue import finding, merge_repeats
+from ..errors import Finding, Location, URDFSyntaxError
 
 MAX_FILE_BYTES = 256 * 1024 * 1024  # far above any real URDF; keeps memory bounded
 # Unambiguous on purpose: "[0-9]+\.?[0-9]*" could split a run of digits in n ways and backtrack

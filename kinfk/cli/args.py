@@ -10,9 +10,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from . import transforms
-from .errors import InputFileError, UnknownNameError, UsageError
-from .robot import Robot, load
+from .. import transforms
+from ..errors import InputFileError, UnknownNameError, UsageError
+from ..robot import Robot, load
 
 
 def add_robot_options(parser: argparse.ArgumentParser) -> None:
@@ -77,7 +77,7 @@ def robot_file(file: str) -> str:
     """``file`` if it exists, else the file of the installed robot description of that name."""
     if os.path.exists(file):
         return file
-    from .names import find_robot  # only names need the package search
+    from ..urdf.names import find_robot  # only names need the package search
 
     try:
         return str(find_robot(file))

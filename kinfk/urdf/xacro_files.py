@@ -24,8 +24,8 @@ from collections.abc import Callable, Collection, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
-from .catalogue import finding
-from .errors import Location, URDFSyntaxError, UsageError
+from ..catalogue import finding
+from ..errors import Location, URDFSyntaxError, UsageError
 from .meshes import package_roots
 from .safexml import MAX_FILE_BYTES
 from .xacro_calls import REFUSED_PYTHON, bounded, math_functions, python_functions

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from .names import descriptions, share_folders, shortest_name
+from ..urdf.names import descriptions, share_folders, shortest_name
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

@@ -1,0 +1,8 @@
+"""``kinfk check``: every finding for a robot file (:mod:`.engine`) and the report formats
+(:mod:`.report`: text, JSON, GitHub annotations, SARIF)."""
+
+from .engine import check_file as check_file
+from .engine import mesh_findings as mesh_findings
+from .report import FORMATS as FORMATS
+from .report import render as render
+from .report import summary as summary
