@@ -1,4 +1,4 @@
-"""Meshes -> drawable arrays and parts (kinfk.scene), on OBJ + MTL files written here.
+"""Meshes -> drawable arrays and parts (kinfk.view.scene), on OBJ + MTL files written here.
 
 The expected colours are the MTL's own Kd values (and a texture's own pixels), never kinfk output.
 """

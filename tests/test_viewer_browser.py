@@ -1,4 +1,4 @@
-"""kinfk.viewer in a real headless Chromium: what the page holds and draws, and what the server exposes.
+"""kinfk.view.viewer in a real headless Chromium: what the page holds and draws, and what the server exposes.
 
 One browser for the module (tests/browser.py launches it offline with the flags from the project
 notes); each test opens its own page and closes its own servers. Every network connection stays on

@@ -1,4 +1,4 @@
-"""kinfk.viewer's server against requests meant for another host, its --port, and what close() frees.
+"""kinfk.view.viewer's server against requests meant for another host, its --port, and what close() frees.
 
 Every test starts and stops its own server and talks to 127.0.0.1 only, with raw HTTP (http.client
 or a socket), so the Host header says what the test wants: a DNS-rebinding page (``evil.example``

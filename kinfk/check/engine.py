@@ -2,7 +2,7 @@
 
 The rules that need only the file run in :mod:`kinfk.urdf` (the same ones ``kinfk.load`` applies,
 so load and check are one truth); this module adds what needs the file system around it: mesh
-files resolved by :mod:`kinfk.meshes` must exist, be readable and be of a format trimesh loads.
+files resolved by :mod:`kinfk.urdf.meshes` must exist, be readable and be of a format trimesh loads.
 """
 
 from __future__ import annotations

@@ -33,7 +33,7 @@ CONFIG_FORMATS = (".csv", ".npy")
 OUTPUT_FORMATS = (".csv", ".npy", ".jsonl")
 PARTIAL = ".kinfk-partial-"  # OUT + PARTIAL + PID: an output being written
 
-# The URDF reader's number grammar (kinfk.safexml): plain ASCII decimal, where float() would also
+# The URDF reader's number grammar (kinfk.urdf.safexml): plain ASCII decimal, where float() would also
 # take '1_0' as 10 and Arabic-Indic or fullwidth digits; inf and nan parse, to be refused as such.
 _NUMBER = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|[+-]?(?:inf|infinity|nan)"
 NUMBER = re.compile(_NUMBER, re.IGNORECASE)

@@ -2,7 +2,7 @@
 
 Shapes are checked for what a consumer needs (a known kind, positive sizes, a mesh file name);
 inertials for what physics needs (positive mass, a positive definite inertia whose principal
-moments satisfy the triangle inequality). Mesh files themselves are checked by :mod:`kinfk.meshes`.
+moments satisfy the triangle inequality). Mesh files themselves are checked by :mod:`kinfk.urdf.meshes`.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """URDF text -> robot model: the robot element, its joints, materials and links.
 
-:func:`analyse` collects every finding (element-level here, in :mod:`kinfk.urdf_link` and :mod:`kinfk.urdf_joint`,
-structural in :mod:`kinfk.tree`) and never raises for a bad file; :func:`parse` and :func:`load`
+:func:`analyse` collects every finding (element-level here, in :mod:`kinfk.urdf.link` and :mod:`kinfk.urdf.joint`,
+structural in :mod:`kinfk.urdf.tree`) and never raises for a bad file; :func:`parse` and :func:`load`
 refuse a file with any error, with the same findings ``kinfk check`` reports.
 """
 
@@ -108,7 +108,7 @@ def read_robot_file(
     """URDF bytes of a robot file and the name messages use for them: the path itself, or for a
     ``.xacro`` file (or any file with ``xacro=True``) ``PATH#expanded``, since line numbers then
     count in xacro's output. ``xacro=False`` reads even a ``.xacro`` file as URDF. xacro runs
-    sandboxed (see :mod:`kinfk.xacro_files`) unless ``trust_xacro``; ``$(env NAME)`` reads only
+    sandboxed (see :mod:`kinfk.urdf.xacro_files`) unless ``trust_xacro``; ``$(env NAME)`` reads only
     the variables in ``xacro_env``."""
     name = os.fspath(path)
     if not (name.endswith(".xacro") if xacro is None else xacro):

@@ -1,6 +1,6 @@
-"""The functions a sandboxed xacro expression may call (see :mod:`kinfk.xacro_eval`): math and a
+"""The functions a sandboxed xacro expression may call (see :mod:`kinfk.urdf.xacro_eval`): math and a
 few builtins, the ones whose plain versions could run for hours or allocate without bound
-replaced by bounded versions that charge the expansion's :class:`~kinfk.xacro_eval.Budget`."""
+replaced by bounded versions that charge the expansion's :class:`~kinfk.urdf.xacro_eval.Budget`."""
 
 from __future__ import annotations
 

@@ -6,7 +6,7 @@ xacro evaluates expressions with ``eval`` behind a filter on names that start wi
 ``python.type`` and ``python.vars`` still reach every object of the process (issue 11). Here only
 data and a fixed table of functions are reachable: constants, names of the symbol table, operators,
 literals, subscripts, attributes of namespaces (``math.``, ``python.``, ``xacro.``, include
-namespaces) and of yaml dictionaries, and calls to the functions of :mod:`kinfk.xacro_calls`. Anything else, and any value
+namespaces) and of yaml dictionaries, and calls to the functions of :mod:`kinfk.urdf.xacro_calls`. Anything else, and any value
 over a bound, is :class:`Refused`.
 """
 
@@ -35,7 +35,7 @@ class Refused(BaseException):
     """A construct or a bound that the sandbox refuses (``file``: where, when known better than
     xacro's file stack). A BaseException, not an Exception, so that none of xacro's ``except
     Exception`` handlers (which re-word and sometimes skip errors: an ``optional`` include that
-    fails) can swallow it; :func:`kinfk.xacro_files.expand` catches it."""
+    fails) can swallow it; :func:`kinfk.urdf.xacro_files.expand` catches it."""
 
     def __init__(self, message: str, file: str | None = None) -> None:
         super().__init__(message)

@@ -1,11 +1,11 @@
 """``.xacro`` robot descriptions -> URDF text, expanded with the ``xacro`` package from PyPI.
 
-``$(find pkg)`` is resolved by kinfk's package resolver (:func:`kinfk.meshes.package_roots`, the
+``$(find pkg)`` is resolved by kinfk's package resolver (:func:`kinfk.urdf.meshes.package_roots`, the
 one ``package://`` meshes use) instead of ROS's ament index, so no ROS installation is needed.
 xacro is imported only when a ``.xacro`` file is loaded.
 
 By default a xacro file cannot run code (issue 11): while kinfk expands it, xacro's ``eval`` (of
-``${...}``, yaml units and ``$(eval ...)``) is replaced by :mod:`kinfk.xacro_eval`, files are read
+``${...}``, yaml units and ``$(eval ...)``) is replaced by :mod:`kinfk.urdf.xacro_eval`, files are read
 only below the file's folder (or its package) and the package folders, ``$(env NAME)`` reads only
 the variables named in ``env``, and the expansion is bounded in time, calls and size. ``trust=True``
 gives xacro's own behaviour. xacro keeps its state in module globals, so expansions take turns.

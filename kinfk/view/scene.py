@@ -2,7 +2,7 @@
 
 Pure conversion, no kinematics and no server: each link's visuals (or collisions) become
 :class:`Part` objects placed by their own ``origin`` in the link frame. trimesh and meshcat are
-imported here, and only this module and :mod:`kinfk.viewer` import this one.
+imported here, and only this module and :mod:`kinfk.view.viewer` import this one.
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@ with its own event loop, bound to ``host`` (loopback by default), ZeroMQ on loop
 
 It answers only requests whose Host header names the address it is bound to (a DNS-rebinding
 page gets 403), binds its own sockets (closing them when a port is taken), and ``close()`` frees
-every socket, fd and thread it made. No robot and no kinematics here: :mod:`kinfk.viewer` sends
+every socket, fd and thread it made. No robot and no kinematics here: :mod:`kinfk.view.viewer` sends
 the scene through it.
 """
 

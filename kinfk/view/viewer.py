@@ -1,7 +1,7 @@
 """The meshcat adapter: poses in, scene out. No kinematics of its own (poses come from Robot.fk).
 
 meshcat's own server binds every interface and is started as a subprocess that outlives its
-parent when killed. Here its bridge runs in-process (:mod:`kinfk.viewer_server`): it starts in
+parent when killed. Here its bridge runs in-process (:mod:`kinfk.view.server`): it starts in
 milliseconds, answers only to the address it printed, and dies with the process.
 
 >>> viewer = kinfk.Viewer(robot)     # prints nothing; viewer.url is the page to open
