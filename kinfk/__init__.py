@@ -4,6 +4,7 @@
 """
 
 from .errors import (
+    ArgumentError,
     ConfigurationError,
     Finding,
     InputFileError,
@@ -22,6 +23,7 @@ from .urdf.names import find_robot
 __version__ = "0.1.0"
 
 __all__ = [
+    "ArgumentError",
     "ConfigurationError",
     "Finding",
     "InputFileError",

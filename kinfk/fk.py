@@ -20,7 +20,7 @@ import numpy as np
 
 from . import _kernel, transforms  # type: ignore[attr-defined]
 from .errors import ConfigurationError
-from .model import Joint, Motion, RobotModel
+from .model import Joint, Mimic, Motion, RobotModel
 
 if TYPE_CHECKING:
     from numpy.typing import NDArray
@@ -96,12 +96,12 @@ def compile_program(model: RobotModel, targets: Iterable[str] | None = None) -> 
         C.append(joint.origin)
         axis.append(joint.axis)
         kind.append(KIND[joint.motion])
-        leader, m, o = model.mimic_of.get(joint.name, (joint.name, 1.0, 0.0))
+        mimic = model.mimic_of.get(joint.name, Mimic(joint.name))
         principal = joint.principal_axis
         sign = principal[1] if principal and kind[-1] in (1, 2, 3) else 1.0
-        index.append(q_index.get(leader, -1))
-        scale.append(sign * m)
-        shift.append(sign * o)
+        index.append(q_index.get(mimic.joint, -1))
+        scale.append(sign * mimic.multiplier)
+        shift.append(sign * mimic.offset)
         slot.append(len(free) if kind[-1] == 6 else -1)
         if kind[-1] == 6:
             free.append(joint)

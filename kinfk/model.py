@@ -211,8 +211,8 @@ class RobotModel:
     first, siblings in file order); ``joint_names`` are the independent 1-DoF joints in file order;
     ``findings`` holds every finding of the file (none of them blocking: errors that leave the
     poses defined, warnings, infos), in file order; ``materials`` the robot-level
-    ``<material>`` definitions. ``mimic_of`` maps each mimic follower to ``(independent leader, multiplier, offset)`` with chains
-    of mimics already folded together.
+    ``<material>`` definitions. ``mimic_of`` maps each mimic follower to a :class:`Mimic` of its independent leader (the
+    follower's value is ``multiplier * value(leader) + offset``), chains of mimics already folded together.
     """
 
     name: str
@@ -221,6 +221,6 @@ class RobotModel:
     links: tuple[Link, ...]
     joints: tuple[Joint, ...]
     joint_names: tuple[str, ...]
-    mimic_of: dict[str, tuple[str, float, float]] = field(default_factory=dict)
+    mimic_of: dict[str, Mimic] = field(default_factory=dict)
     findings: tuple[Finding, ...] = ()
     materials: dict[str, Material] = field(default_factory=dict)

@@ -106,7 +106,7 @@ def motion(joint: kinfk.Joint, value: float) -> np.ndarray:
 
 
 def followers(robot: kinfk.Robot, leader: str) -> dict[str, float]:
-    return {name: m for name, (lead, m, _) in robot.model.mimic_of.items() if lead == leader}
+    return {name: of.multiplier for name, of in robot.model.mimic_of.items() if of.joint == leader}
 
 
 def configurations(robot: kinfk.Robot) -> np.ndarray:
@@ -178,7 +178,8 @@ def test_prismatic_motion_is_linear_along_the_axis(path) -> None:
     q = configurations(robot)[0]
     checked = []
     for joint in prismatic:
-        leader, m, _ = robot.model.mimic_of.get(joint.name, (joint.name, 1.0, 0.0))
+        mimic = robot.model.mimic_of.get(joint.name)
+        leader, m = (mimic.joint, mimic.multiplier) if mimic else (joint.name, 1.0)
         upstream = {j.name for j in path_joints(robot, joint.parent)}
         if leader in upstream or upstream & set(followers(robot, leader)):
             continue  # the parent frame itself moves with the leader: not a straight line

@@ -23,7 +23,7 @@ import pytest
 
 import kinfk
 from kinfk.cli import main
-from kinfk.errors import UsageError
+from kinfk.errors import ArgumentError
 from kinfk.view import Viewer
 from kinfk.view.server import REFUSED_HOST, host_allowed
 
@@ -191,7 +191,7 @@ def test_out_of_range_port_is_a_usage_error(port: str, capsys: pytest.CaptureFix
 
 
 def test_viewer_refuses_an_out_of_range_port(ur5: kinfk.Robot) -> None:
-    with pytest.raises(UsageError, match="port 99999: expected 0 to 65535"):
+    with pytest.raises(ArgumentError, match="port 99999: expected 0 to 65535"):
         Viewer(ur5, port=99999)
 
 
@@ -268,11 +268,11 @@ def test_a_viewer_that_cannot_start_leaves_no_fds(ur5: kinfk.Robot) -> None:
         taken.bind(("127.0.0.1", 0))
         taken.listen()
         port = taken.getsockname()[1]
-        with pytest.raises(UsageError):
+        with pytest.raises(ArgumentError):
             Viewer(ur5, port=port)  # warm-up
         before = fd_count()
         for _ in range(10):
-            with pytest.raises(UsageError, match="cannot start the viewer server"):
+            with pytest.raises(ArgumentError, match="cannot start the viewer server"):
                 Viewer(ur5, port=port)
         after = settled_fd_count(before + FD_SLACK)
     assert after <= before + FD_SLACK, f"{after - before} more fds after ten failed starts"

@@ -75,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
     start = robot.link(args.start).name if args.start else robot.root
     climb, descend = path(robot, start, end)
     on_path = {j.name for j in climb + descend} | {
-        robot.model.mimic_of[j.name][0] for j in climb + descend if j.name in robot.model.mimic_of
+        robot.model.mimic_of[j.name].joint for j in climb + descend if j.name in robot.model.mimic_of
     }
     q = configuration(robot, args, relevant=on_path) if args.q else None
     write_lines(chain_lines(robot, start, end, climb, descend, q, args.matrix))
@@ -136,6 +136,6 @@ def chain_lines(
 def _joint_values(robot: Robot, q: dict[str, float]) -> dict[str, float]:
     """The value of every 1-DoF joint, mimic followers included (m × leader + o)."""
     values = dict(q)
-    for follower, (leader, m, o) in robot.model.mimic_of.items():
-        values[follower] = m * q[leader] + o
+    for follower, mimic in robot.model.mimic_of.items():
+        values[follower] = mimic.multiplier * q[mimic.joint] + mimic.offset
     return values

@@ -37,8 +37,9 @@ def motion_term(joint: Joint, i: int | str) -> str:
 def value_source(robot: Robot, joint: Joint) -> str:
     """Where the joint's value comes from: itself, or ``m × leader + o`` for a mimic."""
     if joint.name in robot.model.mimic_of:
-        leader, m, o = robot.model.mimic_of[joint.name]
-        return f"{m:g} × {leader} {'+' if o >= 0 else '-'} {abs(o):g}"
+        mimic = robot.model.mimic_of[joint.name]
+        m, o = mimic.multiplier, mimic.offset
+        return f"{m:g} × {mimic.joint} {'+' if o >= 0 else '-'} {abs(o):g}"
     return joint.name
 
 
@@ -66,7 +67,7 @@ def joint_summary(robot: Robot, joint: Joint) -> str:
     if joint.mimic is not None and joint.name in robot.model.mimic_of:
         m, o = joint.mimic.multiplier, joint.mimic.offset
         text += f", mimics {joint.mimic.joint} (× {m:g} {'+' if o >= 0 else '-'} {abs(o):g})"
-        if robot.model.mimic_of[joint.name][0] != joint.mimic.joint:
+        if robot.model.mimic_of[joint.name].joint != joint.mimic.joint:
             text += f" = {value_source(robot, joint)}"
     return text
 

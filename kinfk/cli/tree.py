@@ -127,7 +127,9 @@ def info_record(robot: Robot) -> dict[str, object]:
         "joints": {t: types[t] for t in JOINT_TYPES if types[t]},
         "dof": robot.dof,
         "joint_names": list(robot.joint_names),
-        "mimic": {f: {"leader": lead, "multiplier": m, "offset": o} for f, (lead, m, o) in robot.model.mimic_of.items()},
+        "mimic": {
+            f: {"leader": m.joint, "multiplier": m.multiplier, "offset": m.offset} for f, m in robot.model.mimic_of.items()
+        },
         "floating": list(robot.floating_joints),
         "planar": list(robot.planar_joints),
         "tips": [name for name in robot.link_names if name not in parents],
@@ -160,8 +162,9 @@ def run_info(args: argparse.Namespace) -> int:
         ("dof", f"{robot.dof}: " + shown(robot.joint_names) if robot.dof else "0"),
     ]
     mimic = robot.model.mimic_of
-    for follower, (leader, m, o) in itertools.islice(mimic.items(), NAMES_SHOWN):
-        rows.append(("mimic", f"{follower} = {m:g} × {leader} {'+' if o >= 0 else '-'} {abs(o):g}"))
+    for follower, of in itertools.islice(mimic.items(), NAMES_SHOWN):
+        m, o = of.multiplier, of.offset
+        rows.append(("mimic", f"{follower} = {m:g} × {of.joint} {'+' if o >= 0 else '-'} {abs(o):g}"))
     if len(mimic) > NAMES_SHOWN:
         rows.append(("mimic", f"… and {len(mimic) - NAMES_SHOWN:,} more (--json lists them all)"))
     if robot.floating_joints:

@@ -2,11 +2,8 @@
 
 Resolution, shared by ``kinfk check`` and the viewer:
 
-- ``package://NAME/rest`` (also ``package:///NAME/rest``): in order, ``--package NAME=PATH``; a folder named NAME above the URDF
-  (or holding a folder named NAME); each ``ROS_PACKAGE_PATH`` entry (``entry/NAME`` or the entry
-  itself when it is called NAME); each ``AMENT_PREFIX_PATH`` prefix (``prefix/share/NAME``);
-  installed description packages (``cmeel.prefix/share/NAME`` in site-packages, as
-  example-robot-data ships, or an importable Python package called NAME).
+- ``package://NAME/rest`` (also ``package:///NAME/rest``): ``rest`` under the first folder of
+  package NAME that holds it, in the order of :func:`kinfk.urdf.packages.package_roots`.
 - ``file://`` URIs and plain paths: absolute as written, relative to the URDF's folder (never
   to the working directory).
 
@@ -16,14 +13,13 @@ trimesh loads, so ``kinfk check`` stays quick.
 
 from __future__ import annotations
 
-import importlib.util
 import os
-import site
-import sys
 import urllib.parse
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
+
+from .packages import package_roots
 
 # Formats trimesh loads (a subset of trimesh.available_formats(); tests hold it to that).
 MESH_FORMATS = ("stl", "dae", "obj", "ply", "off", "glb", "gltf", "3mf")
@@ -60,54 +56,6 @@ def resolve(uri: str, urdf_file: str | os.PathLike[str], packages: Mapping[str, 
         path = Path(uri)
     candidate = path if path.is_absolute() else base / path
     return Resolution(uri, candidate if candidate.exists() else None, (str(candidate),))
-
-
-def package_roots(name: str, base: Path, packages: Mapping[str, str]) -> list[Path]:
-    """Candidate folders for package ``name``, in the documented order (existing ones only)."""
-    roots: list[Path] = []
-    if name in packages:
-        roots.append(Path(packages[name]).expanduser())
-    for folder in (base, *base.parents):
-        if folder.name == name:
-            roots.append(folder)
-        elif (folder / name).is_dir():
-            roots.append(folder / name)
-    for entry in ros_package_path():
-        roots.append(entry if entry.name == name else entry / name)
-    for share in ament_shares() + installed_shares():
-        roots.append(share / name)
-    try:
-        spec = importlib.util.find_spec(name) if name.isidentifier() else None
-    except (ImportError, ValueError):  # e.g. '__main__' in a process started with -c
-        spec = None
-    if spec is not None and spec.submodule_search_locations:
-        roots.extend(Path(p) for p in spec.submodule_search_locations)
-    unique: list[Path] = []
-    for root in roots:
-        if root not in unique and root.is_dir():
-            unique.append(root)
-    return unique
-
-
-def ros_package_path() -> list[Path]:
-    """The folders of ``ROS_PACKAGE_PATH``, in order."""
-    return [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
-
-
-def ament_shares() -> list[Path]:
-    """``PREFIX/share`` of every ``AMENT_PREFIX_PATH`` prefix, in order."""
-    return [Path(p) / "share" for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
-
-
-def installed_shares() -> list[Path]:
-    """``cmeel.prefix/share`` of every site-packages folder: where wheels such as
-    example-robot-data install their ``share/NAME`` trees."""
-    dirs = [Path(p) for p in sys.path if p.endswith("site-packages")]
-    try:
-        dirs += [Path(p) for p in site.getsitepackages()]
-    except AttributeError:  # some virtualenv builds lack it
-        pass
-    return [d / "cmeel.prefix" / "share" for d in dict.fromkeys(dirs)]
 
 
 def sniff(path: Path) -> str | None:

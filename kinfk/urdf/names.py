@@ -14,8 +14,8 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import UnknownNameError, UsageError
-from .meshes import ament_shares, installed_shares, ros_package_path
+from ..errors import ArgumentError, UnknownNameError
+from .packages import ament_shares, installed_shares, ros_package_path
 
 SUFFIXES = (".urdf.xacro", ".urdf")  # a bare .xacro is usually a fragment (materials, macros)
 _MAX_DEPTH = 6  # description packages keep their files a few folders down (robots/NAME/urdf/x.urdf)
@@ -81,7 +81,7 @@ def _stem(filename: str) -> str:
 def find_robot(name: str) -> Path:
     """The file of the robot called ``name`` (``STEM`` or ``PACKAGE/STEM``).
 
-    Raises :class:`UnknownNameError` with close matches, or :class:`UsageError` when the name is
+    Raises :class:`UnknownNameError` with close matches, or :class:`~kinfk.errors.ArgumentError` when the name is
     ambiguous (listing the full names to choose from).
     """
     known = descriptions()
@@ -90,7 +90,7 @@ def find_robot(name: str) -> Path:
         return matches[0].path
     if matches:
         choices = ", ".join(shortest_name(d, known) for d in matches[:8])
-        raise UsageError(f"robot name '{name}' matches {len(matches)} files; name one of: {choices}")
+        raise ArgumentError(f"robot name '{name}' matches {len(matches)} files; name one of: {choices}")
     raise UnknownNameError("robot (or file)", name, sorted({n for d in known for n in d.names[:2]}))
 
 

@@ -11,7 +11,7 @@ from collections.abc import Callable, Iterable, Sequence
 
 from ..catalogue import finding
 from ..errors import Finding, Location
-from ..model import ONE_DOF_TYPES, Joint, Link, RobotModel
+from ..model import ONE_DOF_TYPES, Joint, Link, Mimic, RobotModel
 
 
 def build_model(
@@ -170,7 +170,7 @@ def _cycles(unreached: list[str], parent_joint: dict[str, Joint]) -> list[list[s
 
 
 def _pinocchio_mimics(
-    root: str, children: dict[str, list[Joint]], mimic_of: dict[str, tuple[str, float, float]], report: Callable[..., None]
+    root: str, children: dict[str, list[Joint]], mimic_of: dict[str, Mimic], report: Callable[..., None]
 ) -> None:
     """Valid mimics that pinocchio (3.x, 4.x) refuses to build, measured: a follower it reaches
     before its leader (it walks the tree depth first, each link's child joints in byte order of
@@ -203,14 +203,14 @@ def _pinocchio_mimics(
         stack.extend(sorted(children.get(joint.child, []), key=lambda j: j.name, reverse=True))
 
 
-def _resolve_mimics(joints: dict[str, Joint], report: Callable[..., None]) -> dict[str, tuple[str, float, float]]:
-    """Fold mimic chains: follower -> (independent leader, multiplier, offset). Iterative, cycle-safe.
+def _resolve_mimics(joints: dict[str, Joint], report: Callable[..., None]) -> dict[str, Mimic]:
+    """Fold mimic chains: follower -> ``Mimic(independent leader, multiplier, offset)``. Iterative, cycle-safe.
 
     A mimic on a fixed joint has nothing to move (reduced models keep them after fixing a
     gripper): it is ignored with a warning. Each broken link of a chain is reported once, on the
     joint whose own ``<mimic>`` is broken.
     """
-    resolved: dict[str, tuple[str, float, float]] = {}
+    resolved: dict[str, Mimic] = {}
     for joint in joints.values():
         if joint.mimic is None:
             continue
@@ -272,5 +272,5 @@ def _resolve_mimics(joints: dict[str, Joint], report: Callable[..., None]) -> di
             seen.append(leader.name)
             current = leader
         else:
-            resolved[joint.name] = (current.name, multiplier, offset)
+            resolved[joint.name] = Mimic(current.name, multiplier, offset, joint.mimic.line)
     return resolved

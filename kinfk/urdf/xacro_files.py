@@ -1,6 +1,6 @@
 """``.xacro`` robot descriptions -> URDF text, expanded with the ``xacro`` package from PyPI.
 
-``$(find pkg)`` is resolved by kinfk's package resolver (:func:`kinfk.urdf.meshes.package_roots`, the
+``$(find pkg)`` is resolved by kinfk's package resolver (:func:`kinfk.urdf.packages.package_roots`, the
 one ``package://`` meshes use) instead of ROS's ament index, so no ROS installation is needed.
 xacro is imported only when a ``.xacro`` file is loaded.
 
@@ -25,8 +25,8 @@ from pathlib import Path
 from typing import Any
 
 from ..catalogue import finding
-from ..errors import Location, URDFSyntaxError, UsageError
-from .meshes import package_roots
+from ..errors import ArgumentError, Location, URDFSyntaxError
+from .packages import package_roots
 from .safexml import MAX_FILE_BYTES
 from .xacro_calls import REFUSED_PYTHON, bounded, math_functions, python_functions
 from .xacro_eval import Budget, Evaluator, Namespace, Refused
@@ -77,7 +77,7 @@ def expand(
         hint = (
             f"did you mean '{close[0]}'?" if close else f"the file declares: {', '.join(sorted(given.seen)) or 'no <xacro:arg>'}"
         )
-        raise UsageError(f'{name}: --xacro-arg {unknown[0]}: the file declares no <xacro:arg name="{unknown[0]}">; {hint}')
+        raise ArgumentError(f'{name}: --xacro-arg {unknown[0]}: the file declares no <xacro:arg name="{unknown[0]}">; {hint}')
     return text.encode("utf-8")
 
 

@@ -24,7 +24,7 @@ import tornado.web
 import zmq
 from meshcat.servers import zmqserver
 
-from ..errors import UsageError
+from ..errors import ArgumentError
 
 LOOPBACK_NAMES = ("127.0.0.1", "localhost", "::1")
 WILDCARD_HOSTS = ("", "0.0.0.0", "::")  # bound to every interface
@@ -192,7 +192,7 @@ class Server:
 
     def __init__(self, host: str = "127.0.0.1", port: int | None = None) -> None:
         if port is not None and not 0 <= port <= 65535:
-            raise UsageError(f"port {port}: expected 0 to 65535 (0 picks a free port)")
+            raise ArgumentError(f"port {port}: expected 0 to 65535 (0 picks a free port)")
         self._ready = threading.Event()
         self._error: BaseException | None = None
         self._bridge: _Bridge | None = None
@@ -201,7 +201,7 @@ class Server:
         self._ready.wait(30)
         if self._error is not None or self._bridge is None:
             self._thread.join(10)
-            raise UsageError(f"cannot start the viewer server on {host}:{7000 if port is None else port}: {self._error}")
+            raise ArgumentError(f"cannot start the viewer server on {host}:{7000 if port is None else port}: {self._error}")
         self.web_url: str = self._bridge.web_url
         self.zmq_url: str = self._bridge.zmq_url
 

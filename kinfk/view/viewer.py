@@ -22,7 +22,7 @@ import meshcat.visualizer
 import numpy as np
 
 from .. import transforms
-from ..errors import UsageError
+from ..errors import ConfigurationError
 from ..robot import Robot
 from .scene import Part, lambert, link_parts
 from .server import Server
@@ -113,7 +113,7 @@ class Viewer:
         """Pose the robot at ``q`` (as for :meth:`Robot.fk`, one configuration)."""
         poses = self.robot.fk(q, floating=floating, planar=planar)
         if next(iter(poses.values())).ndim != 2:
-            raise UsageError("Viewer.update takes one configuration; use animate() for a sequence")
+            raise ConfigurationError("Viewer.update takes one configuration; use animate() for a sequence")
         first = not self._drawn
         self.draw()
         for link, T in poses.items():
