@@ -6,11 +6,13 @@ For each configuration n and each link k > 0 in topological order:
 
 - A = T[parent[k]] @ C[k]                       (C[k] is the constant offset C_i; last rows are 0 0 0 1)
 - phi = scale[k] * q[n, index[k]] + shift[k]     (mimic multiplier/offset and axis sign folded in)
-- kind 0 fixed: T[k] = A
-- kind 1, 2, 3 (R_x, R_y, R_z): two columns of A rotate by phi (the lecture's eqs. 17-19)
-- kind 4 (R_axis): A[:3, :3] @ Rodrigues(axis[k], phi)
-- kind 5 (prismatic): A[:3, 3] += phi * A[:3, :3] @ axis[k]
-- kind 6 (floating/planar): A @ free[n, slot[k]] (a motion matrix given by the caller)
+- then, by ``kind[k]`` (a :class:`Kind`):
+
+  - ``FIXED``: T[k] = A
+  - ``R_X``, ``R_Y``, ``R_Z``: two columns of A rotate by phi (the lecture's eqs. 17-19)
+  - ``R_AXIS``: A[:3, :3] @ Rodrigues(axis[k], phi)
+  - ``TRANSLATE`` (prismatic, any axis): A[:3, 3] += phi * A[:3, :3] @ axis[k]
+  - ``FREE`` (floating or planar): A @ free[n, slot[k]] (a motion matrix given by the caller)
 
 Configurations are independent, so the loop over n runs in parallel threads for large batches
 (or, asked for one thread, as a plain loop that never enters OpenMP).
@@ -19,6 +21,18 @@ Each 4 x 4 is addressed through a pointer to its first element (row-major, 16 do
 
 from cython.parallel cimport prange
 from libc.math cimport cos, sin, isfinite
+
+
+cpdef enum Kind:
+    # The motion kinds of the kernel's switch, seen from Python as the IntEnum kinfk._kernel.Kind
+    # (kinfk.fk maps each Motion to one); in C they are plain int constants, as fast as literals.
+    FIXED = 0
+    R_X = 1
+    R_Y = 2
+    R_Z = 3
+    R_AXIS = 4
+    TRANSLATE = 5
+    FREE = 6
 
 
 cdef inline void _compose(const double* P, const double* Ck, double* T) noexcept nogil:
@@ -103,24 +117,24 @@ cdef inline Py_ssize_t _solve_one(const Program* p, const double* q, const doubl
         T = out + 16 * k
         _compose(out + 16 * p.parent[k], p.C + 16 * k, T)
         motion = p.kind[k]
-        if motion == 0:
+        if motion == FIXED:
             continue
-        if motion == 6:
+        if motion == FREE:
             _times(T, free + 16 * p.slot[k])
             continue
         phi = p.scale[k] * q[p.index[k]] + p.shift[k]
         if not isfinite(phi):
             bad = 1
-        elif motion == 5:
+        elif motion == TRANSLATE:
             for i in range(3):
                 T[4 * i + 3] = T[4 * i + 3] + phi * (T[4 * i] * p.axis[3 * k] + T[4 * i + 1] * p.axis[3 * k + 1] + T[4 * i + 2] * p.axis[3 * k + 2])
-        elif motion == 1:
+        elif motion == R_X:
             _rotate(T, 1, 2, cos(phi), sin(phi))
-        elif motion == 2:
+        elif motion == R_Y:
             _rotate(T, 2, 0, cos(phi), sin(phi))
-        elif motion == 3:
+        elif motion == R_Z:
             _rotate(T, 0, 1, cos(phi), sin(phi))
-        else:
+        else:  # R_AXIS
             _rodrigues(T, p.axis + 3 * k, cos(phi), sin(phi))
     return bad
 

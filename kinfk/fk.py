@@ -18,7 +18,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import _kernel, transforms  # type: ignore[attr-defined]
+from . import _kernel, transforms
+from ._kernel import Kind
 from .errors import ConfigurationError
 from .model import Joint, Mimic, Motion, RobotModel
 
@@ -28,9 +29,14 @@ if TYPE_CHECKING:
     Array = NDArray[np.float64]
 
 
-# Kernel motion codes; R_x, R_y, R_z rotate two columns of T_parent @ C_i (see _kernel.pyx).
-KIND = {Motion.FIXED: 0, Motion.R_X: 1, Motion.R_Y: 2, Motion.R_Z: 3, Motion.R_AXIS: 4,
-        Motion.T_X: 5, Motion.T_Y: 5, Motion.T_Z: 5, Motion.T_AXIS: 5, Motion.PLANAR: 6, Motion.FLOATING: 6}  # fmt: skip
+# The kernel's kind for each M_i; R_x, R_y, R_z rotate two columns of T_parent @ C_i, every
+# translation moves along its axis, and floating and planar motions come from the caller (see _kernel.pyx).
+KIND: dict[Motion, Kind] = {
+    Motion.FIXED: Kind.FIXED, Motion.R_X: Kind.R_X, Motion.R_Y: Kind.R_Y, Motion.R_Z: Kind.R_Z, Motion.R_AXIS: Kind.R_AXIS,
+    Motion.T_X: Kind.TRANSLATE, Motion.T_Y: Kind.TRANSLATE, Motion.T_Z: Kind.TRANSLATE, Motion.T_AXIS: Kind.TRANSLATE,
+    Motion.PLANAR: Kind.FREE, Motion.FLOATING: Kind.FREE,
+}  # fmt: skip
+_PRINCIPAL_ROTATIONS = (Kind.R_X, Kind.R_Y, Kind.R_Z)  # a negative principal axis flips the sign of phi
 THREADED_FROM = 4096  # configurations; below this one thread is faster than starting more
 THREADS = min(os.cpu_count() or 1, 8)
 _NO_FREE = np.zeros((1, 1, 4, 4))
@@ -54,21 +60,13 @@ def _readonly(a: np.ndarray) -> np.ndarray:
 class Program:
     """Flat description of the solve for a set of links.
 
-    Entry 0 is the root (identity); entry k > 0 is reached through ``joints[k]``:
-    ``Ts[k] = Ts[parent[k]] @ C[k] @ M_k(scale[k] * q[index[k]] + shift[k])``.
+    Entry 0 of ``link_names`` is the root (identity); entry k > 0 is the child of the k-th joint in
+    topological order: ``Ts[k] = Ts[parent[k]] @ C[k] @ M_k(scale[k] * q[index[k]] + shift[k])``,
+    over the constant arrays of :func:`compile_program`, which only ``kernel`` holds.
     ``free_joints`` are the floating and planar joints, in the order of their ``slot``.
     """
 
     link_names: tuple[str, ...]
-    joints: tuple[Joint | None, ...]
-    parent: np.ndarray
-    kind: np.ndarray
-    C: Array
-    axis: Array
-    index: np.ndarray
-    scale: Array
-    shift: Array
-    slot: np.ndarray
     free_joints: tuple[Joint, ...]
     kernel: _kernel.Kernel
     reads_every_joint: bool  # whether every column of q reaches some link of this program
@@ -87,7 +85,7 @@ def compile_program(model: RobotModel, targets: Iterable[str] | None = None) -> 
         joints = [j for j in joints if j.child in keep]
     position = {model.root: 0}
     q_index = {name: i for i, name in enumerate(model.joint_names)}
-    parent, kind, index, scale, shift, slot = [-1], [0], [-1], [0.0], [0.0], [-1]
+    parent, kind, index, scale, shift, slot = [-1], [Kind.FIXED], [-1], [0.0], [0.0], [-1]
     C, axis = [np.eye(4)], [np.zeros(3)]
     free: list[Joint] = []
     for k, joint in enumerate(joints, start=1):
@@ -98,12 +96,12 @@ def compile_program(model: RobotModel, targets: Iterable[str] | None = None) -> 
         kind.append(KIND[joint.motion])
         mimic = model.mimic_of.get(joint.name, Mimic(joint.name))
         principal = joint.principal_axis
-        sign = principal[1] if principal and kind[-1] in (1, 2, 3) else 1.0
+        sign = principal[1] if principal and kind[-1] in _PRINCIPAL_ROTATIONS else 1.0
         index.append(q_index.get(mimic.joint, -1))
         scale.append(sign * mimic.multiplier)
         shift.append(sign * mimic.offset)
-        slot.append(len(free) if kind[-1] == 6 else -1)
-        if kind[-1] == 6:
+        slot.append(len(free) if kind[-1] == Kind.FREE else -1)
+        if kind[-1] == Kind.FREE:
             free.append(joint)
     names = (model.root, *(j.child for j in joints))
     arrays = (
@@ -113,7 +111,7 @@ def compile_program(model: RobotModel, targets: Iterable[str] | None = None) -> 
     )  # fmt: skip
     reads_all = set(index) >= set(range(len(model.joint_names)))
     kernel = _kernel.Kernel(*arrays, _identity_motions(len(free))[0])
-    return Program(names, (None, *joints), *arrays, tuple(free), kernel, reads_all)
+    return Program(names, tuple(free), kernel, reads_all)
 
 
 @functools.cache
