@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import transforms, urdf
+from . import configuration, transforms, urdf
 from .errors import ConfigurationError, Finding, UnknownNameError
 from .fk import Program, compile_program, run
 from .model import Joint, Link, RobotModel
@@ -39,29 +39,62 @@ def load(
     trust_xacro: bool = False,
     xacro_env: Collection[str] = (),
 ) -> Robot:
-    """Load the robot file at ``path``: URDF, or ``.xacro`` (expanded with the xacro package,
-    ``xacro_args`` giving ``<xacro:arg>`` values, ``$(find pkg)`` and ``package://`` resolved
-    with ``packages`` (name -> folder) and kinfk's resolver); ``xacro=True`` expands a file of any
-    name, ``xacro=False`` reads even a ``.xacro`` file as URDF. xacro runs without code execution,
-    reading files only below the file's folder (or package) and the package folders, and
-    ``$(env NAME)`` only for the names in ``xacro_env``; ``trust_xacro=True`` gives xacro's full
-    behaviour for a file you trust (README, Safety).
+    """Load the robot file at ``path``: URDF, or ``.xacro`` expanded with the xacro package.
 
     Lenient by default: a file loads when its kinematics is defined, and every finding about the
-    rest (inertials, geometry, limits, ...) is kept in ``robot.findings``. Raises
-    :class:`~kinfk.InvalidRobotError` (every error in ``.findings``) when a blocking error leaves
-    the poses undefined, or with ``strict=True`` on any error; other
-    :class:`~kinfk.KinfkError` subclasses for files that cannot be read."""
+    rest (inertials, geometry, limits, ...) is kept in ``robot.findings``. xacro runs without code
+    execution, reading files only below the file's folder (or package) and the package folders
+    (README, Safety); messages about its output name it ``PATH#expanded``.
+
+    Args:
+        path: the URDF or xacro file (an installed robot's: ``find_robot("panda")``).
+        xacro_args: ``<xacro:arg>`` values, name -> value.
+        packages: package name -> folder for ``$(find pkg)`` and ``package://``, looked at before
+            a folder named like the package above the file, ``ROS_PACKAGE_PATH``,
+            ``AMENT_PREFIX_PATH`` and installed description packages.
+        strict: refuse the file on any error, not only on a blocking one.
+        xacro: True expands a file of any name, False reads even a ``.xacro`` file as URDF, None
+            expands the files whose name ends in ``.xacro``.
+        trust_xacro: xacro's full behaviour (any Python, file or variable), for a file you trust.
+        xacro_env: the environment variables a sandboxed file may read with ``$(env NAME)``.
+
+    Returns:
+        the :class:`Robot`.
+
+    Raises:
+        InvalidRobotError: a blocking error leaves the poses undefined (with ``strict``: any
+            error); every error found is in ``.findings``. :class:`~kinfk.URDFSyntaxError`, a
+            subclass, when the file is not well-formed, safe XML or a xacro file cannot be expanded.
+        InputFileError: the file is missing, a folder, not a regular file or not readable.
+        ArgumentError: ``xacro_args`` names an argument the file does not declare.
+    """
     return Robot(urdf.load(path, xacro_args, packages, strict, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env))
 
 
 def load_string(text: str | bytes, file: str = "<string>", *, strict: bool = False) -> Robot:
-    """Load a robot from URDF text; ``file`` is the name used in error messages. ``strict`` as in :func:`load`."""
+    """Load a robot from URDF text (not xacro: expand it first, or :func:`load` the file).
+
+    Args:
+        text: the URDF document, str or bytes.
+        file: the name used in error messages and findings.
+        strict: refuse the text on any error, not only on a blocking one.
+
+    Returns:
+        the :class:`Robot`.
+
+    Raises:
+        InvalidRobotError: as for :func:`load` (:class:`~kinfk.URDFSyntaxError`: not well-formed, safe XML).
+    """
     return Robot(urdf.parse(text, file, strict))
 
 
 class Robot:
-    """A robot ready for forward kinematics. Poses are ``T_root_link``: link frame -> root frame."""
+    """A robot ready for forward kinematics. Poses are ``T_root_link``: link frame -> root frame.
+
+    ``Robot(model)`` compiles a validated model into the solver's program once. ``q`` is the joint
+    vector in :attr:`joint_names` order (radians; metres for prismatic joints), or a mapping
+    joint name -> value. ``model`` is the frozen :class:`~kinfk.RobotModel` it was built from.
+    """
 
     def __init__(self, model: RobotModel) -> None:
         self.model = model
@@ -146,13 +179,33 @@ class Robot:
         return (-np.inf, np.inf)[which] if value is None else value
 
     def joint(self, name: str) -> Joint:
-        """The joint called ``name`` (its C_i as ``.origin``, ``.axis``, ``.motion``, ``.limit``)."""
+        """The joint called ``name`` (its C_i as ``.origin``, ``.axis``, ``.motion``, ``.limit``).
+
+        Args:
+            name: any joint, fixed, mimic, floating and planar ones included.
+
+        Returns:
+            the frozen :class:`~kinfk.Joint` (``origin`` (4, 4) T_parent_jointframe, ``axis`` (3,) unit).
+
+        Raises:
+            UnknownNameError: the robot has no joint ``name``; the message lists close matches.
+        """
         if name not in self._joint_by_name:
             raise UnknownNameError("joint", name, self._joint_by_name, self.name)
         return self._joint_by_name[name]
 
     def link(self, name: str) -> Link:
-        """The link called ``name``."""
+        """The link called ``name``.
+
+        Args:
+            name: one of :attr:`link_names`.
+
+        Returns:
+            the frozen :class:`~kinfk.Link` (its inertial, visuals and collisions).
+
+        Raises:
+            UnknownNameError: the robot has no link ``name``; the message lists close matches.
+        """
         if name not in self._link_by_name:
             raise UnknownNameError("link", name, self.link_names, self.name)
         return self._link_by_name[name]
@@ -181,9 +234,17 @@ class Robot:
             out: a preallocated C-contiguous float64 array of shape (N, len(link_names), 4, 4) to
                 write into (only with ``links`` None): repeated batches then allocate nothing. It
                 must not share memory with ``q``, ``floating`` or ``planar``.
+
         Returns:
-            a read-only mapping link name -> (4, 4) array, or (N, 4, 4) for a batch, viewing one
-            array (``.array``).
+            a read-only :class:`~kinfk.Poses` mapping link name -> ``T_root_link``, (4, 4), or
+            (N, 4, 4) for a batch, viewing one array (``.array``: (L, 4, 4) or (N, L, 4, 4)).
+
+        Raises:
+            ConfigurationError: ``q`` or a free joint's value has the wrong shape, is not finite
+                numbers, a mapping misses a joint, a floating value is not rigid or names a joint
+                of another type, batch sizes differ, or ``out`` is not as described.
+            UnknownNameError: ``links``, ``q``, ``floating`` or ``planar`` names a link or joint
+                the robot does not have.
         """
         program, wanted, index = self._program, None, self._position
         if links is not None:
@@ -210,9 +271,17 @@ class Robot:
         floating: Mapping[str, ArrayLike] | None = None,
         planar: Mapping[str, ArrayLike] | None = None,
     ) -> Array:
-        """``T_root_link`` of one link, computing only the joints on its path. (4, 4) or (N, 4, 4).
+        """``T_root_link`` of one link, computing only the joints on its path.
 
-        Arguments as for :meth:`fk`.
+        Args:
+            link: one of :attr:`link_names`.
+            q: (dof,) or (N, dof), or a mapping; ``floating`` and ``planar`` too as for :meth:`fk`.
+
+        Returns:
+            ``T_root_link``, (4, 4) or (N, 4, 4) for a batch.
+
+        Raises:
+            UnknownNameError, ConfigurationError: as for :meth:`fk`.
         """
         return self._poses([link], q, floating, planar)[0]
 
@@ -227,7 +296,18 @@ class Robot:
     ) -> Array:
         """``T_a_b``, the pose of link ``frame_b`` in link ``frame_a`` (``p_a = T_a_b @ p_b``).
 
-        Arguments as for :meth:`fk`; only the joints on the two paths are computed.
+        Only the joints on the two paths from the root are computed.
+
+        Args:
+            frame_a: the link whose frame the result is expressed in.
+            frame_b: the link whose pose is returned.
+            q: (dof,) or (N, dof), or a mapping; ``floating`` and ``planar`` too as for :meth:`fk`.
+
+        Returns:
+            ``T_a_b = inverse(T_root_a) @ T_root_b``, (4, 4) or (N, 4, 4) for a batch.
+
+        Raises:
+            UnknownNameError, ConfigurationError: as for :meth:`fk`.
         """
         T_root_a, T_root_b = self._poses([frame_a, frame_b], q, floating, planar)
         return transforms.inverse(T_root_a) @ T_root_b
@@ -256,7 +336,6 @@ class Robot:
         poses = self.fk(q, links=tuple(links), floating=floating, planar=planar)
         return [poses[link] for link in links]
 
-    # --- input checking ----------------------------------------------------------------------
     def _solve(
         self,
         program: Program,
@@ -265,98 +344,6 @@ class Robot:
         planar: Mapping[str, ArrayLike] | None,
         out: Array | None = None,
     ) -> tuple[Array, bool]:
-        q_batch, single = self._batch(q)
-        q_given = q_batch  # a view of the caller's q when it was a float64 array already
-        free: dict[str, Array] = {}
-        for kind, values, tail in (("floating", floating, (4, 4)), ("planar", planar, (3,))):
-            for name, value in (values or {}).items():
-                joint = self.joint(name)
-                if joint.type != kind:
-                    raise ConfigurationError(f"joint '{name}' is {joint.type}, not {kind}")
-                array = _numbers(value, f"{kind} joint '{name}'")
-                if array.shape == tail:
-                    array = array[None]
-                else:
-                    single = False
-                if array.ndim != len(tail) + 1 or array.shape[1:] != tail or not np.all(np.isfinite(array)):
-                    dims = ", ".join(map(str, tail))
-                    raise ConfigurationError(
-                        f"{kind} joint '{name}' has shape {np.shape(value)}; expected finite ({dims}) or (N, {dims})"
-                    )
-                if kind == "floating" and not _rigid(array):
-                    raise ConfigurationError(
-                        f"floating joint '{name}' is not a rigid transform; expected [R p; 0 0 0 1] with R a rotation"
-                    )
-                free[name] = array
-        sizes = {a.shape[0] for a in free.values()} | {q_batch.shape[0]}
-        n = max(sizes)
-        if sizes - {1, n}:
-            raise ConfigurationError(f"batch sizes {sorted(sizes)} of q and free joints do not match")
-        q_batch = np.ascontiguousarray(np.broadcast_to(q_batch, (n, q_batch.shape[1])))
-        free = {name: np.broadcast_to(a, (n, *a.shape[1:])) for name, a in free.items()}
-        if not program.reads_every_joint and not np.isfinite(q_batch).all():  # else the kernel checks
-            raise ConfigurationError("q holds NaN or infinite values")
-        shape = (n, len(program.link_names), 4, 4)
-        if out is not None and (
-            not isinstance(out, np.ndarray) or out.shape != shape or out.dtype != np.float64
-            or not out.flags.c_contiguous or not out.flags.writeable
-        ):  # fmt: skip
-            raise ConfigurationError(f"out must be a writeable C-contiguous float64 array of shape {shape}")
-        if out is not None:
-            _apart(out, {"q": q_given} | {f"{self.joint(name).type} joint '{name}'": a for name, a in free.items()})
+        q_batch, single = configuration.batch(q, self.joint_names, self._joint_set, self.name)
+        q_batch, free, single = configuration.checked(program, q_batch, single, self.joint, floating, planar, out)
         return run(program, q_batch, free, out), single
-
-    def _batch(self, q: Configuration) -> tuple[Array, bool]:
-        """q as an (N, dof) float array, and whether it was a single configuration."""
-        if isinstance(q, Mapping):
-            unknown = [name for name in q if name not in self._joint_set]  # a set: 10^5 joints stay linear
-            if unknown:
-                raise UnknownNameError("joint", str(unknown[0]), self.joint_names, self.name)
-            missing = [name for name in self.joint_names if name not in q]
-            if missing:
-                shown = ", ".join(repr(m) for m in missing[:10]) + (f" and {len(missing) - 10} more" if len(missing) > 10 else "")
-                raise ConfigurationError(
-                    f"q has no value for joint{'s' if len(missing) > 1 else ''} {shown}; a mapping must name every joint in joint_names"
-                )
-            columns = [_numbers(q[name], f"q['{name}']") for name in self.joint_names]
-            if any(c.ndim > 1 for c in columns):
-                raise ConfigurationError("q mapping values must be numbers or 1-D arrays")
-            try:
-                array = np.stack(np.broadcast_arrays(*columns), axis=-1) if columns else np.zeros(0)
-            except ValueError:
-                raise ConfigurationError("q mapping values have different lengths") from None
-        else:
-            array = _numbers(q, "q")
-        single = array.ndim <= 1
-        if array.ndim == 0 or array.ndim > 2 or array.shape[-1] != self.dof:
-            raise ConfigurationError(
-                f"q has shape {array.shape}; expected ({self.dof},) or (N, {self.dof}) in joint_names order {self.joint_names}"
-            )
-        return np.atleast_2d(array), single
-
-
-def _numbers(value: object, what: str) -> Array:
-    """``value`` as a float array, or a ConfigurationError naming ``what``."""
-    try:
-        return np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ConfigurationError(f"{what} is not numbers: {value!r:.60}; expected numbers or arrays of numbers") from None
-
-
-def _apart(out: Array, inputs: Mapping[str, Array]) -> None:
-    """Raise unless ``out`` shares no memory with any of ``inputs`` (name -> array fk reads).
-
-    The kernel writes row n of ``out`` while later rows of ``q`` are still to be read, so an ``out``
-    over q's buffer gives wrong poses without an error; the rule covers the free joints too.
-    """
-    for what, array in inputs.items():
-        if np.shares_memory(out, array):
-            raise ConfigurationError(f"out shares memory with {what}; out must be an array of its own, not a view of the input")
-
-
-def _rigid(Ts: Array, tol: float = 1e-9) -> bool:
-    """Whether every (4, 4) in ``Ts`` (N, 4, 4) is [R p; 0 0 0 1] with R^T R = I and det R = +1."""
-    R = Ts[:, :3, :3]
-    orthonormal = np.abs(np.swapaxes(R, 1, 2) @ R - np.eye(3)).max(initial=0.0) < tol
-    last_row = np.array_equal(Ts[:, 3], np.broadcast_to([0.0, 0.0, 0.0, 1.0], (Ts.shape[0], 4)))
-    return bool(orthonormal and last_row and np.all(np.linalg.det(R) > 0))

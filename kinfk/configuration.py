@@ -1,0 +1,146 @@
+"""Joint values in: ``q`` (a vector, a batch or a mapping), the free joints' values and ``out=``,
+checked and shaped for the solver. Every refusal is a :class:`~kinfk.ConfigurationError` (or an
+:class:`~kinfk.UnknownNameError`) naming the input at fault; nothing is guessed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .errors import ConfigurationError, UnknownNameError
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike, NDArray
+
+    from .fk import Program
+    from .model import Joint
+
+    Array = NDArray[np.float64]
+    Configuration = ArrayLike | Mapping[str, ArrayLike]
+
+
+def checked(
+    program: Program,
+    q_batch: Array,
+    single: bool,
+    joint_of: Callable[[str], Joint],
+    floating: Mapping[str, ArrayLike] | None,
+    planar: Mapping[str, ArrayLike] | None,
+    out: Array | None = None,
+) -> tuple[Array, dict[str, Array], bool]:
+    """The inputs of :func:`kinfk.fk.run` for ``program``, every one checked.
+
+    Args:
+        program: the compiled program the values are for.
+        q_batch: ``q`` from :func:`batch`, (N, dof); ``single`` whether it was one configuration.
+        joint_of: joint name -> :class:`~kinfk.Joint` (``Robot.joint``: raises UnknownNameError).
+        floating, planar, out: as for :meth:`kinfk.Robot.fk`.
+
+    Returns:
+        ``q`` as a C-contiguous (N, dof) array, the free joints' values (name -> (N, 4, 4) or
+        (N, 3)), and whether the call was for a single configuration.
+
+    Raises:
+        ConfigurationError: naming the input at fault; ``out`` is checked against the poses' shape
+            (N, L, 4, 4) and the inputs' memory.
+    """
+    q_given = q_batch  # a view of the caller's q when it was a float64 array already
+    free: dict[str, Array] = {}
+    for kind, values, tail in (("floating", floating, (4, 4)), ("planar", planar, (3,))):
+        for name, value in (values or {}).items():
+            joint = joint_of(name)
+            if joint.type != kind:
+                raise ConfigurationError(f"joint '{name}' is {joint.type}, not {kind}")
+            array = _numbers(value, f"{kind} joint '{name}'")
+            if array.shape == tail:
+                array = array[None]
+            else:
+                single = False
+            if array.ndim != len(tail) + 1 or array.shape[1:] != tail or not np.all(np.isfinite(array)):
+                dims = ", ".join(map(str, tail))
+                raise ConfigurationError(
+                    f"{kind} joint '{name}' has shape {np.shape(value)}; expected finite ({dims}) or (N, {dims})"
+                )
+            if kind == "floating" and not _rigid(array):
+                raise ConfigurationError(
+                    f"floating joint '{name}' is not a rigid transform; expected [R p; 0 0 0 1] with R a rotation"
+                )
+            free[name] = array
+    sizes = {a.shape[0] for a in free.values()} | {q_batch.shape[0]}
+    n = max(sizes)
+    if sizes - {1, n}:
+        raise ConfigurationError(f"batch sizes {sorted(sizes)} of q and free joints do not match")
+    q_batch = np.ascontiguousarray(np.broadcast_to(q_batch, (n, q_batch.shape[1])))
+    free = {name: np.broadcast_to(a, (n, *a.shape[1:])) for name, a in free.items()}
+    if not program.reads_every_joint and not np.isfinite(q_batch).all():  # else the kernel checks
+        raise ConfigurationError("q holds NaN or infinite values")
+    shape = (n, len(program.link_names), 4, 4)
+    if out is not None and (
+        not isinstance(out, np.ndarray) or out.shape != shape or out.dtype != np.float64
+        or not out.flags.c_contiguous or not out.flags.writeable
+    ):  # fmt: skip
+        raise ConfigurationError(f"out must be a writeable C-contiguous float64 array of shape {shape}")
+    if out is not None:
+        _apart(out, {"q": q_given} | {f"{joint_of(name).type} joint '{name}'": a for name, a in free.items()})
+    return q_batch, free, single
+
+
+def batch(q: Configuration, joint_names: tuple[str, ...], known: frozenset[str], robot: str) -> tuple[Array, bool]:
+    """q as an (N, dof) float array, and whether it was a single configuration.
+
+    ``joint_names`` is the order of q, ``known`` the same names as a set (10^5 joints stay linear),
+    ``robot`` the robot's name for messages.
+    """
+    if isinstance(q, Mapping):
+        unknown = [name for name in q if name not in known]
+        if unknown:
+            raise UnknownNameError("joint", str(unknown[0]), joint_names, robot)
+        missing = [name for name in joint_names if name not in q]
+        if missing:
+            shown = ", ".join(repr(m) for m in missing[:10]) + (f" and {len(missing) - 10} more" if len(missing) > 10 else "")
+            raise ConfigurationError(
+                f"q has no value for joint{'s' if len(missing) > 1 else ''} {shown}; a mapping must name every joint in joint_names"
+            )
+        columns = [_numbers(q[name], f"q['{name}']") for name in joint_names]
+        if any(c.ndim > 1 for c in columns):
+            raise ConfigurationError("q mapping values must be numbers or 1-D arrays")
+        try:
+            array = np.stack(np.broadcast_arrays(*columns), axis=-1) if columns else np.zeros(0)
+        except ValueError:
+            raise ConfigurationError("q mapping values have different lengths") from None
+    else:
+        array = _numbers(q, "q")
+    single, dof = array.ndim <= 1, len(joint_names)
+    if array.ndim == 0 or array.ndim > 2 or array.shape[-1] != dof:
+        raise ConfigurationError(f"q has shape {array.shape}; expected ({dof},) or (N, {dof}) in joint_names order {joint_names}")
+    return np.atleast_2d(array), single
+
+
+def _numbers(value: object, what: str) -> Array:
+    """``value`` as a float array, or a ConfigurationError naming ``what``."""
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigurationError(f"{what} is not numbers: {value!r:.60}; expected numbers or arrays of numbers") from None
+
+
+def _apart(out: Array, inputs: Mapping[str, Array]) -> None:
+    """Raise unless ``out`` shares no memory with any of ``inputs`` (name -> array fk reads).
+
+    The kernel writes row n of ``out`` while later rows of ``q`` are still to be read, so an ``out``
+    over q's buffer gives wrong poses without an error; the rule covers the free joints too.
+    """
+    for what, array in inputs.items():
+        if np.shares_memory(out, array):
+            raise ConfigurationError(f"out shares memory with {what}; out must be an array of its own, not a view of the input")
+
+
+def _rigid(Ts: Array, tol: float = 1e-9) -> bool:
+    """Whether every (4, 4) in ``Ts`` (N, 4, 4) is [R p; 0 0 0 1] with R^T R = I and det R = +1."""
+    R = Ts[:, :3, :3]
+    orthonormal = np.abs(np.swapaxes(R, 1, 2) @ R - np.eye(3)).max(initial=0.0) < tol
+    last_row = np.array_equal(Ts[:, 3], np.broadcast_to([0.0, 0.0, 0.0, 1.0], (Ts.shape[0], 4)))
+    return bool(orthonormal and last_row and np.all(np.linalg.det(R) > 0))
