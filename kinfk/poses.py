@@ -17,8 +17,15 @@ class Poses(Mapping[str, np.ndarray]):
     """A read-only mapping link name -> ``T_root_link``: (4, 4), or (N, 4, 4) for a batch.
 
     Entries are views into :attr:`array`, shape (L, 4, 4) for one configuration or (N, L, 4, 4)
-    for a batch, links in the order of :attr:`names`. Nothing is copied when it is built, which
-    keeps a single-configuration call cheap.
+    for a batch. Nothing is copied when it is built, which keeps a single-configuration call cheap.
+    Built by :meth:`kinfk.Robot.fk`.
+
+    Attributes:
+        array: every pose the solver computed, float64, metres: for ``fk(q)`` all links, in the
+            order of :attr:`names` (``robot.link_names``); for ``fk(q, links=...)`` every link on
+            the paths to those links, in the solver's order (look a link up by name).
+        names: the links of the mapping: ``robot.link_names``, or the ``links`` asked for, in
+            their order without repeats.
     """
 
     __slots__ = ("_index", "array", "names")
@@ -29,16 +36,30 @@ class Poses(Mapping[str, np.ndarray]):
         self._index = index
 
     def __getitem__(self, link: str) -> Array:
+        """``T_root_link`` of ``link``, a view into :attr:`array`.
+
+        Args:
+            link: one of :attr:`names`.
+
+        Returns:
+            (4, 4), or (N, 4, 4) for a batch.
+
+        Raises:
+            KeyError: ``link`` is not in these poses.
+        """
         k = self._index[link]
         return self.array[k] if self.array.ndim == 3 else self.array[:, k]
 
     def __iter__(self) -> Iterator[str]:
+        """The link names, in the order of :attr:`names`."""
         return iter(self.names)
 
     def __len__(self) -> int:
+        """The number of links in :attr:`names`."""
         return len(self.names)
 
     def __contains__(self, link: object) -> bool:
+        """Whether ``link`` is one of :attr:`names`."""
         return link in self._index
 
     def __repr__(self) -> str:

@@ -28,7 +28,29 @@ def check_file(
     xacro_env: Collection[str] = (),
 ) -> list[Finding]:
     """Every finding for the robot file at ``path`` (``.xacro``, or any file with ``xacro=True``,
-    expanded first), in file order; never raises for a bad file."""
+    expanded first), in file order; never raises for a bad file.
+
+    What ``kinfk check`` reports: the rules :func:`kinfk.load` applies (blocking or not) plus the
+    mesh files, which must exist, be readable and be of a format trimesh loads.
+
+    Args:
+        path: the URDF or xacro file.
+        packages: package name -> folder for ``package://`` meshes and ``$(find pkg)``, as for
+            :func:`kinfk.load`.
+        xacro_args: ``<xacro:arg>`` values, name -> value.
+        xacro: True expands a file of any name, False reads even a ``.xacro`` file as URDF, None
+            expands the files whose name ends in ``.xacro``.
+        trust_xacro: xacro's full behaviour, for a file you trust (as for :func:`kinfk.load`).
+        xacro_env: the environment variables a sandboxed file may read with ``$(env NAME)``.
+
+    Returns:
+        the :class:`~kinfk.Finding` values, sorted by line; a file that cannot be read (or
+        expanded) is one finding saying why (``file-unreadable``, ``xacro-error``, ...).
+
+    Raises:
+        ArgumentError: ``xacro_args`` names an argument the file does not declare (a mistake in
+            the call, not in the file).
+    """
     name = os.fspath(path)
     try:
         data, label = urdf.read_robot_file(name, xacro_args, packages, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env)

@@ -81,8 +81,19 @@ def _stem(filename: str) -> str:
 def find_robot(name: str) -> Path:
     """The file of the robot called ``name`` (``STEM`` or ``PACKAGE/STEM``).
 
-    Raises :class:`UnknownNameError` with close matches, or :class:`~kinfk.errors.ArgumentError` when the name is
-    ambiguous (listing the full names to choose from).
+    Looked for in the installed description packages, ``ROS_PACKAGE_PATH`` and
+    ``AMENT_PREFIX_PATH`` (this module's docstring); every call looks again.
+
+    Args:
+        name: ``STEM`` (the file name without ``.urdf``/``.urdf.xacro``) when it is unique, or
+            ``PACKAGE/STEM``, ``PACKAGE/RELATIVE`` or ``PACKAGE/FILE`` (as ``kinfk robots`` lists).
+
+    Returns:
+        the path of the URDF or xacro file, for :func:`kinfk.load`.
+
+    Raises:
+        UnknownNameError: no robot file answers to ``name``; the message lists close matches.
+        ArgumentError: the name is ambiguous; the message lists the full names to choose from.
     """
     known = descriptions()
     matches = [d for d in known if name in d.names]
