@@ -17,11 +17,13 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
+from typing import Literal, get_args
 
-from .errors import Finding, Location
+from .errors import Finding, Location, Severity
 
-SEVERITIES = ("error", "warning", "info")
-BLOCKS = ("yes", "no", "kinematic")
+Blocks = Literal["yes", "no", "kinematic"]  # whether a rule's finding stops loading (see above)
+SEVERITIES: tuple[Severity, ...] = get_args(Severity)
+BLOCKS: tuple[Blocks, ...] = get_args(Blocks)
 
 
 @dataclass(frozen=True)
@@ -29,10 +31,10 @@ class Rule:
     """One entry of the catalogue; ``blocks`` says whether its finding stops loading (see above)."""
 
     code: str
-    severity: str
+    severity: Severity
     title: str
     rationale: str
-    blocks: str = "no"
+    blocks: Blocks = "no"
 
     def __post_init__(self) -> None:
         assert self.severity in SEVERITIES and self.blocks in BLOCKS, self

@@ -10,6 +10,9 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import Literal
+
+Severity = Literal["error", "warning", "info"]  # a finding's; kinfk.catalogue.SEVERITIES lists them
 
 
 class KinfkError(Exception):
@@ -39,7 +42,7 @@ class Finding:
     """
 
     code: str
-    severity: str
+    severity: Severity
     location: Location
     message: str
     hint: str = ""

@@ -9,10 +9,11 @@ axis, ``R_axis`` about any other unit axis, ``T_x``/``T_y``/``T_z``/``T_axis`` a
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from collections.abc import Mapping
+from dataclasses import Field, dataclass, field, fields
 from enum import Enum
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, ClassVar, Literal, get_args
 
 import numpy as np
 
@@ -22,13 +23,22 @@ if TYPE_CHECKING:
     from numpy.typing import NDArray
 
 
-JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
-ONE_DOF_TYPES = ("revolute", "continuous", "prismatic")
+OneDofType = Literal["revolute", "continuous", "prismatic"]
+JointType = Literal[OneDofType, "fixed", "floating", "planar"]  # URDF's six, in the order messages list them
+GeometryKind = Literal["box", "cylinder", "sphere", "capsule", "mesh"]
+PrincipalAxis = Literal["x", "y", "z"]
+# The same values as tuples, for membership tests and messages: one source, the Literals above.
+JOINT_TYPES: tuple[JointType, ...] = get_args(JointType)
+ONE_DOF_TYPES: tuple[OneDofType, ...] = get_args(OneDofType)
+GEOMETRY_KINDS: tuple[GeometryKind, ...] = get_args(GeometryKind)
 
-_PRINCIPAL = {
-    tuple(sign * v for v in unit): (letter, sign)
-    for unit, letter in (((1.0, 0.0, 0.0), "x"), ((0.0, 1.0, 0.0), "y"), ((0.0, 0.0, 1.0), "z"))
-    for sign in (1.0, -1.0)
+_UNITS: tuple[tuple[tuple[float, float, float], PrincipalAxis], ...] = (
+    ((1.0, 0.0, 0.0), "x"),
+    ((0.0, 1.0, 0.0), "y"),
+    ((0.0, 0.0, 1.0), "z"),
+)
+_PRINCIPAL: dict[tuple[float, ...], tuple[PrincipalAxis, float]] = {
+    tuple(sign * v for v in unit): (letter, sign) for unit, letter in _UNITS for sign in (1.0, -1.0)
 }
 
 
@@ -55,8 +65,10 @@ class _Rebuilt:
     """Pickles through ``__init__``, so ``__post_init__`` makes the arrays read-only again (the
     default pickling would restore them writeable)."""
 
+    __dataclass_fields__: ClassVar[dict[str, Field[Any]]]  # each subclass is a dataclass
+
     def __reduce__(self) -> tuple[type, tuple[object, ...]]:
-        return type(self), tuple(getattr(self, f.name) for f in fields(self))  # type: ignore[arg-type]
+        return type(self), tuple(getattr(self, f.name) for f in fields(self))
 
 
 def _readonly(a: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -94,7 +106,7 @@ class Joint(_Rebuilt):
     """One URDF joint. ``origin`` is C_i = T_parent_jointframe (4, 4, read-only); ``axis`` is unit."""
 
     name: str
-    type: str
+    type: JointType
     parent: str
     child: str
     origin: NDArray[np.float64]
@@ -110,7 +122,7 @@ class Joint(_Rebuilt):
         assert self.origin.shape == (4, 4) and self.axis.shape == (3,)
 
     @cached_property
-    def principal_axis(self) -> tuple[str, float] | None:
+    def principal_axis(self) -> tuple[PrincipalAxis, float] | None:
         """``("x"|"y"|"z", +1.0|-1.0)`` when the axis is exactly a principal axis or its negative."""
         return _PRINCIPAL.get(tuple(self.axis.tolist()))
 
@@ -144,7 +156,7 @@ class Geometry:
     """One shape: ``box`` (size x y z), ``cylinder`` / ``capsule`` (radius, length), ``sphere``
     (radius), or ``mesh`` (``filename`` as written in the URDF, ``scale`` x y z). Metres."""
 
-    kind: str
+    kind: GeometryKind
     size: tuple[float, ...] = ()
     filename: str | None = None
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
@@ -221,6 +233,6 @@ class RobotModel:
     links: tuple[Link, ...]
     joints: tuple[Joint, ...]
     joint_names: tuple[str, ...]
-    mimic_of: dict[str, Mimic] = field(default_factory=dict)
+    mimic_of: Mapping[str, Mimic] = field(default_factory=dict)
     findings: tuple[Finding, ...] = ()
-    materials: dict[str, Material] = field(default_factory=dict)
+    materials: Mapping[str, Material] = field(default_factory=dict)

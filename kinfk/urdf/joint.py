@@ -128,7 +128,7 @@ def _limit(reader: Reader, el: etree._Element | None, what: str, jtype: str | No
     for attr, value in (("effort", effort), ("velocity", velocity)):
         if value is not None and value < 0.0:
             reader.report("limit-negative", el, what, f"<limit> {attr} {value} is negative", f"expected {attr} >= 0")
-    rates: dict[str, float | None] = {"effort": effort or 0.0, "velocity": velocity or 0.0}
+    rates: dict[str, float | None] = {}  # acceleration, deceleration, jerk: None unless read
     for attr in ("acceleration", "deceleration", "jerk"):
         if el.get(attr) is not None:
             reader.feature("<limit> acceleration, deceleration or jerk", el)
@@ -137,7 +137,7 @@ def _limit(reader: Reader, el: etree._Element | None, what: str, jtype: str | No
                 if value is not None and value < 0.0:
                     reader.report("limit-negative", el, what, f"<limit> {attr} {value} is negative", f"expected {attr} >= 0")
     if jtype not in ("revolute", "prismatic"):  # continuous, or a type whose bounds mean nothing
-        return Limit(None, None, **rates)  # type: ignore[arg-type]
+        return Limit(None, None, effort or 0.0, velocity or 0.0, **rates)
     missing = [attr for attr in ("lower", "upper") if el.get(attr) is None]
     if missing:
         reader.report(
@@ -158,7 +158,7 @@ def _limit(reader: Reader, el: etree._Element | None, what: str, jtype: str | No
             "write lower <= upper (one simulator writes lower > upper for no limit; urdfdom keeps the inverted bounds)",
         )
         lower = upper = None
-    return Limit(lower, upper, **rates)  # type: ignore[arg-type]
+    return Limit(lower, upper, effort or 0.0, velocity or 0.0, **rates)
 
 
 def _mimic(reader: Reader, el: etree._Element | None, what: str) -> Mimic | None:

@@ -10,10 +10,17 @@ from __future__ import annotations
 import numpy as np
 from lxml import etree
 
-from ..model import Collision, Geometry, Inertial, Link, Material, Visual
+from ..model import GEOMETRY_KINDS, Collision, Geometry, GeometryKind, Inertial, Link, Material, Visual
 from .document import Reader, children_by_tag, rounding
 
-SHAPES = {"box": ("size",), "cylinder": ("radius", "length"), "capsule": ("radius", "length"), "sphere": ("radius",), "mesh": ()}
+SHAPES: dict[GeometryKind, tuple[str, ...]] = {
+    "box": ("size",),
+    "cylinder": ("radius", "length"),
+    "capsule": ("radius", "length"),
+    "sphere": ("radius",),
+    "mesh": (),
+}
+assert SHAPES.keys() == set(GEOMETRY_KINDS)
 INERTIA_ATTRS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 _TRIANGLE_TOL = 1e-9  # relative: exporters round principal moments of thin bodies
 _NEGLIGIBLE_MOMENT = 1e-15  # kg m^2, below any real part's principal moment
@@ -25,9 +32,9 @@ def read_material(reader: Reader, el: etree._Element, what: str) -> Material:
     rgba = None
     if "color" in parts:
         values = reader.floats(parts["color"], what, "rgba", 4, "")
-        rgba = tuple(values) if values else None
+        rgba = (values[0], values[1], values[2], values[3]) if values else None
     texture = parts["texture"].get("filename") if "texture" in parts else None
-    return Material(el.get("name", ""), rgba, texture, el.sourceline or 0)  # type: ignore[arg-type]
+    return Material(el.get("name", ""), rgba, texture, el.sourceline or 0)
 
 
 def read_link(reader: Reader, el: etree._Element) -> Link:
@@ -72,7 +79,8 @@ def _geometry(reader: Reader, el: etree._Element, what: str) -> Geometry | None:
         )
         return None
     shape = shapes[0]
-    if shape.tag not in SHAPES:
+    kind: str = shape.tag  # a str: comments and processing instructions are left out above
+    if kind not in SHAPES:  # narrows kind to a GeometryKind below
         reader.report(
             "geometry-unknown",
             shape,
@@ -102,7 +110,7 @@ def _geometry(reader: Reader, el: etree._Element, what: str) -> Geometry | None:
             )
         return Geometry("mesh", (), filename, (scale[0], scale[1], scale[2]), line)
     size: list[float] = []
-    for attr in SHAPES[shape.tag]:
+    for attr in SHAPES[kind]:
         if shape.get(attr) is None:
             reader.report(
                 "attribute-missing", shape, what, f"<{shape.tag}> has no {attr}", f'expected <{shape.tag} {attr}="...">'
@@ -122,7 +130,7 @@ def _geometry(reader: Reader, el: etree._Element, what: str) -> Geometry | None:
             f"<{shape.tag}> has a zero size: {_attrs(shape)}; it draws and collides with nothing",
             "remove the placeholder, or give it a size > 0",
         )
-    return Geometry(shape.tag, tuple(size), None, (1.0, 1.0, 1.0), line)
+    return Geometry(kind, tuple(size), None, (1.0, 1.0, 1.0), line)
 
 
 def _inertial(reader: Reader, el: etree._Element, what: str, frame: bool) -> Inertial | None:
@@ -143,9 +151,10 @@ def _inertial(reader: Reader, el: etree._Element, what: str, frame: bool) -> Ine
         reader.report("inertia-missing", el, what, "<inertial> has no <inertia>", 'expected <inertia ixx="..." ixy="..." .../>')
         return None
     values = [reader.number(parts["inertia"], what, attr, required=True) for attr in INERTIA_ATTRS]
-    if origin is None or mass is None or None in values:
+    read = [float(v) for v in values if v is not None]
+    if origin is None or mass is None or len(read) < len(values):
         return None
-    ixx, ixy, ixz, iyy, iyz, izz = (float(v) for v in values)  # type: ignore[arg-type]
+    ixx, ixy, ixz, iyy, iyz, izz = read
     inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
     if mass > 0.0 or inertia.any():  # a massless frame's all-zero inertia is moot
         _check_inertia(reader, parts["inertia"], what, inertia)

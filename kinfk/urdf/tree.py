@@ -7,7 +7,7 @@ mimics) are collected as findings, never raised.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 
 from ..catalogue import finding
 from ..errors import Finding, Location
@@ -170,7 +170,7 @@ def _cycles(unreached: list[str], parent_joint: dict[str, Joint]) -> list[list[s
 
 
 def _pinocchio_mimics(
-    root: str, children: dict[str, list[Joint]], mimic_of: dict[str, Mimic], report: Callable[..., None]
+    root: str, children: dict[str, list[Joint]], mimic_of: Mapping[str, Mimic], report: Callable[..., None]
 ) -> None:
     """Valid mimics that pinocchio (3.x, 4.x) refuses to build, measured: a follower it reaches
     before its leader (it walks the tree depth first, each link's child joints in byte order of
