@@ -28,7 +28,7 @@ import numpy as np
 import pytest
 
 import kinfk.cli
-from kinfk.cli import batch, main
+from kinfk.cli import config_source, main, output
 from kinfk.urdf.safexml import NUMBERS
 
 from conftest import REPO, ROBOTS, one_line
@@ -81,7 +81,7 @@ def slow_batch(tmp_path: Path) -> Iterator[tuple[Path, Path]]:
 def wait_for_partial(process: subprocess.Popen, folder: Path) -> str:
     """The name of the partial output once it exists and has data (the batch is under way)."""
     deadline = time.monotonic() + WAIT_S
-    name = f"out.csv{batch.PARTIAL}{process.pid}"
+    name = f"out.csv{output.PARTIAL}{process.pid}"
     while time.monotonic() < deadline:
         assert process.poll() is None, process.communicate()
         if (folder / name).exists() and (folder / name).stat().st_size > 0:
@@ -173,7 +173,7 @@ SAMPLES = [
 @pytest.mark.parametrize("text", SAMPLES)
 def test_number_grammar_is_the_urdf_readers(text: str) -> None:
     urdf_takes = bool(NUMBERS.fullmatch(text)) and len(text.split()) == 1
-    assert bool(batch.NUMBER.fullmatch(text)) == urdf_takes
+    assert bool(config_source.NUMBER.fullmatch(text)) == urdf_takes
 
 
 @pytest.mark.parametrize("value", ["1_0", "\u0663", "\uff11deg", "0x1", "1e", "30 degrees"])
@@ -435,9 +435,9 @@ def test_kill_9_leaves_a_visible_partial_that_the_next_run_removes(
 def test_a_live_runs_partial_is_left_alone(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     configs = tmp_path / "qs.csv"
     configs.write_text("shoulder,elbow\n0,0\n")
-    live = tmp_path / f"out.csv{batch.PARTIAL}{os.getppid()}"  # pytest's parent: alive, not this process
-    dead = tmp_path / f"out.csv{batch.PARTIAL}{dead_pid()}"
-    other = tmp_path / f"other.csv{batch.PARTIAL}{dead_pid()}"  # another output's: not this run's to remove
+    live = tmp_path / f"out.csv{output.PARTIAL}{os.getppid()}"  # pytest's parent: alive, not this process
+    dead = tmp_path / f"out.csv{output.PARTIAL}{dead_pid()}"
+    other = tmp_path / f"other.csv{output.PARTIAL}{dead_pid()}"  # another output's: not this run's to remove
     for path in (live, dead, other):
         path.write_text("partial")
     assert main(["pose", PLANAR, "--configs", str(configs), "-o", str(tmp_path / "out.csv")]) == 0

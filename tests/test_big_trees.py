@@ -21,7 +21,8 @@ import numpy as np
 import pytest
 
 from kinfk.cli import main
-from kinfk.cli.tree import MAX_INDENT, NAMES_SHOWN
+from kinfk.cli.info import NAMES_SHOWN
+from kinfk.cli.tree import MAX_INDENT
 
 from conftest import REPO, ROBOTS
 

@@ -23,7 +23,7 @@ import pytest
 
 import kinfk
 from kinfk import transforms
-from kinfk.cli import batch, main
+from kinfk.cli import config_source, main
 
 from conftest import REPO, ROBOTS, SEED, one_line, run_cli
 
@@ -366,14 +366,14 @@ def test_batch_relative_to(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
 def record_chunks(monkeypatch: pytest.MonkeyPatch) -> list[int]:
     """Sizes of the chunks ConfigSource yields, appended as they are read."""
     sizes: list[int] = []
-    original_iter = batch.ConfigSource.__iter__
+    original_iter = config_source.ConfigSource.__iter__
 
-    def recording_iter(self: batch.ConfigSource) -> Iterator[np.ndarray]:
+    def recording_iter(self: config_source.ConfigSource) -> Iterator[np.ndarray]:
         for chunk in original_iter(self):
             sizes.append(len(chunk))
             yield chunk
 
-    monkeypatch.setattr(batch.ConfigSource, "__iter__", recording_iter)
+    monkeypatch.setattr(config_source.ConfigSource, "__iter__", recording_iter)
     return sizes
 
 
@@ -381,7 +381,7 @@ def record_chunks(monkeypatch: pytest.MonkeyPatch) -> list[int]:
 def chunk_sizes(monkeypatch: pytest.MonkeyPatch) -> list[int]:
     """Read batches CHUNK rows at a time; returns the sizes of the chunks read."""
     sizes = record_chunks(monkeypatch)
-    monkeypatch.setattr(batch, "ConfigSource", functools.partial(batch.ConfigSource, chunk_rows=CHUNK))
+    monkeypatch.setattr(config_source, "ConfigSource", functools.partial(config_source.ConfigSource, chunk_rows=CHUNK))
     return sizes
 
 
@@ -401,7 +401,7 @@ def test_chunk_rows_constant_sets_the_chunk_size(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     sizes = record_chunks(monkeypatch)
-    monkeypatch.setattr(batch, "CHUNK_ROWS", CHUNK)
+    monkeypatch.setattr(config_source, "CHUNK_ROWS", CHUNK)
     assert main(["pose", UR5, "--configs", str(write_configs(tmp_path, ".csv", random_q(UR5, N_CHUNKED)))]) == 0
     assert sizes == [CHUNK, CHUNK, N_CHUNKED - 2 * CHUNK]
 
@@ -495,12 +495,12 @@ def test_error_after_a_blank_line_names_its_line(tmp_path: Path, capsys: pytest.
 
 @pytest.mark.filterwarnings("ignore:loadtxt")  # part of the bug: numpy's UserWarning reaches the user's stderr
 def test_trailing_blank_line_after_a_full_chunk(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    q = random_q(PLANAR, batch.CHUNK_ROWS)
+    q = random_q(PLANAR, config_source.CHUNK_ROWS)
     configs = write_csv(tmp_path / "qs.csv", list(robot(PLANAR).joint_names), q)
     configs.write_text(configs.read_text() + "\n")
     out = tmp_path / "poses.npy"
     assert main(["pose", PLANAR, "--configs", str(configs), "-o", str(out)]) == 0
-    assert np.load(out).shape == (batch.CHUNK_ROWS, 1, 4, 4)
+    assert np.load(out).shape == (config_source.CHUNK_ROWS, 1, 4, 4)
 
 
 def test_comment_line_in_csv_gives_a_loadable_npy_or_an_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -1,109 +1,19 @@
-"""What several subcommands share: the -q option, joint-value parsing, limit checks, pose records."""
+"""What several subcommands share: the -q option, joint-value parsing, limit checks, pose records,
+and the words of their messages (note, plural, fmt)."""
 
 from __future__ import annotations
 
 import argparse
 import math
-import os
 import sys
 from collections.abc import Sequence
 
 import numpy as np
 
 from .. import transforms
-from ..errors import InputFileError, UnknownNameError, UsageError
-from ..robot import Robot, load
-
-
-def add_robot_options(parser: argparse.ArgumentParser) -> None:
-    """--xacro-arg, --package, --xacro, --xacro-env and --trust-xacro, for every subcommand that reads a robot file (or name)."""
-    parser.add_argument(
-        "--xacro-arg",
-        action="append",
-        default=[],
-        metavar="NAME:=VALUE",
-        help="value of a <xacro:arg> of a .xacro file (repeatable)",
-    )
-    parser.add_argument(
-        "--package",
-        action="append",
-        default=[],
-        metavar="NAME=PATH",
-        help="where package://NAME/ and $(find NAME) live (repeatable)",
-    )
-    parser.add_argument(
-        "--xacro",
-        action="store_true",
-        default=None,
-        help="expand the file with xacro whatever its name (files named *.xacro always are)",
-    )
-    parser.add_argument(
-        "--xacro-env",
-        action="append",
-        default=[],
-        metavar="NAME",
-        help="environment variable that $(env NAME) and $(optenv NAME) may read (repeatable; default none)",
-    )
-    parser.add_argument(
-        "--trust-xacro",
-        action="store_true",
-        help="run xacro with its full behaviour (Python expressions, any file, any environment variable): only for files you trust",
-    )
-
-
-def parse_packages(items: Sequence[str]) -> dict[str, str]:
-    """``["pkg=/path"]`` -> ``{"pkg": "/path"}``."""
-    packages = {}
-    for item in items:
-        name, sep, path = item.partition("=")
-        if not sep or not name or not path:
-            raise UsageError(f"--package {item}: expected NAME=PATH, e.g. --package my_robot=src/my_robot")
-        packages[name] = path
-    return packages
-
-
-def parse_xacro_args(items: Sequence[str]) -> dict[str, str]:
-    """``["prefix:=left_"]`` -> ``{"prefix": "left_"}`` (xacro's own NAME:=VALUE form)."""
-    values = {}
-    for item in items:
-        name, sep, value = item.partition(":=")
-        if not sep or not name:
-            raise UsageError(f"--xacro-arg {item}: expected NAME:=VALUE, e.g. --xacro-arg prefix:=left_")
-        values[name] = value
-    return values
-
-
-def robot_file(file: str) -> str:
-    """``file`` if it exists, else the file of the installed robot description of that name."""
-    if os.path.exists(file):
-        return file
-    from ..urdf.names import find_robot  # only names need the package search
-
-    try:
-        return str(find_robot(file))
-    except UnknownNameError:
-        if file.endswith((".urdf", ".xacro", ".xml")):  # meant as a file, not a name
-            raise InputFileError(file, "no such file (nor an installed robot of that name; see kinfk robots)") from None
-        raise
-
-
-def load_robot(args: argparse.Namespace) -> Robot:
-    """The robot of ``args.file`` (a path or a robot name), xacro expanded with ``--xacro-arg``.
-    Errors that leave the poses defined are said once on stderr, with where to see them."""
-    file = robot_file(args.file)
-    robot = load(
-        file,
-        xacro_args=parse_xacro_args(args.xacro_arg),
-        packages=parse_packages(args.package),
-        xacro=args.xacro,
-        trust_xacro=args.trust_xacro,
-        xacro_env=tuple(args.xacro_env),
-    )
-    errors = sum(f.severity == "error" for f in robot.findings)
-    if errors:
-        flag = (" --xacro" if args.xacro else "") + (" --trust-xacro" if args.trust_xacro else "")
-        note(f"{file} has {plural(errors, 'error')} (none blocks posing); kinfk check{flag} {file} lists them")
-    return robot
+from ..errors import UnknownNameError
+from ..robot import Robot
+from .command import UsageError
 
 
 def add_q_options(parser: argparse.ArgumentParser) -> None:
@@ -122,7 +32,7 @@ def add_q_options(parser: argparse.ArgumentParser) -> None:
 def parse_joint_values(robot: Robot, items: Sequence[str], all_degrees: bool) -> dict[str, float]:
     """``["elbow=30deg", "slide=0.1"]`` -> ``{"elbow": 0.5235..., "slide": 0.1}`` (radians, metres).
     Numbers follow the URDF reader's grammar (plain ASCII decimal), as batch files do."""
-    from .batch import NUMBER  # one number grammar for -q and --configs
+    from .config_source import NUMBER  # one number grammar for -q and --configs
 
     values: dict[str, float] = {}
     independent = frozenset(robot.joint_names)  # a set: many -q items on a big robot stay linear
@@ -215,12 +125,6 @@ def pose_record(T: np.ndarray) -> dict[str, list]:
 def fmt(values: Sequence[float] | np.ndarray, width: int = 0) -> str:
     """Numbers to 6 decimals, -0 shown as 0."""
     return " ".join(f"{round(float(v), 6) + 0.0: {width}.6f}" for v in values)  # + 0.0 turns -0.0 into 0.0
-
-
-def tips(robot: Robot) -> list[str]:
-    """Links without children: the default links to report."""
-    parents = {j.parent for j in robot.joints}
-    return [name for name in robot.link_names if name not in parents]
 
 
 def plural(count: int, noun: str) -> str:

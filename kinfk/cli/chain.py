@@ -10,10 +10,12 @@ import numpy as np
 from .. import transforms
 from ..model import Joint
 from ..robot import Robot
-from .args import add_q_options, add_robot_options, configuration, fmt, load_robot
+from .args import add_q_options, configuration, fmt, plural
+from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, add_command, exit_codes
 from .describe import joint_summary, matrix_lines, motion_term, value_source, write_lines
+from .robot_file import add_robot_arguments, load_robot
 
-EPILOG = """\
+EPILOG = f"""\
 Each joint i is T_parent_child = C_i M_i(φ_i): C_i is the constant offset (the joint's <origin>),
 M_i the motion about or along its axis (R_x, R_y, R_z for principal axes, R_axis otherwise,
 T_x ... T_axis for prismatic joints). With -q, the partial products ^W T_i are printed so a hand
@@ -22,24 +24,23 @@ examples:
   kinfk chain robots/lecture_chain.urdf --to tool
   kinfk chain robots/ur5.urdf --to tool0 -q shoulder_lift_joint=-90deg --matrix
   kinfk chain robots/quadruped.urdf --from fl_foot --to hr_foot
-exit codes: 0 ok, 1 the robot file is bad, 2 bad usage."""
+{exit_codes(EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE)}"""
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    parser = sub.add_parser(
+    parser = add_command(
+        sub,
         "chain",
+        run,
         help="explain one path: constant offsets C_i and motions R(φ_i), multiplied in order",
         description="Explain the path from one link to another the way the lecture writes it.",
         epilog=EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("file", metavar="FILE", help="URDF or xacro file, or an installed robot's name (kinfk robots)")
     parser.add_argument("--to", required=True, metavar="LINK", help="last link of the chain")
     parser.add_argument("--from", dest="start", metavar="LINK", help="first link, the frame W (default: the root)")
     parser.add_argument("--matrix", action="store_true", help="print each C_i as a 4x4 matrix")
     add_q_options(parser)
-    add_robot_options(parser)
-    parser.set_defaults(run=run)
+    add_robot_arguments(parser)
 
 
 def path(robot: Robot, start: str, end: str) -> tuple[list[Joint], list[Joint]]:
@@ -79,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
     }
     q = configuration(robot, args, relevant=on_path) if args.q else None
     write_lines(chain_lines(robot, start, end, climb, descend, q, args.matrix))
-    return 0
+    return EXIT_OK
 
 
 def chain_lines(
@@ -94,7 +95,7 @@ def chain_lines(
     """The explanation of the path ``climb`` then ``descend`` (from :func:`path`), a line at a time;
     with ``q`` (every independent joint's value) the partial products too. Linear in the path's length."""
     steps = [(j, True) for j in climb] + [(j, False) for j in descend]
-    yield f"{robot.name}: chain {start} -> {end}, W = {start}, {len(steps)} joint{'s' if len(steps) != 1 else ''}"
+    yield f"{robot.name}: chain {start} -> {end}, W = {start}, {plural(len(steps), 'joint')}"
     terms = (f"C_{i} {motion_term(joint, i)}".strip() for i, (joint, _) in enumerate(steps, start=1))
     factors = (f"({term})⁻¹" if inverse else term for term, (_, inverse) in zip(terms, steps, strict=True))
     yield f"^W T_{end} = " + (" ".join(factors) if steps else "I")

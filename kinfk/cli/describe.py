@@ -1,5 +1,5 @@
 """Words for joints: how a joint moves, written the way the lecture writes it (R_z(φ_i), T_x(d_i), ...),
-and the writer the describing subcommands (tree, chain) print their lines with."""
+the tips of the tree, and the writer the describing subcommands (tree, chain) print their lines with."""
 
 from __future__ import annotations
 
@@ -70,6 +70,12 @@ def joint_summary(robot: Robot, joint: Joint) -> str:
         if robot.model.mimic_of[joint.name].joint != joint.mimic.joint:
             text += f" = {value_source(robot, joint)}"
     return text
+
+
+def tips(robot: Robot) -> list[str]:
+    """Links without children, in file order: the links ``pose`` reports by default, ``info``'s tips."""
+    parents = {j.parent for j in robot.joints}
+    return [name for name in robot.link_names if name not in parents]
 
 
 def matrix_lines(T: np.ndarray, indent: str = "    ") -> list[str]:

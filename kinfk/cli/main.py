@@ -16,12 +16,8 @@ from typing import Any
 
 from .. import __version__
 from ..errors import InvalidRobotError, KinfkError, OutputError
+from .command import EXIT_BAD_ROBOT, EXIT_CODES, EXIT_OK, EXIT_OUTPUT, EXIT_SIGNAL, EXIT_USAGE
 
-EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT = 0, 1, 2, 3
-EXIT_CODES = (
-    "exit codes: 0 ok, 1 the robot file is bad, 2 bad usage, 3 the output cannot be written (disk full, no permission),"
-    " 128+N stopped by signal N (130 SIGINT, 143 SIGTERM, 129 SIGHUP)"
-)
 STOP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))
 
 
@@ -58,10 +54,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_OK
     except KeyboardInterrupt:
         print("kinfk: interrupted (SIGINT)", file=sys.stderr)
-        return 128 + signal.SIGINT
+        return EXIT_SIGNAL + signal.SIGINT
     except Stopped as stop:
         print(f"kinfk: stopped by {signal.Signals(stop.signum).name}", file=sys.stderr)
-        return 128 + stop.signum
+        return EXIT_SIGNAL + stop.signum
     finally:
         sys.stdout = stdout
 
@@ -78,23 +74,27 @@ class _Stdout:
         self._stream = stream
 
     def write(self, text: str) -> int:
-        try:
+        with _stdout_errors():
             return int(self._stream.write(text))
-        except BrokenPipeError:
-            raise
-        except OSError as err:
-            raise OutputError("stdout", err.strerror or str(err)) from None
 
     def flush(self) -> None:
-        try:
+        with _stdout_errors():
             self._stream.flush()
-        except BrokenPipeError:
-            raise
-        except OSError as err:
-            raise OutputError("stdout", err.strerror or str(err)) from None
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self._stream, name)
+
+
+@contextmanager
+def _stdout_errors() -> Iterator[None]:
+    """A failed write to stdout is an :class:`OutputError` naming it; a closed pipe stays a
+    BrokenPipeError, which :func:`main` ends quietly."""
+    try:
+        yield
+    except BrokenPipeError:
+        raise
+    except OSError as err:
+        raise OutputError("stdout", err.strerror or str(err)) from None
 
 
 def _discard_stdout(stdout: Any) -> None:
@@ -135,7 +135,7 @@ COMMANDS = {
     "check": "kinfk.cli.check",
     "view": "kinfk.cli.view",
     "tree": "kinfk.cli.tree",
-    "info": "kinfk.cli.tree",
+    "info": "kinfk.cli.info",
     "chain": "kinfk.cli.chain",
     "robots": "kinfk.cli.robots",
 }
@@ -145,7 +145,7 @@ def _parser(argv: Sequence[str]) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="kinfk",
         description="Forward kinematics of URDF robots: where is every link at joint values q?",
-        epilog=f"{EXIT_CODES}. Example: kinfk pose robots/ur5.urdf -q elbow_joint=90deg",
+        epilog=f"{EXIT_CODES} Example: kinfk pose robots/ur5.urdf -q elbow_joint=90deg",
     )
     parser.add_argument("--version", action="version", version=f"kinfk {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")

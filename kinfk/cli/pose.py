@@ -11,21 +11,13 @@ from collections.abc import Callable
 import numpy as np
 
 from .. import transforms
-from ..errors import UsageError
 from ..robot import Robot
-from . import batch
-from .args import (
-    LimitCheck,
-    add_q_options,
-    add_robot_options,
-    configuration,
-    fmt,
-    load_robot,
-    note,
-    plural,
-    pose_record,
-    tips,
-)
+from .args import LimitCheck, add_q_options, configuration, fmt, note, plural, pose_record
+from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
+from .config_source import ConfigSource, read_configs
+from .describe import tips
+from .output import csv_text, json_safe, write_poses
+from .robot_file import add_robot_arguments, load_robot
 
 EPILOG = """\
 examples:
@@ -40,21 +32,27 @@ in joint_names order; values are plain ASCII numbers (0.5, -1e-3; not 1_0). Outp
 complete (a killed run's file is removed by the next run writing OUT). CSV is RFC 4180 (a name with
 a comma or quote is quoted; one starting with = + - @ gets a leading ' so spreadsheets keep it text);
 JSON is strict: a pose that overflows to infinity or NaN is written as null.
-exit codes: 0 ok, 1 the robot file is bad, 2 bad usage (unknown joint or link, bad value, missing file),
-3 the output cannot be written (disk full, no permission), 130/143/129 stopped by SIGINT/SIGTERM/SIGHUP."""
+""" + exit_codes(
+    EXIT_OK,
+    EXIT_BAD_ROBOT,
+    EXIT_USAGE,
+    EXIT_OUTPUT,
+    meanings={EXIT_USAGE: "bad usage (unknown joint or link, bad value, missing file)"},
+    stopped=True,
+)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    parser = sub.add_parser(
+    parser = add_command(
+        sub,
         "pose",
+        run,
         help="print link poses at given joint values",
         description="Print the pose T_root_link of links at joint values q (joints not given sit at 0).",
         epilog=EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("file", metavar="FILE", help="URDF or xacro file, or an installed robot's name (kinfk robots)")
     add_q_options(parser)
-    add_robot_options(parser)
+    add_robot_arguments(parser)
     parser.add_argument(
         "--link", action="append", default=[], metavar="LINK", help="link to report (repeatable; default: the tips of the tree)"
     )
@@ -66,7 +64,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--matrix", action="store_true", help="also print the 4x4 matrix (text output)")
     parser.add_argument("--configs", metavar="FILE", help="batch: configurations from a .csv or .npy file")
     parser.add_argument("-o", "--output", metavar="OUT", help="batch: write to OUT.csv, OUT.npy or OUT.jsonl")
-    parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -82,12 +79,12 @@ def run(args: argparse.Namespace) -> int:
     records = {link: pose_record(T[0]) for link, T in zip(links, poses, strict=True)}
     if args.json:
         document = {"robot": robot.name, "root": robot.root, "frame": frame, "joints": q, "poses": records}
-        print(json.dumps(batch.json_safe(document), indent=2, allow_nan=False))
+        print(json.dumps(json_safe(document), indent=2, allow_nan=False))
     elif args.csv:
         rows = csv.writer(sys.stdout, lineterminator="\n")
         rows.writerow(["link", "x", "y", "z", "qw", "qx", "qy", "qz", "roll", "pitch", "yaw"])
         for link, rec in records.items():
-            rows.writerow([batch.csv_text(link), *(repr(v) for v in rec["xyz"] + rec["quat_wxyz"] + rec["rpy"])])
+            rows.writerow([csv_text(link), *(repr(v) for v in rec["xyz"] + rec["quat_wxyz"] + rec["rpy"])])
     else:
         for i, (link, rec) in enumerate(records.items()):
             print(f"{'' if i == 0 else chr(10)}{link}  (in {frame})")
@@ -97,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
             if args.matrix:
                 for row in rec["matrix"]:
                     print(f"  | {fmt(row)} |")
-    return 0
+    return EXIT_OK
 
 
 def _solver(robot: Robot, links: list[str], frame: str) -> Callable[[np.ndarray], list[np.ndarray]]:
@@ -120,9 +117,7 @@ def _batch(robot: Robot, args: argparse.Namespace, links: list[str], frame: str)
         raise UsageError("--matrix applies to one configuration; with --configs use -o OUT.npy for the matrices")
     if args.output and (args.json or args.csv):
         raise UsageError("with -o the output format follows its extension (.csv, .npy, .jsonl); drop --json/--csv")
-    source = batch.ConfigSource(args.configs, robot.joint_names, robot.name)
-    if source.missing:
-        note(f"joints not in {args.configs} sit at 0: {', '.join(source.missing)}")
+    source = read_configs(args.configs, robot)
     if args.deg:
         raise UsageError("--deg applies to -q values; batch files hold radians and metres")
     if robot.floating_joints or robot.planar_joints:
@@ -136,16 +131,16 @@ def _batch(robot: Robot, args: argparse.Namespace, links: list[str], frame: str)
 
     progress, close = _progress(source)
     try:
-        rows = batch.write_poses(source, links, solve_checked, args.output, progress, ".jsonl" if args.json else ".csv")
+        rows = write_poses(source, links, solve_checked, args.output, progress, ".jsonl" if args.json else ".csv")
     finally:
         close()
     limits.report()
     if args.output:
         note(f"wrote {plural(rows, 'configuration')} x {plural(len(links), 'link')} to {args.output}")
-    return 0
+    return EXIT_OK
 
 
-def _progress(source: batch.ConfigSource) -> tuple[Callable[[int], None], Callable[[], None]]:
+def _progress(source: ConfigSource) -> tuple[Callable[[int], None], Callable[[], None]]:
     """A tqdm bar on stderr when it is a terminal (quiet otherwise, and tqdm is not even imported)."""
     if not sys.stderr.isatty():
         return (lambda n: None), (lambda: None)

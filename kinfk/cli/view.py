@@ -14,10 +14,12 @@ from types import FrameType
 
 import numpy as np
 
-from ..errors import UsageError
 from ..robot import Robot
-from . import batch
-from .args import add_q_options, add_robot_options, configuration, load_robot, note, parse_packages
+from .args import add_q_options, configuration, note
+from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
+from .config_source import read_configs
+from .output import atomic_output
+from .robot_file import add_robot_arguments, load_robot, parse_packages
 
 EPILOG = """\
 examples:
@@ -26,18 +28,18 @@ examples:
   kinfk view robots/ur5.urdf --trajectory robots/ur5_configs.csv --fps 2
   kinfk view robots/ur5.urdf --html ur5.html                          # a page to mail or attach
 The server listens on 127.0.0.1 only unless --host says otherwise; Ctrl-C stops it.
-exit codes: 0 ok, 1 the robot file is bad, 2 bad usage (unknown joint, bad value, missing file)."""
+""" + exit_codes(EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, meanings={EXIT_USAGE: "bad usage (unknown joint, bad value, missing file)"})
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    parser = sub.add_parser(
+    parser = add_command(
+        sub,
         "view",
+        run,
         help="show the posed robot in the browser (meshcat)",
         description="Show the robot at q in the browser, served by meshcat on loopback.",
         epilog=EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("file", metavar="FILE", help="URDF or xacro file, or an installed robot's name (kinfk robots)")
     add_q_options(parser)
     parser.add_argument("--collision", action="store_true", help="draw collision geometry instead of visuals")
     parser.add_argument("--frames", action="store_true", help="draw every link frame (axis triads) and joint axes")
@@ -50,8 +52,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--fps", type=float, default=30.0, help="frames per second of the animation (default 30)")
     parser.add_argument("--html", metavar="OUT", help="write a self-contained page to OUT.html instead of serving")
-    add_robot_options(parser)
-    parser.set_defaults(run=run)
+    add_robot_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -80,10 +81,10 @@ def run(args: argparse.Namespace) -> int:
         for warning in viewer.warnings:
             note(f"warning: {warning}")
         if args.html:
-            with batch.atomic_output(args.html, binary=False) as handle:
+            with atomic_output(args.html, binary=False) as handle:
                 handle.write(viewer.static_html())
             note(f"wrote {args.html} ({Path(args.html).stat().st_size / 1e6:.1f} MB): open it in a browser, no server needed")
-            return 0
+            return EXIT_OK
         if args.host not in ("127.0.0.1", "localhost", "::1"):
             note(f"warning: serving on {args.host}: anyone who can reach this address can see the robot")
         with _interrupts() as stop:  # handlers first, so a signal right after the URL line ends cleanly
@@ -91,16 +92,13 @@ def run(args: argparse.Namespace) -> int:
             print(f"{robot.name}: open {viewer.url}  (scene sent in {sent:.2f} s; Ctrl-C to stop)", flush=True)
             while not stop.wait(0.5):
                 pass
-        return 0
+        return EXIT_OK
     finally:
         viewer.close()
 
 
 def _trajectory(robot: Robot, path: str) -> np.ndarray:
-    source = batch.ConfigSource(path, robot.joint_names, robot.name)
-    if source.missing:
-        note(f"joints not in {path} sit at 0: {', '.join(source.missing)}")
-    rows = [chunk for chunk in source]
+    rows = list(read_configs(path, robot))
     if not rows:
         raise UsageError(f"{path}: no configurations in it")
     return np.vstack(rows)

@@ -1,0 +1,62 @@
+"""What every subcommand is made of: its parser, the exit codes it ends with (and the sentence of its
+epilog that lists them), and :class:`UsageError`, the command line's own error."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable, Mapping
+
+from ..errors import KinfkError
+
+EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT = 0, 1, 2, 3
+EXIT_SIGNAL = 128  # stopped by a signal: 128 + its number, as shells report it
+MEANINGS = {
+    EXIT_OK: "ok",
+    EXIT_BAD_ROBOT: "the robot file is bad",
+    EXIT_USAGE: "bad usage",
+    EXIT_OUTPUT: "the output cannot be written (disk full, no permission)",
+}
+STOPPED = "128+N stopped by signal N (130 SIGINT, 143 SIGTERM, 129 SIGHUP)"
+EPILOG_WIDTH = 104  # the epilogs' widest line; RawDescriptionHelpFormatter prints them as written
+
+
+class UsageError(KinfkError, ValueError):
+    """A command-line value that cannot be used (exit code 2), e.g. ``-q elbow=abc``."""
+
+
+def exit_codes(*codes: int, meanings: Mapping[int, str] | None = None, stopped: bool = False) -> str:
+    """The epilog's sentence ``exit codes: 0 ok, 1 the robot file is bad, 2 bad usage.`` for a command
+    that ends with ``codes``; ``meanings`` words a code the command's own way, ``stopped`` adds the
+    signals. Broken between codes, never inside one, so each line stays within :data:`EPILOG_WIDTH`."""
+    said = {**MEANINGS, **(meanings or {})}
+    items = [f"{code} {said[code]}" for code in codes] + ([STOPPED] if stopped else [])
+    lines = ["exit codes:"]
+    for k, item in enumerate(items):
+        item += "." if k == len(items) - 1 else ","
+        if len(lines[-1]) + 1 + len(item) > EPILOG_WIDTH:
+            lines.append(item)
+        else:
+            lines[-1] += " " + item
+    return "\n".join(lines)
+
+
+# The top-level --help's: every code main can return.
+EXIT_CODES = exit_codes(EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT, stopped=True)
+
+
+def add_command(
+    sub: argparse._SubParsersAction,
+    name: str,
+    run: Callable[[argparse.Namespace], int],
+    *,
+    help: str,
+    description: str,
+    epilog: str,
+) -> argparse.ArgumentParser:
+    """The parser of subcommand ``name``, whose ``run(args)`` returns the exit code; the epilog is
+    printed as written (its examples and exit codes keep their lines)."""
+    parser = sub.add_parser(
+        name, help=help, description=description, epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.set_defaults(run=run)
+    return parser

@@ -1,0 +1,196 @@
+"""Outputs written out: a file that appears only when complete, CSV cells and JSON values that stay
+safe, and the poses of a batch (CSV, .npy or JSON Lines), appended chunk by chunk.
+
+An output file is written as ``OUT.kinfk-partial-PID`` next to it and renamed only when complete,
+so a failure leaves nothing half-written (see :func:`atomic_output`). Memory stays that of one
+chunk whatever the number of rows (an .npy header is written first, for which a CSV input is
+counted once). CSV output is RFC 4180 (csv module) and JSON output is strict JSON (non-finite
+numbers are ``null``).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import sys
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager, suppress
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+
+from .. import transforms
+from ..errors import InputFileError, OutputError
+from .command import UsageError
+from .config_source import ConfigSource
+
+OUTPUT_FORMATS = (".csv", ".npy", ".jsonl")
+PARTIAL = ".kinfk-partial-"  # OUT + PARTIAL + PID: an output being written
+_FORMULA_START = ("=", "+", "-", "@", "\t", "\r")  # what spreadsheets read as the start of a formula
+
+
+class _Sink:
+    """A file handle whose write failures are :class:`OutputError` naming ``name``."""
+
+    def __init__(self, handle: IO, name: str) -> None:
+        self._handle, self.name = handle, name
+
+    def write(self, data: Any) -> int:
+        try:
+            return self._handle.write(data)
+        except OSError as err:
+            raise OutputError(self.name, err.strerror or str(err)) from None
+
+    def flush(self) -> None:
+        try:
+            self._handle.flush()
+        except OSError as err:
+            raise OutputError(self.name, err.strerror or str(err)) from None
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # e.g. another user's process: alive
+        return True
+    return True
+
+
+def _remove_stale_partials(target: Path) -> None:
+    """Remove ``TARGET.kinfk-partial-PID`` files left by runs that were killed (their PID is gone)."""
+    prefix = target.name + PARTIAL
+    try:
+        entries = [e.name for e in os.scandir(target.parent) if e.name.startswith(prefix)]
+    except OSError:
+        return  # an unreadable folder: creating the temporary file will say what is wrong
+    for name in entries:
+        pid = name[len(prefix) :]
+        if pid.isascii() and pid.isdigit() and int(pid) > 0 and (int(pid) == os.getpid() or not _alive(int(pid))):
+            try:
+                os.unlink(target.parent / name)
+            except OSError:
+                pass  # another run removed it first, or it is not ours to remove: leave it visible
+
+
+@contextmanager
+def atomic_output(path: str | None, binary: bool) -> Iterator[Any]:
+    """A handle for ``path`` (stdout when None) that appears under its name only on success.
+
+    The data goes to ``PATH.kinfk-partial-PID`` in the output's folder (the rename needs the same
+    file system), removed on any error and on SIGINT, SIGTERM and SIGHUP (the CLI turns these into
+    exceptions). kill -9 cannot be caught, so the name is visible (no leading dot), says what it is,
+    and holds the PID: the next run writing the same output removes it once that PID is gone. (An
+    O_TMPFILE file, which the kernel reclaims, is Linux-only and unsupported on some file systems.
+    The PID is this machine's: a live run on another machine sharing the folder could look dead,
+    and then fails at its rename with exit code 3 rather than leaving a wrong file.)
+    Created with mode 0666 & ~umask, like any new file. An existing device or FIFO (say a link to
+    /dev/null) is written in place: renaming over it would replace it with a plain file.
+    """
+    if path is None:
+        yield sys.stdout.buffer if binary else sys.stdout
+        return
+    target = Path(path)
+    if target.is_dir():
+        raise UsageError(f"{path}: is a folder; expected an output file name")
+    if not target.parent.is_dir():
+        raise InputFileError(str(target.parent), "no such folder for the output")
+    options: dict[str, Any] = {"mode": "wb"} if binary else {"mode": "w", "newline": "", "encoding": "utf-8"}
+    tmp = None
+    if not target.exists() or target.is_file():
+        _remove_stale_partials(target)
+        tmp = target.with_name(f"{target.name}{PARTIAL}{os.getpid()}")
+    try:
+        try:
+            if tmp is None:
+                handle = open(target, **options)
+            else:
+                handle = os.fdopen(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666), **options)
+        except OSError as err:
+            raise OutputError(path, err.strerror or str(err)) from None
+        try:
+            sink = _Sink(handle, path)
+            yield sink
+            sink.flush()
+            try:
+                handle.close()
+                if tmp is not None:
+                    os.replace(tmp, target)
+            except OSError as err:
+                raise OutputError(path, err.strerror or str(err)) from None
+        finally:
+            with suppress(OSError):
+                handle.close()  # after an error: the buffered data goes nowhere, the descriptor is freed
+    except BaseException:
+        if tmp is not None:
+            with suppress(FileNotFoundError):
+                os.unlink(tmp)
+        raise
+
+
+def json_safe(value: Any) -> Any:
+    """``value`` with every non-finite float replaced by None, so ``json.dumps`` writes valid JSON
+    (``null``, as JavaScript's JSON.stringify and pandas do) instead of ``Infinity`` or ``NaN``."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_safe(v) for v in value]
+    return value
+
+
+def csv_text(name: str) -> str:
+    """A name for a CSV cell: one starting like a formula (= + - @) gets a leading ' so spreadsheets
+    show it as text (quotes alone do not stop Excel evaluating it; OWASP's CSV injection advice)."""
+    return "'" + name if name.startswith(_FORMULA_START) else name
+
+
+def write_poses(
+    source: ConfigSource,
+    links: Sequence[str],
+    solve: Callable[[np.ndarray], list[np.ndarray]],
+    out: str | None,
+    progress: Callable[[int], None] = lambda n: None,
+    stdout_format: str = ".csv",
+) -> int:
+    """Solve every chunk of ``source`` and write each configuration's link poses; returns rows written.
+
+    ``solve(q)`` returns one (n, 4, 4) array per link. CSV and JSON Lines hold per link
+    ``x, y, z, qw, qx, qy, qz``; .npy holds the (N, len(links), 4, 4) matrices. The format is
+    ``out``'s extension, or ``stdout_format`` (.csv or .jsonl) when ``out`` is None.
+    """
+    suffix = Path(out).suffix.lower() if out else stdout_format
+    if suffix not in OUTPUT_FORMATS:
+        raise UsageError(f"-o {out}: output must be .csv, .npy or .jsonl")
+    rows = 0
+    with atomic_output(out, binary=suffix == ".npy") as handle:
+        if suffix == ".npy":
+            expected = source.count()
+            header = {"descr": "<f8", "fortran_order": False, "shape": (expected, len(links), 4, 4)}
+            np.lib.format.write_array_header_2_0(handle, header)
+        elif suffix == ".csv":
+            fields = ("x", "y", "z", "qw", "qx", "qy", "qz")
+            csv.writer(handle, lineterminator="\n").writerow([csv_text(f"{link}.{c}") for link in links for c in fields])
+        for q in source:
+            Ts = np.stack(solve(q), axis=1)  # (n, L, 4, 4)
+            if suffix == ".npy":
+                handle.write(np.ascontiguousarray(Ts, dtype="<f8").tobytes())
+            else:
+                flat = np.concatenate([Ts[..., :3, 3], transforms.as_quaternion_wxyz(Ts[..., :3, :3])], axis=-1)  # (n, L, 7)
+                if suffix == ".csv":
+                    np.savetxt(handle, flat.reshape(len(q), -1), delimiter=",", fmt="%.17g")  # numbers need no quotes
+                else:
+                    finite = np.isfinite(flat).all(axis=(1, 2))
+                    for row, ok in zip(flat.tolist(), finite, strict=True):
+                        record = {link: {"xyz": r[:3], "quat_wxyz": r[3:]} for link, r in zip(links, row, strict=True)}
+                        handle.write(json.dumps({"poses": record if ok else json_safe(record)}, allow_nan=False) + "\n")
+            rows += len(q)
+            progress(len(q))
+        if suffix == ".npy" and rows != expected:  # the header's shape must be what was written
+            raise UsageError(f"{source.path}: changed while being read ({rows} configurations, {expected} counted before)")
+    return rows

@@ -1,0 +1,127 @@
+"""The robot FILE argument of the subcommands, the options that say how to read it (--xacro-arg,
+--package, --xacro, --xacro-env, --trust-xacro), and the robot they load."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from collections.abc import Sequence
+from typing import TypedDict
+
+from ..errors import InputFileError, UnknownNameError
+from ..robot import Robot, load
+from .args import note, plural
+from .command import UsageError
+
+
+class ReadOptions(TypedDict):
+    """The keyword arguments of :func:`kinfk.load` and :func:`kinfk.check.check_file` that the options give."""
+
+    xacro_args: dict[str, str]
+    packages: dict[str, str]
+    xacro: bool | None
+    trust_xacro: bool
+    xacro_env: tuple[str, ...]
+
+
+def add_robot_arguments(parser: argparse.ArgumentParser, several: bool = False) -> None:
+    """FILE (one, or with ``several`` any number: ``args.files``) and how to read it, for every
+    subcommand that reads a robot file (or name). Positionals are listed apart from options, so
+    calling this after some options leaves FILE where it was in the help."""
+    if several:
+        parser.add_argument(
+            "files", nargs="*", metavar="FILE", help="URDF or xacro files, or installed robots' names (kinfk robots)"
+        )
+    else:
+        parser.add_argument("file", metavar="FILE", help="URDF or xacro file, or an installed robot's name (kinfk robots)")
+    parser.add_argument(
+        "--xacro-arg",
+        action="append",
+        default=[],
+        metavar="NAME:=VALUE",
+        help="value of a <xacro:arg> of a .xacro file (repeatable)",
+    )
+    parser.add_argument(
+        "--package",
+        action="append",
+        default=[],
+        metavar="NAME=PATH",
+        help="where package://NAME/ and $(find NAME) live (repeatable)",
+    )
+    parser.add_argument(
+        "--xacro",
+        action="store_true",
+        default=None,
+        help="expand the file with xacro whatever its name (files named *.xacro always are)",
+    )
+    parser.add_argument(
+        "--xacro-env",
+        action="append",
+        default=[],
+        metavar="NAME",
+        help="environment variable that $(env NAME) and $(optenv NAME) may read (repeatable; default none)",
+    )
+    parser.add_argument(
+        "--trust-xacro",
+        action="store_true",
+        help="run xacro with its full behaviour (Python expressions, any file, any environment variable): only for files you trust",
+    )
+
+
+def read_options(args: argparse.Namespace) -> ReadOptions:
+    """The options of :func:`add_robot_arguments` as keyword arguments of ``load`` and ``check_file``."""
+    return {
+        "xacro_args": parse_xacro_args(args.xacro_arg),
+        "packages": parse_packages(args.package),
+        "xacro": args.xacro,
+        "trust_xacro": args.trust_xacro,
+        "xacro_env": tuple(args.xacro_env),
+    }
+
+
+def parse_packages(items: Sequence[str]) -> dict[str, str]:
+    """``["pkg=/path"]`` -> ``{"pkg": "/path"}``."""
+    packages = {}
+    for item in items:
+        name, sep, path = item.partition("=")
+        if not sep or not name or not path:
+            raise UsageError(f"--package {item}: expected NAME=PATH, e.g. --package my_robot=src/my_robot")
+        packages[name] = path
+    return packages
+
+
+def parse_xacro_args(items: Sequence[str]) -> dict[str, str]:
+    """``["prefix:=left_"]`` -> ``{"prefix": "left_"}`` (xacro's own NAME:=VALUE form)."""
+    values = {}
+    for item in items:
+        name, sep, value = item.partition(":=")
+        if not sep or not name:
+            raise UsageError(f"--xacro-arg {item}: expected NAME:=VALUE, e.g. --xacro-arg prefix:=left_")
+        values[name] = value
+    return values
+
+
+def robot_file(file: str) -> str:
+    """``file`` if it exists, else the file of the installed robot description of that name."""
+    if os.path.exists(file):
+        return file
+    from ..urdf.names import find_robot  # only names need the package search
+
+    try:
+        return str(find_robot(file))
+    except UnknownNameError:
+        if file.endswith((".urdf", ".xacro", ".xml")):  # meant as a file, not a name
+            raise InputFileError(file, "no such file (nor an installed robot of that name; see kinfk robots)") from None
+        raise
+
+
+def load_robot(args: argparse.Namespace) -> Robot:
+    """The robot of ``args.file`` (a path or a robot name), xacro expanded with ``--xacro-arg``.
+    Errors that leave the poses defined are said once on stderr, with where to see them."""
+    file = robot_file(args.file)
+    robot = load(file, **read_options(args))
+    errors = sum(f.severity == "error" for f in robot.findings)
+    if errors:
+        flag = (" --xacro" if args.xacro else "") + (" --trust-xacro" if args.trust_xacro else "")
+        note(f"{file} has {plural(errors, 'error')} (none blocks posing); kinfk check{flag} {file} lists them")
+    return robot
