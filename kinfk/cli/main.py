@@ -73,28 +73,26 @@ class _Stdout:
     def __init__(self, stream: Any) -> None:
         self._stream = stream
 
+    # try/except written out in both: a context manager would cost each write 2 µs (pose --all
+    # prints a line at a time)
     def write(self, text: str) -> int:
-        with _stdout_errors():
+        try:
             return int(self._stream.write(text))
+        except BrokenPipeError:
+            raise
+        except OSError as err:
+            raise OutputError("stdout", err.strerror or str(err)) from None
 
     def flush(self) -> None:
-        with _stdout_errors():
+        try:
             self._stream.flush()
+        except BrokenPipeError:
+            raise
+        except OSError as err:
+            raise OutputError("stdout", err.strerror or str(err)) from None
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self._stream, name)
-
-
-@contextmanager
-def _stdout_errors() -> Iterator[None]:
-    """A failed write to stdout is an :class:`OutputError` naming it; a closed pipe stays a
-    BrokenPipeError, which :func:`main` ends quietly."""
-    try:
-        yield
-    except BrokenPipeError:
-        raise
-    except OSError as err:
-        raise OutputError("stdout", err.strerror or str(err)) from None
 
 
 def _discard_stdout(stdout: Any) -> None:
