@@ -1,5 +1,6 @@
 """``kinfk check``: every finding for a robot file (:mod:`.engine`) and the report formats
-(:mod:`.report`: text, JSON, GitHub annotations, SARIF)."""
+(:mod:`.report`: text, JSON, GitHub annotations, SARIF). :func:`check_file` is also
+``kinfk.check_file``, imported on first use (a plain ``load`` needs none of this)."""
 
 from .engine import check_file as check_file
 from .engine import mesh_findings as mesh_findings
