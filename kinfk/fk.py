@@ -36,6 +36,7 @@ KIND: dict[Motion, Kind] = {
     Motion.T_X: Kind.TRANSLATE, Motion.T_Y: Kind.TRANSLATE, Motion.T_Z: Kind.TRANSLATE, Motion.T_AXIS: Kind.TRANSLATE,
     Motion.PLANAR: Kind.FREE, Motion.FLOATING: Kind.FREE,
 }  # fmt: skip
+assert KIND.keys() == set(Motion), "every Motion needs a kernel kind"
 _PRINCIPAL_ROTATIONS = (Kind.R_X, Kind.R_Y, Kind.R_Z)  # a negative principal axis flips the sign of phi
 THREADED_FROM = 4096  # configurations; below this one thread is faster than starting more
 THREADS = min(os.cpu_count() or 1, 8)
