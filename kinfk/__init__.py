@@ -4,7 +4,7 @@
 
 The public API is exactly what this module re-exports (``__all__``): :func:`load`,
 :func:`load_string` and :func:`find_robot` to get a :class:`Robot`, its :class:`Poses`, the
-frozen model values it is made of, :func:`check_file` and the errors. The browser view is the
+frozen model values it is made of (and the ``Literal`` types of their fields), :func:`check_file` and the errors. The browser view is the
 subpackage :mod:`kinfk.view` (``kinfk.view.Viewer``), imported on first access, so ``import
 kinfk`` never loads meshcat or trimesh; :func:`check_file` is imported on first use as well (the
 report formats stay out of a plain ``load``).
@@ -21,12 +21,15 @@ from .errors import InvalidRobotError as InvalidRobotError
 from .errors import KinfkError as KinfkError
 from .errors import Location as Location
 from .errors import OutputError as OutputError
+from .errors import Severity as Severity
 from .errors import UnknownNameError as UnknownNameError
 from .errors import URDFSyntaxError as URDFSyntaxError
 from .model import Collision as Collision
 from .model import Geometry as Geometry
+from .model import GeometryKind as GeometryKind
 from .model import Inertial as Inertial
 from .model import Joint as Joint
+from .model import JointType as JointType
 from .model import Limit as Limit
 from .model import Link as Link
 from .model import Material as Material
@@ -53,10 +56,12 @@ __all__ = [
     "ConfigurationError",
     "Finding",
     "Geometry",
+    "GeometryKind",
     "Inertial",
     "InputFileError",
     "InvalidRobotError",
     "Joint",
+    "JointType",
     "KinfkError",
     "Limit",
     "Link",
@@ -68,6 +73,7 @@ __all__ = [
     "Poses",
     "Robot",
     "RobotModel",
+    "Severity",
     "URDFSyntaxError",
     "UnknownNameError",
     "Visual",

@@ -142,7 +142,3 @@ class ConfigurationError(KinfkError, ValueError):
 class ArgumentError(KinfkError, ValueError):
     """A value handed to kinfk that it cannot use: a xacro argument the file does not declare, a
     robot name that several installed descriptions share, a viewer port out of range or taken."""
-
-
-class UsageError(KinfkError, ValueError):
-    """A command-line value that cannot be used (exit code 2), e.g. ``-q elbow=abc``."""

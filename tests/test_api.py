@@ -156,3 +156,17 @@ def test_the_built_package_holds_every_module_py_typed_and_the_stub(tmp_path: Pa
     assert modules - built == set()
     assert {f"kinfk/{sub}/__init__.py" for sub in ("urdf", "check", "view", "cli")} <= built
     assert {"kinfk/py.typed", "kinfk/_kernel.pyi", "kinfk/_kernel.pyx"} <= built
+
+
+def test_the_kernel_stub_names_the_compiled_kinds() -> None:
+    """_kernel.pyi types the compiled module for mypy: its Kind must be the .so's, name for value."""
+    from kinfk import _kernel
+
+    stub = ast.parse((REPO / "kinfk" / "_kernel.pyi").read_text())
+    kind = next(node for node in stub.body if isinstance(node, ast.ClassDef) and node.name == "Kind")
+    written = {
+        node.targets[0].id: ast.literal_eval(node.value)
+        for node in kind.body
+        if isinstance(node, ast.Assign) and isinstance(node.targets[0], ast.Name)
+    }
+    assert written == {name: int(member) for name, member in _kernel.Kind.__members__.items()}

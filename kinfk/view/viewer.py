@@ -4,8 +4,8 @@ meshcat's own server binds every interface and is started as a subprocess that o
 parent when killed. Here its bridge runs in-process (:mod:`kinfk.view.server`): it starts in
 milliseconds, answers only to the address it printed, and dies with the process.
 
->>> viewer = kinfk.Viewer(robot)     # prints nothing; viewer.url is the page to open
->>> viewer.update(q)                 # first call sends geometry, later calls only transforms
+>>> viewer = kinfk.view.Viewer(robot)  # prints nothing; viewer.url is the page to open
+>>> viewer.update(q)                    # first call sends geometry, later calls only transforms
 """
 
 from __future__ import annotations
