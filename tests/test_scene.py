@@ -174,3 +174,49 @@ def test_a_mesh_that_is_no_regular_file_is_not_opened(tmp_path: Path) -> None:
     fifo = tmp_path / "part.stl"
     os.mkfifo(fifo)  # trimesh would wait for a writer for ever
     assert scene.load_mesh(fifo, (1.0, 1.0, 1.0)) == "not a regular file"
+
+
+def _corner_set(corners: np.ndarray) -> set[tuple[float, ...]]:
+    return {tuple(c) for c in np.round(corners, 12) + 0.0}
+
+
+def test_corners_of_shapes_in_the_link_frame(tmp_path: Path) -> None:
+    # a 0.2 x 0.4 x 0.6 box turned 90 degrees about z at (1, 0, 0): x and y swap, so its corners
+    # span x in 1 +- 0.2, y in +-0.1, z in +-0.3; a cylinder (r 0.1, length 1) along the link's z;
+    # a sphere of radius 0.25 at (0, 0, 2)
+    urdf = """<robot name="r"><link name="a">
+  <visual><origin xyz="1 0 0" rpy="0 0 1.5707963267948966"/><geometry><box size="0.2 0.4 0.6"/></geometry></visual>
+  <visual><geometry><cylinder radius="0.1" length="1"/></geometry></visual>
+  <visual><origin xyz="0 0 2"/><geometry><sphere radius="0.25"/></geometry></visual>
+  <visual><geometry><capsule radius="0.1" length="1"/></geometry></visual>
+</link></robot>
+"""
+    (tmp_path / "r.urdf").write_text(urdf)
+    robot = kinfk.load(tmp_path / "r.urdf")
+    box, cylinder, sphere, capsule = _parts(robot, [])["a"]
+    expected = {
+        "box": {(x, y, z) for x in (0.8, 1.2) for y in (-0.1, 0.1) for z in (-0.3, 0.3)},
+        "cylinder": {(x, y, z) for x in (-0.1, 0.1) for y in (-0.1, 0.1) for z in (-0.5, 0.5)},
+        "sphere": {(x, y, z) for x in (-0.25, 0.25) for y in (-0.25, 0.25) for z in (1.75, 2.25)},
+        "capsule": {(x, y, z) for x in (-0.1, 0.1) for y in (-0.1, 0.1) for z in (-0.6, 0.6)},  # the caps add r
+    }
+    for name, part in zip(expected, (box, cylinder, sphere, capsule), strict=True):
+        assert part.corners_link.shape == (8, 3) and not part.corners_link.flags.writeable
+        got = _corner_set(part.corners_link)
+        want = {tuple(round(c, 12) + 0.0 for c in corner) for corner in expected[name]}
+        assert got == want, name
+
+
+def test_corners_of_a_scaled_mesh(tmp_path: Path) -> None:
+    (tmp_path / "meshes").mkdir()
+    _cube(tmp_path / "meshes", f"newmtl paint\nKd {KD[0]} {KD[1]} {KD[2]}\n")
+    (mesh,) = _parts(_robot(tmp_path, "cube.obj"), [])["arm"]  # the unit cube at scale 0.5
+    assert _corner_set(mesh.corners_link) == {(x, y, z) for x in (0.0, 0.5) for y in (0.0, 0.5) for z in (0.0, 0.5)}
+
+
+def test_corners_can_be_given_and_must_be_eight() -> None:
+    given = np.arange(24.0).reshape(8, 3)
+    part = scene.Part("p", mg.Box([1, 1, 1]), scene.lambert((1, 1, 1, 1)), np.eye(4), given)
+    np.testing.assert_array_equal(part.corners_link, given)
+    with pytest.raises(AssertionError):
+        scene.Part("p", mg.Box([1, 1, 1]), scene.lambert((1, 1, 1, 1)), np.eye(4), np.zeros((4, 3)))

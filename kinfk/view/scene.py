@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -28,12 +28,57 @@ _Y_TO_Z = np.block([[transforms.rot_x(np.pi / 2), np.zeros((3, 1))], [np.zeros((
 
 @dataclass(frozen=True)
 class Part:
-    """One drawable: meshcat geometry and material, placed at ``T_link_part`` (4, 4)."""
+    """One drawable: meshcat geometry and material, placed at ``T_link_part`` (4, 4).
+
+    ``corners_link`` (8, 3), read-only: the corners of the part's axis-aligned bounding box in its
+    own frame, mapped into the link frame by ``T_link_part`` (metres). Left out, it is worked out
+    from ``geometry`` (a box, sphere, cylinder or triangle mesh); other geometries must pass it.
+    """
 
     name: str
     geometry: mg.Geometry
     material: mg.Material
     T_link_part: np.ndarray
+    corners_link: np.ndarray = field(default_factory=lambda: np.empty((0, 3)))
+
+    def __post_init__(self) -> None:
+        corners = self.corners_link
+        if corners.shape == (0, 3):
+            low, high = _extent(self.geometry, None)
+            corners = box_corners(low, high, self.T_link_part)
+        corners = np.array(corners, dtype=float)
+        assert corners.shape == (8, 3), corners.shape
+        corners.flags.writeable = False
+        object.__setattr__(self, "corners_link", corners)
+
+
+def box_corners(low: np.ndarray, high: np.ndarray, T_a_b: np.ndarray) -> np.ndarray:
+    """The 8 corners (8, 3) of the box ``low``..``high`` (3,) given in frame b, in frame a."""
+    picks = np.array([[i & 1, (i >> 1) & 1, (i >> 2) & 1] for i in range(8)], dtype=bool)
+    corners_b = np.where(picks, np.asarray(high, dtype=float), np.asarray(low, dtype=float))
+    return np.asarray(corners_b @ T_a_b[:3, :3].T + T_a_b[:3, 3])
+
+
+def _extent(geometry: mg.Geometry, urdf: Geometry | None) -> tuple[np.ndarray, np.ndarray]:
+    """Lowest and highest corner (3,) of ``geometry`` in its own frame (three.js cylinders along y);
+    a capsule's from its URDF sizes, exact where its float32 vertices are not."""
+    if urdf is not None and urdf.kind == "capsule":
+        radius, length = urdf.size
+        half = np.array([radius, radius, length / 2 + radius])
+        return -half, half
+    if isinstance(geometry, mg.Box):
+        half = np.abs(np.asarray(geometry.lengths, dtype=float)) / 2
+        return -half, half
+    if isinstance(geometry, mg.Sphere):
+        r = abs(float(geometry.radius))
+        return np.full(3, -r), np.full(3, r)
+    if isinstance(geometry, mg.Cylinder):
+        r, h = max(abs(geometry.radiusTop), abs(geometry.radiusBottom)), abs(geometry.height) / 2
+        return np.array([-r, -h, -r]), np.array([r, h, r])
+    if isinstance(geometry, mg.TriangularMeshGeometry):
+        vertices = np.asarray(geometry.vertices, dtype=float)
+        return vertices.min(axis=0), vertices.max(axis=0)
+    raise TypeError(f"no extent known for {type(geometry).__name__}; pass corners_link")
 
 
 def link_parts(model: RobotModel, link: Link, collision: bool, packages: Mapping[str, str], warn: list[str]) -> list[Part]:
@@ -45,7 +90,10 @@ def link_parts(model: RobotModel, link: Link, collision: bool, packages: Mapping
         made = _geometry(model.file, link.name, item.geometry, rgba, packages, warn)
         if made is not None:
             geometry, material, T_offset = made
-            parts.append(Part(f"{'collision' if collision else 'visual'}_{i}", geometry, material, item.origin @ T_offset))
+            T_link_part = item.origin @ T_offset
+            low, high = _extent(geometry, item.geometry)
+            name = f"{'collision' if collision else 'visual'}_{i}"
+            parts.append(Part(name, geometry, material, T_link_part, box_corners(low, high, T_link_part)))
     return parts
 
 
