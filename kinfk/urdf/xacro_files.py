@@ -30,6 +30,7 @@ from .packages import package_roots
 from .safexml import MAX_FILE_BYTES
 from .xacro_calls import REFUSED_PYTHON, bounded, math_functions, python_functions
 from .xacro_eval import Budget, Evaluator, Namespace, Refused
+from .xacro_reads import noting
 
 _TURNS = threading.Lock()
 _PACKAGE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
@@ -56,7 +57,7 @@ def expand(
     with _TURNS, _find_through(Path(name), packages or {}) as found, contextlib.redirect_stderr(_Tail()) as noise:
         sandbox = contextlib.nullcontext() if trust else _sandbox(xacro, budget, _Confinement(home, packages or {}, found), env)
         try:
-            with sandbox:
+            with sandbox, _patched(xacro, **noting(xacro)):  # noting: the files read, for view --watch
                 doc = xacro.process_file(name, mappings=given)
                 text = _serialise(doc)
         except Refused as refusal:
