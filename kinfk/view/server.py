@@ -3,8 +3,9 @@ with its own event loop, bound to ``host`` (loopback by default), ZeroMQ on loop
 
 It answers only requests whose Host header names the address it is bound to (a DNS-rebinding
 page gets 403), binds its own sockets (closing them when a port is taken), and ``close()`` frees
-every socket, fd and thread it made. No robot and no kinematics here: :mod:`kinfk.view.viewer` sends
-the scene through it.
+every socket, fd and thread it made. It serves meshcat's page with kinfk's joint panel in it
+(:mod:`kinfk.view.page`). No robot and no kinematics here: :mod:`kinfk.view.viewer` sends the scene
+through it.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ import zmq
 from meshcat.servers import zmqserver
 
 from ..errors import ArgumentError
+from . import page
 
 LOOPBACK_NAMES = ("127.0.0.1", "localhost", "::1")
 WILDCARD_HOSTS = ("", "0.0.0.0", "::")  # bound to every interface
@@ -78,6 +80,15 @@ class _RefuseHost(tornado.web.RequestHandler):
         self.set_status(403)
         self.set_header("Content-Type", "text/plain; charset=utf-8")
         self.finish(REFUSED_HOST)
+
+
+class _Page(tornado.web.RequestHandler):
+    """meshcat's index.html with kinfk's joint panel (:func:`kinfk.view.page.index_html`), never cached."""
+
+    def get(self) -> None:
+        self.set_header("Content-Type", "text/html; charset=utf-8")
+        self.set_header("Cache-Control", "no-store, no-cache, must-revalidate, max-age=0")
+        self.finish(page.index_html())
 
 
 class _QuietWebSocket(zmqserver.WebSocketHandler):
@@ -167,7 +178,11 @@ class _Bridge(zmqserver.ZMQWebSocketBridge):
 
     def make_app(self) -> _LoopbackApplication:
         static = {"path": zmqserver.VIEWER_ROOT, "default_filename": zmqserver.VIEWER_HTML}
-        handlers = [(r"/static/(.*)", zmqserver.StaticFileHandlerNoCache, static), (r"/", _QuietWebSocket, {"bridge": self})]
+        handlers = [
+            (r"/static/(?:index\.html)?", _Page),
+            (r"/static/(.*)", zmqserver.StaticFileHandlerNoCache, static),
+            (r"/", _QuietWebSocket, {"bridge": self}),
+        ]
         return _LoopbackApplication(handlers, self.host)
 
     def setup_zmq(self, url: str) -> Any:

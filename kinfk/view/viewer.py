@@ -4,16 +4,21 @@ meshcat's own server binds every interface and is started as a subprocess that o
 parent when killed. Here its bridge runs in-process (:mod:`kinfk.view.server`): it starts in
 milliseconds, answers only to the address it printed, and dies with the process.
 
+The page (:mod:`kinfk.view.page`) has a slider per joint: it is handed the chain and evaluates it
+itself, so sliders move the robot in a static page too; :meth:`Viewer.update` moves robot and sliders.
+
 >>> viewer = kinfk.view.Viewer(robot)  # prints nothing; viewer.url is the page to open
 >>> viewer.update(q)                    # first call sends geometry, later calls only transforms
+>>> viewer                              # in Jupyter: the live page inline (viewer.show(static=True): a snapshot)
 """
 
 from __future__ import annotations
 
 import contextlib
+import html
 import io
-from collections.abc import Mapping
-from typing import TYPE_CHECKING
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import meshcat
 import meshcat.animation
@@ -24,6 +29,7 @@ import numpy as np
 from .. import transforms
 from ..errors import ConfigurationError
 from ..robot import Robot
+from . import page
 from .scene import Part, lambert, link_parts
 from .server import Server
 
@@ -32,6 +38,7 @@ if TYPE_CHECKING:
 
 
 ROOT = "kinfk"  # scene path under which every link sits
+NOTEBOOK_HEIGHT = 480  # pixels of the page shown inline in a notebook
 
 
 class _Window(meshcat.visualizer.ViewerWindow):
@@ -46,7 +53,7 @@ class _Window(meshcat.visualizer.ViewerWindow):
 
 
 class Viewer:
-    """A robot drawn in meshcat. ``update(q)`` poses it; ``url`` is where to look.
+    """A robot drawn in meshcat, with a slider per joint. ``update(q)`` poses it; ``url`` is where to look.
 
     Args:
         robot: the robot to draw.
@@ -79,6 +86,10 @@ class Viewer:
         self._vis = meshcat.Visualizer(window=window)
         self._options = (collision, frames, dict(packages or {}))
         self._drawn = False
+        self._generation = 0  # counts the robots drawn; the page matches q to its chain by it
+        self._q: dict[str, float] = {}  # the last configuration sent, by joint name
+        self._start: dict[str, float] | None = None  # the first one: the page's Reset
+        self._free: tuple[dict[str, Any], dict[str, Any]] = ({}, {})  # floating and planar values last given
 
     @property
     def url(self) -> str:
@@ -86,21 +97,26 @@ class Viewer:
         return self._server.web_url
 
     def draw(self) -> None:
-        """Send every link's geometry once (done by the first :meth:`update`)."""
+        """Send every link's geometry and the chain to the page once (done by the first :meth:`update`)."""
         if self._drawn:
             return
         collision, frames, packages = self._options
         self._vis[ROOT].delete()
+        corners: dict[str, list[np.ndarray]] = {}
         for link in self.robot.model.links:
             node = self._vis[ROOT][link.name]
             for part in link_parts(self.robot.model, link, collision, packages, self.warnings):
                 _send(node, part)
+                corners.setdefault(link.name, []).append(part.corners_link)
             if frames:
                 node["frame"].set_object(mg.triad(0.1))
         if frames:
             for joint in self.robot.joints:
                 if joint.dof == 1 or joint.type == "planar":
                     _send(self._vis[ROOT][joint.child], _axis_arrow(joint.axis))
+        self._generation += 1
+        paths = {name: self._vis[ROOT][name].path.entries for name in self.robot.link_names}
+        page.send(self._vis.window, "chain", page.chain(self.robot, self._generation, paths, corners))
         self._drawn = True
 
     def update(
@@ -110,27 +126,47 @@ class Viewer:
         floating: Mapping[str, ArrayLike] | None = None,
         planar: Mapping[str, ArrayLike] | None = None,
     ) -> None:
-        """Pose the robot at ``q`` (as for :meth:`Robot.fk`, one configuration)."""
+        """Pose the robot at ``q`` (as for :meth:`Robot.fk`, one configuration); the page's sliders follow.
+
+        The first call sends the geometry; it is also the configuration the page's Reset returns to.
+
+        Raises:
+            ConfigurationError, UnknownNameError: as :meth:`Robot.fk`; also for a batch of configurations.
+        """
         poses = self.robot.fk(q, floating=floating, planar=planar)
         if next(iter(poses.values())).ndim != 2:
             raise ConfigurationError("Viewer.update takes one configuration; use animate() for a sequence")
-        first = not self._drawn
-        self.draw()
-        for link, T in poses.items():
-            self._vis[ROOT][link].set_transform(T)
-        if first:
-            self.frame(np.array([T[:3, 3] for T in poses.values()]))
+        self._free = (dict(floating or {}), dict(planar or {}))
+        self._show(self._named(q), poses)
 
-    def frame(self, points: np.ndarray) -> None:
-        """Aim meshcat's camera at the middle of ``points`` (n, 3), from far enough to see them all
-        (meshcat's default view shows a metre-sized robot as a few pixels)."""
-        low, high = points.min(axis=0), points.max(axis=0)
-        size = max(float(np.max(high - low)), 0.3)
-        # meshcat's camera orbits the origin; under "rotated" its position is in three.js axes
-        # (y up): in front, to the side and above, as far as the robot is large
-        self._vis["/Cameras/default/rotated/<object>"].set_property(
-            "position", [1.5 * size, 0.8 * size + float(high[2]) / 2, 1.5 * size]
-        )
+    def _named(self, q: ArrayLike | Mapping[str, ArrayLike]) -> dict[str, float]:
+        """``q`` (already accepted by Robot.fk) as joint name -> value."""
+        if isinstance(q, Mapping):
+            return {name: float(np.asarray(q[name])) for name in self.robot.joint_names}
+        return dict(zip(self.robot.joint_names, (float(v) for v in np.asarray(q, dtype=float).reshape(-1)), strict=True))
+
+    def _show(self, q: dict[str, float], poses: Mapping[str, np.ndarray], keep: bool = False) -> None:
+        """Send ``poses`` (Robot.fk at ``q``) and ``q`` to the page (``keep``: the page keeps its own
+        slider values for the joints it already had)."""
+        self.draw()
+        for link in self.robot.link_names:
+            self._vis[ROOT][link].set_transform(poses[link])
+        self._q = q
+        if self._start is None:
+            self._start = dict(q)
+        free = {j.child: page.rows(transforms.inverse(poses[j.parent]) @ poses[j.child]) for j in self._free_joints()}
+        names = self.robot.joint_names
+        message = {
+            "generation": self._generation,
+            "q": [q[name] for name in names],
+            "start": [self._start.get(name, 0.0) for name in names],
+            "free": free,
+            "keep": keep,
+        }
+        page.send(self._vis.window, "q", message)
+
+    def _free_joints(self) -> list[Any]:
+        return [j for j in self.robot.joints if j.type in ("floating", "planar")]
 
     def animate(
         self,
@@ -140,8 +176,10 @@ class Viewer:
         floating: Mapping[str, ArrayLike] | None = None,
         planar: Mapping[str, ArrayLike] | None = None,
     ) -> None:
-        """Send the sequence ``qs`` (N, dof) as one meshcat animation the user scrubs in the page."""
-        poses = self.robot.fk(np.atleast_2d(np.asarray(qs, dtype=float)), floating=floating, planar=planar)
+        """Send the sequence ``qs`` (N, dof) as one meshcat animation the user scrubs in the page;
+        the sliders show the first frame."""
+        qs = np.atleast_2d(np.asarray(qs, dtype=float))
+        poses = self.robot.fk(qs, floating=floating, planar=planar)
         self.draw()
         frames = next(iter(poses.values())).shape[0]
         animation = meshcat.animation.Animation(default_framerate=fps)
@@ -149,14 +187,84 @@ class Viewer:
             with animation.at_frame(self._vis, i) as frame:
                 for link, Ts in poses.items():
                     frame[ROOT][link].set_transform(Ts[i])
-        for link, Ts in poses.items():  # the static scene shows the first frame
-            self._vis[ROOT][link].set_transform(Ts[0])
-        self.frame(np.concatenate([Ts[:, :3, 3] for Ts in poses.values()]))
+        first = {link: Ts[0] for link, Ts in poses.items()}  # the static scene shows the first frame
+        self._free = ({}, {})  # the page holds free joints where the first frame has them
+        self._show(self._named(qs[0]), first)
         self._vis.set_animation(animation, play=True, repetitions=1)  # meshcat's slider moves only started actions
 
+    def set_robot(self, robot: Robot, findings_text: Sequence[str] = ()) -> None:
+        """Draw ``robot`` instead of the current one (same server, page and options), e.g. after its
+        file changed on disk; the open pages redraw without reloading.
+
+        Joints keep their values by name: an open page keeps its sliders' current values (moved by
+        the user or not) for the joints of the same name, and so does this viewer's configuration
+        (the one a page connecting later shows); other joints start at 0. Floating and planar
+        joints of the same name and type keep their values from the last :meth:`update`. The
+        camera stays where the user left it. A shown error (:meth:`show_error`) is cleared, and
+        :attr:`warnings` holds the new robot's drawing warnings.
+
+        Args:
+            robot: the robot to draw now.
+            findings_text: lines to list in the page's findings panel, as ``kinfk check`` prints
+                them (``file:line: severity CODE element: message``); empty hides the panel.
+        """
+        previous, start = self._q, self._start or {}
+        self.robot = robot
+        self.warnings = []
+        self._drawn = False
+        types = {j.name: j.type for j in robot.joints}
+        floating = {name: T for name, T in self._free[0].items() if types.get(name) == "floating"}
+        planar = {name: value for name, value in self._free[1].items() if types.get(name) == "planar"}
+        self._free = (floating, planar)
+        q = {name: previous.get(name, 0.0) for name in robot.joint_names}
+        self._start = {name: start.get(name, 0.0) for name in robot.joint_names}
+        self.show_findings(findings_text)
+        self.show_error(None)
+        self._show(q, robot.fk(q, floating=floating, planar=planar), keep=True)
+
+    def show_findings(self, findings_text: Sequence[str]) -> None:
+        """List ``findings_text`` (lines as ``kinfk check`` prints them) in the page's findings panel;
+        empty hides it."""
+        page.send(self._vis.window, "findings", [str(line) for line in findings_text])
+
+    def show_error(self, message: str | None) -> None:
+        """Show ``message`` (why the robot file cannot be loaded now; one or more lines) in a banner
+        in the page, or remove the banner (None). The robot drawn last stays on screen.
+
+        Args:
+            message: the error as the command line would print it, or None to clear it.
+        """
+        page.send(self._vis.window, "error", None if message is None else str(message))
+
     def static_html(self) -> str:
-        """A self-contained page of the current scene (no server needed, renders from file://)."""
-        return str(self._vis.static_html())
+        """A self-contained page of the current scene, sliders included (no server needed, renders from file://)."""
+        return page.inject(str(self._vis.static_html()))
+
+    def show(self, *, static: bool = False, height: int = NOTEBOOK_HEIGHT) -> Any:
+        """The page, for Jupyter to display inline: an ``<iframe>`` of the live page (it follows
+        later :meth:`update` calls; the browser must reach :attr:`url`), or with ``static`` a
+        self-contained snapshot of the scene now (sliders work; for a kernel on another machine or
+        a notebook saved with its output). Returns an ``IPython.display.HTML``.
+
+        >>> viewer = kinfk.view.Viewer(kinfk.load("robots/gripper.urdf"))
+        >>> viewer.update(np.zeros(viewer.robot.dof))
+        >>> viewer.show()  # the last line of a cell: the page, inline
+        """
+        from IPython.display import HTML  # only for notebooks
+
+        return HTML(self._iframe(static, height))
+
+    def _repr_html_(self) -> str:
+        """Jupyter's inline view of a Viewer: the live page in an iframe."""
+        return self._iframe(False, NOTEBOOK_HEIGHT)
+
+    def _iframe(self, static: bool, height: int) -> str:
+        source = f'srcdoc="{html.escape(self.static_html())}"' if static else f'src="{html.escape(self.url)}"'
+        return (
+            f'<div style="height: {int(height)}px; width: 100%; resize: both; overflow: hidden">'
+            f'<iframe {source} title="kinfk view: {html.escape(self.robot.name)}" style="width: 100%; height: 100%; border: none">'
+            "</iframe></div>"
+        )
 
     def close(self) -> None:
         """Stop the server; the page stops updating."""

@@ -1,0 +1,259 @@
+// kinfk's page, part 2: the joint panel next to meshcat's view. Python's messages arrive as meshcat
+// set_property commands on /kinfk-page/<name> (kinfk/view/page.py), taken here before meshcat sees
+// them; sliders re-pose the robot by evaluating the chain (kinematics.js) and setting each link's
+// matrix in meshcat's scene. Every text from the robot goes in with textContent, never as HTML.
+"use strict";
+
+(() => {
+  const PREFIX = "/kinfk-page/";
+  const ELEVATION = (27 * Math.PI) / 180; // the first view: from above the robot's middle ...
+  const AZIMUTH = (-40 * Math.PI) / 180; // ... and to its side (from +x towards -y)
+  const FILL = 0.8; // of the view's height (and width) the robot's bounding box spans
+  const state = { viewer: null, chain: null, q: [], degrees: [], start: [], free: {}, Ts: [], pending: null, held: new Map(), framed: false };
+
+  const el = (tag, props = {}, children = []) => {
+    const node = Object.assign(document.createElement(tag), props);
+    node.append(...children);
+    return node;
+  };
+  const panel = el("aside", { id: "kinfk-panel" });
+  const title = el("h1", { id: "kinfk-title", textContent: "kinfk view" });
+  const error = el("pre", { id: "kinfk-error", hidden: true });
+  error.setAttribute("role", "alert");
+  const joints = el("div", { id: "kinfk-joints" });
+  const notes = el("p", { id: "kinfk-notes", className: "kinfk-note" });
+  const reset = el("button", { id: "kinfk-reset", type: "button", textContent: "Reset" });
+  const frameButton = el("button", { id: "kinfk-frame", type: "button", textContent: "Frame robot" });
+  const select = el("select", { id: "kinfk-link" });
+  select.setAttribute("aria-label", "link");
+  const pose = el("pre", { id: "kinfk-pose" });
+  const command = el("textarea", { id: "kinfk-command", readOnly: true, rows: 3 });
+  command.setAttribute("aria-label", "kinfk pose command line");
+  const copy = el("button", { id: "kinfk-copy", type: "button", textContent: "Copy" });
+  const findingsTitle = el("h2", { textContent: "Findings" });
+  const findings = el("ul", { id: "kinfk-findings" });
+  const findingsBox = el("section", { id: "kinfk-findings-box", hidden: true }, [findingsTitle, findings]);
+  panel.append(
+    title, error, joints, notes, el("p", { className: "kinfk-buttons" }, [reset, frameButton]),
+    el("section", { id: "kinfk-readout" }, [el("label", {}, ["Pose of ", select]), pose, el("label", { className: "kinfk-command" }, ["Command ", copy, command])]),
+    findingsBox,
+  ); // prettier-ignore
+  const pane = document.getElementById("meshcat-pane");
+  document.body.insertBefore(panel, pane);
+
+  // meshcat column-major <-> kinfk row-major
+  const transpose = (M) => [0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15].map((i) => M[i]);
+  const isRevolute = (joint) => joint.type !== "prismatic";
+  const shown = (joint, value) => (isRevolute(joint) ? `${((value * 180) / Math.PI).toFixed(1)}°` : `${(value * 1000).toFixed(1)} mm`);
+
+  // A slider's range in its units (degrees, millimetres): the joint's limits, -pi..pi for an
+  // unbounded side, widened to hold the value it starts at.
+  function range(joint, value) {
+    let lower = joint.lower === null ? -Math.PI : joint.lower;
+    let upper = joint.upper === null ? Math.PI : joint.upper;
+    if (!(lower < upper)) [lower, upper] = [Math.min(lower, upper, value) - Math.PI, Math.max(lower, upper, value) + Math.PI];
+    const scale = isRevolute(joint) ? 180 / Math.PI : 1000;
+    return [Math.min(lower, value) * scale, Math.max(upper, value) * scale];
+  }
+
+  function buildPanel(chain) {
+    title.textContent = chain.robot;
+    joints.replaceChildren();
+    chain.joints.forEach((joint, i) => {
+      const slider = el("input", { type: "range", step: "any", id: `kinfk-q-${i}` });
+      slider.setAttribute("aria-label", joint.name);
+      slider.dataset.index = String(i);
+      slider.addEventListener("input", () => {
+        const value = slider.valueAsNumber;
+        state.q[i] = isRevolute(joint) ? value * (Math.PI / 180) : value / 1000;
+        state.degrees[i] = isRevolute(joint) ? value : undefined;
+        apply();
+      });
+      const output = el("output", { className: "kinfk-value" });
+      const name = el("label", { className: "kinfk-name", htmlFor: slider.id, textContent: joint.name });
+      joints.append(el("div", { className: "kinfk-joint" }, [name, output, slider]));
+    });
+    const free = chain.free.map((j) => `${j.name} (${j.type})`);
+    notes.textContent = free.length ? `No slider for ${free.join(", ")}: held where Python set it; kinfk pose sets it at identity.` : "";
+    if (!chain.joints.length) notes.textContent = `${chain.robot} has no joint to move. ${notes.textContent}`;
+    const chosen = select.value;
+    const parents = new Set(chain.links.map((link) => link.parent));
+    select.replaceChildren(...chain.links.map((link) => el("option", { value: link.name, textContent: link.name })));
+    const tip = chain.links.find((link, k) => !parents.has(k)) || chain.links[0];
+    select.value = chain.links.some((link) => link.name === chosen) ? chosen : tip.name;
+  }
+
+  function showSliders() {
+    state.chain.joints.forEach((joint, i) => {
+      const label = joints.children[i];
+      const [slider, output] = [label.querySelector("input"), label.querySelector("output")];
+      const [low, high] = range(joint, state.q[i]);
+      slider.min = String(low);
+      slider.max = String(high);
+      slider.value = String(isRevolute(joint) ? (state.degrees[i] ?? (state.q[i] * 180) / Math.PI) : state.q[i] * 1000);
+      output.textContent = shown(joint, state.q[i]);
+    });
+  }
+
+  function showPose() {
+    const chain = state.chain;
+    const k = Math.max(0, chain.links.findIndex((link) => link.name === select.value));
+    pose.textContent = kinfkMath.poseText(chain.links[k].name, chain.root, state.Ts[k]);
+    command.value = kinfkMath.command(chain, state.q, chain.links[k].name, state.degrees);
+  }
+
+  // Pose every link at state.q in meshcat's scene, then the panel.
+  function apply() {
+    const viewer = state.viewer;
+    state.Ts = kinfkMath.evaluate(state.chain, state.q, state.free);
+    state.chain.links.forEach((link, k) => viewer.set_transform(link.path, transpose(state.Ts[k])));
+    state.chain.joints.forEach((joint, i) => state.held.set(joint.name, [state.q[i], state.degrees[i]]));
+    showSliders();
+    showPose();
+    if (!state.framed) frame();
+    viewer.set_dirty();
+  }
+
+  function receiveChain(chain) {
+    state.chain = chain;
+    buildPanel(chain);
+    if (state.pending && state.pending.generation === chain.generation) receiveQ(state.pending);
+  }
+
+  // A configuration for the chain of the same generation (kept until that chain arrives). With
+  // `keep` (a new robot), joints this page already had keep the values it shows.
+  function receiveQ(message) {
+    if (!state.chain || state.chain.generation !== message.generation) {
+      state.pending = message;
+      return;
+    }
+    state.pending = null;
+    const names = state.chain.joints.map((joint) => joint.name);
+    const kept = names.map((name) => (message.keep ? state.held.get(name) : undefined));
+    state.q = names.map((name, i) => (kept[i] ? kept[i][0] : message.q[i]));
+    state.degrees = names.map((name, i) => (kept[i] ? kept[i][1] : undefined));
+    state.start = message.start;
+    state.free = message.free;
+    state.held = new Map();
+    apply();
+  }
+
+  function receiveFindings(lines) {
+    findings.replaceChildren(...lines.map((line) => el("li", { textContent: line })));
+    findingsTitle.textContent = `Findings (${lines.length})`;
+    findingsBox.hidden = lines.length === 0;
+  }
+
+  function receiveError(message) {
+    error.textContent = message === null ? "" : message;
+    error.hidden = message === null;
+  }
+
+  const receivers = { chain: receiveChain, q: receiveQ, findings: receiveFindings, error: receiveError };
+  const handle = MeshCat.Viewer.prototype.handle_command;
+  MeshCat.Viewer.prototype.handle_command = function (cmd) {
+    if (typeof cmd.path === "string" && cmd.path.startsWith(PREFIX)) {
+      state.viewer = this;
+      const receive = receivers[cmd.path.slice(PREFIX.length)];
+      if (cmd.type === "set_property" && receive) receive(cmd.value);
+      return;
+    }
+    handle.call(this, cmd);
+  };
+
+  // The first view: the robot's bounding box (its parts' corners, and the link origins) seen from
+  // ELEVATION above and AZIMUTH aside, as far as needed for it to span FILL of the view; the ground
+  // grid at the robot's lowest point (or z = 0 when that is above), its cells sized to the robot.
+  function frame() {
+    const viewer = state.viewer;
+    const points = [];
+    state.chain.links.forEach((link, k) => {
+      const T = state.Ts[k];
+      points.push([T[3], T[7], T[11]]);
+      for (let c = 0; c < link.corners.length; c += 3) {
+        const [x, y, z] = link.corners.slice(c, c + 3);
+        points.push([0, 4, 8].map((r) => T[r] * x + T[r + 1] * y + T[r + 2] * z + T[r + 3]));
+      }
+    });
+    const low = [0, 1, 2].map((i) => Math.min(...points.map((p) => p[i])));
+    const high = [0, 1, 2].map((i) => Math.max(...points.map((p) => p[i])));
+    const size = Math.max(high[0] - low[0], high[1] - low[1], high[2] - low[2], 1e-3);
+    const cell = [1, 2, 5].map((m) => m * 10 ** Math.floor(Math.log10(size / 4))).find((c, i, all) => i === 2 || all[i + 1] > size / 4);
+    const grid = viewer.scene_tree.find(["Grid"]).object;
+    grid.position.set(0, 0, Math.min(0, low[2]));
+    grid.scale.setScalar(cell / 0.5); // meshcat's grid: 20 m, cells of 0.5 m
+    viewer.scene_tree.find(["Axes"]).object.scale.setScalar(Math.min(1, size / 2));
+    // three.js coordinates under meshcat's rotated scene: x, z up, -y
+    const three = ([x, y, z]) => new MeshCat.THREE.Vector3(x, z, -y);
+    const corners = [0, 1, 2, 3, 4, 5, 6, 7].map((i) => three([i & 1 ? high[0] : low[0], i & 2 ? high[1] : low[1], i & 4 ? high[2] : low[2]]));
+    const back = three([Math.cos(ELEVATION) * Math.cos(AZIMUTH), Math.cos(ELEVATION) * Math.sin(AZIMUTH), Math.sin(ELEVATION)]);
+    const right = new MeshCat.THREE.Vector3().crossVectors(back.clone().negate(), new MeshCat.THREE.Vector3(0, 1, 0)).normalize();
+    const up = new MeshCat.THREE.Vector3().crossVectors(right, back.clone().negate());
+    const camera = viewer.camera;
+    const aspect = viewer.dom_element.offsetWidth / window.innerHeight || 1;
+    const tan = Math.tan((camera.fov * Math.PI) / 360);
+    const target = three(low.map((v, i) => (v + high[i]) / 2));
+    let distance = size;
+    for (let pass = 0; pass < 4; pass++) {
+      // bounds of the corners on screen, in units of half the view, at a distance
+      const bounds = (d) => {
+        const b = [Infinity, -Infinity, Infinity, -Infinity];
+        for (const corner of corners) {
+          const v = corner.clone().sub(target);
+          const depth = d - v.dot(back);
+          const [x, y] = [v.dot(right) / (depth * tan * aspect), v.dot(up) / (depth * tan)];
+          b[0] = Math.min(b[0], x); b[1] = Math.max(b[1], x); b[2] = Math.min(b[2], y); b[3] = Math.max(b[3], y); // prettier-ignore
+        }
+        return b;
+      };
+      let [near, far] = [size * 1e-3, size * 1e3];
+      for (let i = 0; i < 60; i++) {
+        const d = Math.sqrt(near * far);
+        const b = bounds(d);
+        const fits = b[1] - b[0] <= 2 * FILL && b[3] - b[2] <= 2 * FILL && corners.every((c) => d - c.clone().sub(target).dot(back) > 0);
+        [near, far] = fits ? [near, d] : [d, far];
+      }
+      distance = far;
+      const b = bounds(distance); // re-centre: move the target by the box's offset on screen
+      target.addScaledVector(right, ((b[0] + b[1]) / 2) * distance * tan * aspect).addScaledVector(up, ((b[2] + b[3]) / 2) * distance * tan);
+    }
+    camera.position.copy(target).addScaledVector(back, distance);
+    camera.near = distance / 100;
+    camera.far = distance * 100;
+    camera.updateProjectionMatrix();
+    viewer.controls.target.copy(target);
+    viewer.controls.update();
+    state.framed = true;
+  }
+
+  select.addEventListener("change", () => state.chain && showPose());
+  reset.addEventListener("click", () => {
+    if (!state.chain) return;
+    state.q = state.start.slice();
+    state.degrees = state.q.map(() => undefined);
+    apply();
+  });
+  frameButton.addEventListener("click", () => state.chain && (frame(), state.viewer.set_dirty()));
+  copy.addEventListener("click", () => {
+    command.select();
+    if (navigator.clipboard) navigator.clipboard.writeText(command.value).catch(() => document.execCommand("copy"));
+    else document.execCommand("copy");
+  });
+
+  // For tests and the curious: T_root_link (row-major) of every link as three.js holds it now.
+  window.kinfk = {
+    ready: () => state.chain !== null && state.Ts.length === state.chain.links.length,
+    q: () => state.q.slice(),
+    matrices() {
+      const viewer = state.viewer;
+      viewer.scene.updateMatrixWorld(true);
+      const inverse = new MeshCat.THREE.Matrix4().copy(viewer.scene.matrixWorld).invert();
+      const out = {};
+      for (const link of state.chain.links) {
+        const node = viewer.scene_tree.find(link.path);
+        out[link.name] = transpose(new MeshCat.THREE.Matrix4().multiplyMatrices(inverse, node.object.matrixWorld).elements);
+      }
+      return out;
+    },
+  };
+})();
