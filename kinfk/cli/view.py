@@ -11,15 +11,22 @@ import time
 from collections.abc import Iterator
 from pathlib import Path
 from types import FrameType
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..robot import Robot
-from .args import add_q_options, configuration, note
+from ..errors import KinfkError
+from ..robot import Robot, load
+from ..urdf.xacro_reads import recording
+from .args import add_q_options, configuration, note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
 from .config_source import read_configs
 from .output import atomic_output
-from .robot_file import add_robot_arguments, load_robot, parse_packages
+from .robot_file import add_robot_arguments, load_robot, parse_packages, read_options, robot_file
+
+if TYPE_CHECKING:
+    from ..view.viewer import Viewer
+    from ..view.watch import Watch
 
 EPILOG = """\
 examples:
@@ -27,6 +34,7 @@ examples:
   kinfk view robots/quadruped.urdf --frames --collision
   kinfk view robots/ur5.urdf --trajectory robots/ur5_configs.csv --fps 2
   kinfk view robots/ur5.urdf --html ur5.html                          # a page to mail or attach
+  kinfk view my_robot.urdf.xacro --watch                              # redraws as you edit and save
 The server listens on 127.0.0.1 only unless --host says otherwise; Ctrl-C stops it.
 """ + exit_codes(EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, meanings={EXIT_USAGE: "bad usage (unknown joint, bad value, missing file)"})
 
@@ -52,13 +60,25 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--fps", type=float, default=30.0, help="frames per second of the animation (default 30)")
     parser.add_argument("--html", metavar="OUT", help="write a self-contained page to OUT.html instead of serving")
+    parser.add_argument(
+        "--watch",
+        action="store_true",
+        help="re-read FILE, the files its xacro includes and its meshes when they change on disk: the page redraws"
+        " (sliders kept) and lists kinfk check's findings; a file that fails to load shows its error and the last"
+        " good robot stays (not with --html or --trajectory)",
+    )
     add_robot_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
     if args.port is not None and not 0 <= args.port <= 65535:  # the OS would take 99999 as 34463
         raise UsageError(f"--port {args.port}: expected 0 to 65535 (0 picks a free port)")
-    robot = load_robot(args)
+    if args.watch and (args.html or args.trajectory):
+        raise UsageError(
+            "--watch redraws a served page as FILE changes; --html writes a page once" if args.html
+            else "--watch and --trajectory cannot be combined (a reloaded robot is posed with the page's sliders)"
+        )  # fmt: skip
+    robot, watch = _load(args)
     packages = parse_packages(args.package)
     if args.fps <= 0:
         raise UsageError(f"--fps {args.fps}: expected a positive number")
@@ -90,11 +110,58 @@ def run(args: argparse.Namespace) -> int:
         with _interrupts() as stop:  # handlers first, so a signal right after the URL line ends cleanly
             sent = time.perf_counter() - started
             print(f"{robot.name}: open {viewer.url}  (scene sent in {sent:.2f} s; Ctrl-C to stop)", flush=True)
-            while not stop.wait(0.5):
+            if watch is not None:
+                _follow(viewer, args, watch, stop)
+            while not stop.wait(0.5):  # (already set when --watch returns)
                 pass
         return EXIT_OK
     finally:
         viewer.close()
+
+
+def _load(args: argparse.Namespace) -> tuple[Robot, Watch | None]:
+    """The robot, and with ``--watch`` the files it was read from, as they were before reading
+    (a save while it loads is a change)."""
+    if not args.watch:
+        return load_robot(args), None
+    from ..view.watch import Watch, robot_files
+
+    file = robot_file(args.file)
+    watch = Watch(robot_files(file, None))
+    with recording() as read:
+        robot = load_robot(args)
+    watch.follow(robot_files(file, robot.model, parse_packages(args.package), read))
+    return robot, watch
+
+
+def _follow(viewer: Viewer, args: argparse.Namespace, watch: Watch, stop: threading.Event) -> None:
+    """``--watch``: until ``stop`` is set, reload the robot file when a file it depends on changes, and
+    redraw it with its findings (as kinfk check prints them), or show why it no longer loads, the
+    last good robot staying on screen. Each reload is one line on stderr."""
+    from ..check.engine import check_file
+    from ..check.report import line
+    from ..view.watch import robot_files
+
+    file, options = robot_file(args.file), read_options(args)
+    viewer.show_findings([line(f) for f in check_file(file, **options)])
+    files = watch.paths
+    while watch.wait(stop):
+        with recording() as read:
+            try:
+                robot = load(file, **options)
+            except KinfkError as err:
+                note(str(err))
+                viewer.show_error(str(err))
+                files = tuple(dict.fromkeys([*files, *robot_files(file, None, None, read)]))  # the fix may be in either
+                watch.follow(files)
+                continue
+        lines = [line(f) for f in check_file(file, **options)]
+        viewer.set_robot(robot, lines)  # clears a shown error
+        files = robot_files(file, robot.model, options["packages"], read)
+        watch.follow(files)
+        note(f"reloaded {file} ({plural(len(lines), 'finding')})")
+        for warning in viewer.warnings:
+            note(f"warning: {warning}")
 
 
 def _trajectory(robot: Robot, path: str) -> np.ndarray:
