@@ -56,7 +56,15 @@ class Stderr:
         self.seen: list[str] = []
         assert proc.stderr is not None
         stream = proc.stderr
-        threading.Thread(target=lambda: [self._lines.put(line) for line in stream], daemon=True).start()
+        self._reader = threading.Thread(target=lambda: [self._lines.put(line) for line in stream], daemon=True)
+        self._reader.start()
+
+    def rest(self) -> list[str]:
+        """Every line seen, once the process has ended (its stderr closed)."""
+        self._reader.join(timeout=TIMEOUT_S)
+        while not self._lines.empty():
+            self.seen.append(self._lines.get())
+        return self.seen
 
     def wait_for(self, pattern: str) -> str:
         """The next line matching ``pattern``; fails after TIMEOUT_S with what was seen."""
@@ -153,6 +161,8 @@ def test_edits_redraw_the_page_and_a_broken_save_keeps_the_last_good_robot(tmp_p
         proc.terminate()
         code = proc.wait(timeout=TIMEOUT_S)
     assert code == 0
+    reloads = [line for line in stderr.rest() if "reloaded" in line or "not well-formed" in line]
+    assert len(reloads) == 3, f"three saves, three reloads; stderr: {stderr.seen}"
 
 
 XACRO_NS = 'xmlns:xacro="http://www.ros.org/wiki/xacro"'
