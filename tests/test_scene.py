@@ -1,102 +1,30 @@
-"""Meshes -> drawable arrays and parts (kinfk.view.scene), on OBJ + MTL files written here.
+"""URDF visuals -> drawable parts (kinfk.view.scene): shapes, meshes and their materials, one
+warning per mesh that cannot be drawn, bounding-box corners, and every example-robot-data robot.
 
-The expected colours are the MTL's own Kd values (and a texture's own pixels), never kinfk output.
+The expected colours are the files' own values (an MTL's Kd), never kinfk output.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import mesh_writers as w
 import meshcat.geometry as mg
 import numpy as np
 import pytest
 
 import kinfk
-from kinfk.view import scene
+from kinfk.view import mesh_files, scene
+from kinfk.view.mesh_geometry import MeshGeometry
 
-# A unit cube, corners at 0 and 1: 8 vertices, 12 triangles wound outwards.
-CUBE_V = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
-CUBE_ENDS = [(1, 3, 2), (1, 4, 3), (5, 6, 7), (5, 7, 8)]  # the faces at z = 0 and z = 1
-CUBE_SIDES = [(1, 2, 6), (1, 6, 5), (2, 3, 7), (2, 7, 6), (3, 4, 8), (3, 8, 7), (4, 1, 5), (4, 5, 8)]
-CUBE_F = CUBE_ENDS + CUBE_SIDES
-CUBE_UV = [(0, 0), (1, 0), (1, 1), (0, 1), (0, 0), (1, 0), (1, 1), (0, 1)]  # one per vertex: x, y of the corner
+from conftest import erd_id, erd_urdfs
+
 KD = (0.2, 0.4, 0.6)
 
 
-def _obj(path: Path, mtl: str, groups: list[tuple[str, list[tuple[int, int, int]]]], uv: bool = False) -> Path:
-    """Write the cube to ``path`` with ``mtllib mtl``, each group of faces under its ``usemtl``."""
-    lines = [f"mtllib {mtl}", *(f"v {x} {y} {z}" for x, y, z in CUBE_V)]
-    if uv:
-        lines += [f"vt {u} {v}" for u, v in CUBE_UV]
-    for material, faces in groups:
-        lines.append(f"usemtl {material}")
-        lines += ["f " + " ".join(f"{i}/{i}" if uv else str(i) for i in face) for face in faces]
-    path.write_text("\n".join(lines) + "\n")
-    return path
-
-
-def _cube(tmp_path: Path, mtl_text: str, uv: bool = False) -> Path:
-    (tmp_path / "cube.mtl").write_text(mtl_text)
-    return _obj(tmp_path / "cube.obj", "cube.mtl", [("paint", CUBE_F)], uv=uv)
-
-
-def _loaded(path: Path, scale: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    loaded = scene.load_mesh(path, scale)
-    assert not isinstance(loaded, str), loaded
-    vertices, faces, colors = loaded
-    assert colors is not None
-    assert vertices.shape == colors.shape and faces.shape == (12, 3)
-    return vertices, faces, colors
-
-
-def _assert_scaled_cube(vertices: np.ndarray, faces: np.ndarray, scale: tuple[float, float, float]) -> None:
-    # trimesh may keep the 8 corners or split them per face; either way the corner set is the scaled cube
-    corners = {tuple(v) for v in np.round(vertices, 12)}
-    assert corners == {(x * scale[0], y * scale[1], z * scale[2]) for x, y, z in CUBE_V}
-    assert faces.min() == 0 and faces.max() == len(vertices) - 1
-
-
-def test_kd_colour_without_texture_coordinates(tmp_path: Path) -> None:
-    # the case that raised TypeError: TextureVisuals with no UVs, to_color() holding no colours
-    path = _cube(tmp_path, f"newmtl paint\nKd {KD[0]} {KD[1]} {KD[2]}\n")
-    vertices, faces, colors = _loaded(path, (2.0, 3.0, 0.5))
-    _assert_scaled_cube(vertices, faces, (2.0, 3.0, 0.5))
-    assert len(vertices) == 8
-    np.testing.assert_allclose(colors, np.tile(KD, (8, 1)), atol=0.5 / 255)  # Kd goes through uint8
-
-
-def test_kd_colour_when_texture_file_is_missing(tmp_path: Path) -> None:
-    path = _cube(tmp_path, f"newmtl paint\nKd {KD[0]} {KD[1]} {KD[2]}\nmap_Kd missing.png\n", uv=True)
-    vertices, faces, colors = _loaded(path, (1.0, 1.0, 1.0))
-    _assert_scaled_cube(vertices, faces, (1.0, 1.0, 1.0))
-    np.testing.assert_allclose(colors, np.tile(KD, (len(vertices), 1)), atol=0.5 / 255)
-
-
-def test_texture_is_sampled_at_each_vertex(tmp_path: Path) -> None:
-    image = pytest.importorskip("PIL.Image")
-    # 2 x 2 texture: row 0 is the top (v = 1); pixel (column u, row 1 - v)
-    pixels = np.array([[[0, 0, 255], [255, 255, 0]], [[255, 0, 0], [0, 255, 0]]], dtype=np.uint8)
-    image.fromarray(pixels, "RGB").save(tmp_path / "skin.png")
-    path = _cube(tmp_path, "newmtl paint\nKd 1 1 1\nmap_Kd skin.png\n", uv=True)
-    vertices, _, colors = _loaded(path, (1.0, 1.0, 1.0))
-    for vertex, color in zip(vertices, colors, strict=True):
-        u, v = vertex[0], vertex[1]  # CUBE_UV is (x, y) of the corner
-        np.testing.assert_array_equal(color, pixels[int(1 - v), int(u)] / 255.0)
-
-
-def test_each_face_takes_its_own_material(tmp_path: Path) -> None:
-    (tmp_path / "two.mtl").write_text("newmtl red\nKd 1 0 0\nnewmtl green\nKd 0 0.5 0\n")
-    # the ends red, the four sides green
-    path = _obj(tmp_path / "two.obj", "two.mtl", [("red", CUBE_ENDS), ("green", CUBE_SIDES)])
-    vertices, faces, colors = _loaded(path, (1.0, 1.0, 1.0))
-    _assert_scaled_cube(vertices, faces, (1.0, 1.0, 1.0))
-    reds = 0
-    for face in faces:
-        z = vertices[face, 2]
-        expected = (1.0, 0.0, 0.0) if np.ptp(z) == 0 else (0.0, 128 / 255, 0.0)
-        reds += np.ptp(z) == 0
-        np.testing.assert_allclose(colors[face], np.tile(expected, (3, 1)), atol=1e-12)
-    assert reds == 4
+def _cube(folder: Path, mtl_text: str) -> Path:
+    (folder / "cube.mtl").write_text(mtl_text)
+    return w.obj(folder / "cube.obj", [("paint", w.CUBE_F)], mtl="cube.mtl")
 
 
 def _robot(tmp_path: Path, mesh: str) -> kinfk.Robot:
@@ -133,11 +61,55 @@ def test_robot_with_kd_mesh_draws_both_links(tmp_path: Path) -> None:
     assert warn == []
     _assert_box(parts["base"])
     (mesh,) = parts["arm"]
-    assert isinstance(mesh.geometry, mg.TriangularMeshGeometry)
-    assert mesh.geometry.faces.shape == (12, 3)
+    assert isinstance(mesh.geometry, MeshGeometry) and isinstance(mesh.geometry, mg.TriangularMeshGeometry)
+    assert mesh.geometry.faces.shape == (12, 3) and len(mesh.geometry.vertices) == 8
     np.testing.assert_allclose(mesh.geometry.vertices.max(axis=0), [0.5, 0.5, 0.5])
-    np.testing.assert_allclose(mesh.geometry.color, np.tile(KD, (len(mesh.geometry.vertices), 1)), atol=0.5 / 255)
-    assert mesh.material.vertexColors is True
+    # one colour in the whole file: the material carries it, no per-vertex colours are sent
+    assert mesh.geometry.color is None and mesh.material.vertexColors is False
+    kd8 = [round(c * 255) for c in KD]
+    assert mesh.material.color == (kd8[0] << 16) + (kd8[1] << 8) + kd8[2]
+
+
+def test_mesh_with_several_colours_sends_them_per_vertex(tmp_path: Path) -> None:
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "two.mtl").write_text("newmtl red\nKd 1 0 0\nnewmtl green\nKd 0 0.5 0\n")
+    w.obj(tmp_path / "meshes" / "two.obj", [("red", w.CUBE_ENDS), ("green", w.CUBE_SIDES)], mtl="two.mtl")
+    (mesh,) = _parts(_robot(tmp_path, "two.obj"), [])["arm"]
+    assert mesh.material.vertexColors is True and mesh.material.color == 0xFFFFFF
+    assert {tuple(c) for c in mesh.geometry.colors_rgb8} == {(255, 0, 0), (0, 128, 0)}
+
+
+def test_flat_meshes_are_drawn_flat_and_urdf_colour_applies_without_file_colours(tmp_path: Path) -> None:
+    (tmp_path / "meshes").mkdir()
+    w.stl_binary(tmp_path / "meshes" / "cube.stl", w.cube_triangles())
+    (mesh,) = _parts(_robot(tmp_path, "cube.stl"), [])["arm"]
+    assert isinstance(mesh.material, mg.MeshPhongMaterial) and mesh.material.properties["flatShading"] is True
+    assert mesh.material.color == sum(round(c * 255) << s for c, s in zip(scene.DEFAULT_RGBA[:3], (16, 8, 0), strict=True))
+
+
+def test_a_mesh_file_named_twice_is_one_geometry(tmp_path: Path) -> None:
+    (tmp_path / "meshes").mkdir()
+    stl = w.stl_binary(tmp_path / "meshes" / "cube.stl", w.cube_triangles())
+    urdf = """<robot name="r">
+  <link name="a"><visual><geometry><mesh filename="meshes/cube.stl"/></geometry></visual></link>
+  <link name="b"><visual><geometry><mesh filename="meshes/cube.stl"/></geometry></visual>
+                 <visual><geometry><mesh filename="meshes/cube.stl" scale="-1 1 1"/></geometry></visual></link>
+  <joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>
+</robot>
+"""
+    (tmp_path / "r.urdf").write_text(urdf)
+    parts = _parts(kinfk.load(tmp_path / "r.urdf"), [])
+    (a,), (b, mirrored) = parts["a"], parts["b"]
+    assert a.geometry is b.geometry and a.material is not b.material
+    assert mirrored.geometry is not a.geometry
+    assert w.signed_volume(mirrored.geometry.vertices.astype(float), mirrored.geometry.faces.astype(np.int64)) == pytest.approx(
+        1.0
+    )
+    # a file changed on disk is read again
+    w.stl_binary(stl, 2 * w.cube_triangles()[:11])  # another size, so the change shows whatever the clock
+    (again,) = _parts(kinfk.load(tmp_path / "r.urdf"), [])["a"]
+    assert again.geometry is not a.geometry
+    np.testing.assert_allclose(again.geometry.vertices.max(axis=0), [2.0, 2.0, 2.0])
 
 
 def test_unreadable_mesh_is_one_warning_and_the_rest_draws(tmp_path: Path) -> None:
@@ -153,27 +125,19 @@ def test_unreadable_mesh_is_one_warning_and_the_rest_draws(tmp_path: Path) -> No
 
 
 def test_trimesh_failing_on_a_mesh_is_one_warning(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    # stands for any trimesh exception while reading a loaded mesh's colours, such as the TypeError above
-    def broken(mesh: object) -> None:
+    # stands for any trimesh exception while reading a loaded mesh's colours (issue 13's TypeError)
+    def broken(mesh: object, faces: object, keep: object) -> None:
         raise TypeError("unsupported operand type(s) for *: 'int' and 'NoneType'")
 
     (tmp_path / "meshes").mkdir()
     _cube(tmp_path / "meshes", f"newmtl paint\nKd {KD[0]} {KD[1]} {KD[2]}\n")
-    monkeypatch.setattr(scene, "_vertex_colors", broken)
+    monkeypatch.setattr(mesh_files, "_vertex_colors", broken)
     warn: list[str] = []
     parts = _parts(_robot(tmp_path, "cube.obj"), warn)
     assert parts["arm"] == []
     _assert_box(parts["base"])
     assert len(warn) == 1
     assert "link 'arm'" in warn[0] and "cube.obj: cannot be drawn: " in warn[0] and "TypeError" in warn[0]
-
-
-def test_a_mesh_that_is_no_regular_file_is_not_opened(tmp_path: Path) -> None:
-    import os
-
-    fifo = tmp_path / "part.stl"
-    os.mkfifo(fifo)  # trimesh would wait for a writer for ever
-    assert scene.load_mesh(fifo, (1.0, 1.0, 1.0)) == "not a regular file"
 
 
 def _corner_set(corners: np.ndarray) -> set[tuple[float, ...]]:
@@ -220,3 +184,25 @@ def test_corners_can_be_given_and_must_be_eight() -> None:
     np.testing.assert_array_equal(part.corners_link, given)
     with pytest.raises(AssertionError):
         scene.Part("p", mg.Box([1, 1, 1]), scene.lambert((1, 1, 1, 1)), np.eye(4), np.zeros((4, 3)))
+
+
+@pytest.mark.parametrize("urdf", erd_urdfs(), ids=erd_id)
+def test_every_example_robot_data_robot_draws(urdf: Path) -> None:
+    # every visual and collision mesh that is found draws: the only warnings are meshes not on disk
+    # (romeo_laas_small names /usr/Romeo/...); ANYmal's feet are the COLLADA files whose broken
+    # material made pycollada drop their triangles
+    try:
+        robot = kinfk.load(urdf)
+    except kinfk.KinfkError:
+        pytest.skip("kinfk refuses this file: a load error, before any drawing")
+    warn: list[str] = []
+    drawn = 0
+    for collision in (False, True):
+        for link in robot.model.links:
+            parts = scene.link_parts(robot.model, link, collision, {}, warn)
+            drawn += len(parts)
+            for part in parts:
+                assert np.isfinite(part.corners_link).all()
+    assert all(" not found (looked at " in line and "\n" not in line for line in warn), warn
+    meshes = sum(v.geometry.kind == "mesh" for link in robot.model.links for v in (*link.visuals, *link.collisions))
+    assert drawn >= meshes - len(warn)

@@ -7,11 +7,10 @@ imported here, and only this module and :mod:`kinfk.view.viewer` import this one
 
 from __future__ import annotations
 
-import warnings
+import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import meshcat.geometry as mg
 import numpy as np
@@ -20,6 +19,8 @@ import trimesh
 from .. import transforms
 from ..model import Collision, Geometry, Link, Material, RobotModel, Visual
 from ..urdf import meshes
+from .mesh_files import MeshArrays, load_mesh, one_line
+from .mesh_geometry import MeshGeometry
 
 DEFAULT_RGBA = (0.7, 0.7, 0.72, 1.0)  # drawn when a visual has no colour of its own
 # three.js cylinders run along y; URDF cylinders and capsules along z.
@@ -142,117 +143,45 @@ def _geometry(
             f"{urdf_file}:{geometry.line}: link '{link}': mesh '{geometry.filename}' not found (looked at {looked}); not drawn"
         )
         return None
-    loaded = load_mesh(resolution.path, geometry.scale)
-    if isinstance(loaded, str):
-        warn.append(f"{urdf_file}:{geometry.line}: link '{link}': mesh {resolution.path}: {loaded}; not drawn")
+    made = mesh_geometry(resolution.path, geometry.scale)
+    if isinstance(made, str):
+        warn.append(f"{urdf_file}:{geometry.line}: link '{link}': mesh {resolution.path}: {made}; not drawn")
         return None
-    vertices, faces, colors = loaded
-    if colors is None:
-        return mg.TriangularMeshGeometry(vertices, faces), lambert(rgba), eye
-    return mg.TriangularMeshGeometry(vertices, faces, color=colors), lambert((1.0, 1.0, 1.0, rgba[3]), vertex_colors=True), eye
+    drawn, arrays = made
+    if arrays.colors is not None:
+        return drawn, _mesh_material((1.0, 1.0, 1.0, rgba[3]), arrays.flat, vertex_colors=True), eye
+    color = rgba if arrays.color is None else (*arrays.color, rgba[3])  # the file's own colour wins
+    return drawn, _mesh_material(color, arrays.flat), eye
 
 
-def load_mesh(path: Path, scale: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray | None] | str:
-    """Vertices (scaled), faces and per-vertex RGB colours (None when the file has none) of a mesh
-    file, every part of a scene placed by its scene graph; or a one-line reason it cannot be drawn."""
-    if not path.is_file():  # a FIFO would block trimesh's open for ever, a device never end
-        return "not a regular file"
+def _mesh_material(rgba: tuple[float, ...], flat: bool, vertex_colors: bool = False) -> mg.Material:
+    """Lambert as for shapes; flat-shaded meshes Phong, the one three.js material (r132) that takes
+    each triangle's normal from the triangle (``flatShading``), which their merged vertices need."""
+    if not flat:
+        return lambert((rgba[0], rgba[1], rgba[2], rgba[3]), vertex_colors)
+    r, g, b, a = (min(max(float(c), 0.0), 1.0) for c in rgba)
+    color = 0xFFFFFF if vertex_colors else (round(r * 255) << 16) + (round(g * 255) << 8) + round(b * 255)
+    return mg.MeshPhongMaterial(
+        color=color, opacity=a, transparent=a < 1.0, vertexColors=vertex_colors, flatShading=True, shininess=10, specular=0x111111
+    )
+
+
+def mesh_geometry(path: Path, scale: tuple[float, float, float]) -> tuple[MeshGeometry, MeshArrays] | str:
+    """The geometry of the mesh file ``path`` at ``scale``, one object for every visual naming the
+    same file at the same scale (read once; read again when the file changes on disk), or a
+    one-line reason it cannot be drawn."""
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            loaded = trimesh.load(str(path))
-    except Exception as err:  # trimesh raises many types for bad files
-        return f"trimesh cannot load it ({_one_line(err)})"
-    try:
-        return _arrays(loaded, scale)
-    except Exception as err:  # same: one mesh trimesh trips over is one warning, the rest of the robot still draws
-        return f"cannot be drawn: trimesh fails on its geometry or colours ({_one_line(err)})"
+        stat = path.stat()
+    except OSError as err:
+        return f"cannot be read ({one_line(err)})"
+    key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size, stat.st_ino, tuple(float(c) for c in scale))
+    return _cached_geometry(key)
 
 
-def _arrays(loaded: Any, scale: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray | None] | str:
-    """:func:`load_mesh` once trimesh has read the file: its triangles merged into one array set."""
-    found: list[Any] = loaded.dump() if isinstance(loaded, trimesh.Scene) else [loaded]
-    parts: list[trimesh.Trimesh] = [p for p in found if isinstance(p, trimesh.Trimesh) and len(p.faces)]
-    if not parts:
-        return "no triangles in it"
-    vertices: list[np.ndarray] = []
-    faces: list[np.ndarray] = []
-    colors: list[np.ndarray | None] = []
-    offset, any_color = 0, False
-    for part in parts:
-        part_colors = _vertex_colors(part)
-        if part_colors is not None and part_colors.shape[0] != len(part.vertices):  # face colours: split vertices
-            part = part.copy()
-            part.unmerge_vertices()
-            part_colors = _vertex_colors(part)
-        any_color |= part_colors is not None
-        vertices.append(np.asarray(part.vertices) * np.asarray(scale))
-        faces.append(np.asarray(part.faces) + offset)
-        colors.append(part_colors)
-        offset += len(part.vertices)
-    if not any_color:
-        return np.vstack(vertices), np.vstack(faces), None
-    filled = [c if c is not None else np.tile(DEFAULT_RGBA[:3], (len(v), 1)) for c, v in zip(colors, vertices, strict=True)]
-    return np.vstack(vertices), np.vstack(faces), np.vstack(filled)
-
-
-def _one_line(err: Exception) -> str:
-    """``Type: message`` on one line (some trimesh messages span several): warnings are one line each."""
-    return " ".join(f"{type(err).__name__}: {err}".split())
-
-
-def _vertex_colors(mesh: trimesh.Trimesh) -> np.ndarray | None:
-    """RGB per vertex in [0, 1], from vertex or face colours, a texture, or a material's main colour."""
-    visual: Any = mesh.visual
-    if visual is None or not visual.defined:
-        return None
-    if visual.kind == "texture":
-        return _texture_colors(mesh, visual)
-    if visual.kind == "face":
-        return _face_to_vertex(mesh)
-    return np.asarray(visual.vertex_colors[:, :3], dtype=float) / 255.0
-
-
-def _texture_colors(mesh: trimesh.Trimesh, visual: Any) -> np.ndarray | None:
-    """RGB per vertex sampled from the texture at each vertex's UV, else the material's main colour
-    over the whole part (None when it has none either).
-
-    Not ``visual.to_color()``: it wraps the samples in a ColorVisuals tied to no mesh, and when there
-    is nothing to sample (an OBJ + MTL with a Kd colour and no ``vt`` lines, a ``map_Kd`` file that is
-    missing) that one holds no colours at all, and reading its ``vertex_colors`` raises TypeError:
-    trimesh (5.2.5 here) then tiles its default colour ``(None, 1)`` times, having no mesh to count."""
-    n = len(mesh.vertices)
-    material = getattr(visual, "material", None)
-    uv = getattr(visual, "uv", None)
-    if material is not None and uv is not None and len(uv) == n:
-        sampled = material.to_color(uv)  # (n, 4) uint8 from the image; None or one colour when there is no image
-        if sampled is not None and np.shape(sampled) == (n, 4):
-            return np.asarray(sampled[:, :3], dtype=float) / 255.0
-    main = _main_color(material)
-    return None if main is None else np.tile(main, (n, 1))
-
-
-def _main_color(material: Any) -> np.ndarray | None:
-    """RGB in [0, 1] standing for a whole material: a PBR material's baseColorFactor, a simple one's
-    diffuse (Kd), or trimesh's ``main_color`` for any other kind; None when there is none."""
-    if isinstance(material, trimesh.visual.material.PBRMaterial):
-        # not main_color: for a PBR material without a factor that is trimesh's grey, not the file's
-        found = material.baseColorFactor
-    elif isinstance(material, trimesh.visual.material.SimpleMaterial):
-        found = material.diffuse
-    else:
-        found = getattr(material, "main_color", None)
-    if found is None or np.shape(found) not in ((3,), (4,)):
-        return None
-    return np.asarray(trimesh.visual.color.to_float(np.asarray(found)), dtype=float)[:3]
-
-
-def _face_to_vertex(mesh: trimesh.Trimesh) -> np.ndarray:
-    """Face colours as vertex colours; exact once vertices are unmerged (3 per face)."""
-    visual: Any = mesh.visual
-    face_colors = np.asarray(visual.face_colors[:, :3], dtype=float) / 255.0
-    if len(mesh.vertices) == 3 * len(mesh.faces):
-        out = np.zeros((len(mesh.vertices), 3))
-        out[mesh.faces.reshape(-1)] = face_colors.repeat(3, axis=0)
-        return out
-    return face_colors  # wrong length on purpose: the caller unmerges and asks again
+@functools.lru_cache(maxsize=64)
+def _cached_geometry(key: tuple[str, int, int, int, tuple[float, ...]]) -> tuple[MeshGeometry, MeshArrays] | str:
+    path, scale = Path(key[0]), key[4]
+    arrays = load_mesh(path, (scale[0], scale[1], scale[2]))
+    if isinstance(arrays, str):
+        return arrays
+    return MeshGeometry(arrays.vertices, arrays.faces, arrays.colors), arrays
