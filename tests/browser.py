@@ -19,9 +19,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
-from playwright.sync_api import BrowserContext, Page, Playwright
+from playwright.sync_api import BrowserContext, Frame, Page, Playwright
 from playwright.sync_api import TimeoutError as PlaywrightTimeoutError
 
+import kinfk
 from kinfk.model import RobotModel
 
 CHROMIUM = Path("/usr/lib/chromium/chromium")  # the real binary; /usr/bin/chromium is a wrapper script
@@ -128,6 +129,12 @@ def launch(playwright: Playwright, user_data_dir: Path) -> BrowserContext:
     )
 
 
+def random_q(robot: kinfk.Robot, rng: np.random.Generator, count: int | None = None) -> np.ndarray:
+    """Configurations inside the limits (and inside [-pi, pi], so poses differ visibly)."""
+    lower, upper = robot.limits
+    return rng.uniform(np.maximum(lower, -np.pi), np.minimum(upper, np.pi), size=None if count is None else (count, robot.dof))
+
+
 def visual_parts(model: RobotModel) -> dict[str, list[str]]:
     """Link -> the scene names kinfk.view.viewer gives its visuals (``visual_<i>``, in URDF order)."""
     return {link.name: [f"visual_{i}" for i in range(len(link.visuals))] for link in model.links}
@@ -215,3 +222,57 @@ def changed_fraction(a: np.ndarray, b: np.ndarray, threshold: int = 8) -> float:
     """Fraction of pixels where some channel differs by more than ``threshold`` (of 255)."""
     assert a.shape == b.shape, (a.shape, b.shape)
     return float((np.abs(a.astype(int) - b.astype(int)) > threshold).any(axis=-1).mean())
+
+
+# --- kinfk's joint panel (kinfk/view/page.js) -----------------------------------------------------
+def wait_kinfk(page: Page, model: RobotModel) -> None:
+    """Until the page's panel holds the chain and a configuration, and every link's mesh is drawn."""
+    page.wait_for_function("window.kinfk !== undefined && window.kinfk.ready()", timeout=WAIT_MS)
+    wait_drawn(page, model)
+
+
+def kinfk_poses(page: Page | Frame) -> dict[str, np.ndarray]:
+    """``T_root_link`` (4, 4) of every link as the page holds it (``window.kinfk.matrices()``)."""
+    return {link: np.array(rows).reshape(4, 4) for link, rows in page.evaluate("kinfk.matrices()").items()}
+
+
+def kinfk_q(page: Page | Frame) -> np.ndarray:
+    """The configuration the page's sliders stand at (radians, metres; ``joint_names`` order)."""
+    return np.array(page.evaluate("kinfk.q()"), dtype=float)
+
+
+def slider_units(joint_type: str, value: float) -> float:
+    """A joint value as its slider shows it: degrees, millimetres for a prismatic joint."""
+    return float(value) * 1000.0 if joint_type == "prismatic" else float(np.degrees(value))
+
+
+def move_sliders(page: Page | Frame, values: Mapping[str, float]) -> None:
+    """Set the slider of each joint (found by its aria-label) to a value in its units and send the
+    input event a user's drag sends."""
+    page.evaluate(
+        """(values) => {
+            const sliders = Array.from(document.querySelectorAll("#kinfk-panel input[type=range]"));
+            for (const [name, value] of Object.entries(values)) {
+                const slider = sliders.find((s) => s.getAttribute("aria-label") === name);
+                slider.value = String(value);
+                slider.dispatchEvent(new Event("input", { bubbles: true }));
+            }
+        }""",
+        dict(values),
+    )
+
+
+def robot_extent(page: Page) -> tuple[np.ndarray, np.ndarray]:
+    """Rows and columns of the view where hiding the robot changes the picture: (row_min, row_max),
+    (col_min, col_max) in pixels of the page."""
+    set_robot_visible(page, True)
+    next_frames(page)
+    shown = screenshot(page)
+    set_robot_visible(page, False)
+    next_frames(page)
+    hidden = screenshot(page)
+    set_robot_visible(page, True)
+    changed = (np.abs(shown.astype(int) - hidden.astype(int)) > 8).any(axis=-1)
+    rows, cols = np.flatnonzero(changed.any(axis=1)), np.flatnonzero(changed.any(axis=0))
+    assert rows.size and cols.size, "hiding the robot changes nothing on screen"
+    return np.array([rows[0], rows[-1]]), np.array([cols[0], cols[-1]])

@@ -37,6 +37,7 @@ from browser import (
     look_at_robot,
     mesh_count,
     next_frames,
+    random_q,
     scene_poses,
     screenshot,
     set_robot_visible,
@@ -100,12 +101,6 @@ def panda() -> kinfk.Robot:
 
 
 # --- helpers -------------------------------------------------------------------------------------
-def random_q(robot: kinfk.Robot, rng: np.random.Generator, count: int | None = None) -> np.ndarray:
-    """Configurations inside the limits (and inside [-pi, pi], so poses differ visibly)."""
-    lower, upper = robot.limits
-    return rng.uniform(np.maximum(lower, -np.pi), np.minimum(upper, np.pi), size=None if count is None else (count, robot.dof))
-
-
 def show(page: Page, viewer: Viewer, poses: dict[str, np.ndarray]) -> None:
     """Open the viewer's page and wait until it is fully drawn at ``poses``."""
     page.goto(viewer.url)

@@ -161,11 +161,8 @@
     handle.call(this, cmd);
   };
 
-  // The first view: the robot's bounding box (its parts' corners, and the link origins) seen from
-  // ELEVATION above and AZIMUTH aside, as far as needed for it to span FILL of the view; the ground
-  // grid at the robot's lowest point (or z = 0 when that is above), its cells sized to the robot.
-  function frame() {
-    const viewer = state.viewer;
+  // Every drawn part's bounding-box corners (and every link origin) in the root frame, as posed now.
+  function robotPoints() {
     const points = [];
     state.chain.links.forEach((link, k) => {
       const T = state.Ts[k];
@@ -175,46 +172,45 @@
         points.push([0, 4, 8].map((r) => T[r] * x + T[r + 1] * y + T[r + 2] * z + T[r + 3]));
       }
     });
+    return points;
+  }
+
+  // The first view: the robot's points seen from ELEVATION above and AZIMUTH aside, centred and as
+  // far as needed for them to span FILL of the view's height (or width, for a robot wider than the
+  // view); then the ground grid under it.
+  function frame() {
+    const viewer = state.viewer, THREE = MeshCat.THREE;
+    const points = robotPoints();
     const low = [0, 1, 2].map((i) => Math.min(...points.map((p) => p[i])));
     const high = [0, 1, 2].map((i) => Math.max(...points.map((p) => p[i])));
     const size = Math.max(high[0] - low[0], high[1] - low[1], high[2] - low[2], 1e-3);
-    const cell = [1, 2, 5].map((m) => m * 10 ** Math.floor(Math.log10(size / 4))).find((c, i, all) => i === 2 || all[i + 1] > size / 4);
-    const grid = viewer.scene_tree.find(["Grid"]).object;
-    grid.position.set(0, 0, Math.min(0, low[2]));
-    grid.scale.setScalar(cell / 0.5); // meshcat's grid: 20 m, cells of 0.5 m
-    viewer.scene_tree.find(["Axes"]).object.scale.setScalar(Math.min(1, size / 2));
-    // three.js coordinates under meshcat's rotated scene: x, z up, -y
-    const three = ([x, y, z]) => new MeshCat.THREE.Vector3(x, z, -y);
-    const corners = [0, 1, 2, 3, 4, 5, 6, 7].map((i) => three([i & 1 ? high[0] : low[0], i & 2 ? high[1] : low[1], i & 4 ? high[2] : low[2]]));
+    const three = ([x, y, z]) => new THREE.Vector3(x, z, -y); // under meshcat's rotated scene: y is up
+    const cloud = points.map(three);
     const back = three([Math.cos(ELEVATION) * Math.cos(AZIMUTH), Math.cos(ELEVATION) * Math.sin(AZIMUTH), Math.sin(ELEVATION)]);
-    const right = new MeshCat.THREE.Vector3().crossVectors(back.clone().negate(), new MeshCat.THREE.Vector3(0, 1, 0)).normalize();
-    const up = new MeshCat.THREE.Vector3().crossVectors(right, back.clone().negate());
+    const right = new THREE.Vector3().crossVectors(back, new THREE.Vector3(0, -1, 0)).normalize();
+    const up = new THREE.Vector3().crossVectors(back, right);
     const camera = viewer.camera;
     const aspect = viewer.dom_element.offsetWidth / window.innerHeight || 1;
     const tan = Math.tan((camera.fov * Math.PI) / 360);
     const target = three(low.map((v, i) => (v + high[i]) / 2));
-    let distance = size;
-    for (let pass = 0; pass < 4; pass++) {
-      // bounds of the corners on screen, in units of half the view, at a distance
-      const bounds = (d) => {
-        const b = [Infinity, -Infinity, Infinity, -Infinity];
-        for (const corner of corners) {
-          const v = corner.clone().sub(target);
-          const depth = d - v.dot(back);
-          const [x, y] = [v.dot(right) / (depth * tan * aspect), v.dot(up) / (depth * tan)];
-          b[0] = Math.min(b[0], x); b[1] = Math.max(b[1], x); b[2] = Math.min(b[2], y); b[3] = Math.max(b[3], y); // prettier-ignore
-        }
-        return b;
-      };
-      let [near, far] = [size * 1e-3, size * 1e3];
-      for (let i = 0; i < 60; i++) {
-        const d = Math.sqrt(near * far);
-        const b = bounds(d);
-        const fits = b[1] - b[0] <= 2 * FILL && b[3] - b[2] <= 2 * FILL && corners.every((c) => d - c.clone().sub(target).dot(back) > 0);
-        [near, far] = fits ? [near, d] : [d, far];
+    // the points' bounds on screen (x min, x max, y min, y max; the view spans -1..1) from a distance
+    const bounds = (distance) => {
+      const b = [Infinity, -Infinity, Infinity, -Infinity];
+      for (const point of cloud) {
+        const v = point.clone().sub(target);
+        const depth = distance - v.dot(back);
+        const [x, y] = [v.dot(right) / (depth * tan * aspect), v.dot(up) / (depth * tan)];
+        [b[0], b[1], b[2], b[3]] = [Math.min(b[0], x), Math.max(b[1], x), Math.min(b[2], y), Math.max(b[3], y)];
       }
+      return b;
+    };
+    const fits = (d) => cloud.every((p) => d - p.clone().sub(target).dot(back) > 0) && ((b) => b[1] - b[0] <= 2 * FILL && b[3] - b[2] <= 2 * FILL)(bounds(d));
+    let distance = size;
+    for (let pass = 0; pass < 3; pass++) {
+      let [near, far] = [size * 1e-3, size * 1e3]; // bisection (in log): far fits, near does not
+      for (let i = 0; i < 50; i++) [near, far] = fits(Math.sqrt(near * far)) ? [near, Math.sqrt(near * far)] : [Math.sqrt(near * far), far];
       distance = far;
-      const b = bounds(distance); // re-centre: move the target by the box's offset on screen
+      const b = bounds(distance); // re-centre on what the view shows
       target.addScaledVector(right, ((b[0] + b[1]) / 2) * distance * tan * aspect).addScaledVector(up, ((b[2] + b[3]) / 2) * distance * tan);
     }
     camera.position.copy(target).addScaledVector(back, distance);
@@ -223,7 +219,23 @@
     camera.updateProjectionMatrix();
     viewer.controls.target.copy(target);
     viewer.controls.update();
+    placeGrid(low, high, size, distance);
     state.framed = true;
+  }
+
+  // meshcat's /Grid replaced by one at the robot's lowest point (or z = 0 when that is above), under
+  // its middle, cells of 1, 2 or 5 x 10^k about a quarter of its size, reaching as far as stays in
+  // front of the camera (WebGL on SwiftShader drops a line with an end behind it).
+  function placeGrid(low, high, size, distance) {
+    const viewer = state.viewer;
+    const cell = [1, 2, 5].map((m) => m * 10 ** Math.floor(Math.log10(size / 4))).find((c, i, all) => i === 2 || all[i + 1] > size / 4);
+    const cells = 2 * Math.max(2, Math.floor((0.5 * distance) / cell));
+    const grid = new MeshCat.THREE.GridHelper(cells * cell, cells);
+    grid.rotateX(Math.PI / 2);
+    viewer.set_object(["Grid"], grid);
+    const middle = [0, 1].map((i) => Math.round((low[i] + high[i]) / 2 / cell) * cell);
+    viewer.scene_tree.find(["Grid"]).object.position.set(middle[0], middle[1], Math.min(0, low[2]));
+    viewer.scene_tree.find(["Axes"]).object.scale.setScalar(Math.min(1, size / 2)); // meshcat's: 0.5 m
   }
 
   select.addEventListener("change", () => state.chain && showPose());
@@ -243,6 +255,7 @@
   // For tests and the curious: T_root_link (row-major) of every link as three.js holds it now.
   window.kinfk = {
     ready: () => state.chain !== null && state.Ts.length === state.chain.links.length,
+    generation: () => state.chain && state.chain.generation, // counts the robots Python drew (Viewer.set_robot)
     q: () => state.q.slice(),
     matrices() {
       const viewer = state.viewer;

@@ -247,8 +247,11 @@ class Viewer:
         a notebook saved with its output). Returns an ``IPython.display.HTML``.
 
         >>> viewer = kinfk.view.Viewer(kinfk.load("robots/gripper.urdf"))
-        >>> viewer.update(np.zeros(viewer.robot.dof))
-        >>> viewer.show()  # the last line of a cell: the page, inline
+        >>> viewer.update({"wrist": 0.5, "left_finger_joint": 0.02})
+        >>> viewer.show()  # as the last line of a cell: the live page inline (so does plain `viewer`)
+        <IPython.core.display.HTML object>
+        >>> viewer.show(static=True, height=360)  # a snapshot whose sliders work without the kernel
+        <IPython.core.display.HTML object>
         """
         from IPython.display import HTML  # only for notebooks
 
