@@ -67,7 +67,7 @@
         const value = slider.valueAsNumber;
         state.q[i] = isRevolute(joint) ? value * (Math.PI / 180) : value / 1000;
         state.degrees[i] = isRevolute(joint) ? value : undefined;
-        apply();
+        apply(i);
       });
       const output = el("output", { className: "kinfk-value" });
       const name = el("label", { className: "kinfk-name", htmlFor: slider.id, textContent: joint.name });
@@ -83,14 +83,16 @@
     select.value = chain.links.some((link) => link.name === chosen) ? chosen : tip.name;
   }
 
-  function showSliders() {
+  // Sliders and values at state.q; only `moved` (the one being dragged) when given.
+  function showSliders(moved) {
     state.chain.joints.forEach((joint, i) => {
-      const label = joints.children[i];
-      const [slider, output] = [label.querySelector("input"), label.querySelector("output")];
-      const [low, high] = range(joint, state.q[i]);
-      slider.min = String(low);
-      slider.max = String(high);
-      slider.value = String(isRevolute(joint) ? (state.degrees[i] ?? (state.q[i] * 180) / Math.PI) : state.q[i] * 1000);
+      if (moved !== undefined && i !== moved) return;
+      const row = joints.children[i];
+      const [slider, output] = [row.querySelector("input"), row.querySelector("output")];
+      const [low, high] = range(joint, state.q[i]).map(String);
+      if (slider.min !== low) slider.min = low;
+      if (slider.max !== high) slider.max = high;
+      if (moved === undefined) slider.value = String(isRevolute(joint) ? (state.degrees[i] ?? (state.q[i] * 180) / Math.PI) : state.q[i] * 1000);
       output.textContent = shown(joint, state.q[i]);
     });
   }
@@ -102,13 +104,13 @@
     command.value = kinfkMath.command(chain, state.q, chain.links[k].name, state.degrees);
   }
 
-  // Pose every link at state.q in meshcat's scene, then the panel.
-  function apply() {
+  // Pose every link at state.q in meshcat's scene, then the panel (`moved`: only that slider changed).
+  function apply(moved) {
     const viewer = state.viewer;
     state.Ts = kinfkMath.evaluate(state.chain, state.q, state.free);
     state.chain.links.forEach((link, k) => viewer.set_transform(link.path, transpose(state.Ts[k])));
     state.chain.joints.forEach((joint, i) => state.held.set(joint.name, [state.q[i], state.degrees[i]]));
-    showSliders();
+    showSliders(moved);
     showPose();
     if (!state.framed) frame();
     viewer.set_dirty();
@@ -181,8 +183,8 @@
   function frame() {
     const viewer = state.viewer, THREE = MeshCat.THREE;
     const points = robotPoints();
-    const low = [0, 1, 2].map((i) => Math.min(...points.map((p) => p[i])));
-    const high = [0, 1, 2].map((i) => Math.max(...points.map((p) => p[i])));
+    const low = [0, 1, 2].map((i) => points.reduce((m, p) => Math.min(m, p[i]), Infinity)); // no spread: 10^5 points
+    const high = [0, 1, 2].map((i) => points.reduce((m, p) => Math.max(m, p[i]), -Infinity));
     const size = Math.max(high[0] - low[0], high[1] - low[1], high[2] - low[2], 1e-3);
     const three = ([x, y, z]) => new THREE.Vector3(x, z, -y); // under meshcat's rotated scene: y is up
     const cloud = points.map(three);
