@@ -8,8 +8,10 @@ second to read) and closed at the end. Pages load from the viewer's loopback ser
 
 from __future__ import annotations
 
+import fnmatch
 import http.client
 import math
+import re
 import shlex
 from collections.abc import Iterator
 from pathlib import Path
@@ -35,8 +37,9 @@ from kinfk import transforms
 from kinfk.cli import main
 from kinfk.cli.args import fmt
 from kinfk.view import Viewer
+from kinfk.view import page as page_module
 
-from conftest import ROBOTS, SEED, erd_share
+from conftest import REPO, ROBOTS, SEED, erd_share
 
 PAGE_TOL = 1e-9  # the page evaluates the chain in float64: max |page - Robot.fk| over every matrix entry
 Q_TOL = 1e-12  # a slider's value (degrees, millimetres, as the page reads it back) against the one set
@@ -317,3 +320,37 @@ def test_the_live_page_is_meshcats_with_kinfks_panel(viewers: dict[str, tuple[ki
         if path != "/static/main.min.js":
             assert body.index("kinfk-script") < body.index("new MeshCat.Viewer(")
             assert (response.getheader("Cache-Control") or "").startswith("no-store")
+
+
+# --- what the page is handed ---------------------------------------------------------------------
+@pytest.mark.parametrize("name", ["gripper", "linear_axis", "floating_base"])
+def test_the_chain_is_the_model_with_mimics_as_the_model_folds_them(name: str) -> None:
+    robot = load(name)
+    links = page_module.chain(robot, 7, {link: ("meshcat", "kinfk", link) for link in robot.link_names}, {})["links"]
+    assert [link["name"] for link in links] == list(robot.link_names) and links[0]["parent"] == -1
+    by_child = {link["name"]: link for link in links}
+    for joint in robot.joints:
+        link = by_child[joint.child]
+        assert links[link["parent"]]["name"] == joint.parent and link["joint"] == joint.name
+        assert link["C"] == joint.origin.reshape(16).tolist() and link["axis"] == joint.axis.tolist()  # -z stays -z
+        if joint.type in ("fixed", "floating", "planar"):
+            assert (link["kind"], link["index"]) == ("fixed" if joint.type == "fixed" else "free", -1)
+            continue
+        mimic = robot.model.mimic_of.get(joint.name, kinfk.Mimic(joint.name))
+        assert (link["index"], link["scale"], link["shift"]) == (
+            robot.joint_names.index(mimic.joint),
+            mimic.multiplier,
+            mimic.offset,
+        )
+    if name == "gripper":  # thumb = 0.5 * right + 0.01 and right = -left, folded by the model
+        assert (by_child["thumb"]["scale"], by_child["thumb"]["shift"]) == (-0.5, 0.01)
+
+
+def test_the_page_assets_are_small_and_shipped() -> None:
+    folder = Path(page_module.__file__).parent
+    assets = [folder / name for name in (*page_module.SCRIPTS, page_module.STYLE)]
+    too_long = [f"{p.name}: {n} lines" for p in assets if (n := len(p.read_text().splitlines())) > 400]
+    assert not too_long, too_long
+    line = next(line for line in (REPO / "pyproject.toml").read_text().splitlines() if line.startswith('"kinfk.view" = ['))
+    patterns = re.findall(r'"([^"]+)"', line.split("=", 1)[1].split("#")[0])
+    assert all(any(fnmatch.fnmatch(p.name, pattern) for pattern in patterns) for p in assets), patterns
