@@ -36,10 +36,14 @@ class MeshGeometry(mg.TriangularMeshGeometry):
         colors_rgb8: (n, 3) uint8 RGB per vertex, or None.
 
     ``vertices`` (float32), ``faces`` (uint32) and ``color`` ((n, 3) float32 in [0, 1], or None)
-    read as on meshcat's own class: the positions in metres, not the quantized ones.
+    read as on meshcat's own class: the positions in metres, not the quantized ones. ``low`` and
+    ``high`` (3,) are the lowest and highest corner of ``vertices`` as given (float64).
     """
 
     def __init__(self, vertices: np.ndarray, faces: np.ndarray, colors_rgb8: np.ndarray | None = None) -> None:
+        given = np.asarray(vertices, dtype=float)
+        assert given.ndim == 2 and len(given) > 0, "vertices must be a non-empty (n, 3) array"
+        self.low, self.high = given.min(axis=0), given.max(axis=0)
         super().__init__(vertices, faces)
         self.colors_rgb8 = None if colors_rgb8 is None else np.ascontiguousarray(colors_rgb8, dtype=np.uint8)
         if self.colors_rgb8 is not None:

@@ -1,8 +1,10 @@
-"""URDF geometry -> meshcat scene objects: shapes, meshes (through trimesh) and materials.
+"""URDF geometry -> meshcat scene objects: shapes, meshes and materials.
 
 Pure conversion, no kinematics and no server: each link's visuals (or collisions) become
-:class:`Part` objects placed by their own ``origin`` in the link frame. trimesh and meshcat are
-imported here, and only this module and :mod:`kinfk.view.viewer` import this one.
+:class:`Part` objects placed by their own ``origin`` in the link frame. Mesh files are read by
+:mod:`kinfk.view.mesh_files` (through trimesh) and packed by :mod:`kinfk.view.mesh_geometry`,
+once per file and scale however many visuals name them. A mesh that cannot be drawn is one line
+in ``warn``; the rest of the robot draws. Only :mod:`kinfk.view.viewer` imports this module.
 """
 
 from __future__ import annotations
@@ -76,6 +78,8 @@ def _extent(geometry: mg.Geometry, urdf: Geometry | None) -> tuple[np.ndarray, n
     if isinstance(geometry, mg.Cylinder):
         r, h = max(abs(geometry.radiusTop), abs(geometry.radiusBottom)), abs(geometry.height) / 2
         return np.array([-r, -h, -r]), np.array([r, h, r])
+    if isinstance(geometry, MeshGeometry):
+        return geometry.low, geometry.high  # float64, before meshcat's float32
     if isinstance(geometry, mg.TriangularMeshGeometry):
         vertices = np.asarray(geometry.vertices, dtype=float)
         return vertices.min(axis=0), vertices.max(axis=0)
@@ -171,10 +175,10 @@ def mesh_geometry(path: Path, scale: tuple[float, float, float]) -> tuple[MeshGe
     same file at the same scale (read once; read again when the file changes on disk), or a
     one-line reason it cannot be drawn."""
     try:
-        stat = path.stat()
-    except OSError as err:
+        stat, resolved = path.stat(), path.resolve()
+    except (OSError, RuntimeError) as err:  # RuntimeError: a symlink loop
         return f"cannot be read ({one_line(err)})"
-    key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size, stat.st_ino, tuple(float(c) for c in scale))
+    key = (str(resolved), stat.st_mtime_ns, stat.st_size, stat.st_ino, tuple(float(c) for c in scale))
     return _cached_geometry(key)
 
 
