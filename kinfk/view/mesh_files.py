@@ -93,12 +93,16 @@ class _Corners:
     colors: np.ndarray | None
     normals: np.ndarray
     dots: np.ndarray  # (m, 3): cosine between each corner's normal and its face's
+    dropped: int  # triangles left out: an index out of range or a corner not finite
 
 
 def _arrays(loaded: Any, scale: np.ndarray) -> MeshArrays | str:
     """:func:`load_mesh` once trimesh has read the file."""
     parts = [_corners(mesh, T) for mesh, T in _placed(loaded)]
+    dropped = sum(p.dropped for p in parts)
     parts = [p for p in parts if len(p.positions)]
+    if not parts and dropped:
+        return f"no triangles to draw: all {dropped} have a corner that is NaN, infinite or missing"
     if not parts:
         return "no triangles in it"
     positions = np.concatenate([p.positions for p in parts]).reshape(-1, 3)
@@ -182,7 +186,7 @@ def _corners(mesh: trimesh.Trimesh, T: np.ndarray) -> _Corners:
     if np.linalg.det(R) < 0:  # a mirroring node in the file's own scene graph: keep the winding outwards
         positions, corner_normals, dots = positions[:, ::-1], corner_normals[:, ::-1], dots[:, ::-1]
         rgb = None if rgb is None else rgb[:, ::-1]
-    return _Corners(positions, rgb, corner_normals, dots)
+    return _Corners(positions, rgb, corner_normals, dots, int(len(keep) - len(faces)))
 
 
 def _normals(mesh: trimesh.Trimesh, vertices: np.ndarray) -> np.ndarray:
