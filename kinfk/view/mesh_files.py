@@ -64,8 +64,9 @@ def load_mesh(path: Path, scale: tuple[float, float, float]) -> MeshArrays | str
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            # process=False: trimesh's own merging would keep vertices apart by UV and lose the
-            # file's normals (they tell flat from smooth); merging is done here instead
+            # process=False: trimesh's merging keeps vertices apart by UV, which a page without
+            # textures does not need; merging is done here. (trimesh 5 still merges the meshes
+            # of a scene, a DAE or GLB, keeping their normals: flat still tells from smooth.)
             loaded = trimesh.load(str(path), process=False)
     except Exception as err:  # trimesh raises many types for bad files
         return f"trimesh cannot load it ({one_line(err)})"
