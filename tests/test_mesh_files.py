@@ -259,11 +259,13 @@ def test_files_that_cannot_be_drawn_give_a_reason(tmp_path: Path) -> None:
     (tmp_path / "lines.obj").write_text("v 0 0 0\nv 1 0 0\nl 1 2\n")
     # a real one (a pybullet random object): every vertex "v nan nan nan"
     (tmp_path / "nan.obj").write_text("v nan nan nan\n" * 3 + "f 1 2 3\nf 3 2 1\n")
-    names = ("junk.obj", "empty.stl", "lines.obj", "absent.stl", "nan.obj")
+    (tmp_path / "flat.obj").write_text("v 0 0 0\nv 1 0 0\nf 1 1 2\nf 2 2 1\n")  # every triangle collapsed
+    names = ("junk.obj", "empty.stl", "lines.obj", "absent.stl", "nan.obj", "flat.obj")
     reasons = {name: load_mesh(tmp_path / name, ONE) for name in names}
     assert reasons["absent.stl"] == "not a regular file"
     assert reasons["lines.obj"] == "no triangles in it"
     assert reasons["nan.obj"] == "no triangles to draw: all 2 have a corner that is NaN, infinite or missing"
+    assert reasons["flat.obj"] == "no triangles to draw: all 2 have two corners in one place"
     for name, reason in reasons.items():
         assert isinstance(reason, str) and reason and "\n" not in reason, (name, reason)
 

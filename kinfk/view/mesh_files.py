@@ -121,6 +121,8 @@ def _arrays(loaded: Any, scale: np.ndarray) -> MeshArrays | str:
     if colors is not None:
         keys.append(colors.astype(float))
     vertices, faces = _merge(np.hstack(keys), 3)
+    if not len(faces):
+        return f"no triangles to draw: all {len(positions) // 3} have two corners in one place"
     vertex_colors = None if colors is None else vertices[:, -3:].astype(np.uint8)
     vertices = vertices[:, :3] * scale
     if np.prod(np.sign(scale)) < 0:  # mirrored: keep the triangles wound outwards
