@@ -179,21 +179,43 @@ def test_a_mimic_follower_moves_with_its_leader(page: Page, viewers: dict[str, t
     assert_page_is_fk(page, robot)
 
 
+SPIN = """<robot name="turntable"><link name="base"/><link name="rotor"/><link name="slider"/>
+  <joint name="spin" type="continuous"><parent link="base"/><child link="rotor"/><axis xyz="0 0 1"/></joint>
+  <joint name="lift" type="prismatic"><parent link="rotor"/><child link="slider"/><axis xyz="0 0 1"/>
+    <limit lower="-0.2" upper="0.3" effort="1" velocity="1"/></joint>
+</robot>"""
+
+
+def assert_slider_ranges(page: Page, robot: kinfk.Robot) -> None:
+    """Each slider spans its joint's limits (-pi..pi where unbounded) in degrees or millimetres, with a visible label."""
+    for name, lower, upper in zip(robot.joint_names, *robot.limits, strict=True):
+        slider = page.get_by_role("slider", name=name, exact=True)
+        joint_type = robot.joint(name).type
+        low, high = (float(slider.get_attribute(bound) or "nan") for bound in ("min", "max"))
+        bounds = (lower if np.isfinite(lower) else -math.pi, upper if np.isfinite(upper) else math.pi)
+        assert (low, high) == pytest.approx(tuple(slider_units(joint_type, v) for v in bounds), rel=1e-12), name
+        assert page.get_by_text(name, exact=True).count() == 1, f"no visible label {name}"
+    shown_text = page.locator("#kinfk-joints .kinfk-value").all_inner_texts()
+    assert any(text.endswith(" mm") for text in shown_text) and any(text.endswith("°") for text in shown_text), shown_text
+
+
 def test_sliders_span_the_limits_in_degrees_and_millimetres(
     page: Page, viewers: dict[str, tuple[kinfk.Robot, Viewer, np.ndarray]]
 ) -> None:
     robot, viewer, _ = shown(viewers, "linear_axis")
     page.goto(viewer.url)
     wait_kinfk(page, robot.model)
-    for name, lower, upper in zip(robot.joint_names, *robot.limits, strict=True):
-        slider = page.get_by_role("slider", name=name, exact=True)
-        joint_type = robot.joint(name).type
-        low, high = (float(slider.get_attribute(bound) or "nan") for bound in ("min", "max"))
-        finite = (max(lower, -math.pi), min(upper, math.pi))
-        assert (low, high) == pytest.approx(tuple(slider_units(joint_type, v) for v in finite), rel=1e-12), name
-        assert page.get_by_text(name, exact=True).count() == 1, f"no visible label {name}"
-    shown_text = page.locator("#kinfk-joints .kinfk-value").all_inner_texts()
-    assert any(text.endswith(" mm") for text in shown_text) and any(text.endswith("°") for text in shown_text), shown_text
+    assert_slider_ranges(page, robot)
+
+
+def test_a_continuous_joint_spans_a_turn(page: Page) -> None:
+    robot = kinfk.load_string(SPIN)
+    with Viewer(robot) as viewer:
+        viewer.update(np.array([2.5, 0.1]))
+        page.goto(viewer.url)
+        wait_kinfk(page, robot.model)
+        assert_slider_ranges(page, robot)
+        assert page.locator("#kinfk-joints .kinfk-value").all_inner_texts() == ["143.2°", "100.0 mm"]
 
 
 # --- Python moves the page -----------------------------------------------------------------------
