@@ -276,3 +276,16 @@ def test_a_mesh_that_is_no_regular_file_is_not_opened(tmp_path: Path) -> None:
     fifo = tmp_path / "part.stl"
     os.mkfifo(fifo)  # trimesh would wait for a writer for ever
     assert load_mesh(fifo, ONE) == "not a regular file"
+
+
+def test_merge_keeps_every_distinct_corner_once() -> None:
+    from kinfk.view.mesh_files import _merge
+
+    rng = np.random.default_rng(20261215)
+    pool = rng.normal(size=(50, 6))
+    rows = pool[rng.integers(0, 50, size=3 * 400)]
+    vertices, faces = _merge(rows, 3)
+    assert {tuple(r) for r in vertices} == {tuple(r) for r in rows}
+    assert len(vertices) == len({tuple(r) for r in rows})
+    kept = [tri for tri in rows.reshape(-1, 3, 6) if len({tuple(r) for r in tri}) == 3]  # collapsed ones are dropped
+    np.testing.assert_array_equal(vertices[faces], np.array(kept))

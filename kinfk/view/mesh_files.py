@@ -144,11 +144,21 @@ def _whole_dae(path: Path, loaded: Any) -> Any:
 
 
 def _merge(rows: np.ndarray, corners_per_face: int) -> tuple[np.ndarray, np.ndarray]:
-    """Unique ``rows`` (k, c) as vertices and faces indexing them (k / 3, 3); faces that collapse
-    (two corners on one vertex) are dropped, drawing nothing."""
-    rows = np.ascontiguousarray(rows)
-    as_bytes = rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).reshape(-1)
-    _, first, inverse = np.unique(as_bytes, return_index=True, return_inverse=True)
+    """Unique ``rows`` (k, c) float64 as vertices and faces indexing them (k / 3, 3); faces that
+    collapse (two corners on one vertex) are dropped, drawing nothing."""
+    rows = np.ascontiguousarray(rows, dtype=np.float64)
+    # rows hashed to one uint64 each (FNV-1a over their 64-bit words) sort 2-3 times faster than
+    # the rows themselves; kept only if no two different rows share a hash, which is checked
+    words = rows.view(np.uint64)
+    hashed = np.full(len(rows), 0xCBF29CE484222325, dtype=np.uint64)
+    for k in range(words.shape[1]):
+        hashed = (hashed ^ words[:, k]) * np.uint64(0x100000001B3)
+    _, first, inverse = np.unique(hashed, return_index=True, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    if not np.array_equal(rows[first][inverse], rows):  # a collision: sort the rows themselves
+        as_bytes = rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).reshape(-1)
+        _, first, inverse = np.unique(as_bytes, return_index=True, return_inverse=True)
+        inverse = inverse.reshape(-1)
     faces = inverse.reshape(-1, corners_per_face).astype(np.int64)
     whole = (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2])
     return rows[first], faces[whole]
