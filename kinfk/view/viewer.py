@@ -30,6 +30,7 @@ from .. import transforms
 from ..errors import ConfigurationError
 from ..robot import Robot
 from . import page
+from .mesh_geometry import MeshGeometry
 from .scene import Part, lambert, link_parts
 from .server import Server
 
@@ -86,6 +87,7 @@ class Viewer:
         self._vis = meshcat.Visualizer(window=window)
         self._options = (collision, frames, dict(packages or {}))
         self._drawn = False
+        self._sent: dict[tuple[str, str], object] = {}  # (link, part) scene path -> what is drawn there
         self._generation = 0  # counts the robots drawn; the page matches q to its chain by it
         self._q: dict[str, float] = {}  # the last configuration sent, by joint name
         self._start: dict[str, float] | None = None  # the first one: the page's Reset
@@ -97,23 +99,43 @@ class Viewer:
         return self._server.web_url
 
     def draw(self) -> None:
-        """Send every link's geometry and the chain to the page once (done by the first :meth:`update`)."""
+        """Send every link's geometry and the chain to the page once (done by the first :meth:`update`).
+
+        After :meth:`set_robot` only what changed is sent again: a part (visual, frame triad or
+        axis arrow) whose geometry, material and placement are those already drawn at its scene
+        path stays as it is (a mesh file is one geometry object while it is unchanged on disk), and
+        the paths the new robot no longer has are deleted. A Panda whose URDF was edited redraws
+        without sending its meshes again."""
         if self._drawn:
             return
         collision, frames, packages = self._options
-        self._vis[ROOT].delete()
+        if not self._sent:
+            self._vis[ROOT].delete()
+        wanted: dict[tuple[str, str], tuple[Part | None, object]] = {}
         corners: dict[str, list[np.ndarray]] = {}
         for link in self.robot.model.links:
-            node = self._vis[ROOT][link.name]
             for part in link_parts(self.robot.model, link, collision, packages, self.warnings):
-                _send(node, part)
+                wanted[(link.name, part.name)] = (part, _key(part))
                 corners.setdefault(link.name, []).append(part.corners_link)
             if frames:
-                node["frame"].set_object(mg.triad(0.1))
+                wanted[(link.name, "frame")] = (None, "triad")
         if frames:
             for joint in self.robot.joints:
                 if joint.dof == 1 or joint.type == "planar":
-                    _send(self._vis[ROOT][joint.child], _axis_arrow(joint.axis))
+                    arrow = _axis_arrow(joint.axis)
+                    wanted[(joint.child, arrow.name)] = (arrow, _key(arrow))
+        links = set(self.robot.link_names)
+        for gone, name in [path for path in self._sent if path not in wanted]:
+            node = self._vis[ROOT][gone]
+            (node if gone not in links else node[name]).delete()
+        for path, (drawn, key) in wanted.items():
+            if self._sent.get(path) == key:
+                continue
+            if drawn is None:
+                self._vis[ROOT][path[0]][path[1]].set_object(mg.triad(0.1))
+            else:
+                _send(self._vis[ROOT][path[0]], drawn)
+        self._sent = {path: key for path, (_, key) in wanted.items()}
         self._generation += 1
         paths = {name: self._vis[ROOT][name].path.entries for name in self.robot.link_names}
         page.send(self._vis.window, "chain", page.chain(self.robot, self._generation, paths, corners))
@@ -280,6 +302,19 @@ class Viewer:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _key(part: Part) -> object:
+    """What a part draws, to tell whether it changed: a mesh geometry by identity (one object per
+    file, scale and state on disk), a shape by its parameters, the material by its fields, and
+    the placement."""
+    geometry = part.geometry
+    if isinstance(geometry, MeshGeometry):
+        shape: object = geometry.uuid
+    else:
+        shape = (type(geometry).__name__, repr(sorted((k, repr(v)) for k, v in vars(geometry).items() if k != "uuid")))
+    material = repr(sorted((k, repr(v)) for k, v in vars(part.material).items() if k != "uuid"))
+    return shape, material, np.asarray(part.T_link_part, dtype=float).tobytes()
 
 
 def _send(node: meshcat.Visualizer, part: Part) -> None:
