@@ -9,6 +9,8 @@ import re
 import subprocess
 import sys
 import threading
+from collections.abc import Iterator
+from typing import Any
 
 import numpy as np
 import pytest
@@ -110,3 +112,38 @@ def serve_view(robot: pathlib.Path, *options: str, timeout_s: float = 10.0) -> t
         _, err = proc.communicate(timeout=timeout_s)
         pytest.fail(f"kinfk view printed {line!r} instead of a URL; stderr: {err}")
     return proc, found.group(1)
+
+
+# --- the real browser (tests/browser.py launches it) ---------------------------------------------
+@pytest.fixture(scope="module")
+def chromium(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+    """One headless Chromium per test module, with a fresh profile in a temporary folder."""
+    from browser import launch
+    from playwright.sync_api import sync_playwright  # only the browser tests need it
+
+    with sync_playwright() as playwright:
+        profile = launch(playwright, tmp_path_factory.mktemp("chromium-profile"))
+        assert profile.browser is not None
+        yield profile.browser
+        profile.close()
+
+
+@pytest.fixture
+def requests() -> list[str]:
+    """Every URL the test's page asked for (HTTP requests and websockets)."""
+    return []
+
+
+@pytest.fixture
+def page(chromium: Any, requests: list[str]) -> Iterator[Any]:
+    """A page in its own browser context (no cookies, cache or pooled connections from other
+    tests), at the harness's viewport, logging every URL it asks for into ``requests``."""
+    from browser import VIEWPORT, WAIT_MS
+
+    context = chromium.new_context(viewport=VIEWPORT)
+    context.set_default_timeout(WAIT_MS)
+    tab = context.new_page()
+    tab.on("request", lambda request: requests.append(request.url))
+    tab.on("websocket", lambda websocket: requests.append(websocket.url))
+    yield tab
+    context.close()

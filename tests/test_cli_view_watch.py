@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from browser import WAIT_MS, launch, scene_poses, wait_drawn, wait_for_pose
-from playwright.sync_api import Browser, Page, sync_playwright
+from browser import WAIT_MS, scene_poses, wait_drawn, wait_for_pose
+from playwright.sync_api import Browser, Page
 
 import kinfk
 from kinfk.cli import main
@@ -29,15 +29,6 @@ PLANAR = ROBOTS / "planar_2r.urdf"
 ELBOW_ORIGIN = '<origin xyz="1.0 0 0" rpy="0 0 0"/>'  # the elbow joint's, in planar_2r.urdf
 ELBOW_DEG = 40  # where the test moves the elbow's slider (revolute sliders are in degrees)
 TIMEOUT_S = 20.0  # generous: a wait that runs out is a failure, never a pass
-
-
-@pytest.fixture(scope="module")
-def chromium(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Browser]:
-    with sync_playwright() as playwright:
-        profile = launch(playwright, tmp_path_factory.mktemp("chromium-profile"))
-        assert profile.browser is not None
-        yield profile.browser
-        profile.close()
 
 
 @pytest.fixture

@@ -18,7 +18,6 @@ from browser import (
     WAIT_MS,
     kinfk_poses,
     kinfk_q,
-    launch,
     move_sliders,
     next_frames,
     random_q,
@@ -26,7 +25,7 @@ from browser import (
     wait_drawn,
     wait_kinfk,
 )
-from playwright.sync_api import Browser, Frame, Page, sync_playwright
+from playwright.sync_api import Browser, Frame, Page
 
 import kinfk
 from kinfk.view import Viewer
@@ -41,30 +40,6 @@ PANDA = "example-robot-data/robots/panda_description/urdf/panda.urdf"
 MIN_HEIGHT = 0.65  # of the view's height the robot must span in the first view
 WIDE = {"width": 1024, "height": 640}  # a laptop's browser window; 640 x 480 leaves a portrait view beside the panel
 ELEVATION_DEG = 27.0
-
-
-@pytest.fixture(scope="module")
-def chromium(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Browser]:
-    with sync_playwright() as playwright:
-        profile = launch(playwright, tmp_path_factory.mktemp("chromium-profile"))
-        assert profile.browser is not None
-        yield profile.browser
-        profile.close()
-
-
-@pytest.fixture
-def requests() -> list[str]:
-    return []
-
-
-@pytest.fixture
-def page(chromium: Browser, requests: list[str]) -> Iterator[Page]:
-    context = chromium.new_context(viewport=VIEWPORT)
-    context.set_default_timeout(WAIT_MS)
-    tab = context.new_page()
-    tab.on("request", lambda request: requests.append(request.url))
-    yield tab
-    context.close()
 
 
 @pytest.fixture

@@ -21,16 +21,14 @@ import numpy as np
 import pytest
 from browser import (
     VIEWPORT,
-    WAIT_MS,
     kinfk_poses,
     kinfk_q,
-    launch,
     move_sliders,
     random_q,
     slider_units,
     wait_kinfk,
 )
-from playwright.sync_api import Browser, Page, sync_playwright
+from playwright.sync_api import Browser, Page
 
 import kinfk
 from kinfk import transforms
@@ -53,30 +51,6 @@ T_BASE = transforms.from_xyz_rpy([0.3, -0.2, 0.5], [0.2, -0.1, 0.7])  # floating
 
 
 # --- fixtures ------------------------------------------------------------------------------------
-@pytest.fixture(scope="module")
-def chromium(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Browser]:
-    with sync_playwright() as playwright:
-        profile = launch(playwright, tmp_path_factory.mktemp("chromium-profile"))
-        assert profile.browser is not None
-        yield profile.browser
-        profile.close()
-
-
-@pytest.fixture
-def requests() -> list[str]:
-    return []
-
-
-@pytest.fixture
-def page(chromium: Browser, requests: list[str]) -> Iterator[Page]:
-    context = chromium.new_context(viewport=VIEWPORT)
-    context.set_default_timeout(WAIT_MS)
-    tab = context.new_page()
-    tab.on("request", lambda request: requests.append(request.url))
-    yield tab
-    context.close()
-
-
 def load(name: str) -> kinfk.Robot:
     path = ROBOTS_SHOWN[name]
     return kinfk.load(erd_share() / "example-robot-data/robots/panda_description/urdf/panda.urdf" if path == "panda" else path)

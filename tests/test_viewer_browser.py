@@ -33,7 +33,6 @@ from browser import (
     VIEWPORT,
     WAIT_MS,
     changed_fraction,
-    launch,
     look_at_robot,
     mesh_count,
     next_frames,
@@ -44,7 +43,7 @@ from browser import (
     wait_drawn,
     wait_for_pose,
 )
-from playwright.sync_api import Browser, Page, sync_playwright
+from playwright.sync_api import Browser, Page
 
 import kinfk
 from kinfk.cli import main
@@ -62,34 +61,6 @@ RELEASE_S = 2.0
 
 
 # --- fixtures ------------------------------------------------------------------------------------
-@pytest.fixture(scope="module")
-def chromium(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Browser]:
-    """One Chromium for the module, with a fresh profile in a temporary folder."""
-    with sync_playwright() as playwright:
-        profile = launch(playwright, tmp_path_factory.mktemp("chromium-profile"))
-        assert profile.browser is not None
-        yield profile.browser
-        profile.close()
-
-
-@pytest.fixture
-def requests() -> list[str]:
-    """Every URL the test's page asked for (HTTP requests and websockets)."""
-    return []
-
-
-@pytest.fixture
-def page(chromium: Browser, requests: list[str]) -> Iterator[Page]:
-    """A page in its own browser context: no cookies, cache or pooled connections from other tests."""
-    context = chromium.new_context(viewport=VIEWPORT)
-    context.set_default_timeout(WAIT_MS)
-    tab = context.new_page()
-    tab.on("request", lambda request: requests.append(request.url))
-    tab.on("websocket", lambda websocket: requests.append(websocket.url))
-    yield tab
-    context.close()
-
-
 @pytest.fixture(scope="module")
 def ur5() -> kinfk.Robot:
     return kinfk.load(UR5)
