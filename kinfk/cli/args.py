@@ -43,7 +43,7 @@ def parse_joint_values(robot: Robot, items: Sequence[str], all_degrees: bool) ->
         if name not in independent:
             if name not in {j.name for j in robot.joints}:
                 raise UnknownNameError("joint", name, robot.joint_names, robot.name)
-            raise UsageError(f"-q {item}: joint '{name}' is not an independent joint (mimic or fixed); set its leader instead")
+            raise UsageError(f"-q {item}: {_not_in_q(robot, name)}")
         prismatic = robot.joint(name).type == "prismatic"
         suffixed = text.strip().endswith("deg")
         degrees = suffixed or (all_degrees and not prismatic)  # --deg is for angles; metres stay metres
@@ -59,6 +59,19 @@ def parse_joint_values(robot: Robot, items: Sequence[str], all_degrees: bool) ->
             raise UsageError(f"-q {item}: joint '{name}' is given twice")
         values[name] = math.radians(value) if degrees else value
     return values
+
+
+def _not_in_q(robot: Robot, name: str) -> str:
+    """Why joint ``name`` takes no -q value, and what sets it instead."""
+    kind = robot.joint(name).type
+    if kind == "floating":
+        return f"'{name}' is a floating joint (6 coordinates); set it with --floating {name}=x,y,z,roll,pitch,yaw"
+    if kind == "planar":
+        return f"'{name}' is a planar joint (3 coordinates); set it with --planar {name}=u,v,angle"
+    mimic = robot.model.mimic_of.get(name)
+    if mimic is None:
+        return f"joint '{name}' is not an independent joint: it is {kind}, with no value to set"
+    return f"joint '{name}' is not an independent joint: it mimics '{mimic.joint}'; set '{mimic.joint}' instead"
 
 
 def configuration(robot: Robot, args: argparse.Namespace, relevant: set[str] | None = None) -> dict[str, float]:
