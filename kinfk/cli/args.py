@@ -32,8 +32,6 @@ def add_q_options(parser: argparse.ArgumentParser) -> None:
 def parse_joint_values(robot: Robot, items: Sequence[str], all_degrees: bool) -> dict[str, float]:
     """``["elbow=30deg", "slide=0.1"]`` -> ``{"elbow": 0.5235..., "slide": 0.1}`` (radians, metres).
     Numbers follow the URDF reader's grammar (plain ASCII decimal), as batch files do."""
-    from .config_source import NUMBER  # one number grammar for -q and --configs
-
     values: dict[str, float] = {}
     independent = frozenset(robot.joint_names)  # a set: many -q items on a big robot stay linear
     for item in items:
@@ -45,20 +43,32 @@ def parse_joint_values(robot: Robot, items: Sequence[str], all_degrees: bool) ->
                 raise UnknownNameError("joint", name, robot.joint_names, robot.name)
             raise UsageError(f"-q {item}: {_not_in_q(robot, name)}")
         prismatic = robot.joint(name).type == "prismatic"
-        suffixed = text.strip().endswith("deg")
-        degrees = suffixed or (all_degrees and not prismatic)  # --deg is for angles; metres stay metres
-        number = text.strip().removesuffix("deg").strip()
-        if not NUMBER.fullmatch(number):  # float() would also take '1_0' and non-ASCII digits
+        read = read_number(text)
+        if read is None:
             raise UsageError(f"-q {item}: '{text}' is not a number; expected e.g. 0.5 or 30deg")
-        value = float(number)
+        value, suffixed = read
         if not math.isfinite(value):
             raise UsageError(f"-q {item}: value must be finite")
         if suffixed and prismatic:
             raise UsageError(f"-q {item}: '{name}' is prismatic; give metres, not degrees")
         if name in values:
             raise UsageError(f"-q {item}: joint '{name}' is given twice")
+        degrees = suffixed or (all_degrees and not prismatic)  # --deg is for angles; metres stay metres
         values[name] = math.radians(value) if degrees else value
     return values
+
+
+def read_number(text: str) -> tuple[float, bool] | None:
+    """``'30deg'`` -> ``(30.0, True)``, ``' 0.5 '`` -> ``(0.5, False)``; None when ``text`` is not a
+    number of the URDF reader's grammar (plain ASCII decimal; inf and nan pass, for the caller to refuse)."""
+    from .config_source import NUMBER  # one number grammar for -q, --floating and --configs
+
+    stripped = text.strip()
+    suffixed = stripped.endswith("deg")
+    number = stripped.removesuffix("deg").strip()
+    if not NUMBER.fullmatch(number):  # float() would also take '1_0' and non-ASCII digits
+        return None
+    return float(number), suffixed
 
 
 def _not_in_q(robot: Robot, name: str) -> str:
@@ -76,15 +86,12 @@ def _not_in_q(robot: Robot, name: str) -> str:
 
 def configuration(robot: Robot, args: argparse.Namespace, relevant: set[str] | None = None) -> dict[str, float]:
     """The full q from -q options: joints not given sit at 0 (said once on stderr, naming only the
-    ``relevant`` ones when given); limits checked; floating and planar joints said to sit at identity."""
+    ``relevant`` ones when given); limits checked. Floating and planar joints: :mod:`.free_joints`."""
     given = parse_joint_values(robot, args.q, args.deg)
     unset = [name for name in robot.joint_names if name not in given and (relevant is None or name in relevant)]
     if unset:
         more = f" and {len(unset) - 20} more" if len(unset) > 20 else ""  # one line, even for 10^5 joints
         note(f"joints not given sit at 0: {', '.join(unset[:20])}{more}")
-    free = [n for n in (*robot.floating_joints, *robot.planar_joints) if relevant is None or n in relevant]
-    if free:
-        note(f"floating and planar joints sit at identity on the command line: {', '.join(free)} (set them from Python)")
     q = {name: given.get(name, 0.0) for name in robot.joint_names}
     limits = LimitCheck(robot, args.strict_limits)
     limits.check(np.array([list(q.values())]))

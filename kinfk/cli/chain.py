@@ -13,13 +13,14 @@ from ..robot import Robot
 from .args import add_q_options, configuration, fmt, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, add_command, exit_codes
 from .describe import joint_summary, matrix_lines, motion_term, value_source, write_lines
+from .free_joints import FIELDS, FreeJoints, add_free_joint_options, free_joints, note_unset
 from .robot_file import add_robot_arguments, load_robot
 
 EPILOG = f"""\
 Each joint i is T_parent_child = C_i M_i(φ_i): C_i is the constant offset (the joint's <origin>),
 M_i the motion about or along its axis (R_x, R_y, R_z for principal axes, R_axis otherwise,
-T_x ... T_axis for prismatic joints). With -q, the partial products ^W T_i are printed so a hand
-calculation can be checked step by step (W is the --from link, the root by default).
+T_x ... T_axis for prismatic joints). With -q (or --floating, --planar), the partial products ^W T_i
+are printed so a hand calculation can be checked step by step (W is the --from link, the root by default).
 examples:
   kinfk chain robots/lecture_chain.urdf --to tool
   kinfk chain robots/ur5.urdf --to tool0 -q shoulder_lift_joint=-90deg --matrix
@@ -40,6 +41,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--from", dest="start", metavar="LINK", help="first link, the frame W (default: the root)")
     parser.add_argument("--matrix", action="store_true", help="print each C_i as a 4x4 matrix")
     add_q_options(parser)
+    add_free_joint_options(parser)
     add_robot_arguments(parser)
 
 
@@ -78,8 +80,12 @@ def run(args: argparse.Namespace) -> int:
     on_path = {j.name for j in climb + descend} | {
         robot.model.mimic_of[j.name].joint for j in climb + descend if j.name in robot.model.mimic_of
     }
-    q = configuration(robot, args, relevant=on_path) if args.q else None
-    write_lines(chain_lines(robot, start, end, climb, descend, q, args.matrix))
+    posed = bool(args.q or args.floating or args.planar)
+    free = free_joints(robot, args)
+    q = configuration(robot, args, relevant=on_path) if posed else None
+    if posed:
+        note_unset(robot, free, relevant=on_path)
+    write_lines(chain_lines(robot, start, end, climb, descend, q, args.matrix, free))
     return EXIT_OK
 
 
@@ -91,9 +97,12 @@ def chain_lines(
     descend: list[Joint],
     q: dict[str, float] | None,
     matrix: bool,
+    free: FreeJoints | None = None,
 ) -> Iterator[str]:
     """The explanation of the path ``climb`` then ``descend`` (from :func:`path`), a line at a time;
-    with ``q`` (every independent joint's value) the partial products too. Linear in the path's length."""
+    with ``q`` (every independent joint's value) the partial products too, the free joints where
+    ``free`` puts them. Linear in the path's length."""
+    free = free or FreeJoints()
     steps = [(j, True) for j in climb] + [(j, False) for j in descend]
     yield f"{robot.name}: chain {start} -> {end}, W = {start}, {plural(len(steps), 'joint')}"
     terms = (f"C_{i} {motion_term(joint, i)}".strip() for i, (joint, _) in enumerate(steps, start=1))
@@ -107,7 +116,8 @@ def chain_lines(
     if q is not None:
         # Every ^W T_i from one solve of the links on the path (one program, linear in its length),
         # not a robot.transform per step, whose path programs would make a long chain quadratic.
-        poses = robot.fk(np.array(list(q.values()), dtype=float), links=(start, *reached))
+        q_vector = np.array(list(q.values()), dtype=float)
+        poses = robot.fk(q_vector, links=(start, *reached), floating=free.floating, planar=free.planar)
         T_W_root = transforms.inverse(poses[start])
     previous = np.zeros(3)
     for i, (joint, _) in enumerate(steps, start=1):
@@ -118,8 +128,10 @@ def chain_lines(
         if matrix:
             yield from matrix_lines(C, "      ")
         term = motion_term(joint, i)
-        if joint.type in ("floating", "planar"):
-            yield f"   M_{i}: the {joint.type} joint's own motion (identity here; set it from Python with fk(..., {joint.type}=...))"
+        if joint.type in ("floating", "planar") and (joint.name in free.floating or joint.name in free.planar):
+            yield f"   M_{i}: the {joint.type} joint's own motion, given with --{joint.type}: {free.describe(joint.name)}"
+        elif joint.type in ("floating", "planar"):
+            yield f"   M_{i}: the {joint.type} joint's own motion (identity here; set it with --{joint.type} {joint.name}={','.join(FIELDS[joint.type])})"
         elif term:
             source = value_source(robot, joint)
             value = f" = {values[joint.name]:.6g}" if joint.name in values else ""

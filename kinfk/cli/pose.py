@@ -16,6 +16,7 @@ from .args import LimitCheck, add_q_options, configuration, fmt, note, plural, p
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
 from .config_source import ConfigSource, read_configs
 from .describe import tips
+from .free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
 from .output import csv_text, json_safe, write_poses
 from .robot_file import add_robot_arguments, load_robot
 
@@ -52,6 +53,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         epilog=EPILOG,
     )
     add_q_options(parser)
+    add_free_joint_options(parser)
     add_robot_arguments(parser)
     parser.add_argument(
         "--link", action="append", default=[], metavar="LINK", help="link to report (repeatable; default: the tips of the tree)"
@@ -74,11 +76,20 @@ def run(args: argparse.Namespace) -> int:
         return _batch(robot, args, links, frame)
     if args.output:
         raise UsageError("-o needs --configs; for one configuration redirect stdout instead")
+    free = free_joints(robot, args)  # before configuration(): a usage error comes before the notes
     q = configuration(robot, args)
-    poses = _solver(robot, links, frame)(np.array([list(q.values())]))
+    note_unset(robot, free)
+    poses = _solver(robot, links, frame, free)(np.array([list(q.values())]))
     records = {link: pose_record(T[0]) for link, T in zip(links, poses, strict=True)}
     if args.json:
-        document = {"robot": robot.name, "root": robot.root, "frame": frame, "joints": q, "poses": records}
+        document = {
+            "robot": robot.name,
+            "root": robot.root,
+            "frame": frame,
+            "joints": q,
+            **_free_record(robot, free),
+            "poses": records,
+        }
         print(json.dumps(json_safe(document), indent=2, allow_nan=False))
     elif args.csv:
         rows = csv.writer(sys.stdout, lineterminator="\n")
@@ -97,11 +108,22 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _solver(robot: Robot, links: list[str], frame: str) -> Callable[[np.ndarray], list[np.ndarray]]:
-    """q (n, dof) -> one (n, 4, 4) pose per link, in ``frame`` (only the paths needed are computed)."""
+def _free_record(robot: Robot, free: FreeJoints) -> dict[str, dict[str, list]]:
+    """The free joints' values as used (identity for those not given), for the JSON document."""
+    record: dict[str, dict[str, list]] = {}
+    if robot.floating_joints:
+        record["floating"] = {n: free.floating.get(n, np.eye(4)).tolist() for n in robot.floating_joints}
+    if robot.planar_joints:
+        record["planar"] = {n: free.planar.get(n, np.zeros(3)).tolist() for n in robot.planar_joints}
+    return record
+
+
+def _solver(robot: Robot, links: list[str], frame: str, free: FreeJoints) -> Callable[[np.ndarray], list[np.ndarray]]:
+    """q (n, dof) -> one (n, 4, 4) pose per link, in ``frame`` (only the paths needed are computed),
+    the free joints where ``free`` puts them."""
 
     def solve(q: np.ndarray) -> list[np.ndarray]:
-        poses = robot.fk(q, links=[frame, *links])
+        poses = robot.fk(q, links=[frame, *links], floating=free.floating, planar=free.planar)
         if frame == robot.root:
             return [poses[link] for link in links]
         T_frame_root = transforms.inverse(poses[frame])
@@ -117,12 +139,12 @@ def _batch(robot: Robot, args: argparse.Namespace, links: list[str], frame: str)
         raise UsageError("--matrix applies to one configuration; with --configs use -o OUT.npy for the matrices")
     if args.output and (args.json or args.csv):
         raise UsageError("with -o the output format follows its extension (.csv, .npy, .jsonl); drop --json/--csv")
-    source = read_configs(args.configs, robot)
     if args.deg:
         raise UsageError("--deg applies to -q values; batch files hold radians and metres")
-    if robot.floating_joints or robot.planar_joints:
-        note(f"floating and planar joints sit at identity: {', '.join((*robot.floating_joints, *robot.planar_joints))}")
-    solve = _solver(robot, links, frame)
+    free = free_joints(robot, args)
+    source = read_configs(args.configs, robot)
+    note_unset(robot, free)
+    solve = _solver(robot, links, frame, free)
     limits = LimitCheck(robot, args.strict_limits)
 
     def solve_checked(q: np.ndarray) -> list[np.ndarray]:

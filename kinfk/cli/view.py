@@ -21,6 +21,7 @@ from ..urdf.xacro_reads import recording
 from .args import add_q_options, configuration, note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
 from .config_source import read_configs
+from .free_joints import add_free_joint_options, free_joints, note_unset
 from .output import atomic_output
 from .robot_file import add_robot_arguments, load_robot, parse_packages, read_options, robot_file
 
@@ -49,6 +50,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         epilog=EPILOG,
     )
     add_q_options(parser)
+    add_free_joint_options(parser)
     parser.add_argument("--collision", action="store_true", help="draw collision geometry instead of visuals")
     parser.add_argument("--frames", action="store_true", help="draw every link frame (axis triads) and joint axes")
     parser.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1: this machine only)")
@@ -84,8 +86,10 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--fps {args.fps}: expected a positive number")
     if args.trajectory and args.q:
         raise UsageError("--trajectory and -q cannot be combined")
+    free = free_joints(robot, args)  # a trajectory's every frame has them there
     trajectory = _trajectory(robot, args.trajectory) if args.trajectory else None
     q = configuration(robot, args) if trajectory is None else None
+    note_unset(robot, free)
     if args.html and Path(args.html).suffix.lower() not in (".html", ".htm"):
         raise UsageError(f"--html {args.html}: expected a file name ending in .html")
     from ..view.viewer import Viewer  # the viewer stack (meshcat, trimesh) loads only here
@@ -94,10 +98,10 @@ def run(args: argparse.Namespace) -> int:
     try:
         started = time.perf_counter()
         if trajectory is not None:
-            viewer.animate(trajectory, fps=args.fps)
+            viewer.animate(trajectory, fps=args.fps, floating=free.floating, planar=free.planar)
         else:
             assert q is not None
-            viewer.update(q)
+            viewer.update(q, floating=free.floating, planar=free.planar)
         for warning in viewer.warnings:
             note(f"warning: {warning}")
         if args.html:
