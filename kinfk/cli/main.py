@@ -33,7 +33,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run ``kinfk`` with ``argv`` (default ``sys.argv[1:]``); returns the exit code."""
     argv = sys.argv[1:] if argv is None else list(argv)
     parser = _parser(argv)
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:  # NAME:=VALUE after FILE is a xacro argument, as with xacro itself
+        from .robot_file import take_xacro_args
+
+        extra = take_xacro_args(args, extra)
+        if extra:
+            parser.error(f"unrecognized arguments: {' '.join(extra)}")  # as parse_args says it
     stdout = sys.stdout
     try:
         with _stop_signals():

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 from collections.abc import Sequence
 from typing import TypedDict
 
@@ -12,6 +13,12 @@ from ..errors import InputFileError, UnknownNameError
 from ..robot import Robot, load
 from .args import note, plural
 from .command import UsageError
+
+
+# xacro's own positional form, ``xacro robot.urdf.xacro prefix:=left_``: a NAME:=VALUE after FILE
+# is an argument, not a file (a name that is not an identifier, say './a:=b', stays a file name).
+XACRO_ARG = re.compile(r"[A-Za-z_][A-Za-z0-9_]*:=.*", re.DOTALL)
+FILE_HELP = "NAME:=VALUE arguments after it set <xacro:arg> values, as with xacro itself"
 
 
 class ReadOptions(TypedDict):
@@ -30,16 +37,22 @@ def add_robot_arguments(parser: argparse.ArgumentParser, several: bool = False) 
     calling this after some options leaves FILE where it was in the help."""
     if several:
         parser.add_argument(
-            "files", nargs="*", metavar="FILE", help="URDF or xacro files, or installed robots' names (kinfk robots)"
+            "files",
+            nargs="*",
+            action=_FilesAndXacroArgs,
+            metavar="FILE",
+            help=f"URDF or xacro files, or installed robots' names (kinfk robots); {FILE_HELP}",
         )
     else:
-        parser.add_argument("file", metavar="FILE", help="URDF or xacro file, or an installed robot's name (kinfk robots)")
+        parser.add_argument(
+            "file", metavar="FILE", help=f"URDF or xacro file, or an installed robot's name (kinfk robots); {FILE_HELP}"
+        )
     parser.add_argument(
         "--xacro-arg",
         action="append",
         default=[],
         metavar="NAME:=VALUE",
-        help="value of a <xacro:arg> of a .xacro file (repeatable)",
+        help="value of a <xacro:arg> of a .xacro file (repeatable; NAME:=VALUE after FILE is the same)",
     )
     parser.add_argument(
         "--package",
@@ -66,6 +79,27 @@ def add_robot_arguments(parser: argparse.ArgumentParser, several: bool = False) 
         action="store_true",
         help="run xacro with its full behaviour (Python expressions, any file, any environment variable): only for files you trust",
     )
+
+
+class _FilesAndXacroArgs(argparse.Action):
+    """FILE... of ``several``: the NAME:=VALUE items among them are xacro arguments (``args.xacro_arg``)."""
+
+    def __call__(
+        self, parser: argparse.ArgumentParser, namespace: argparse.Namespace, values: object, option: object = None
+    ) -> None:
+        items = list(values) if isinstance(values, list) else []
+        setattr(namespace, self.dest, [v for v in items if not XACRO_ARG.fullmatch(v)])
+        take_xacro_args(namespace, items)
+
+
+def take_xacro_args(args: argparse.Namespace, extra: Sequence[str]) -> list[str]:
+    """Append the NAME:=VALUE items of ``extra`` (what the parser left over: those after FILE) to
+    ``args.xacro_arg`` when the subcommand reads a robot file; returns the other items."""
+    if not hasattr(args, "xacro_arg"):
+        return list(extra)
+    given = [item for item in extra if XACRO_ARG.fullmatch(item)]
+    args.xacro_arg = [*args.xacro_arg, *given]  # a new list: never the parser's default
+    return [item for item in extra if not XACRO_ARG.fullmatch(item)]
 
 
 def read_options(args: argparse.Namespace) -> ReadOptions:
@@ -120,6 +154,9 @@ def load_robot(args: argparse.Namespace) -> Robot:
     Errors that leave the poses defined are said once on stderr, with where to see them."""
     file = robot_file(args.file)
     robot = load(file, **read_options(args))
+    if args.xacro_arg and not (file.endswith(".xacro") if args.xacro is None else args.xacro):
+        names = ", ".join(dict.fromkeys(item.partition(":=")[0] for item in args.xacro_arg))
+        note(f"{file} is read as URDF, not expanded with xacro: its xacro arguments are not used ({names}); --xacro expands it")
     errors = sum(f.severity == "error" for f in robot.findings)
     if errors:
         flag = (" --xacro" if args.xacro else "") + (" --trust-xacro" if args.trust_xacro else "")
