@@ -14,7 +14,6 @@ from ..robot import Robot, load
 from .args import note, plural
 from .command import UsageError
 
-
 # xacro's own positional form, ``xacro robot.urdf.xacro prefix:=left_``: a NAME:=VALUE after FILE
 # is an argument, not a file (a name that is not an identifier, say './a:=b', stays a file name).
 XACRO_ARG = re.compile(r"[A-Za-z_][A-Za-z0-9_]*:=.*", re.DOTALL)
