@@ -1,14 +1,60 @@
-"""Builds kinfk's one compiled piece, the forward-kinematics kernel (kinfk/_kernel.pyx), with Cython.
+"""Builds kinfk's one compiled piece, the forward-kinematics kernel (kinfk/_kernel.pyx), with Cython,
+where a C compiler works.
 
 Everything else is in pyproject.toml. OpenMP threads the loop over configurations where the
-compiler supports it (GCC on Linux); elsewhere the same loop runs on one core.
+compiler supports it (GCC on Linux); elsewhere the same loop runs on one core. Without a working
+compiler (none installed, ``CC=false``, or a failed compile or link) the install goes on without
+the extension, after a one-line warning: kinfk then runs the same recursion in NumPy
+(kinfk/_kernel_numpy.py; ``kinfk --version`` says which). ``KINFK_REQUIRE_COMPILED=1`` makes that
+failure an error instead, for builds that must ship the compiled kernel.
 """
 
+import os
 import sys
 
 from Cython.Build import cythonize
 from setuptools import Extension, setup
+from setuptools.command.build_ext import build_ext
+from setuptools.errors import CCompilerError, ExecError, PlatformError
+
+# What a missing or failing compiler raises: no compiler found for the platform (PlatformError),
+# the command not found or failing (ExecError, and CompileError / LinkError, both CCompilerErrors).
+BUILD_ERRORS = (CCompilerError, ExecError, PlatformError, OSError)
+
+
+class OptionalBuildExt(build_ext):
+    """build_ext that, without a working compiler, warns and leaves the compiled kernel out."""
+
+    def run(self) -> None:
+        self.failed: list[Extension] = []
+        try:
+            super().run()
+        except BUILD_ERRORS as err:  # raised before any extension is built (no compiler for the platform)
+            self.skip(err)
+            self.extensions = []  # nothing for install or --inplace to copy
+
+    def build_extensions(self) -> None:
+        super().build_extensions()
+        self.extensions = [ext for ext in self.extensions if ext not in self.failed]
+
+    def build_extension(self, ext: Extension) -> None:
+        try:
+            super().build_extension(ext)
+        except BUILD_ERRORS as err:
+            self.skip(err)
+            self.failed.append(ext)
+
+    def skip(self, err: Exception) -> None:
+        if os.environ.get("KINFK_REQUIRE_COMPILED") == "1":
+            raise err
+        why = " ".join(f"{type(err).__name__}: {err}".split())
+        print(
+            f"kinfk: WARNING: the compiled kernel was not built ({why}); kinfk will run its NumPy kernel instead "
+            "(same results, slower: install a C compiler and reinstall for the compiled one)",
+            file=sys.stderr,
+        )
+
 
 openmp = ["-fopenmp"] if sys.platform.startswith("linux") else []
 kernel = Extension("kinfk._kernel", ["kinfk/_kernel.pyx"], extra_compile_args=["-O3", *openmp], extra_link_args=openmp)
-setup(ext_modules=cythonize([kernel], compiler_directives={"language_level": "3"}))
+setup(ext_modules=cythonize([kernel], compiler_directives={"language_level": "3"}), cmdclass={"build_ext": OptionalBuildExt})

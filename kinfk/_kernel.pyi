@@ -1,20 +1,11 @@
 """Types of the compiled kernel (kinfk/_kernel.pyx), for type checkers: the .so has none of its own."""
 
-from enum import IntEnum
-
 import numpy as np
 from numpy.typing import NDArray
 
-class Kind(IntEnum):
-    """The kernel's motion kinds (``cpdef enum Kind`` in _kernel.pyx, same names and values)."""
+from ._kernel_api import Kind as Kind  # the .pyx switches on its numbers and re-exports it
 
-    FIXED = 0
-    R_X = 1
-    R_Y = 2
-    R_Z = 3
-    R_AXIS = 4
-    TRANSLATE = 5
-    FREE = 6
+OPENMP: bool  # whether this build threads large batches (compiled with OpenMP)
 
 class Kernel:
     def __init__(

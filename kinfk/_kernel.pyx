@@ -1,12 +1,12 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
-"""The one forward-kinematics kernel: T_root_child = T_root_parent @ C_k @ M_k(phi_k), in C.
+"""The compiled forward-kinematics kernel: T_root_child = T_root_parent @ C_k @ M_k(phi_k), in C.
 
 Called by :func:`kinfk.fk.run` with the flat, read-only arrays of a :class:`kinfk.fk.Program`.
 For each configuration n and each link k > 0 in topological order:
 
 - A = T[parent[k]] @ C[k]                       (C[k] is the constant offset C_i; last rows are 0 0 0 1)
 - phi = scale[k] * q[n, index[k]] + shift[k]     (mimic multiplier/offset and axis sign folded in)
-- then, by ``kind[k]`` (a :class:`Kind`):
+- then, by ``kind[k]`` (a :class:`kinfk._kernel_api.Kind`):
 
   - ``FIXED``: T[k] = A
   - ``R_X``, ``R_Y``, ``R_Z``: two columns of A rotate by phi (the lecture's eqs. 17-19)
@@ -22,10 +22,12 @@ Each 4 x 4 is addressed through a pointer to its first element (row-major, 16 do
 from cython.parallel cimport prange
 from libc.math cimport cos, sin, isfinite
 
+from ._kernel_api import Kind
 
-cpdef enum Kind:
-    # The motion kinds of the kernel's switch, seen from Python as the IntEnum kinfk._kernel.Kind
-    # (kinfk.fk maps each Motion to one); in C they are plain int constants, as fast as literals.
+
+cdef enum:
+    # The motion kinds of the switch below: kinfk._kernel_api.Kind's numbers (defined there, for
+    # both kernels) as plain C int constants, as fast as literals; checked against Kind on import.
     FIXED = 0
     R_X = 1
     R_Y = 2
@@ -33,6 +35,24 @@ cpdef enum Kind:
     R_AXIS = 4
     TRANSLATE = 5
     FREE = 6
+
+
+_C_KINDS = {"FIXED": FIXED, "R_X": R_X, "R_Y": R_Y, "R_Z": R_Z, "R_AXIS": R_AXIS, "TRANSLATE": TRANSLATE, "FREE": FREE}
+if _C_KINDS != {name: int(kind) for name, kind in Kind.__members__.items()}:
+    raise ImportError(f"kinfk._kernel was built with motion kinds {_C_KINDS}, not kinfk._kernel_api.Kind's: rebuild it")
+
+
+cdef extern from *:
+    """
+    #ifdef _OPENMP
+    #define KINFK_OPENMP 1
+    #else
+    #define KINFK_OPENMP 0
+    #endif
+    """
+    int KINFK_OPENMP
+
+OPENMP = bool(KINFK_OPENMP)  # whether this build threads large batches (compiled with OpenMP)
 
 
 cdef inline void _compose(const double* P, const double* Ck, double* T) noexcept nogil:

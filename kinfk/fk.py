@@ -3,23 +3,25 @@
 :func:`compile_program` turns a :class:`~kinfk.model.RobotModel` into flat, read-only constant
 arrays once (structure of arrays: parent index, motion kind, C_i, axis, q column, and the affine
 map ``phi_i = scale_i * q[index_i] + shift_i`` that folds in mimic multipliers/offsets and the sign
-of a negative principal axis). :func:`run` hands them to the compiled kernel
-(:mod:`kinfk._kernel`, the one implementation of the recursion), which fills a preallocated
-(N, L, 4, 4) array, threading over configurations for large batches.
+of a negative principal axis). :func:`run` hands them to a kernel, which fills a preallocated
+(N, L, 4, 4) array: the compiled one (:mod:`kinfk._kernel`, Cython, threading over configurations
+for large batches) where it was built, else the same recursion in NumPy
+(:mod:`kinfk._kernel_numpy`, vectorised over configurations). :data:`KERNEL` names the one in use;
+the environment variable ``KINFK_KERNEL=numpy`` (or ``compiled``) chooses it when kinfk is imported.
 """
 
 from __future__ import annotations
 
 import functools
 import os
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from . import _kernel, transforms
-from ._kernel import Kind
+from . import _kernel_numpy, transforms
+from ._kernel_api import Kernel, Kind
 from .errors import ConfigurationError
 from .model import Joint, Mimic, Motion, RobotModel
 
@@ -29,8 +31,45 @@ if TYPE_CHECKING:
     Array = NDArray[np.float64]
 
 
+def _kernels() -> tuple[dict[str, Callable[..., Kernel]], bool]:
+    """The kernels this installation has, by name, and whether the compiled one threads with OpenMP."""
+    kernels: dict[str, Callable[..., Kernel]] = {"numpy": _kernel_numpy.Kernel}
+    try:
+        from . import _kernel
+    except ModuleNotFoundError as err:
+        if err.name != f"{__package__}._kernel":
+            raise  # the module is there but needs something missing: not a build without a compiler
+        return kernels, False  # installed without a C compiler (setup.py builds the extension where it can)
+    return {"compiled": _kernel.Kernel, **kernels}, _kernel.OPENMP
+
+
+KERNELS, OPENMP = _kernels()
+
+
+def _chosen(asked: str) -> str:
+    """The kernel KINFK_KERNEL (``asked``) selects: empty means the compiled one where it was built."""
+    if asked == "":
+        return next(iter(KERNELS))
+    if asked not in ("compiled", "numpy"):
+        raise ImportError(f"KINFK_KERNEL={asked!r}: expected 'compiled' or 'numpy', or unset for the compiled kernel where built")
+    if asked not in KERNELS:
+        raise ImportError(
+            "KINFK_KERNEL=compiled, but this kinfk was installed without its compiled kernel (no C compiler at install "
+            "time); unset KINFK_KERNEL to run the NumPy kernel"
+        )
+    return asked
+
+
+KERNEL = _chosen(os.environ.get("KINFK_KERNEL", ""))  # the kernel compile_program builds: "compiled" or "numpy"
+
+
+def kernel_description() -> str:
+    """``compiled, OpenMP``, ``compiled`` (a build without OpenMP: one thread) or ``numpy``."""
+    return f"compiled{', OpenMP' if OPENMP else ''}" if KERNEL == "compiled" else KERNEL
+
+
 # The kernel's kind for each M_i; R_x, R_y, R_z rotate two columns of T_parent @ C_i, every
-# translation moves along its axis, and floating and planar motions come from the caller (see _kernel.pyx).
+# translation moves along its axis, and floating and planar motions come from the caller (see _kernel_api.py).
 KIND: dict[Motion, Kind] = {
     Motion.FIXED: Kind.FIXED, Motion.R_X: Kind.R_X, Motion.R_Y: Kind.R_Y, Motion.R_Z: Kind.R_Z, Motion.R_AXIS: Kind.R_AXIS,
     Motion.T_X: Kind.TRANSLATE, Motion.T_Y: Kind.TRANSLATE, Motion.T_Z: Kind.TRANSLATE, Motion.T_AXIS: Kind.TRANSLATE,
@@ -69,7 +108,7 @@ class Program:
 
     link_names: tuple[str, ...]
     free_joints: tuple[Joint, ...]
-    kernel: _kernel.Kernel
+    kernel: Kernel  # the KERNEL in use when the program was compiled
     reads_every_joint: bool  # whether every column of q reaches some link of this program
 
 
@@ -111,7 +150,7 @@ def compile_program(model: RobotModel, targets: Iterable[str] | None = None) -> 
         _readonly(np.array(shift)), _readonly(np.array(slot, dtype=np.intp)),
     )  # fmt: skip
     reads_all = set(index) >= set(range(len(model.joint_names)))
-    kernel = _kernel.Kernel(*arrays, _identity_motions(len(free))[0])
+    kernel = KERNELS[KERNEL](*arrays, _identity_motions(len(free))[0])
     return Program(names, tuple(free), kernel, reads_all)
 
 

@@ -15,6 +15,8 @@ from typing import Any
 import numpy as np
 import pytest
 
+from kinfk import fk
+
 REPO = pathlib.Path(__file__).resolve().parents[1]
 ROBOTS = REPO / "robots"
 ORACLE_TOL = 1e-12  # max abs difference of any matrix entry against yourdfpy / pinocchio
@@ -59,6 +61,18 @@ def erd_id(path: pathlib.Path) -> str:
 @pytest.fixture(scope="session")
 def share() -> pathlib.Path:
     return erd_share()
+
+
+# The kernels this installation has: "compiled" (where it was built) and "numpy" (always).
+KERNELS = tuple(fk.KERNELS)
+
+
+@pytest.fixture(params=KERNELS)
+def kernel(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
+    """Each kernel in turn, for the whole test: every program compiled during it (the robots it
+    loads, the links its poses select) runs on that kernel."""
+    monkeypatch.setattr(fk, "KERNEL", request.param)
+    return str(request.param)
 
 
 def pinocchio_q(pin, model, values: dict[str, float]) -> np.ndarray:  # type: ignore[no-untyped-def]

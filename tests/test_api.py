@@ -158,15 +158,14 @@ def test_the_built_package_holds_every_module_py_typed_and_the_stub(tmp_path: Pa
     assert {"kinfk/py.typed", "kinfk/_kernel.pyi", "kinfk/_kernel.pyx"} <= built
 
 
-def test_the_kernel_stub_names_the_compiled_kinds() -> None:
-    """_kernel.pyi types the compiled module for mypy: its Kind must be the .so's, name for value."""
-    from kinfk import _kernel
+def test_the_kernel_stub_types_the_compiled_module_with_the_one_kind() -> None:
+    """_kernel.pyi types the compiled module for mypy: its Kind is kinfk._kernel_api's (defined
+    once, for both kernels), the very class the .so re-exports."""
+    _kernel = pytest.importorskip("kinfk._kernel", reason="installed without the compiled kernel")
+    from kinfk import _kernel_api
 
     stub = ast.parse((REPO / "kinfk" / "_kernel.pyi").read_text())
-    kind = next(node for node in stub.body if isinstance(node, ast.ClassDef) and node.name == "Kind")
-    written = {
-        node.targets[0].id: ast.literal_eval(node.value)
-        for node in kind.body
-        if isinstance(node, ast.Assign) and isinstance(node.targets[0], ast.Name)
-    }
-    assert written == {name: int(member) for name, member in _kernel.Kind.__members__.items()}
+    imported = {(node.module, alias.name) for node in stub.body if isinstance(node, ast.ImportFrom) for alias in node.names}
+    assert ("_kernel_api", "Kind") in imported
+    assert not any(isinstance(node, ast.ClassDef) and node.name == "Kind" for node in stub.body)
+    assert _kernel.Kind is _kernel_api.Kind

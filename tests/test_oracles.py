@@ -1,12 +1,14 @@
 """kinfk against two independent implementations on every URDF example-robot-data ships.
 
 yourdfpy (pure Python, trimesh transformations) and pinocchio (C++) are the oracles: at seeded
-random configurations within limits, every link's T_root_link must agree to ORACLE_TOL.
+random configurations within limits, every link's T_root_link must agree to ORACLE_TOL, on each
+kernel (compiled and NumPy: the oracles' poses are computed once per file and compared with both).
 Files kinfk refuses are listed in REFUSED with the reason, and the test asserts that exact refusal.
 """
 
 from __future__ import annotations
 
+import functools
 import logging
 import pathlib
 
@@ -60,26 +62,56 @@ def _load_or_refusal(path: pathlib.Path) -> kinfk.Robot | None:
     return kinfk.load(path)
 
 
-@pytest.mark.parametrize("path", FILES, ids=erd_id)
-def test_against_yourdfpy(path: pathlib.Path) -> None:
-    robot = _load_or_refusal(path)
-    if robot is None:
-        return
+@functools.cache
+def _yourdfpy_poses(
+    path: pathlib.Path, links: tuple[str, ...], qs: tuple[tuple[float, ...], ...]
+) -> tuple[tuple[str, ...], list]:
+    """yourdfpy's actuated joint names, and its T_root_link of ``links`` at each row of ``qs``."""
     yourdfpy = pytest.importorskip("yourdfpy")
     logging.getLogger("yourdfpy").setLevel(logging.ERROR)
     reference = yourdfpy.URDF.load(str(path), load_meshes=False, load_collision_meshes=False, build_scene_graph=True)
-    assert tuple(reference.actuated_joint_names) == robot.joint_names
-    qs = _configurations(robot, SEED)
-    batch = robot.fk(qs)
-    for i, q in enumerate(qs):
-        reference.update_cfg(q)
-        for link in robot.link_names:
-            expected = reference.get_transform(link, reference.base_link)
-            np.testing.assert_allclose(batch[link][i], expected, rtol=0, atol=ORACLE_TOL, err_msg=f"{link} at q={q.tolist()}")
+    poses = []
+    for q in qs:
+        reference.update_cfg(np.array(q))
+        poses.append({link: reference.get_transform(link, reference.base_link) for link in links})
+    return tuple(reference.actuated_joint_names), poses
+
+
+@functools.cache
+def _pinocchio_poses(
+    path: pathlib.Path, joint_names: tuple[str, ...], links: tuple[str, ...], qs: tuple[tuple[float, ...], ...]
+) -> list:
+    """pinocchio's T_root_link (frames of type BODY) of ``links`` at each row of ``qs``."""
+    pin = pytest.importorskip("pinocchio")
+    model = pin.buildModelFromUrdf(str(path), mimic=True)
+    data = model.createData()
+    frames = {link: model.getFrameId(link, pin.BODY) for link in links}
+    assert all(fid < len(model.frames) for fid in frames.values())
+    poses = []
+    for q in qs:
+        pin.framesForwardKinematics(model, data, pinocchio_q(pin, model, dict(zip(joint_names, q, strict=True))))
+        poses.append({link: data.oMf[fid].homogeneous.copy() for link, fid in frames.items()})
+    return poses
 
 
 @pytest.mark.parametrize("path", FILES, ids=erd_id)
-def test_against_pinocchio(path: pathlib.Path) -> None:
+def test_against_yourdfpy(path: pathlib.Path, kernel: str) -> None:
+    robot = _load_or_refusal(path)
+    if robot is None:
+        return
+    qs = _configurations(robot, SEED)
+    joint_names, expected = _yourdfpy_poses(path, robot.link_names, tuple(map(tuple, qs)))
+    assert joint_names == robot.joint_names
+    batch = robot.fk(qs)
+    for i, q in enumerate(qs):
+        for link in robot.link_names:
+            np.testing.assert_allclose(
+                batch[link][i], expected[i][link], rtol=0, atol=ORACLE_TOL, err_msg=f"{link} at q={q.tolist()}"
+            )
+
+
+@pytest.mark.parametrize("path", FILES, ids=erd_id)
+def test_against_pinocchio(path: pathlib.Path, kernel: str) -> None:
     robot = _load_or_refusal(path)
     if robot is None:
         return
@@ -90,12 +122,9 @@ def test_against_pinocchio(path: pathlib.Path) -> None:
         with pytest.raises(ValueError, match="mimic"):
             pin.buildModelFromUrdf(str(path), mimic=True)
         return
-    model = pin.buildModelFromUrdf(str(path), mimic=True)
-    data = model.createData()
-    frames = {link: model.getFrameId(link, pin.BODY) for link in robot.link_names}
-    assert all(fid < len(model.frames) for fid in frames.values())
-    batch = robot.fk(_configurations(robot, SEED + 1))
-    for i, q in enumerate(_configurations(robot, SEED + 1)):
-        pin.framesForwardKinematics(model, data, pinocchio_q(pin, model, dict(zip(robot.joint_names, q, strict=True))))
-        for link, fid in frames.items():
-            np.testing.assert_allclose(batch[link][i], data.oMf[fid].homogeneous, rtol=0, atol=ORACLE_TOL, err_msg=link)
+    qs = _configurations(robot, SEED + 1)
+    expected = _pinocchio_poses(path, robot.joint_names, robot.link_names, tuple(map(tuple, qs)))
+    batch = robot.fk(qs)
+    for i in range(len(qs)):
+        for link in robot.link_names:
+            np.testing.assert_allclose(batch[link][i], expected[i][link], rtol=0, atol=ORACLE_TOL, err_msg=link)

@@ -5,7 +5,8 @@ another branch than their leader, and non-principal axes).
 Configurations are seeded random ones within ``robot.limits`` (infinite bounds replaced by +-pi),
 plus near-zero and near-+-pi ones clipped to the limits; hypothesis adds more for planar_2r and ur5.
 The reference computations here (products of origins, Rodrigues, inverses) are written in the test,
-never taken from kinfk.
+never taken from kinfk. Every property is checked on each kernel (compiled and NumPy, the
+``kernel`` fixture of conftest.py).
 """
 
 from __future__ import annotations
@@ -16,10 +17,11 @@ import pathlib
 
 import numpy as np
 import pytest
-from hypothesis import given, seed, settings
+from hypothesis import HealthCheck, given, seed, settings
 from hypothesis import strategies as st
 
 import kinfk
+from kinfk import fk
 
 from conftest import ROBOTS, SEED, erd_share
 
@@ -39,7 +41,9 @@ PRISMATIC_FILES = [pytest.param(p, id=p.name) for p in LOCAL_FILES if 'type="pri
 
 
 @functools.cache
-def load(path: pathlib.Path | str) -> kinfk.Robot:
+def load(path: pathlib.Path | str, kernel: str) -> kinfk.Robot:
+    """The robot, its program on ``kernel`` (the test's, which the ``kernel`` fixture has set)."""
+    assert kernel == fk.KERNEL
     if isinstance(path, str):
         path = erd_share() / "example-robot-data" / "robots" / path
     return kinfk.load(path)
@@ -130,8 +134,8 @@ def assert_rigid(Ts: np.ndarray) -> None:
 
 # --- properties over every robot -----------------------------------------------------------------
 @pytest.mark.parametrize("path", FILES)
-def test_every_pose_is_a_rigid_transform(path) -> None:
-    robot = load(path)
+def test_every_pose_is_a_rigid_transform(path, kernel: str) -> None:
+    robot = load(path, kernel)
     Ts = robot.fk(configurations(robot))
     assert set(Ts) == set(robot.link_names)
     for T in Ts.values():
@@ -139,8 +143,8 @@ def test_every_pose_is_a_rigid_transform(path) -> None:
 
 
 @pytest.mark.parametrize("path", FILES)
-def test_zero_configuration_is_the_product_of_origins(path) -> None:
-    robot = load(path)
+def test_zero_configuration_is_the_product_of_origins(path, kernel: str) -> None:
+    robot = load(path, kernel)
     Ts = robot.fk(np.zeros(robot.dof))
     np.testing.assert_array_equal(Ts[robot.root], np.eye(4))
     for link in robot.link_names:
@@ -151,8 +155,8 @@ def test_zero_configuration_is_the_product_of_origins(path) -> None:
 
 
 @pytest.mark.parametrize("path", FILES)
-def test_rotational_joints_have_period_two_pi(path) -> None:
-    robot = load(path)
+def test_rotational_joints_have_period_two_pi(path, kernel: str) -> None:
+    robot = load(path, kernel)
     # A shift of 2 pi on a leader is a shift of 2 pi m on its followers: periodic only for integer m.
     periodic = [
         i
@@ -171,8 +175,8 @@ def test_rotational_joints_have_period_two_pi(path) -> None:
 
 
 @pytest.mark.parametrize("path", PRISMATIC_FILES)
-def test_prismatic_motion_is_linear_along_the_axis(path) -> None:
-    robot = load(path)
+def test_prismatic_motion_is_linear_along_the_axis(path, kernel: str) -> None:
+    robot = load(path, kernel)
     prismatic = [j for j in robot.joints if j.type == "prismatic"]
     assert prismatic
     q = configurations(robot)[0]
@@ -196,8 +200,8 @@ def test_prismatic_motion_is_linear_along_the_axis(path) -> None:
 
 
 @pytest.mark.parametrize("path", FILES)
-def test_batch_equals_a_loop_of_single_calls(path) -> None:
-    robot = load(path)
+def test_batch_equals_a_loop_of_single_calls(path, kernel: str) -> None:
+    robot = load(path, kernel)
     Q = configurations(robot)
     batch = robot.fk(Q)
     for n, q in enumerate(Q):
@@ -208,8 +212,8 @@ def test_batch_equals_a_loop_of_single_calls(path) -> None:
 
 
 @pytest.mark.parametrize("path", FILES)
-def test_a_mapping_equals_the_array_in_joint_names_order(path) -> None:
-    robot = load(path)
+def test_a_mapping_equals_the_array_in_joint_names_order(path, kernel: str) -> None:
+    robot = load(path, kernel)
     Q = configurations(robot)
     by_name = dict(zip(robot.joint_names, Q.T, strict=True))
     from_mapping, from_array = robot.fk(by_name), robot.fk(Q)
@@ -218,8 +222,8 @@ def test_a_mapping_equals_the_array_in_joint_names_order(path) -> None:
 
 
 @pytest.mark.parametrize("path", FILES)
-def test_pose_equals_the_fk_entry(path) -> None:
-    robot = load(path)
+def test_pose_equals_the_fk_entry(path, kernel: str) -> None:
+    robot = load(path, kernel)
     Q = configurations(robot)
     Ts = robot.fk(Q)
     for link in robot.link_names:
@@ -228,8 +232,8 @@ def test_pose_equals_the_fk_entry(path) -> None:
 
 
 @pytest.mark.parametrize("path", FILES)
-def test_transform_is_the_inverse_of_one_pose_times_the_other(path) -> None:
-    robot = load(path)
+def test_transform_is_the_inverse_of_one_pose_times_the_other(path, kernel: str) -> None:
+    robot = load(path, kernel)
     rng = np.random.default_rng(SEED)
     for q in configurations(robot)[:6]:
         Ts = robot.fk(q)
@@ -238,8 +242,8 @@ def test_transform_is_the_inverse_of_one_pose_times_the_other(path) -> None:
 
 
 @pytest.mark.parametrize("path", FILES)
-def test_transforms_compose(path) -> None:
-    robot = load(path)
+def test_transforms_compose(path, kernel: str) -> None:
+    robot = load(path, kernel)
     rng = np.random.default_rng(SEED)
     for q in configurations(robot)[:6]:
         for a, b, c in rng.choice(robot.link_names, size=(10, 3)):
@@ -248,8 +252,8 @@ def test_transforms_compose(path) -> None:
 
 
 # --- the floating base ---------------------------------------------------------------------------
-def test_relative_poses_do_not_change_when_the_floating_base_moves() -> None:
-    robot = load(ROBOTS / "floating_base.urdf")
+def test_relative_poses_do_not_change_when_the_floating_base_moves(kernel: str) -> None:
+    robot = load(ROBOTS / "floating_base.urdf", kernel)
     rng = np.random.default_rng(SEED)
     bodies = [link for link in robot.link_names if link != robot.root]
     bases = [random_rigid(rng) for _ in range(10)] + [homogeneous(rodrigues(np.array([1.0, 0, 0]), np.pi), [0, 0, 1])]
@@ -264,8 +268,8 @@ def test_relative_poses_do_not_change_when_the_floating_base_moves() -> None:
                     assert_close(np.linalg.inv(moved[a]) @ moved[b], np.linalg.inv(still[a]) @ still[b])
 
 
-def test_a_batch_of_floating_bases_equals_one_at_a_time() -> None:
-    robot = load(ROBOTS / "floating_base.urdf")
+def test_a_batch_of_floating_bases_equals_one_at_a_time(kernel: str) -> None:
+    robot = load(ROBOTS / "floating_base.urdf", kernel)
     rng = np.random.default_rng(SEED)
     Q = configurations(robot)
     bases = np.array([random_rigid(rng) for _ in Q])
@@ -279,10 +283,11 @@ def test_a_batch_of_floating_bases_equals_one_at_a_time() -> None:
 # --- hypothesis ----------------------------------------------------------------------------------
 @pytest.mark.parametrize("name", ["planar_2r.urdf", "ur5.urdf"])
 @seed(SEED)
-@settings(max_examples=50, deadline=None, database=None)
+# the kernel fixture sets kinfk.fk.KERNEL once for every example, as intended
+@settings(max_examples=50, deadline=None, database=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data())
-def test_random_configurations_hypothesis(name: str, data: st.DataObject) -> None:
-    robot = load(ROBOTS / name)
+def test_random_configurations_hypothesis(name: str, kernel: str, data: st.DataObject) -> None:
+    robot = load(ROBOTS / name, kernel)
     lower, upper = robot.limits
     q = np.array(
         [

@@ -51,6 +51,8 @@ LAYERS: dict[str, tuple[int, str]] = {
     "kinfk.urdf": (1, "urdf"),
     "kinfk.fk": (2, "solver"),
     "kinfk._kernel": (2, "solver"),
+    "kinfk._kernel_api": (2, "solver"),
+    "kinfk._kernel_numpy": (2, "solver"),
     "kinfk.configuration": (2, "solver"),
     "kinfk.robot": (2, "solver"),
     "kinfk.check": (3, "check"),

@@ -1,4 +1,5 @@
-"""``kinfk info``: a summary of a robot (name, root, counts, degrees of freedom, mimic joints, tips).
+"""``kinfk info``: a summary of a robot (name, root, counts, degrees of freedom, mimic joints, tips),
+and the forward-kinematics kernel that poses it (compiled, or NumPy where kinfk was installed without a compiler).
 
 Long name lists in the text are cut to their first names and a count, so a 100,000-link robot
 (issue 11) prints a short summary; ``--json`` lists every name.
@@ -12,6 +13,7 @@ import json
 from collections import Counter
 from collections.abc import Sequence
 
+from ..fk import kernel_description
 from ..model import JOINT_TYPES
 from ..robot import Robot
 from .args import plural
@@ -59,6 +61,7 @@ def info_record(robot: Robot) -> dict[str, object]:
         "tips": tips(robot),
         "errors": [str(f) for f in robot.findings if f.severity == "error"],
         "warnings": [str(f) for f in robot.findings if f.severity == "warning"],
+        "kernel": kernel_description(),
     }
 
 
@@ -100,6 +103,7 @@ def run(args: argparse.Namespace) -> int:
         counts = Counter(f.severity for f in robot.findings)
         tally = ", ".join(plural(counts[s], s) for s in ("error", "warning", "info") if counts[s])
         rows.append(("findings", f"{tally} (kinfk check {robot.model.file} lists them)"))
+    rows.append(("kernel", str(rec["kernel"])))
     width = max(len(key) for key, _ in rows)
     print("\n".join(f"{key:<{width}}  {value}" for key, value in rows))
     return EXIT_OK

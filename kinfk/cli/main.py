@@ -16,6 +16,7 @@ from typing import Any
 
 from .. import __version__
 from ..errors import InvalidRobotError, KinfkError, OutputError
+from ..fk import kernel_description
 from .command import EXIT_BAD_ROBOT, EXIT_CODES, EXIT_OK, EXIT_OUTPUT, EXIT_SIGNAL, EXIT_USAGE
 
 STOP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))
@@ -151,7 +152,7 @@ def _parser(argv: Sequence[str]) -> argparse.ArgumentParser:
         description="Forward kinematics of URDF robots: where is every link at joint values q?",
         epilog=f"{EXIT_CODES} Example: kinfk pose robots/ur5.urdf -q elbow_joint=90deg",
     )
-    parser.add_argument("--version", action="version", version=f"kinfk {__version__}")
+    parser.add_argument("--version", action="version", version=f"kinfk {__version__} (kernel: {kernel_description()})")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     chosen = next((a for a in argv if not a.startswith("-")), None)
     modules = [COMMANDS[chosen]] if chosen in COMMANDS else list(dict.fromkeys(COMMANDS.values()))

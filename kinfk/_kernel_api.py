@@ -1,0 +1,44 @@
+"""What every forward-kinematics kernel implements: the motion kinds and the ``Kernel`` interface.
+
+Two kernels run the same recursion (see :mod:`kinfk.fk`): the compiled one (kinfk/_kernel.pyx,
+built by Cython when a C compiler is found at install time) and the NumPy one
+(:mod:`kinfk._kernel_numpy`, always there). :class:`Kind` is defined here once; the .pyx switches
+on C constants with the same numbers and refuses to load if they differ from these.
+"""
+
+from __future__ import annotations
+
+from enum import IntEnum
+from typing import TYPE_CHECKING, Protocol
+
+if TYPE_CHECKING:
+    import numpy as np
+    from numpy.typing import NDArray
+
+
+class Kind(IntEnum):
+    """The motion M_k of link k's joint, as the kernels switch on it (kinfk.fk maps each Motion to one)."""
+
+    FIXED = 0  # M = I
+    R_X = 1  # rotation about a principal axis: two columns of T_parent @ C_k rotate by phi
+    R_Y = 2
+    R_Z = 3
+    R_AXIS = 4  # rotation about any unit axis (Rodrigues)
+    TRANSLATE = 5  # prismatic, any axis
+    FREE = 6  # floating or planar: M is a motion matrix given by the caller
+
+
+class Kernel(Protocol):
+    """One program's constant arrays, ready to solve (the constructor takes them as
+    ``Kernel(parent, kind, C, axis, index, scale, shift, slot, identity)``, see kinfk.fk.compile_program)."""
+
+    def solve(self, q: NDArray[np.float64], free: NDArray[np.float64], out: NDArray[np.float64], threads: int) -> int:
+        """Fill ``out`` (N, L, 4, 4) from ``q`` (N, dof) and free-joint motions ``free`` (N, F, 4, 4)
+        (or (1, F, 4, 4): one set for every row); returns how many rows hold a NaN or infinite
+        joint value that reaches a link."""
+        ...
+
+    def solve_one(self, q: NDArray[np.float64], out: NDArray[np.float64]) -> int:
+        """One configuration ``q`` (dof,) into ``out`` (L, 4, 4), free joints at identity; 1 when a
+        joint value that reaches a link is NaN or infinite, else 0."""
+        ...

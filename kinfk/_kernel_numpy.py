@@ -1,0 +1,160 @@
+"""The forward-kinematics kernel in NumPy: the compiled kernel's recursion, vectorised over configurations.
+
+kinfk runs it where the compiled kernel (kinfk/_kernel.pyx) was not built, for want of a C
+compiler at install time, or when KINFK_KERNEL=numpy asks for it (see :mod:`kinfk.fk`). Same
+constructor, same ``solve`` / ``solve_one``, same rows reported bad; for each link k > 0 in
+topological order, over every configuration n of a pass at once:
+
+- A = T[parent[k]] @ C[k]                       (rows 0-2; row 3 is 0 0 0 1)
+- phi = scale[k] * q[n, index[k]] + shift[k]
+- then by ``kind[k]``: FIXED keeps A; R_X, R_Y, R_Z rotate two columns of A by phi; R_AXIS
+  right-multiplies A[:3, :3] by Rodrigues(axis[k], phi); TRANSLATE adds phi * A[:3, :3] @ axis[k]
+  to A[:3, 3]; FREE right-multiplies A by the caller's motion free[n, slot[k]].
+
+Every sum is written in the compiled kernel's order, term by term, so the two differ only where
+NumPy's and the C library's sin and cos do (a few units in the last place, at most). A link
+whose phi is NaN or infinite keeps A, as in C; its row is counted bad.
+
+Layout: a pass holds its frames as T[k, i, j, n] (link, row 0-2, column, configuration), so each
+step works on contiguous runs of configurations; a pass covers at most CHUNK configurations (fewer
+for big trees) so that its frames stay in the CPU's cache, and is then copied into ``out``.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, NamedTuple
+
+import numpy as np
+
+from ._kernel_api import Kind
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
+
+    Array = NDArray[np.float64]
+
+CHUNK = 2048  # configurations per pass, at most
+PASS_DOUBLES = 1 << 21  # at most 16 MB of frames per pass: big trees take fewer configurations
+_ROTATED = {Kind.R_X: (1, 2), Kind.R_Y: (2, 0), Kind.R_Z: (0, 1)}  # columns (a, b) <- (c a + s b, c b - s a)
+_IDENTITY_ROWS = np.eye(4)[:3, :, None]  # (3, 4, 1): rows 0-2 of the root's frame
+
+
+class Step(NamedTuple):
+    """Link k's constants, as the loop reads them."""
+
+    parent: int
+    kind: Kind
+    C: Array  # (4, 4, 1): entry (j, m) broadcast over a pass's configurations
+    axis: Array  # (3,)
+    column: int  # of q
+    scale: float
+    shift: float
+    slot: int  # free-joint motion, for FREE
+
+
+class Kernel:
+    """The constant arrays of one program (kinfk.fk.compile_program), and the recursion over them."""
+
+    def __init__(
+        self,
+        parent: NDArray[np.intp],
+        kind: NDArray[np.intc],
+        C: Array,
+        axis: Array,
+        index: NDArray[np.intp],
+        scale: Array,
+        shift: Array,
+        slot: NDArray[np.intp],
+        identity: Array,
+    ) -> None:
+        self.links = len(parent)
+        self.steps = [
+            Step(int(p), Kind(int(m)), c[:, :, None], a, int(i), float(sc), float(sh), int(f))
+            for p, m, c, a, i, sc, sh, f in zip(*(x[1:] for x in (parent, kind, C, axis, index, scale, shift, slot)), strict=True)
+        ]
+        assert all(s.column >= 0 for s in self.steps if s.kind not in (Kind.FIXED, Kind.FREE)), (
+            "a moving joint without a q column"
+        )
+        self.identity = identity  # (F, 4, 4): free-joint motions at identity, for solve_one
+        self.per_pass = max(1, min(CHUNK, PASS_DOUBLES // (12 * self.links)))
+
+    def solve(self, q: Array, free: Array, out: Array, threads: int) -> int:
+        """Fill ``out`` (N, L, 4, 4) for configurations ``q`` (N, dof) and free-joint motions
+        ``free`` (N, F, 4, 4), or (1, F, 4, 4) for one set for every row; ``threads`` is the
+        compiled kernel's and ignored. Returns how many rows hold a NaN or infinite joint value
+        that reaches a link (those rows' poses are meaningless)."""
+        del threads  # NumPy's element-wise loops run on one core
+        n_rows = out.shape[0]
+        shared = free.shape[0] != n_rows
+        bad = 0
+        for start in range(0, n_rows, self.per_pass):
+            stop = min(start + self.per_pass, n_rows)
+            bad += self._solve_pass(q[start:stop], free[:1] if shared else free[start:stop], out[start:stop])
+        return bad
+
+    def solve_one(self, q: Array, out: Array) -> int:
+        """One configuration ``q`` (dof,) into ``out`` (L, 4, 4), free joints at identity; returns 1
+        when a joint value that reaches a link is NaN or infinite, else 0."""
+        return self._solve_pass(q[None, :], self.identity[None], out[None])
+
+    def _solve_pass(self, q: Array, free: Array, out: Array) -> int:
+        n = out.shape[0]
+        T = np.empty((self.links, 3, 4, n))
+        T[0] = _IDENTITY_ROWS
+        scratch = np.empty((3, 4, n))
+        bad = np.zeros(n, dtype=bool)
+        for k, (parent, kind, C, axis, column, scale, shift, slot) in enumerate(self.steps, start=1):
+            A = T[k]
+            _compose(T[parent], C, A, scratch)
+            if kind == Kind.FIXED:
+                continue
+            if kind == Kind.FREE:
+                motion = free[:, slot].transpose(1, 2, 0)  # (4, 4, n), or (4, 4, 1): one motion for every row
+                _compose(A.copy(), motion, A, scratch)
+                continue
+            phi = scale * q[:, column] + shift
+            finite = np.isfinite(phi)
+            if not finite.all():
+                bad |= ~finite
+                phi[~finite] = 0.0  # the motion is left out, as in C: cos 0 = 1 and sin 0 = 0 keep A exactly
+            if kind == Kind.TRANSLATE:
+                # A[:3, 3] += phi * (A[:3, 0] a0 + A[:3, 1] a1 + A[:3, 2] a2)
+                along = A[:, 0] * axis[0] + A[:, 1] * axis[1] + A[:, 2] * axis[2]
+                A[:, 3] += phi * along
+                continue
+            c, s = np.cos(phi), np.sin(phi)
+            if kind in _ROTATED:
+                a, b = _ROTATED[kind]
+                xa = A[:, a].copy()
+                A[:, a] = c * xa + s * A[:, b]
+                A[:, b] = c * A[:, b] - s * xa
+            else:  # R_AXIS
+                _rodrigues(A, axis, c, s)
+        out[:, :, :3, :] = T.transpose(3, 0, 1, 2)
+        out[:, :, 3, :] = (0.0, 0.0, 0.0, 1.0)
+        return int(np.count_nonzero(bad))
+
+
+def _compose(P: Array, C: Array, out: Array, scratch: Array) -> None:
+    """out = rows 0-2 of P @ C for rigid frames: P (3, 4, n) and C (4, 4, n) or (4, 4, 1); the
+    compiled kernel's sum, p0 C[0, j] + p1 C[1, j] + p2 C[2, j] (+ p3 for column 3), in its order.
+    ``out`` must not be ``P``; ``scratch`` is a (3, 4, n) buffer."""
+    np.multiply(P[:, 0:1], C[0], out=out)
+    np.multiply(P[:, 1:2], C[1], out=scratch)
+    out += scratch
+    np.multiply(P[:, 2:3], C[2], out=scratch)
+    out += scratch
+    out[:, 3] += P[:, 3]
+
+
+def _rodrigues(A: Array, u: Array, c: Array, s: Array) -> None:
+    """A[:3, :3] <- A[:3, :3] @ (c I + s [u]x + (1 - c) u u^T), the entries as the compiled kernel writes them."""
+    t = 1.0 - c
+    r = (
+        (c + t * u[0] * u[0], t * u[0] * u[1] - s * u[2], t * u[0] * u[2] + s * u[1]),
+        (t * u[0] * u[1] + s * u[2], c + t * u[1] * u[1], t * u[1] * u[2] - s * u[0]),
+        (t * u[0] * u[2] - s * u[1], t * u[1] * u[2] + s * u[0], c + t * u[2] * u[2]),
+    )
+    d = A[:, :3].copy()
+    for j in range(3):
+        A[:, j] = d[:, 0] * r[0][j] + d[:, 1] * r[1][j] + d[:, 2] * r[2][j]
