@@ -116,6 +116,9 @@ _RULES = [
     Rule("mesh-format", "warning", "mesh format not loadable", "trimesh, the viewer's loader, cannot read this format or content"),
     Rule("package-unresolved", "warning", "package:// not found", "no --package, ROS_PACKAGE_PATH, AMENT_PREFIX_PATH or installed package holds it"),
     Rule("material-undefined", "warning", "material used but not defined", "the part is drawn in a default colour; the name refers to nothing"),
+    # --- kinfk's own comments ----------------------------------------------------------------------
+    Rule("suppression-invalid", "warning", "kinfk: comment kinfk cannot read", "a misspelt directive or an unknown rule code silences nothing it was meant to"),
+    Rule("suppression-unused", "info", "kinfk: ignore that silences nothing", "the finding it was written for is gone (or was never at that line): the comment can go"),
 ]
 # fmt: on
 

@@ -40,6 +40,7 @@ import kinfk.urdf.reader  # noqa: E402
 import kinfk.urdf.safexml  # noqa: E402
 from kinfk.catalogue import RULES  # noqa: E402
 from kinfk.check import check_file  # noqa: E402
+from kinfk.check.suppress import NOT_INLINE  # noqa: E402
 
 CASES = REPO / "tests" / "check_cases"
 DOCS = REPO / "docs"
@@ -310,11 +311,13 @@ def _short(message: str, limit: int = 90) -> str:
 
 
 def rules_table() -> str:
+    """The catalogue; the last column says whether a ``<!-- kinfk: ignore[CODE] -->`` comment can
+    silence the rule (``--ignore`` and the config file silence every rule)."""
     words = {"yes": "yes", "no": "no", "kinematic": "in the kinematics"}
-    rows = ["| code | severity | blocks loading | title | rationale |", "|---|---|---|---|---|"]
-    rows += [
-        f"| `{r.code}` | {r.severity} | {words[r.blocks]} | {_cell(r.title)} | {_cell(r.rationale)} |" for r in RULES.values()
-    ]
+    rows = ["| code | severity | blocks loading | title | rationale | inline comment |", "|---|---|---|---|---|---|"]
+    for r in RULES.values():
+        inline = f"no: {NOT_INLINE[r.code]}" if r.code in NOT_INLINE else "yes"
+        rows.append(f"| `{r.code}` | {r.severity} | {words[r.blocks]} | {_cell(r.title)} | {_cell(r.rationale)} | {inline} |")
     return "\n".join(rows)
 
 

@@ -17,6 +17,7 @@ import kinfk.urdf.reader
 import kinfk.urdf.safexml
 from kinfk.catalogue import RULES
 from kinfk.check import check_file, report
+from kinfk.check.suppress import NOT_INLINE
 
 from conftest import REPO, ROBOTS, erd_id, erd_urdfs
 
@@ -60,9 +61,12 @@ ELEMENT = {
     **dict.fromkeys(["mass-negative", "inertia-negative", "geometry-zero"], B),
     **dict.fromkeys(["inertia-triangle", "geometry-missing", "geometry-unknown", "geometry-size", "mesh-missing"], B),
     **dict.fromkeys(["mesh-format", "package-unresolved", "material-undefined"], B),
+    **dict.fromkeys(["suppression-invalid", "suppression-unused"], ""),  # about a comment, not an element
 }
 INLINE = ("file-unreadable", "file-too-large", "mesh-unreadable", "xacro-error")  # need a file system set up: see make_case
-INFO_ALLOWED = ("joint-floating", "joint-planar", "mimic-joint-type")  # the last needs a floating joint to exist
+SUPPRESSION_CODES = ("suppression-invalid", "suppression-unused")
+# mimic-joint-type needs a floating joint to exist
+INFO_ALLOWED = ("joint-floating", "joint-planar", "mimic-joint-type", "suppression-unused")
 ERD_ERRORS = {  # example-robot-data files that are broken upstream, and how
     "ur_description/urdf/ur3.urdf": {"robot-name-missing", "no-links"},  # an empty <robot/>
     "alex_description/urdf/alex_psyonic_hands.urdf": {"mimic-undefined"},  # fingers mimic 'index_q1' etc., not defined
@@ -208,14 +212,15 @@ def test_extreme_numbers_are_findings_not_crashes(xyz: str, tmp_path: pathlib.Pa
 def assert_one_truth(path: pathlib.Path) -> list[kinfk.Finding]:
     """``kinfk.load`` refuses ``path`` exactly when check finds a blocking error, with every error
     and the first blocking one's text; otherwise the robot keeps check's findings of the file itself
-    (all but the mesh files'). ``strict=True`` refuses any error."""
+    (all but the mesh files' and those about kinfk: comments, which only check reads). ``strict=True``
+    refuses any error."""
     findings = check_file(path)
     errors = [f for f in findings if f.severity == "error"]
     blocking = [f for f in errors if f.blocking]
     if not blocking:
         robot = kinfk.load(path)
-        mesh_codes = ("mesh-missing", "mesh-unreadable", "mesh-format", "package-unresolved")
-        assert list(robot.findings) == [f for f in findings if f.code not in mesh_codes]
+        check_only = ("mesh-missing", "mesh-unreadable", "mesh-format", "package-unresolved", *SUPPRESSION_CODES)
+        assert list(robot.findings) == [f for f in findings if f.code not in check_only]
         if errors:
             with pytest.raises(kinfk.InvalidRobotError) as strict:
                 kinfk.load(path, strict=True)
@@ -306,8 +311,10 @@ def test_docs_rules_lists_the_catalogue() -> None:
     table = text.split("<!-- table:start -->", 1)[1].split("<!-- table:end -->", 1)[0]
     rows = [[cell.strip() for cell in row.strip().strip("|").split("|")] for row in table.splitlines() if row.startswith("|")]
     header, separator, *body = rows
-    assert header == ["code", "severity", "blocks loading", "title", "rationale"]
+    assert header == ["code", "severity", "blocks loading", "title", "rationale", "inline comment"]
     assert all(cell and set(cell) <= set("-:") for cell in separator)
-    listed = [(code.strip("`"), severity, blocks) for code, severity, blocks, *_ in body]
+    listed = [(code.strip("`"), severity, blocks, inline.split(":")[0]) for code, severity, blocks, *_, inline in body]
     words = {"yes": "yes", "no": "no", "kinematic": "in the kinematics"}
-    assert listed == [(rule.code, rule.severity, words[rule.blocks]) for rule in RULES.values()]
+    assert listed == [
+        (rule.code, rule.severity, words[rule.blocks], "no" if rule.code in NOT_INLINE else "yes") for rule in RULES.values()
+    ]

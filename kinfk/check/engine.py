@@ -3,6 +3,7 @@
 The rules that need only the file run in :mod:`kinfk.urdf` (the same ones ``kinfk.load`` applies,
 so load and check are one truth); this module adds what needs the file system around it: mesh
 files resolved by :mod:`kinfk.urdf.meshes` must exist, be readable and be of a format trimesh loads.
+Then the file's own ``kinfk: ignore`` comments (:mod:`.suppress`) silence what they name.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from ..catalogue import finding, merge_repeats
 from ..errors import Finding, InputFileError, InvalidRobotError, Location
 from ..model import Geometry, Link
 from ..urdf import meshes
+from . import suppress
 
 
 def check_file(
@@ -44,8 +46,10 @@ def check_file(
         xacro_env: the environment variables a sandboxed file may read with ``$(env NAME)``.
 
     Returns:
-        the :class:`~kinfk.Finding` values, sorted by line; a file that cannot be read (or
-        expanded) is one finding saying why (``file-unreadable``, ``xacro-error``, ...).
+        the :class:`~kinfk.Finding` values, sorted by line, without those the file's
+        ``<!-- kinfk: ignore[CODE] -->`` comments silence (see :mod:`kinfk.check.suppress`); a file
+        that cannot be read (or expanded) is one finding saying why (``file-unreadable``,
+        ``xacro-error``, ...).
 
     Raises:
         ArgumentError: ``xacro_args`` names an argument the file does not declare (a mistake in
@@ -58,9 +62,24 @@ def check_file(
         return [finding("file-unreadable", Location(name, 0, ""), err.reason)]
     except InvalidRobotError as err:
         return list(err.findings)
+    return _check_data(data, label, name, packages)
+
+
+def check_text(data: bytes | str, label: str = "<stdin>", packages: Mapping[str, str] | None = None) -> list[Finding]:
+    """Every finding for URDF text (say, read from stdin), as :func:`check_file` gives them for a
+    file named ``label``: findings name it, and relative mesh paths (and packages "above the
+    URDF") are resolved from its folder, for ``<stdin>`` the working directory. xacro is not
+    expanded: run xacro first (``xacro robot.xacro | kinfk check -``)."""
+    raw = data.encode("utf-8") if isinstance(data, str) else data
+    return _check_data(raw, label, label, packages)
+
+
+def _check_data(data: bytes, label: str, path: str, packages: Mapping[str, str] | None) -> list[Finding]:
+    """The findings of URDF ``data`` named ``label`` (meshes resolved from ``path``, and named by
+    it), after the file's own suppression comments."""
     analysis = urdf.analyse(data, label)
-    found = list(analysis.findings) + mesh_findings(name, analysis.links, packages or {})
-    return sorted(found, key=lambda f: f.location.line)
+    found = list(analysis.findings) + mesh_findings(path, analysis.links, packages or {})
+    return suppress.apply(sorted(found, key=lambda f: f.location.line), data, label)
 
 
 def mesh_findings(urdf_file: str, links: tuple[Link, ...], packages: Mapping[str, str]) -> list[Finding]:
