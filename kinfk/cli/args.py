@@ -1,4 +1,4 @@
-"""What several subcommands share: the -q option, joint-value parsing, limit checks, pose records,
+"""What several subcommands share: the -q option, joint-value parsing, limit checks,
 and the words of their messages (note, plural, fmt)."""
 
 from __future__ import annotations
@@ -10,7 +10,6 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .. import transforms
 from ..errors import UnknownNameError
 from ..robot import Robot
 from .command import UsageError
@@ -22,7 +21,10 @@ def add_q_options(parser: argparse.ArgumentParser) -> None:
         help="joint value: radians (metres for prismatic), or degrees with a 'deg' suffix; repeatable",
     )  # fmt: skip
     parser.add_argument(
-        "--deg", action="store_true", help="read every angle given with -q as degrees (prismatic values stay metres)"
+        "--deg",
+        action="store_true",
+        help="angles in degrees: every angle given without a suffix (-q, --floating, --planar, batch cells) is"
+        " degrees (prismatic values stay metres), and rpy is printed in degrees (rpy_deg)",
     )
     parser.add_argument(
         "--strict-limits", action="store_true", help="a value outside its joint limits is an error, not a warning"
@@ -130,16 +132,6 @@ class LimitCheck:
 
 def note(message: str) -> None:
     print(f"kinfk: {message}", file=sys.stderr)
-
-
-def pose_record(T: np.ndarray) -> dict[str, list]:
-    """JSON-ready pose of one (4, 4) transform: matrix, xyz, quat_wxyz, rpy (floats at full precision)."""
-    return {
-        "matrix": T.tolist(),
-        "xyz": T[:3, 3].tolist(),
-        "quat_wxyz": transforms.as_quaternion_wxyz(T[:3, :3]).tolist(),
-        "rpy": transforms.as_rpy(T[:3, :3]).tolist(),
-    }
 
 
 def fmt(values: Sequence[float] | np.ndarray, width: int = 0) -> str:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from collections.abc import Iterator
 
 import numpy as np
@@ -14,6 +15,7 @@ from .args import add_q_options, configuration, fmt, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, add_command, exit_codes
 from .describe import joint_summary, matrix_lines, motion_term, value_source, write_lines
 from .free_joints import FIELDS, FreeJoints, add_free_joint_options, free_joints, note_unset
+from .orientation import Orientation
 from .robot_file import add_robot_arguments, load_robot
 
 EPILOG = f"""\
@@ -85,7 +87,7 @@ def run(args: argparse.Namespace) -> int:
     q = configuration(robot, args, relevant=on_path) if posed else None
     if posed:
         note_unset(robot, free, relevant=on_path)
-    write_lines(chain_lines(robot, start, end, climb, descend, q, args.matrix, free))
+    write_lines(chain_lines(robot, start, end, climb, descend, q, args.matrix, free, args.deg))
     return EXIT_OK
 
 
@@ -98,11 +100,14 @@ def chain_lines(
     q: dict[str, float] | None,
     matrix: bool,
     free: FreeJoints | None = None,
+    degrees: bool = False,
 ) -> Iterator[str]:
     """The explanation of the path ``climb`` then ``descend`` (from :func:`path`), a line at a time;
     with ``q`` (every independent joint's value) the partial products too, the free joints where
-    ``free`` puts them. Linear in the path's length."""
+    ``free`` puts them; rpy in degrees (``rpy_deg``) with ``degrees``. Linear in the path's length."""
     free = free or FreeJoints()
+    orientation = Orientation(degrees=degrees)
+    rpy = orientation.rpy_key
     steps = [(j, True) for j in climb] + [(j, False) for j in descend]
     yield f"{robot.name}: chain {start} -> {end}, W = {start}, {plural(len(steps), 'joint')}"
     terms = (f"C_{i} {motion_term(joint, i)}".strip() for i, (joint, _) in enumerate(steps, start=1))
@@ -124,7 +129,7 @@ def chain_lines(
         C = joint.origin
         yield ""
         yield f"{i}. {joint.name}: {joint.parent} -> {joint.child}  ({joint_summary(robot, joint)})"
-        yield f"   C_{i}: xyz {fmt(C[:3, 3])}   rpy {fmt(transforms.as_rpy(C[:3, :3]))}"
+        yield f"   C_{i}: xyz {fmt(C[:3, 3])}   {rpy} {fmt(orientation.rpy(C[:3, :3]))}"
         if matrix:
             yield from matrix_lines(C, "      ")
         term = motion_term(joint, i)
@@ -135,11 +140,13 @@ def chain_lines(
         elif term:
             source = value_source(robot, joint)
             value = f" = {values[joint.name]:.6g}" if joint.name in values else ""
+            if value and degrees and joint.type != "prismatic":
+                value = f" = {math.degrees(values[joint.name]):.6g} deg"
             symbol = term[term.index("(") + 1 : -1].lstrip("-")
             yield f"   M_{i} = {term}, {symbol} = {source}{value}"
         if q is not None:
             T = T_W_root @ poses[reached[i - 1]]
-            yield f"   ^W T_{i} (pose of {reached[i - 1]} in W): xyz {fmt(T[:3, 3])}   rpy {fmt(transforms.as_rpy(T[:3, :3]))}"
+            yield f"   ^W T_{i} (pose of {reached[i - 1]} in W): xyz {fmt(T[:3, 3])}   {rpy} {fmt(orientation.rpy(T[:3, :3]))}"
             yield from matrix_lines(T, "      ")
             # lecture eq. (16): the position is the sum of the steps, each expressed in W
             yield f"   ^W r_O{i - 1}O{i} = {fmt(T[:3, 3] - previous)}  (the step this joint adds to ^W r)"

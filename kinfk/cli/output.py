@@ -22,10 +22,10 @@ from typing import IO, Any
 
 import numpy as np
 
-from .. import transforms
 from ..errors import InputFileError, OutputError
 from .command import UsageError
 from .config_source import ConfigSource
+from .orientation import DEFAULT_ORIENTATION, Orientation
 
 OUTPUT_FORMATS = (".csv", ".npy", ".jsonl")
 PARTIAL = ".kinfk-partial-"  # OUT + PARTIAL + PID: an output being written
@@ -157,37 +157,39 @@ def write_poses(
     out: str | None,
     progress: Callable[[int], None] = lambda n: None,
     stdout_format: str = ".csv",
+    orientation: Orientation = DEFAULT_ORIENTATION,
 ) -> int:
     """Solve every chunk of ``source`` and write each configuration's link poses; returns rows written.
 
     ``solve(q)`` returns one (n, 4, 4) array per link. CSV and JSON Lines hold per link
-    ``x, y, z, qw, qx, qy, qz``; .npy holds the (N, len(links), 4, 4) matrices. The format is
-    ``out``'s extension, or ``stdout_format`` (.csv or .jsonl) when ``out`` is None.
+    ``x, y, z`` and the quaternion in ``orientation``'s order (``qw, qx, qy, qz`` by default);
+    .npy holds the (N, len(links), 4, 4) matrices. The format is ``out``'s extension, or
+    ``stdout_format`` (.csv or .jsonl) when ``out`` is None.
     """
     suffix = Path(out).suffix.lower() if out else stdout_format
     if suffix not in OUTPUT_FORMATS:
         raise UsageError(f"-o {out}: output must be .csv, .npy or .jsonl")
-    rows = 0
+    rows, quat = 0, orientation.quat_key
     with atomic_output(out, binary=suffix == ".npy") as handle:
         if suffix == ".npy":
             expected = source.count()
             header = {"descr": "<f8", "fortran_order": False, "shape": (expected, len(links), 4, 4)}
             np.lib.format.write_array_header_2_0(handle, header)
         elif suffix == ".csv":
-            fields = ("x", "y", "z", "qw", "qx", "qy", "qz")
+            fields = ("x", "y", "z", *orientation.quat_columns)
             csv.writer(handle, lineterminator="\n").writerow([csv_text(f"{link}.{c}") for link in links for c in fields])
         for q in source:
             Ts = np.stack(solve(q), axis=1)  # (n, L, 4, 4)
             if suffix == ".npy":
                 handle.write(np.ascontiguousarray(Ts, dtype="<f8").tobytes())
             else:
-                flat = np.concatenate([Ts[..., :3, 3], transforms.as_quaternion_wxyz(Ts[..., :3, :3])], axis=-1)  # (n, L, 7)
+                flat = np.concatenate([Ts[..., :3, 3], orientation.quaternion(Ts[..., :3, :3])], axis=-1)  # (n, L, 7)
                 if suffix == ".csv":
                     np.savetxt(handle, flat.reshape(len(q), -1), delimiter=",", fmt="%.17g")  # numbers need no quotes
                 else:
                     finite = np.isfinite(flat).all(axis=(1, 2))
                     for row, ok in zip(flat.tolist(), finite, strict=True):
-                        record = {link: {"xyz": r[:3], "quat_wxyz": r[3:]} for link, r in zip(links, row, strict=True)}
+                        record = {link: {"xyz": r[:3], quat: r[3:]} for link, r in zip(links, row, strict=True)}
                         handle.write(json.dumps({"poses": record if ok else json_safe(record)}, allow_nan=False) + "\n")
             rows += len(q)
             progress(len(q))

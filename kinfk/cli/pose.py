@@ -12,11 +12,12 @@ import numpy as np
 
 from .. import transforms
 from ..robot import Robot
-from .args import LimitCheck, add_q_options, configuration, fmt, note, plural, pose_record
+from .args import LimitCheck, add_q_options, configuration, fmt, note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
 from .config_source import ConfigSource, read_configs
 from .describe import tips
 from .free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
+from .orientation import Orientation, add_quat_option
 from .output import csv_text, json_safe, write_poses
 from .robot_file import add_robot_arguments, load_robot
 
@@ -62,7 +63,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--relative-to", metavar="LINK", help="express poses in this link's frame instead of the root's")
     out = parser.add_mutually_exclusive_group()
     out.add_argument("--json", action="store_true", help="print JSON")
-    out.add_argument("--csv", action="store_true", help="print CSV: link,x,y,z,qw,qx,qy,qz,roll,pitch,yaw")
+    out.add_argument(
+        "--csv", action="store_true", help="print CSV: link,x,y,z,qw,qx,qy,qz,roll,pitch,yaw (as --quat and --deg say)"
+    )
+    add_quat_option(parser)
     parser.add_argument("--matrix", action="store_true", help="also print the 4x4 matrix (text output)")
     parser.add_argument("--configs", metavar="FILE", help="batch: configurations from a .csv or .npy file")
     parser.add_argument("-o", "--output", metavar="OUT", help="batch: write to OUT.csv, OUT.npy or OUT.jsonl")
@@ -80,7 +84,9 @@ def run(args: argparse.Namespace) -> int:
     q = configuration(robot, args)
     note_unset(robot, free)
     poses = _solver(robot, links, frame, free)(np.array([list(q.values())]))
-    records = {link: pose_record(T[0]) for link, T in zip(links, poses, strict=True)}
+    orientation = Orientation.of(args)
+    records = {link: orientation.record(T[0]) for link, T in zip(links, poses, strict=True)}
+    quat, rpy = orientation.quat_key, orientation.rpy_key
     if args.json:
         document = {
             "robot": robot.name,
@@ -93,15 +99,14 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(json_safe(document), indent=2, allow_nan=False))
     elif args.csv:
         rows = csv.writer(sys.stdout, lineterminator="\n")
-        rows.writerow(["link", "x", "y", "z", "qw", "qx", "qy", "qz", "roll", "pitch", "yaw"])
+        rows.writerow(["link", "x", "y", "z", *orientation.quat_columns, *orientation.rpy_columns])
         for link, rec in records.items():
-            rows.writerow([csv_text(link), *(repr(v) for v in rec["xyz"] + rec["quat_wxyz"] + rec["rpy"])])
+            rows.writerow([csv_text(link), *(repr(v) for v in rec["xyz"] + rec[quat] + rec[rpy])])
     else:
         for i, (link, rec) in enumerate(records.items()):
             print(f"{'' if i == 0 else chr(10)}{link}  (in {frame})")
-            print(f"  xyz       {fmt(rec['xyz'])}")
-            print(f"  quat_wxyz {fmt(rec['quat_wxyz'])}")
-            print(f"  rpy       {fmt(rec['rpy'])}")
+            for key in ("xyz", quat, rpy):
+                print(f"  {key:<9} {fmt(rec[key])}")
             if args.matrix:
                 for row in rec["matrix"]:
                     print(f"  | {fmt(row)} |")
@@ -141,6 +146,8 @@ def _batch(robot: Robot, args: argparse.Namespace, links: list[str], frame: str)
         raise UsageError("with -o the output format follows its extension (.csv, .npy, .jsonl); drop --json/--csv")
     if args.deg:
         raise UsageError("--deg applies to -q values; batch files hold radians and metres")
+    if args.quat and args.output and args.output.lower().endswith(".npy"):
+        raise UsageError(f"--quat: {args.output} holds 4x4 matrices, no quaternions; drop --quat or write .csv or .jsonl")
     free = free_joints(robot, args)
     source = read_configs(args.configs, robot)
     note_unset(robot, free)
@@ -153,7 +160,8 @@ def _batch(robot: Robot, args: argparse.Namespace, links: list[str], frame: str)
 
     progress, close = _progress(source)
     try:
-        rows = write_poses(source, links, solve_checked, args.output, progress, ".jsonl" if args.json else ".csv")
+        stdout_format = ".jsonl" if args.json else ".csv"
+        rows = write_poses(source, links, solve_checked, args.output, progress, stdout_format, Orientation.of(args))
     finally:
         close()
     limits.report()
