@@ -114,12 +114,17 @@ class URDFSyntaxError(InvalidRobotError):
 
 
 class UnknownNameError(KinfkError, LookupError):
-    """A joint or link name that the robot does not have; lists close matches."""
+    """A joint, link or robot name that is not there; lists close matches.
 
-    def __init__(self, kind: str, name: str, valid: Iterable[str], robot: str = "") -> None:
+    ``looked`` (optional) says where the names were looked for and ends the message, in
+    parentheses; ``empty`` replaces "the robot has no KINDs" when there are no valid names at all.
+    """
+
+    def __init__(self, kind: str, name: str, valid: Iterable[str], robot: str = "", *, looked: str = "", empty: str = "") -> None:
         self.kind = kind
         self.name = name = str(name)
         self.valid = tuple(valid)
+        self.looked = looked
         import difflib  # only when a name is wrong
 
         close = difflib.get_close_matches(name, self.valid, n=3, cutoff=0.5)
@@ -127,9 +132,9 @@ class UnknownNameError(KinfkError, LookupError):
             hint = "did you mean " + " or ".join(repr(c) for c in close) + "?"
         else:
             shown = ", ".join(self.valid[:8]) + (", ..." if len(self.valid) > 8 else "")
-            hint = f"valid names: {shown}" if self.valid else f"the robot has no {kind}s"
+            hint = f"valid names: {shown}" if self.valid else (empty or f"the robot has no {kind}s")
         where = f"robot '{robot}': " if robot else ""
-        super().__init__(f"{where}unknown {kind} '{name}'; {hint}")
+        super().__init__(f"{where}unknown {kind} '{name}'; {hint}" + (f" ({looked})" if looked else ""))
 
     def __str__(self) -> str:  # LookupError would otherwise quote the message
         return str(self.args[0])

@@ -21,6 +21,7 @@ from .errors import ConfigurationError, Finding, UnknownNameError
 from .fk import Program, compile_program, run
 from .model import Joint, Link, RobotModel
 from .poses import Poses
+from .urdf.packages import PackageSearch
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike, NDArray
@@ -34,6 +35,7 @@ def load(
     *,
     xacro_args: Mapping[str, str] | None = None,
     packages: Mapping[str, str] | None = None,
+    package_dirs: Iterable[str | os.PathLike[str]] = (),
     strict: bool = False,
     xacro: bool | None = None,
     trust_xacro: bool = False,
@@ -50,8 +52,10 @@ def load(
         path: the URDF or xacro file (an installed robot's: ``find_robot("panda")``).
         xacro_args: ``<xacro:arg>`` values, name -> value.
         packages: package name -> folder for ``$(find pkg)`` and ``package://``, looked at before
-            a folder named like the package above the file, ``ROS_PACKAGE_PATH``,
-            ``AMENT_PREFIX_PATH`` and installed description packages.
+            ``package_dirs``, the package above the file, ``ROS_PACKAGE_PATH``,
+            ``AMENT_PREFIX_PATH`` and installed description packages (:mod:`kinfk.urdf.packages`).
+        package_dirs: folders to crawl for packages, as ROS_PACKAGE_PATH is (a package is found by
+            its package.xml ``<name>`` or its folder's name), like pinocchio's ``package_dirs``.
         strict: refuse the file on any error, not only on a blocking one.
         xacro: True expands a file of any name, False reads even a ``.xacro`` file as URDF, None
             expands the files whose name ends in ``.xacro``.
@@ -66,9 +70,11 @@ def load(
             error); every error found is in ``.findings``. :class:`~kinfk.URDFSyntaxError`, a
             subclass, when the file is not well-formed, safe XML or a xacro file cannot be expanded.
         InputFileError: the file is missing, a folder, not a regular file or not readable.
-        ArgumentError: ``xacro_args`` names an argument the file does not declare.
+        ArgumentError: ``xacro_args`` names an argument the file does not declare, or a
+            ``package_dirs`` entry is not a folder.
     """
-    return Robot(urdf.load(path, xacro_args, packages, strict, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env))
+    search = PackageSearch(packages, package_dirs)  # one crawl for every $(find) of the expansion
+    return Robot(urdf.load(path, xacro_args, search, strict, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env))
 
 
 def load_string(text: str | bytes, file: str = "<string>", *, strict: bool = False) -> Robot:

@@ -151,7 +151,11 @@ def test_package_without_the_file_lists_every_candidate(tmp_path: pathlib.Path, 
 def test_package_that_exists_nowhere(tmp_path: pathlib.Path) -> None:
     robot = urdf_at(tmp_path / "robot" / "r.urdf")
     resolution = resolve(f"package://{MISSING_PKG}/{MESH}", robot, {PKG: str(tmp_path)})
-    assert resolution == Resolution(f"package://{MISSING_PKG}/{MESH}", None, (), MISSING_PKG)
+    uri = f"package://{MISSING_PKG}/{MESH}"
+    assert (resolution.uri, resolution.path, resolution.looked, resolution.package) == (uri, None, (), MISSING_PKG)
+    # where it looked: from the URDF's folder up, and that the package paths are not set (tests/test_packages.py)
+    assert resolution.searched.startswith(f"looked in every folder from {robot.parent} up"), resolution.searched
+    assert resolution.searched.endswith("; ROS_PACKAGE_PATH and AMENT_PREFIX_PATH are not set")
 
 
 def test_an_extra_slash_names_the_next_segment_and_an_empty_name_matches_nothing(tmp_path: pathlib.Path) -> None:

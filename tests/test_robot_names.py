@@ -236,3 +236,44 @@ def test_without_package_paths_the_arm_is_not_listed(no_package_paths: None, cap
     assert not [name for name, path in listed(capsys) if ARM_PACKAGE in name or same_file(path, ARM)]
     assert main(["tree", ARM_NAME]) == 2
     assert one_line(capsys.readouterr().err)
+
+
+# --- messages: a filter that matches nothing, and no descriptions at all ------------------------------
+def test_robots_filter_matching_nothing_is_an_unknown_name(no_package_paths: None, capsys: pytest.CaptureFixture[str]) -> None:
+    for args in (["robots", "pnda"], ["robots", "pnda", "--json"]):
+        assert main(args) == 2
+        captured = capsys.readouterr()
+        assert one_line(captured.err) and captured.out == ""
+        assert "unknown robot 'pnda'; did you mean 'panda'" in captured.err and f"(looked in {erd_share()}" in captured.err
+
+
+def test_robots_filter_matching_nothing_through_a_subprocess(no_package_paths: None) -> None:
+    result = run_cli("robots", "pnda")
+    assert result.returncode == 2 and one_line(result.stderr) and "'panda'" in result.stderr and result.stdout == ""
+
+
+@pytest.fixture
+def nothing_installed(no_package_paths: None, monkeypatch: pytest.MonkeyPatch) -> None:
+    """As with only the base install: no share folder of an installed description package."""
+    from kinfk.urdf import packages
+
+    monkeypatch.setattr(packages, "installed_shares", lambda: [])
+
+
+def test_with_nothing_installed_a_name_says_how_to_get_some(nothing_installed: None, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["pose", "panda"]) == 2
+    err = capsys.readouterr().err
+    assert one_line(err) and "has no robot" not in err
+    assert "unknown robot (or file) 'panda'; no robot descriptions are installed (nothing to look in" in err
+    assert "pip install example-robot-data" in err and "ROS_PACKAGE_PATH and AMENT_PREFIX_PATH are not set" in err
+    assert main(["robots", "pnda"]) == 2
+    assert "no robot descriptions are installed" in capsys.readouterr().err
+
+
+def test_with_nothing_installed_robots_says_so_on_stderr(nothing_installed: None, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["robots"]) == 0
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err.count("\n") == 1
+    assert "no robot descriptions are installed" in captured.err and "pip install example-robot-data" in captured.err
+    assert main(["robots", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out) == []

@@ -9,7 +9,7 @@ Then the file's own ``kinfk: ignore`` comments (:mod:`.suppress`) silence what t
 from __future__ import annotations
 
 import os
-from collections.abc import Collection, Mapping
+from collections.abc import Collection, Iterable, Mapping
 from pathlib import Path
 
 from .. import urdf
@@ -17,6 +17,7 @@ from ..catalogue import finding, merge_repeats
 from ..errors import Finding, InputFileError, InvalidRobotError, Location
 from ..model import Geometry, Link
 from ..urdf import meshes
+from ..urdf.packages import PackageSearch
 from . import suppress
 
 
@@ -28,6 +29,7 @@ def check_file(
     *,
     trust_xacro: bool = False,
     xacro_env: Collection[str] = (),
+    package_dirs: Iterable[str | os.PathLike[str]] = (),
 ) -> list[Finding]:
     """Every finding for the robot file at ``path`` (``.xacro``, or any file with ``xacro=True``,
     expanded first), in file order; never raises for a bad file.
@@ -44,6 +46,7 @@ def check_file(
             expands the files whose name ends in ``.xacro``.
         trust_xacro: xacro's full behaviour, for a file you trust (as for :func:`kinfk.load`).
         xacro_env: the environment variables a sandboxed file may read with ``$(env NAME)``.
+        package_dirs: folders to crawl for packages, as for :func:`kinfk.load`.
 
     Returns:
         the :class:`~kinfk.Finding` values, sorted by line, without those the file's
@@ -53,8 +56,9 @@ def check_file(
 
     Raises:
         ArgumentError: ``xacro_args`` names an argument the file does not declare (a mistake in
-            the call, not in the file).
+            the call, not in the file), or a ``package_dirs`` entry is not a folder.
     """
+    packages = PackageSearch(packages, package_dirs)  # one crawl for the file's $(find)s and meshes
     name = os.fspath(path)
     try:
         data, label = urdf.read_robot_file(name, xacro_args, packages, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env)
@@ -110,10 +114,12 @@ def _verdict(geometry: Geometry, urdf_file: str, packages: Mapping[str, str]) ->
     resolution = meshes.resolve(uri, urdf_file, packages)
     if resolution.path is None:
         if resolution.package is not None and not resolution.looked:
-            hint = f"pass --package {resolution.package}=PATH, or set ROS_PACKAGE_PATH or AMENT_PREFIX_PATH"
+            hint = (
+                f"pass --package {resolution.package}=PATH or --package-dir FOLDER (a folder holding it), or set ROS_PACKAGE_PATH"
+            )
             return (
                 "package-unresolved",
-                f"mesh '{uri}': package '{resolution.package}' not found above the URDF, on ROS_PACKAGE_PATH, AMENT_PREFIX_PATH or in installed packages",
+                f"mesh '{uri}': package '{resolution.package}' not found ({resolution.searched or 'the URI names no package'})",
                 hint,
                 ("package", resolution.package),
             )

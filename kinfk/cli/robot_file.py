@@ -1,5 +1,5 @@
 """The robot FILE argument of the subcommands, the options that say how to read it (--xacro-arg,
---package, --xacro, --xacro-env, --trust-xacro), and the robot they load."""
+--package, --package-dir, --xacro, --xacro-env, --trust-xacro), and the robot they load."""
 
 from __future__ import annotations
 
@@ -25,6 +25,7 @@ class ReadOptions(TypedDict):
 
     xacro_args: dict[str, str]
     packages: dict[str, str]
+    package_dirs: tuple[str, ...]
     xacro: bool | None
     trust_xacro: bool
     xacro_env: tuple[str, ...]
@@ -59,6 +60,13 @@ def add_robot_arguments(parser: argparse.ArgumentParser, several: bool = False) 
         default=[],
         metavar="NAME=PATH",
         help="where package://NAME/ and $(find NAME) live (repeatable)",
+    )
+    parser.add_argument(
+        "--package-dir",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="a folder to crawl for packages (by package.xml name or folder name), as ROS_PACKAGE_PATH is (repeatable)",
     )
     parser.add_argument(
         "--xacro",
@@ -106,6 +114,7 @@ def read_options(args: argparse.Namespace) -> ReadOptions:
     return {
         "xacro_args": parse_xacro_args(args.xacro_arg),
         "packages": parse_packages(args.package),
+        "package_dirs": tuple(args.package_dir),
         "xacro": args.xacro,
         "trust_xacro": args.trust_xacro,
         "xacro_env": tuple(args.xacro_env),
@@ -134,14 +143,15 @@ def parse_xacro_args(items: Sequence[str]) -> dict[str, str]:
     return values
 
 
-def robot_file(file: str) -> str:
-    """``file`` if it exists, else the file of the installed robot description of that name."""
+def robot_file(file: str, package_dirs: Sequence[str] = ()) -> str:
+    """``file`` if it exists, else the file of the installed robot description of that name (also
+    looked for in the packages of ``package_dirs``)."""
     if os.path.exists(file):
         return file
     from ..urdf.names import find_robot  # only names need the package search
 
     try:
-        return str(find_robot(file))
+        return str(find_robot(file, package_dirs=package_dirs))
     except UnknownNameError:
         if file.endswith((".urdf", ".xacro", ".xml")):  # meant as a file, not a name
             raise InputFileError(file, "no such file (nor an installed robot of that name; see kinfk robots)") from None
@@ -151,7 +161,7 @@ def robot_file(file: str) -> str:
 def load_robot(args: argparse.Namespace) -> Robot:
     """The robot of ``args.file`` (a path or a robot name), xacro expanded with ``--xacro-arg``.
     Errors that leave the poses defined are said once on stderr, with where to see them."""
-    file = robot_file(args.file)
+    file = robot_file(args.file, args.package_dir)
     robot = load(file, **read_options(args))
     if args.xacro_arg and not (file.endswith(".xacro") if args.xacro is None else args.xacro):
         names = ", ".join(dict.fromkeys(item.partition(":=")[0] for item in args.xacro_arg))

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..errors import KinfkError
 from ..robot import Robot, load
+from ..urdf.packages import PackageSearch
 from ..urdf.xacro_reads import recording
 from .args import add_q_options, configuration, note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
@@ -94,7 +95,10 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--html {args.html}: expected a file name ending in .html")
     from ..view.viewer import Viewer  # the viewer stack (meshcat, trimesh) loads only here
 
-    viewer = Viewer(robot, host=args.host, port=args.port, collision=args.collision, frames=args.frames, packages=packages)
+    viewer = Viewer(
+        robot, host=args.host, port=args.port, collision=args.collision, frames=args.frames,
+        packages=packages, package_dirs=args.package_dir,
+    )  # fmt: skip
     try:
         started = time.perf_counter()
         if trajectory is not None:
@@ -130,11 +134,11 @@ def _load(args: argparse.Namespace) -> tuple[Robot, Watch | None]:
         return load_robot(args), None
     from ..view.watch import Watch, robot_files
 
-    file = robot_file(args.file)
+    file = robot_file(args.file, args.package_dir)
     watch = Watch(robot_files(file, None))
     with recording() as read:
         robot = load_robot(args)
-    watch.follow(robot_files(file, robot.model, parse_packages(args.package), read))
+    watch.follow(robot_files(file, robot.model, PackageSearch(parse_packages(args.package), args.package_dir), read))
     return robot, watch
 
 
@@ -146,7 +150,7 @@ def _follow(viewer: Viewer, args: argparse.Namespace, watch: Watch, stop: thread
     from ..check.report import line
     from ..view.watch import robot_files
 
-    file, options = robot_file(args.file), read_options(args)
+    file, options = robot_file(args.file, args.package_dir), read_options(args)
     viewer.show_findings([line(f) for f in check_file(file, **options)])
     files = watch.paths
     while watch.wait(stop):
@@ -161,7 +165,7 @@ def _follow(viewer: Viewer, args: argparse.Namespace, watch: Watch, stop: thread
                 continue
         lines = [line(f) for f in check_file(file, **options)]
         viewer.set_robot(robot, lines)  # clears a shown error
-        files = robot_files(file, robot.model, options["packages"], read)
+        files = robot_files(file, robot.model, PackageSearch(options["packages"], options["package_dirs"]), read)
         watch.follow(files)
         note(f"reloaded {file} ({plural(len(lines), 'finding')})")
         for warning in viewer.warnings:

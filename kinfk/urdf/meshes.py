@@ -3,7 +3,8 @@
 Resolution, shared by ``kinfk check`` and the viewer:
 
 - ``package://NAME/rest`` (also ``package:///NAME/rest``): ``rest`` under the first folder of
-  package NAME that holds it, in the order of :func:`kinfk.urdf.packages.package_roots`.
+  package NAME that holds it, in the order of :mod:`kinfk.urdf.packages` (by folder name or
+  package.xml name; ``--package``, ``--package-dir``, above the URDF, ``ROS_PACKAGE_PATH``, ...).
 - ``file://`` URIs and plain paths: absolute as written, relative to the URDF's folder (never
   to the working directory).
 
@@ -19,7 +20,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from .packages import package_roots
+from .packages import search
 
 # Formats trimesh loads (a subset of trimesh.available_formats(); tests hold it to that).
 MESH_FORMATS = ("stl", "dae", "obj", "ply", "off", "glb", "gltf", "3mf")
@@ -27,16 +28,23 @@ MESH_FORMATS = ("stl", "dae", "obj", "ply", "off", "glb", "gltf", "3mf")
 
 @dataclass(frozen=True)
 class Resolution:
-    """Where a mesh file name points: ``path`` (None when not found) and every place looked at."""
+    """Where a mesh file name points: ``path`` (None when not found) and every place looked at.
+
+    ``looked`` holds the files tried; for a package found nowhere it is empty and ``searched``
+    says where the package was looked for (``looked in ...``, see
+    :meth:`kinfk.urdf.packages.PackageSearch.looked`).
+    """
 
     uri: str
     path: Path | None
     looked: tuple[str, ...]
     package: str | None = None
+    searched: str = ""
 
 
 def resolve(uri: str, urdf_file: str | os.PathLike[str], packages: Mapping[str, str] | None = None) -> Resolution:
-    """Resolve a URDF ``filename`` against the URDF at ``urdf_file``."""
+    """Resolve a URDF ``filename`` against the URDF at ``urdf_file``; ``packages`` is name -> folder
+    or a :class:`~kinfk.urdf.packages.PackageSearch` (which also crawls its ``package_dirs``)."""
     base = Path(urdf_file).resolve().parent
     if uri.startswith("package://"):
         # 'package:///NAME/rest' (an extra slash, as some exporters write) means NAME, as pinocchio reads it
@@ -44,12 +52,13 @@ def resolve(uri: str, urdf_file: str | os.PathLike[str], packages: Mapping[str, 
         if not name:
             return Resolution(uri, None, (), "")
         looked = []
-        for root in package_roots(name, base, packages or {}):
+        where = search(packages)
+        for root in where.roots(name, base):
             candidate = root / rest
             looked.append(str(candidate))
             if candidate.exists():
                 return Resolution(uri, candidate, tuple(looked), name)
-        return Resolution(uri, None, tuple(looked), name)
+        return Resolution(uri, None, tuple(looked), name, "" if looked else where.looked(name, base))
     if uri.startswith("file://"):
         path = Path(urllib.parse.unquote(urllib.parse.urlparse(uri).path))
     else:

@@ -1,48 +1,279 @@
 """Where a ROS package's folder is: the one search that ``package://`` mesh names, xacro's
 ``$(find NAME)`` and robot names (``kinfk pose example-robot-data/panda``) all use.
 
-Package NAME is looked for, in order: ``--package NAME=PATH``; a folder named NAME above the URDF
-(or holding a folder named NAME); each ``ROS_PACKAGE_PATH`` entry (``entry/NAME`` or the entry
-itself when it is called NAME); each ``AMENT_PREFIX_PATH`` prefix (``prefix/share/NAME``);
-installed description packages (``cmeel.prefix/share/NAME`` in site-packages, as
-example-robot-data ships, or an importable Python package called NAME).
+A folder is package NAME when it is called NAME or when its ``package.xml`` says
+``<name>NAME</name>`` (a clone ``Universal_Robots_ROS2_Description/`` is ``ur_description``).
+Package NAME is looked for, in order:
+
+1. ``--package NAME=PATH`` (``packages={NAME: PATH}``);
+2. the packages a crawl of each ``--package-dir`` folder finds (``package_dirs=``);
+3. above the URDF: each folder from the URDF's up to the file system's root that is package NAME,
+   else its subfolder that is;
+4. each ``ROS_PACKAGE_PATH`` entry: ``entry/NAME`` or the entry itself when it is called NAME, then
+   the packages a crawl of the entry finds;
+5. each ``AMENT_PREFIX_PATH`` prefix's ``share/NAME``;
+6. installed description packages (``cmeel.prefix/share/NAME`` in site-packages, as
+   example-robot-data ships, or an importable Python package called NAME).
+
+A crawl is rospack's: it descends from the folder; a folder holding ``package.xml`` is a package
+and is not descended further; a folder holding ``CATKIN_IGNORE``, ``COLCON_IGNORE`` or
+``AMENT_IGNORE``, a hidden folder and a folder already seen (a symlink loop) are skipped; it goes
+:data:`MAX_DEPTH` folders down at most, shallower packages first, and stops after
+:data:`MAX_FOLDERS` folders. ``package.xml`` is untrusted text: it is read by
+:func:`kinfk.urdf.safexml.read_xml` (no DTD, no entities, no network) and only when it is a
+regular file of at most :data:`MAX_MANIFEST_BYTES`; a package whose ``package.xml`` cannot be read
+is known by its folder's name alone.
+
+A :class:`PackageSearch` keeps what it crawled and read; one is made per call (``kinfk.load``,
+``check_file``, a viewer drawing the robot), so the next call sees the files as they are then.
 """
 
 from __future__ import annotations
 
+import difflib
 import importlib.util
 import os
+import re
 import site
+import stat
 import sys
-from collections.abc import Mapping
+from collections import deque
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
+from ..errors import ArgumentError, URDFSyntaxError
+from .safexml import read_xml
 
-def package_roots(name: str, base: Path, packages: Mapping[str, str]) -> list[Path]:
-    """Candidate folders for package ``name``, in the documented order (existing ones only)."""
-    roots: list[Path] = []
-    if name in packages:
-        roots.append(Path(packages[name]).expanduser())
-    for folder in (base, *base.parents):
-        if folder.name == name:
-            roots.append(folder)
-        elif (folder / name).is_dir():
-            roots.append(folder / name)
-    for entry in ros_package_path():
-        roots.append(entry if entry.name == name else entry / name)
-    for share in ament_shares() + installed_shares():
-        roots.append(share / name)
+MAX_DEPTH = 8  # a workspace's src/ keeps packages a few folders down (src/repo/group/pkg)
+MAX_FOLDERS = 20_000  # per crawl: a $HOME handed over by mistake stays a second's work
+MAX_MANIFEST_BYTES = 1 << 20  # real package.xml files are a few kilobytes
+IGNORE_MARKERS = ("CATKIN_IGNORE", "COLCON_IGNORE", "AMENT_IGNORE")
+PACKAGE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")  # never '', '.ssh' or 'a/../b'
+SHOWN = 4  # places a message lists before "and N more"
+
+
+@dataclass(frozen=True)
+class Package:
+    """A folder holding ``package.xml``; ``name`` is its ``<name>`` (None: absent or unreadable)."""
+
+    path: Path
+    name: str | None
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """What it answers to: its ``<name>``, then its folder's name."""
+        return tuple(dict.fromkeys(n for n in (self.name, self.path.name) if n))
+
+
+@dataclass(frozen=True)
+class Crawl:
+    """The packages found below ``root``, in crawl order; ``complete`` is False when it stopped at
+    :data:`MAX_FOLDERS`."""
+
+    root: Path
+    packages: tuple[Package, ...]
+    complete: bool
+
+    def __str__(self) -> str:
+        count = len(self.packages)
+        stopped = "" if self.complete else f", stopped after {MAX_FOLDERS} folders"
+        return f"{self.root} [{count} package{'' if count == 1 else 's'}{stopped}]"
+
+
+class PackageSearch(Mapping[str, str]):
+    """The folders named explicitly (name -> folder, as ``packages=`` is) and the folders to crawl
+    (``package_dirs``), with what the search has crawled and read so far.
+
+    It is the ``packages`` mapping the readers hand on, so the folders to crawl travel with it.
+
+    Raises:
+        ArgumentError: a ``package_dirs`` entry is not a folder, or ``package_dirs`` is one string.
+    """
+
+    def __init__(self, packages: Mapping[str, str] | None = None, package_dirs: Iterable[str | os.PathLike[str]] = ()) -> None:
+        if isinstance(package_dirs, (str, bytes, os.PathLike)):
+            raise ArgumentError(
+                f"package_dirs={os.fsdecode(package_dirs)!r}: expected a list of folders, e.g. [{package_dirs!r}]"
+            )
+        dirs = [*(packages.package_dirs if isinstance(packages, PackageSearch) else ())]
+        for folder in package_dirs:
+            path = Path(os.fspath(folder)).expanduser()
+            if not path.is_dir():
+                raise ArgumentError(f"--package-dir {path}: not a folder (package_dirs= takes folders to crawl for packages)")
+            dirs.append(path)
+        self._named = {str(k): str(v) for k, v in (packages or {}).items()}
+        self.package_dirs: tuple[Path, ...] = tuple(dict.fromkeys(dirs))
+        self._crawls: dict[Path, Crawl] = {}
+        self._held: dict[Path, tuple[Package, ...]] = {}
+        self._manifests: dict[Path, str | None] = {}
+
+    def __getitem__(self, name: str) -> str:
+        return self._named[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._named)
+
+    def __len__(self) -> int:
+        return len(self._named)
+
+    def __bool__(self) -> bool:
+        # Never empty as a search (it always looks above the file and in the environment): the
+        # readers' `packages or {}` must hand this object on, its folders and crawls with it.
+        return True
+
+    def roots(self, name: str, base: Path) -> list[Path]:
+        """Folders of package ``name`` for a file in folder ``base``, in the documented order
+        (existing ones only, each once)."""
+        roots: list[Path] = []
+        if name in self._named:
+            roots.append(Path(self._named[name]).expanduser())
+        for folder in self.package_dirs:
+            roots += [p.path for p in self.crawl(folder).packages if name in p.names]
+        for folder in (base, *base.parents):
+            if folder.name == name or self.manifest_name(folder) == name:
+                roots.append(folder)
+            elif (folder / name).is_dir():
+                roots.append(folder / name)
+            roots += [p.path for p in self.held(folder) if p.name == name]
+        for entry in ros_package_path():
+            roots.append(entry if entry.name == name else entry / name)
+            roots += [p.path for p in self.crawl(entry).packages if name in p.names]
+        for share in ament_shares() + installed_shares():
+            roots.append(share / name)
+        roots += _python_package(name)
+        unique: list[Path] = []
+        for root in roots:
+            if root not in unique and root.is_dir():
+                unique.append(root)
+        return unique
+
+    def looked(self, name: str, base: Path) -> str:
+        """Where :meth:`roots` looked for ``name`` (the first :data:`SHOWN` places and a count),
+        the package paths not set and the closest package name it saw, for a "package 'NAME' not
+        found (...)" message: ``looked in A [3 packages], every folder from B up and C;
+        AMENT_PREFIX_PATH is not set; did you mean 'D'?``."""
+        places = [f"--package {name}={self._named[name]} (not a folder)"] if name in self._named else []
+        places += [str(self.crawl(folder)) for folder in self.package_dirs]
+        places.append(f"every folder from {base} up")
+        places += [str(self.crawl(entry)) for entry in ros_package_path()]
+        places += [str(share) for share in ament_shares() + installed_shares() if share.is_dir()]
+        text = f"looked in {listing(places)}{unset_paths()}"
+        close = difflib.get_close_matches(name, sorted(self._seen(base)), n=1, cutoff=0.75)
+        return text + (f"; did you mean '{close[0]}'?" if close else "")
+
+    def crawl(self, root: Path) -> Crawl:
+        """:func:`crawl` of ``root``, once per search."""
+        if root not in self._crawls:
+            self._crawls[root] = crawl(root, self.manifest_name)
+        return self._crawls[root]
+
+    def held(self, folder: Path) -> tuple[Package, ...]:
+        """The subfolders of ``folder`` that hold a readable ``package.xml`` (not hidden ones), sorted."""
+        if folder not in self._held:
+            found = []
+            for sub in _subfolders(folder):
+                name = self.manifest_name(sub)
+                if name is not None:
+                    found.append(Package(sub, name))
+            self._held[folder] = tuple(found)
+        return self._held[folder]
+
+    def manifest_name(self, folder: Path) -> str | None:
+        """The ``<name>`` of ``folder/package.xml``, None when there is none that can be read."""
+        if folder not in self._manifests:
+            self._manifests[folder] = manifest_name(folder / "package.xml")
+        return self._manifests[folder]
+
+    def _seen(self, base: Path) -> set[str]:
+        """Every package name this search came across (for "did you mean")."""
+        names = set(self._named)
+        for found in self._crawls.values():
+            names.update(n for p in found.packages for n in p.names)
+        for folder in (base, *base.parents):
+            names.update(p.name for p in self.held(folder) if p.name)
+        for share in ament_shares() + installed_shares():
+            names.update(p.name for p in _subfolders(share))
+        return names
+
+
+def search(packages: Mapping[str, str] | None) -> PackageSearch:
+    """``packages`` itself when it is a :class:`PackageSearch`, else a new search for it."""
+    return packages if isinstance(packages, PackageSearch) else PackageSearch(packages)
+
+
+def package_roots(name: str, base: Path, packages: Mapping[str, str] | None) -> list[Path]:
+    """Candidate folders for package ``name`` seen from folder ``base``, in the documented order
+    (existing ones only); ``packages`` may be a :class:`PackageSearch` (its folders are crawled)."""
+    return search(packages).roots(name, base)
+
+
+def crawl(root: Path, name_of: Callable[[Path], str | None] | None = None) -> Crawl:
+    """The packages below ``root`` (``root`` itself when it holds package.xml), as rospack finds
+    them (the module docstring); ``name_of`` reads a package folder's ``<name>``."""
+    read = name_of or (lambda folder: manifest_name(folder / "package.xml"))
+    packages: list[Package] = []
+    seen: set[tuple[int, int]] = set()
+    queue = deque([(root, 0)])
+    while queue:
+        folder, depth = queue.popleft()
+        try:
+            info = folder.stat()  # follows a symlink: in a loop, its target is what is seen twice
+        except OSError:
+            continue
+        if (info.st_dev, info.st_ino) in seen:
+            continue
+        if len(seen) >= MAX_FOLDERS:
+            return Crawl(root, tuple(packages), False)
+        seen.add((info.st_dev, info.st_ino))
+        try:
+            with os.scandir(folder) as scan:
+                entries = sorted(scan, key=lambda e: e.name)
+        except OSError:
+            continue
+        names = {e.name for e in entries}
+        if names.intersection(IGNORE_MARKERS):
+            continue
+        if "package.xml" in names:
+            packages.append(Package(folder, read(folder)))
+            continue
+        if depth < MAX_DEPTH:
+            queue.extend((Path(e.path), depth + 1) for e in entries if not e.name.startswith(".") and _is_dir(e))
+    return Crawl(root, tuple(packages), True)
+
+
+def manifest_name(path: Path) -> str | None:
+    """The ``<name>`` of the package.xml at ``path``, read safely; None when the file is missing,
+    not a regular file, over :data:`MAX_MANIFEST_BYTES`, not safe XML, not a ``<package>`` or its
+    name is not a package name."""
     try:
-        spec = importlib.util.find_spec(name) if name.isidentifier() else None
-    except (ImportError, ValueError):  # e.g. '__main__' in a process started with -c
-        spec = None
-    if spec is not None and spec.submodule_search_locations:
-        roots.extend(Path(p) for p in spec.submodule_search_locations)
-    unique: list[Path] = []
-    for root in roots:
-        if root not in unique and root.is_dir():
-            unique.append(root)
-    return unique
+        info = path.stat()
+        if not stat.S_ISREG(info.st_mode) or info.st_size > MAX_MANIFEST_BYTES:  # a FIFO would block the read
+            return None
+        with path.open("rb") as handle:
+            data = handle.read(MAX_MANIFEST_BYTES + 1)
+        root, _ = read_xml(data, str(path))
+    except (OSError, URDFSyntaxError):
+        return None
+    element = root.find("name") if root.tag == "package" else None
+    text = (element.text or "").strip() if element is not None else ""
+    return text if PACKAGE_NAME.fullmatch(text) else None
+
+
+def listing(items: list[str], shown: int = SHOWN) -> str:
+    """``a, b, c, d and 3 more`` (``nowhere`` for none)."""
+    if not items:
+        return "nowhere"
+    head = items[:shown]
+    if len(items) > shown:
+        return f"{', '.join(head)} and {len(items) - shown} more"
+    return head[0] if len(head) == 1 else f"{', '.join(head[:-1])} and {head[-1]}"
+
+
+def unset_paths() -> str:
+    """``; ROS_PACKAGE_PATH is not set`` (or both, or ``''``): what a "looked in" list lacks."""
+    unset = [var for var in ("ROS_PACKAGE_PATH", "AMENT_PREFIX_PATH") if not os.environ.get(var)]
+    return f"; {' and '.join(unset)} {'is' if len(unset) == 1 else 'are'} not set" if unset else ""
 
 
 def ros_package_path() -> list[Path]:
@@ -64,3 +295,30 @@ def installed_shares() -> list[Path]:
     except AttributeError:  # some virtualenv builds lack it
         pass
     return [d / "cmeel.prefix" / "share" for d in dict.fromkeys(dirs)]
+
+
+def _python_package(name: str) -> list[Path]:
+    try:
+        spec = importlib.util.find_spec(name) if name.isidentifier() else None
+    except (ImportError, ValueError):  # e.g. '__main__' in a process started with -c
+        spec = None
+    if spec is None or not spec.submodule_search_locations:
+        return []
+    return [Path(p) for p in spec.submodule_search_locations]
+
+
+def _subfolders(folder: Path) -> list[Path]:
+    """The folders in ``folder`` (symlinks to folders included, hidden ones not), sorted; none when
+    it cannot be listed."""
+    try:
+        with os.scandir(folder) as scan:
+            return sorted(Path(e.path) for e in scan if not e.name.startswith(".") and _is_dir(e))
+    except OSError:
+        return []
+
+
+def _is_dir(entry: os.DirEntry[str]) -> bool:
+    try:
+        return entry.is_dir()
+    except OSError:
+        return False

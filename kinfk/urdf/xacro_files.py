@@ -1,7 +1,8 @@
 """``.xacro`` robot descriptions -> URDF text, expanded with the ``xacro`` package from PyPI.
 
-``$(find pkg)`` is resolved by kinfk's package resolver (:func:`kinfk.urdf.packages.package_roots`, the
-one ``package://`` meshes use) instead of ROS's ament index, so no ROS installation is needed.
+``$(find pkg)`` is resolved by kinfk's package resolver (:mod:`kinfk.urdf.packages`, the one
+``package://`` meshes use, ``package_dirs`` crawled) instead of ROS's ament index, so no ROS
+installation is needed.
 xacro is imported only when a ``.xacro`` file is loaded.
 
 By default a xacro file cannot run code (issue 11): while kinfk expands it, xacro's ``eval`` (of
@@ -26,7 +27,7 @@ from typing import Any
 
 from ..catalogue import finding
 from ..errors import ArgumentError, Location, URDFSyntaxError
-from .packages import package_roots
+from .packages import search
 from .safexml import MAX_FILE_BYTES
 from .xacro_calls import REFUSED_PYTHON, bounded, math_functions, python_functions
 from .xacro_eval import Budget, Evaluator, Namespace, Refused
@@ -106,12 +107,14 @@ def _find_through(base: Path, packages: Mapping[str, str]) -> Iterator[list[Path
     from xacro import substitution_args
 
     found: list[Path] = []
+    where = search(packages)  # one crawl of the package folders for every $(find) of the expansion
 
     def find(package: str) -> str:
-        roots = package_roots(package, base.resolve().parent, packages)
+        roots = where.roots(package, base.resolve().parent)
         if not roots:
             raise OSError(
-                f"$(find {package}): package '{package}' not found above the file, on ROS_PACKAGE_PATH, AMENT_PREFIX_PATH or in installed packages; pass --package {package}=PATH"
+                f"$(find {package}): package '{package}' not found ({where.looked(package, base.resolve().parent)}); "
+                f"pass --package {package}=PATH or --package-dir FOLDER (a folder holding it)"
             )
         if _PACKAGE_NAME.fullmatch(package):  # not '.ssh' nor 'a/../../etc': those open nothing
             found.append(roots[0].resolve())

@@ -142,7 +142,7 @@ def _geometry(
     assert geometry.kind == "mesh" and geometry.filename is not None
     resolution = meshes.resolve(geometry.filename, urdf_file, packages)
     if resolution.path is None:
-        looked = ", ".join(resolution.looked) or "no folder of that package"
+        looked = ", ".join(resolution.looked) or f"no folder of package '{resolution.package}'; {resolution.searched}"
         warn.append(
             f"{urdf_file}:{geometry.line}: link '{link}': mesh '{geometry.filename}' not found (looked at {looked}); not drawn"
         )

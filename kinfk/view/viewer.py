@@ -17,7 +17,8 @@ from __future__ import annotations
 import contextlib
 import html
 import io
-from collections.abc import Mapping, Sequence
+import os
+from collections.abc import Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import meshcat
@@ -29,6 +30,7 @@ import numpy as np
 from .. import transforms
 from ..errors import ConfigurationError
 from ..robot import Robot
+from ..urdf.packages import PackageSearch
 from . import page
 from .mesh_geometry import MeshGeometry
 from .scene import Part, lambert, link_parts
@@ -63,6 +65,7 @@ class Viewer:
         collision: draw collision geometry instead of visuals.
         frames: draw an axis triad at every link frame and each joint's axis as an arrow.
         packages: ``package://`` name -> folder, as for ``kinfk check --package``.
+        package_dirs: folders to crawl for packages, as for :func:`kinfk.load` (``--package-dir``).
     """
 
     def __init__(
@@ -74,7 +77,9 @@ class Viewer:
         collision: bool = False,
         frames: bool = False,
         packages: Mapping[str, str] | None = None,
+        package_dirs: Iterable[str | os.PathLike[str]] = (),
     ) -> None:
+        packages = PackageSearch(packages, package_dirs)  # refuses a package_dirs entry before a server starts
         self.robot = robot
         self.warnings: list[str] = []
         self._server = Server(host, port)
@@ -85,7 +90,7 @@ class Viewer:
             self._server.close()
             raise
         self._vis = meshcat.Visualizer(window=window)
-        self._options = (collision, frames, dict(packages or {}))
+        self._options = (collision, frames, packages)
         self._drawn = False
         self._sent: dict[tuple[str, str], object] = {}  # (link, part) scene path -> what is drawn there
         self._generation = 0  # counts the robots drawn; the page matches q to its chain by it
@@ -109,12 +114,13 @@ class Viewer:
         if self._drawn:
             return
         collision, frames, packages = self._options
+        search = PackageSearch(packages)  # crawled afresh for each drawing: the files may have changed
         if not self._sent:
             self._vis[ROOT].delete()
         wanted: dict[tuple[str, str], tuple[Part | None, object]] = {}
         corners: dict[str, list[np.ndarray]] = {}
         for link in self.robot.model.links:
-            for part in link_parts(self.robot.model, link, collision, packages, self.warnings):
+            for part in link_parts(self.robot.model, link, collision, search, self.warnings):
                 wanted[(link.name, part.name)] = (part, _key(part))
                 corners.setdefault(link.name, []).append(part.corners_link)
             if frames:
