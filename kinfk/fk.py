@@ -35,12 +35,13 @@ def _kernels() -> tuple[dict[str, Callable[..., Kernel]], bool]:
     """The kernels this installation has, by name, and whether the compiled one threads with OpenMP."""
     kernels: dict[str, Callable[..., Kernel]] = {"numpy": _kernel_numpy.Kernel}
     try:
-        from . import _kernel
+        from ._kernel import OPENMP as COMPILED_OPENMP
+        from ._kernel import Kernel as Compiled
     except ModuleNotFoundError as err:
         if err.name != f"{__package__}._kernel":
             raise  # the module is there but needs something missing: not a build without a compiler
         return kernels, False  # installed without a C compiler (setup.py builds the extension where it can)
-    return {"compiled": _kernel.Kernel, **kernels}, _kernel.OPENMP
+    return {"compiled": Compiled, **kernels}, COMPILED_OPENMP
 
 
 KERNELS, OPENMP = _kernels()
