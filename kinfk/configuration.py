@@ -119,6 +119,30 @@ def batch(q: Configuration, joint_names: tuple[str, ...], known: frozenset[str],
     return np.atleast_2d(array), single
 
 
+def partial(
+    values: Mapping[str, ArrayLike] | None, default: float, joint_names: tuple[str, ...], known: frozenset[str], robot: str
+) -> Array:
+    """``q`` in ``joint_names`` order from ``values``, ``default`` for the joints it leaves out
+    (:meth:`kinfk.Robot.configuration`; ``known``, ``robot`` as for :func:`batch`): (dof,), or
+    (N, dof) when a value is an (N,) array."""
+    if not isinstance(values, Mapping | None):
+        raise ConfigurationError(
+            f"values is {type(values).__name__}; expected a mapping joint name -> value (a vector in joint_names order is q already)"
+        )
+    given = dict(values or {})
+    unknown = [name for name in given if name not in known]
+    if unknown:
+        raise UnknownNameError("joint", str(unknown[0]), joint_names, robot)
+    fill = _numbers(default, "default")
+    if fill.ndim != 0 or not np.isfinite(fill):
+        raise ConfigurationError(f"default={default!r}: expected a finite number")
+    q, single = batch({name: given.get(name, fill) for name in joint_names}, joint_names, known, robot)
+    if not np.isfinite(q).all():  # refused here, as fk would refuse it, naming the joint
+        name = joint_names[int(np.nonzero(~np.isfinite(q).all(axis=0))[0][0])]
+        raise ConfigurationError(f"q['{name}'] holds NaN or infinite values; expected finite numbers")
+    return q[0] if single else q
+
+
 def _numbers(value: object, what: str) -> Array:
     """``value`` as a float array, or a ConfigurationError naming ``what``."""
     try:

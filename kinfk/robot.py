@@ -216,6 +216,32 @@ class Robot:
             raise UnknownNameError("link", name, self.link_names, self.name)
         return self._link_by_name[name]
 
+    def configuration(self, values: Mapping[str, ArrayLike] | None = None, default: float = 0.0) -> Array:
+        """``q`` in :attr:`joint_names` order from a mapping that may leave joints out.
+
+        The bridge between names and :meth:`fk`'s vector, doing what ``kinfk pose -q`` does with the
+        joints not given; ``fk`` itself refuses a mapping that misses a joint, so a forgotten joint
+        is never a silent zero there.
+
+        >>> q = robot.configuration({"elbow_joint": 0.5})   # (dof,), every other joint at 0
+        >>> robot.fk(q)["tool0"]
+
+        Args:
+            values: joint name -> value (radians; metres for prismatic joints), each a number or a
+                shape (N,) array; None names none.
+            default: the value of every joint of :attr:`joint_names` that ``values`` leaves out.
+
+        Returns:
+            a new array, shape (dof,), or (N, dof) when a value is an (N,) array (numbers repeat).
+
+        Raises:
+            UnknownNameError: ``values`` names a joint that is not in :attr:`joint_names` (fixed,
+                mimic, floating and planar joints included); the message lists close matches.
+            ConfigurationError: a value or ``default`` is not finite numbers, a value is not a
+                number or (N,) array, or the arrays' lengths differ.
+        """
+        return configuration.partial(values, default, self.joint_names, self._joint_set, self.name)
+
     # --- forward kinematics ------------------------------------------------------------------
     def fk(
         self,
@@ -302,7 +328,9 @@ class Robot:
     ) -> Array:
         """``T_a_b``, the pose of link ``frame_b`` in link ``frame_a`` (``p_a = T_a_b @ p_b``).
 
-        Only the joints on the two paths from the root are computed.
+        Only the joints on the two paths from the root are computed. The argument order is tf2's
+        ``lookup_transform(target_frame=a, source_frame=b)`` and the reverse of yourdfpy's
+        ``get_transform(frame_to=b, frame_from=a)``: all three give this matrix (tested on the Panda).
 
         Args:
             frame_a: the link whose frame the result is expressed in.
