@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import json
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -21,7 +23,7 @@ from kinfk.urdf import packages
 from kinfk.urdf.meshes import resolve
 from kinfk.urdf.packages import MAX_DEPTH, PackageSearch, crawl, manifest_name
 
-from conftest import ROBOTS, one_line
+from conftest import REPO, ROBOTS, one_line
 
 MESH = "meshes/m.stl"
 STL = b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n"
@@ -179,6 +181,13 @@ def test_check_file_and_the_cli_take_package_dirs(src: Path, tmp_path: Path, cap
     assert check_file(robot, package_dirs=[src]) == []
     assert main(["check", "--json", "--package-dir", str(src), str(robot)]) == 0
     assert json.loads(capsys.readouterr().out) == []
+
+
+def test_check_of_stdin_takes_package_dirs(src: Path, tmp_path: Path) -> None:
+    text = urdf(tmp_path / "robot" / "r.urdf", f"package://{CLONE}/{MESH}").read_text()
+    command = [sys.executable, "-m", "kinfk", "check", "--json", "-", "--package-dir", str(src)]
+    result = subprocess.run(command, input=text, capture_output=True, text=True, cwd=REPO, timeout=60)
+    assert (result.returncode, json.loads(result.stdout)) == (0, []), result.stderr
 
 
 def test_xacro_find_through_package_dirs(src: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

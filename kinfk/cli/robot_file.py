@@ -6,11 +6,12 @@ from __future__ import annotations
 import argparse
 import os
 import re
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TypedDict
 
 from ..errors import InputFileError, UnknownNameError
 from ..robot import Robot, load
+from ..urdf.packages import PackageSearch
 from .args import note, plural
 from .command import UsageError
 
@@ -24,7 +25,7 @@ class ReadOptions(TypedDict):
     """The keyword arguments of :func:`kinfk.load` and :func:`kinfk.check.check_file` that the options give."""
 
     xacro_args: dict[str, str]
-    packages: dict[str, str]
+    packages: Mapping[str, str]
     package_dirs: tuple[str, ...]
     xacro: bool | None
     trust_xacro: bool
@@ -113,7 +114,8 @@ def read_options(args: argparse.Namespace) -> ReadOptions:
     """The options of :func:`add_robot_arguments` as keyword arguments of ``load`` and ``check_file``."""
     return {
         "xacro_args": parse_xacro_args(args.xacro_arg),
-        "packages": parse_packages(args.package),
+        # a search, so that what hands on only `packages` (check's stdin) keeps the folders to crawl
+        "packages": PackageSearch(parse_packages(args.package), args.package_dir),
         "package_dirs": tuple(args.package_dir),
         "xacro": args.xacro,
         "trust_xacro": args.trust_xacro,
