@@ -1,5 +1,6 @@
 """The two kernels, compiled (kinfk/_kernel.pyx, where built) and NumPy (kinfk/_kernel_numpy.py),
-compute the same poses and refuse the same rows; KINFK_KERNEL and the fallback choose between them.
+compute the same poses and refuse the same rows; KINFK_KERNEL chooses between them
+(the fallback where the compiled one is missing: tests/test_install_without_compiler.py).
 
 The agreement tests compare the kernels with each other (the oracle tests compare each with
 yourdfpy and pinocchio): every example-robot-data robot at seeded random configurations, rows with
@@ -193,8 +194,9 @@ def test_an_empty_batch_and_a_robot_without_joints(kernel: str) -> None:
 
 # --- choosing the kernel --------------------------------------------------------------------------
 def python(code: str, **env: str) -> subprocess.CompletedProcess[str]:
-    """``python -c CODE`` from the repository root, with KINFK_KERNEL as given (unset if not)."""
-    environ = {k: v for k, v in os.environ.items() if k != "KINFK_KERNEL"} | env
+    """``python -c CODE`` from the repository root, with KINFK_KERNEL as given (unset if not); an
+    install without the compiled kernel is tested in tests/test_install_without_compiler.py."""
+    environ = {k: v for k, v in os.environ.items() if k not in ("KINFK_KERNEL", "PYTHONPATH")} | env
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, env=environ, timeout=120)
 
 
@@ -217,21 +219,3 @@ def test_an_unknown_kinfk_kernel_is_an_import_error_naming_the_choices() -> None
     assert done.stderr.splitlines()[-1] == (
         "ImportError: KINFK_KERNEL='fast': expected 'compiled' or 'numpy', or unset for the compiled kernel where built"
     )
-
-
-# As an install without a compiler: no kinfk._kernel module at all.
-WITHOUT_COMPILED = "import sys; sys.modules['kinfk._kernel'] = None\n"
-
-
-def test_without_the_compiled_module_the_numpy_kernel_runs() -> None:
-    code = WITHOUT_COMPILED + "import kinfk; from kinfk import fk; print(list(fk.KERNELS), fk.kernel_description())\n"
-    code += "r = kinfk.load('robots/ur5.urdf'); print(type(r._program.kernel).__module__)"
-    done = python(code)
-    assert done.returncode == 0, done.stderr
-    assert done.stdout == "['numpy'] numpy\nkinfk._kernel_numpy\n"
-
-
-def test_without_the_compiled_module_kinfk_kernel_compiled_says_why_it_cannot() -> None:
-    done = python(WITHOUT_COMPILED + "import kinfk", KINFK_KERNEL="compiled")
-    assert done.returncode == 1
-    assert "KINFK_KERNEL=compiled, but this kinfk was installed without its compiled kernel" in done.stderr.splitlines()[-1]
