@@ -122,31 +122,33 @@ class PackageSearch(Mapping[str, str]):
         # readers' `packages or {}` must hand this object on, its folders and crawls with it.
         return True
 
-    def roots(self, name: str, base: Path) -> list[Path]:
+    def roots(self, name: str, base: Path) -> Iterator[Path]:
         """Folders of package ``name`` for a file in folder ``base``, in the documented order
-        (existing ones only, each once)."""
-        roots: list[Path] = []
+        (existing ones only, each once), found as they are asked for: a caller that stops at the
+        first one does not look further (nor crawl what comes after)."""
+        seen: set[Path] = set()
+        for root in self._candidates(name, base):
+            if root not in seen and root.is_dir():
+                seen.add(root)
+                yield root
+
+    def _candidates(self, name: str, base: Path) -> Iterator[Path]:
         if name in self._named:
-            roots.append(Path(self._named[name]).expanduser())
+            yield Path(self._named[name]).expanduser()
         for folder in self.package_dirs:
-            roots += [p.path for p in self.crawl(folder).packages if name in p.names]
+            yield from (p.path for p in self.crawl(folder).packages if name in p.names)
         for folder in (base, *base.parents):
             if folder.name == name or self.manifest_name(folder) == name:
-                roots.append(folder)
+                yield folder
             elif (folder / name).is_dir():
-                roots.append(folder / name)
-            roots += [p.path for p in self.held(folder) if p.name == name]
+                yield folder / name
+            yield from (p.path for p in self.held(folder) if p.name == name)
         for entry in ros_package_path():
-            roots.append(entry if entry.name == name else entry / name)
-            roots += [p.path for p in self.crawl(entry).packages if name in p.names]
+            yield entry if entry.name == name else entry / name
+            yield from (p.path for p in self.crawl(entry).packages if name in p.names)
         for share in ament_shares() + installed_shares():
-            roots.append(share / name)
-        roots += _python_package(name)
-        unique: list[Path] = []
-        for root in roots:
-            if root not in unique and root.is_dir():
-                unique.append(root)
-        return unique
+            yield share / name
+        yield from _python_package(name)
 
     def looked(self, name: str, base: Path) -> str:
         """Where :meth:`roots` looked for ``name`` (the first :data:`SHOWN` places and a count),
@@ -205,7 +207,7 @@ def search(packages: Mapping[str, str] | None) -> PackageSearch:
 def package_roots(name: str, base: Path, packages: Mapping[str, str] | None) -> list[Path]:
     """Candidate folders for package ``name`` seen from folder ``base``, in the documented order
     (existing ones only); ``packages`` may be a :class:`PackageSearch` (its folders are crawled)."""
-    return search(packages).roots(name, base)
+    return list(search(packages).roots(name, base))
 
 
 def crawl(root: Path, name_of: Callable[[Path], str | None] | None = None) -> Crawl:

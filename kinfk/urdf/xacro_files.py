@@ -110,15 +110,15 @@ def _find_through(base: Path, packages: Mapping[str, str]) -> Iterator[list[Path
     where = search(packages)  # one crawl of the package folders for every $(find) of the expansion
 
     def find(package: str) -> str:
-        roots = where.roots(package, base.resolve().parent)
-        if not roots:
+        root = next(where.roots(package, base.resolve().parent), None)  # the first: no further search
+        if root is None:
             raise OSError(
                 f"$(find {package}): package '{package}' not found ({where.looked(package, base.resolve().parent)}); "
                 f"pass --package {package}=PATH or --package-dir FOLDER (a folder holding it)"
             )
         if _PACKAGE_NAME.fullmatch(package):  # not '.ssh' nor 'a/../../etc': those open nothing
-            found.append(roots[0].resolve())
-        return str(roots[0])
+            found.append(root.resolve())
+        return str(root)
 
     with _patched(substitution_args, _eval_find=find):
         yield found
