@@ -6,6 +6,8 @@ ratios issue 6 states its targets in, each marked PASS or FAIL:
 
 - kinfk batched (N = 10^5 random configurations within limits, seeded): all links, and one link
   (the tip: its path only); kinfk single-configuration in a loop: ``robot.fk(q)``, ``robot.pose(tip, q)``;
+  on the kernel kinfk picks (the compiled one where built), then the same rows on the NumPy kernel
+  (what an install without a C compiler runs), with their ratios to the compiled kernel and pinocchio;
 - pinocchio: ``forwardKinematics`` + ``updateFramePlacements`` in a Python loop (q vectors built
   beforehand, continuous joints as (cos, sin));
 - yourdfpy: ``update_cfg(q)`` then ``get_transform(link, base)`` for every link (few configurations: slow);
@@ -54,10 +56,12 @@ import numpy as np  # noqa: E402
 import pinocchio as pin  # noqa: E402
 
 import kinfk  # noqa: E402
+from kinfk import fk  # noqa: E402
 
 SEED = 20261213
 N_BATCH = 100_000  # kinfk batched
 N_SINGLE = 2_000  # kinfk and pinocchio single-configuration loops
+N_NUMPY_SINGLE = 200  # the NumPy kernel's single-configuration loop: hundreds of µs each
 N_YOURDFPY = 50  # yourdfpy takes milliseconds per configuration
 N_URCHIN = 10_000  # urchin's batch takes tens of microseconds per configuration
 N_BIG = 10_000_000  # --big: streamed one-link batch
@@ -77,6 +81,9 @@ BATCH_ALL, BATCH_ONE = "kinfk batched, all links", "kinfk batched, one link"
 # does, and the fair match for pinocchio's loop, which also writes into memory it owns.
 BATCH_OUT = "kinfk batched, all links, out="
 SINGLE_ALL, SINGLE_ONE = "kinfk single, all links", "kinfk single, one link"
+NP_BATCH_ALL, NP_BATCH_OUT = "kinfk numpy batched, all links", "kinfk numpy batched, all links, out="
+NP_BATCH_ONE, NP_SINGLE_ALL = "kinfk numpy batched, one link", "kinfk numpy single, all links"
+NP_SINGLE_ONE = "kinfk numpy single, one link"
 PIN_ALL, PIN_ONE = "pinocchio loop, all links", "pinocchio loop, one link"
 YDF_ALL, YDF_ONE = "yourdfpy loop, all links", "yourdfpy loop, one link"
 URCHIN_ALL, URCHIN_ONE = "urchin batched, all links", "urchin batched, one link"
@@ -91,6 +98,15 @@ TARGETS: tuple[tuple[str, str, str, str, float | dict[str, float], str], ...] = 
     ("single-config kinfk vs yourdfpy", YDF_ALL, SINGLE_ALL, ">=", 30.0, "x faster"),
     ("load kinfk vs yourdfpy", LOAD_KINFK, LOAD_YDF, "<=", 1.0, "x the time"),
     ("kinfk pose process vs import numpy", POSE_CMD, NUMPY_CMD, "<=", {"Panda": 1.5}, "x the time"),
+)
+# The NumPy kernel next to the compiled one and the contenders: (label, numerator row, denominator row, unit).
+NUMPY_RATIOS = (
+    ("numpy batched all-link (out=) vs compiled", NP_BATCH_OUT, BATCH_OUT, "x the time"),
+    ("numpy batched one-link vs compiled", NP_BATCH_ONE, BATCH_ONE, "x the time"),
+    ("numpy single-config vs compiled", NP_SINGLE_ALL, SINGLE_ALL, "x the time"),
+    ("numpy batched all-link (out=) vs pinocchio loop", NP_BATCH_OUT, PIN_ALL, "x the time"),
+    ("numpy single-config vs pinocchio", NP_SINGLE_ALL, PIN_ALL, "x the time"),
+    ("numpy single-config vs yourdfpy", NP_SINGLE_ALL, YDF_ALL, "x the time"),
 )
 BIG_PEAK_MB = 1000.0  # --big: peak resident memory under 1 GB (MB of 10^6 bytes; /usr/bin/time %M reports KiB)
 OPS = {">=": operator.ge, "<=": operator.le, ">": operator.gt, "<": operator.lt}
@@ -131,6 +147,7 @@ class Results:
     process_s: dict[str, dict[str, Value]] = dataclasses.field(default_factory=dict)
     big: dict[str, Any] = dataclasses.field(default_factory=dict)
     targets: list[dict[str, Any]] = dataclasses.field(default_factory=list)
+    numpy_ratios: list[dict[str, Any]] = dataclasses.field(default_factory=list)
     raw_s: dict[str, list[float]] = dataclasses.field(default_factory=dict)  # every repeat, for the curious
 
     def per_config(self, robot: str, rows: Mapping[str, tuple[Callable[[], object], int, int]], why: str | None = None) -> None:
@@ -187,6 +204,17 @@ def load_urchin(path: pathlib.Path) -> Any:
     import urchin
 
     return urchin.URDF.load(str(path), lazy_load_meshes=True)
+
+
+def load_on(kernel: str, path: pathlib.Path, tip: str) -> kinfk.Robot:
+    """The robot with its programs (every link, and the tip's path) on ``kernel``."""
+    chosen, fk.KERNEL = fk.KERNEL, kernel
+    try:
+        robot = kinfk.load(path)
+        robot.pose(tip, np.zeros((1, robot.dof)))  # compiles the tip's program now, on this kernel
+    finally:
+        fk.KERNEL = chosen
+    return robot
 
 
 def reason(err: BaseException) -> str:
@@ -276,7 +304,21 @@ def bench_robot(name: str, path: pathlib.Path, tip: str, res: Results) -> bool:
         ydf.update_cfg(q)
         ydf.get_transform(tip, ydf.base_link)
 
+    robot_np = load_on("numpy", path, tip)
+    poses_np = [*robot_np.fk(qs_single[0]).items(), *((link, Ts[0]) for link, Ts in robot_np.fk(qs_batch[:1000]).items())]
+    poses_np += [(tip, robot_np.pose(tip, qs_single[0])), (tip, robot_np.pose(tip, qs_batch[:1000])[0])]
+    res.agreement.setdefault("kinfk numpy kernel vs pinocchio", {})[name] = diff = max_diff(
+        poses_np, lambda link: data.oMf[frames[link]].homogeneous
+    )
+    same = float(np.abs(robot_np.fk(qs_batch[:1000]).array - robot.fk(qs_batch[:1000]).array).max())
+    res.agreement.setdefault(f"kinfk numpy kernel vs {fk.KERNEL}", {})[name] = same
+    print(f"  max |kinfk numpy kernel - pinocchio|: {diff:.1e}; - kinfk {fk.KERNEL} kernel, 1000 configurations: {same:.1e}")
+    if not diff < AGREE_TOL:
+        print(f"  MISMATCH (> {AGREE_TOL:g}): the NumPy kernel's timings would compare different work; stopping")
+        return False
+
     buffer = np.empty((len(qs_batch), len(robot.link_names), 4, 4))
+    qs_np = qs_single[:N_NUMPY_SINGLE]
     res.per_config(
         name,
         {
@@ -285,6 +327,11 @@ def bench_robot(name: str, path: pathlib.Path, tip: str, res: Results) -> bool:
             BATCH_ONE: (lambda: robot.pose(tip, qs_batch), N_BATCH, SLOW_REPEATS),
             SINGLE_ALL: (loop(robot.fk, qs_single), N_SINGLE, REPEATS),
             SINGLE_ONE: (loop(lambda q: robot.pose(tip, q), qs_single), N_SINGLE, REPEATS),
+            NP_BATCH_ALL: (lambda: robot_np.fk(qs_batch), N_BATCH, SLOW_REPEATS),
+            NP_BATCH_OUT: (lambda: robot_np.fk(qs_batch, out=buffer), N_BATCH, SLOW_REPEATS),
+            NP_BATCH_ONE: (lambda: robot_np.pose(tip, qs_batch), N_BATCH, SLOW_REPEATS),
+            NP_SINGLE_ALL: (loop(robot_np.fk, qs_np), N_NUMPY_SINGLE, REPEATS),
+            NP_SINGLE_ONE: (loop(lambda q: robot_np.pose(tip, q), qs_np), N_NUMPY_SINGLE, REPEATS),
             PIN_ALL: (loop(pin_all, pin_qs), N_SINGLE, REPEATS),
             PIN_ONE: (loop(pin_one, pin_qs), N_SINGLE, REPEATS),
         },
@@ -385,6 +432,7 @@ def machine() -> dict[str, Any]:
         "python": platform.python_version(),
         "executable": sys.executable,
         "kinfk": str(pathlib.Path(kinfk.__file__).parent),
+        "kinfk_kernel": fk.kernel_description(),
         "kinfk_git": git_state(),
         "numpy": np.__version__,
         "pinocchio": pin.__version__,
@@ -426,6 +474,11 @@ def evaluate(res: Results) -> None:
                 res.targets.append(
                     {"target": f"{robot}: {label}", "value": a / b, "goal": f"{op} {bound:g}{unit}", "pass": passed}
                 )
+    for label, top, bottom, unit in NUMPY_RATIOS:
+        for robot in ROBOTS:
+            a, b = res.value(top, robot), res.value(bottom, robot)
+            if isinstance(a, float) and isinstance(b, float):
+                res.numpy_ratios.append({"ratio": f"{robot}: {label}", "value": a / b, "unit": unit})
     if "peak_rss_MB" in res.big:
         peak, label = res.big["peak_rss_MB"], f"Panda: {N_BIG:.0e} one-link batch, peak RSS MB"
         res.targets.append({"target": label, "value": peak, "goal": f"< {BIG_PEAK_MB:g} MB", "pass": peak < BIG_PEAK_MB})
@@ -464,6 +517,13 @@ def report(res: Results, robots: list[str]) -> None:
             print(f"  wall {b['wall_s']:.1f} s ({b['us_per_config']:.3f} µs/config), peak RSS {b['peak_rss_MB']:.0f} MB")
             print(f"  spot check against robot.pose at 3 rows: max abs diff {b['spot_check_max_abs_diff']:.1e}")
 
+    print(
+        f"\nthe NumPy kernel (what kinfk runs when installed without a C compiler; kinfk rows above: {fk.kernel_description()})"
+    )
+    rwidth = max((len(r["ratio"]) for r in res.numpy_ratios), default=0) + 2
+    for r in res.numpy_ratios:
+        print(f"{r['ratio']:<{rwidth}}{r['value']:>10.2f}{r['unit']}")
+
     print("\ntargets (issue 6)")
     twidth, gwidth = (max(len(t[key]) for t in res.targets) + 2 for key in ("target", "goal"))
     for t in res.targets:
@@ -483,6 +543,7 @@ def main(argv: list[str] | None = None) -> int:
     res = Results(machine=machine())
     m, v = res.machine, res.machine["versions"]
     print(f"kinfk bench: python {m['python']} ({m['executable']}), kinfk from {m['kinfk']} at {m['kinfk_git']}")
+    print(f"kinfk rows: the {fk.kernel_description()} kernel; 'kinfk numpy' rows: the NumPy kernel")
     print(f"numpy {m['numpy']}, pinocchio {m['pinocchio']}, yourdfpy {v['yourdfpy']}, urchin {v['urchin']}")
     print(f"{m['cpu']}, {m['cpu_count']} CPUs ({m['cpus_usable']} usable)")
     print(f"OPENBLAS_CORETYPE={m['OPENBLAS_CORETYPE']} OPENBLAS_L2_SIZE={m['OPENBLAS_L2_SIZE']} (left as they are)")
