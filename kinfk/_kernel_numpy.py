@@ -6,7 +6,7 @@ constructor, same ``solve`` / ``solve_one``, same rows reported bad; for each li
 topological order, over every configuration n of a pass at once:
 
 - A = T[parent[k]] @ C[k]                       (rows 0-2; row 3 is 0 0 0 1)
-- phi = scale[k] * q[n, index[k]] + shift[k]
+- phi = scale[k] * q[n, index[k]] + shift[k]   (for every moving link at once, before the loop)
 - then by ``kind[k]``: FIXED keeps A; R_X, R_Y, R_Z rotate two columns of A by phi; R_AXIS
   right-multiplies A[:3, :3] by Rodrigues(axis[k], phi); TRANSLATE adds phi * A[:3, :3] @ axis[k]
   to A[:3, 3]; FREE right-multiplies A by the caller's motion free[n, slot[k]].
@@ -46,9 +46,7 @@ class Step(NamedTuple):
     kind: Kind
     C: Array  # (4, 4, 1): entry (j, m) broadcast over a pass's configurations
     axis: Array  # (3,)
-    column: int  # of q
-    scale: float
-    shift: float
+    moving: int  # row of the pass's phi (for R_X, R_Y, R_Z, R_AXIS and TRANSLATE), else -1
     slot: int  # free-joint motion, for FREE
 
 
@@ -68,13 +66,15 @@ class Kernel:
         identity: Array,
     ) -> None:
         self.links = len(parent)
+        moving = [k for k in range(1, self.links) if kind[k] not in (Kind.FIXED, Kind.FREE)]
+        row = {k: i for i, k in enumerate(moving)}
         self.steps = [
-            Step(int(p), Kind(int(m)), c[:, :, None], a, int(i), float(sc), float(sh), int(f))
-            for p, m, c, a, i, sc, sh, f in zip(*(x[1:] for x in (parent, kind, C, axis, index, scale, shift, slot)), strict=True)
+            Step(int(parent[k]), Kind(int(kind[k])), C[k][:, :, None], axis[k], row.get(k, -1), int(slot[k]))
+            for k in range(1, self.links)
         ]
-        assert all(s.column >= 0 for s in self.steps if s.kind not in (Kind.FIXED, Kind.FREE)), (
-            "a moving joint without a q column"
-        )
+        # phi = scale * q[column] + shift, one row per moving link, for a whole pass at once
+        self.columns, self.scale, self.shift = index[moving], scale[moving, None], shift[moving, None]
+        assert (self.columns >= 0).all(), "a moving joint without a q column"
         self.identity = identity  # (F, 4, 4): free-joint motions at identity, for solve_one
         self.per_pass = max(1, min(CHUNK, PASS_DOUBLES // (12 * self.links)))
 
@@ -99,11 +99,16 @@ class Kernel:
 
     def _solve_pass(self, q: Array, free: Array, out: Array) -> int:
         n = out.shape[0]
+        phi = self.scale * q.T[self.columns] + self.shift  # (moving links, n)
+        finite = np.isfinite(phi)
+        bad = ~finite.all(axis=0)  # the rows where a joint value that reaches a link is NaN or infinite
+        if bad.any():
+            phi[~finite] = 0.0  # that link's motion is left out, as in C: cos 0 = 1 and sin 0 = 0 keep A exactly
+        cos, sin = np.cos(phi), np.sin(phi)
         T = np.empty((self.links, 3, 4, n))
         T[0] = _IDENTITY_ROWS
         scratch = np.empty((3, 4, n))
-        bad = np.zeros(n, dtype=bool)
-        for k, (parent, kind, C, axis, column, scale, shift, slot) in enumerate(self.steps, start=1):
+        for k, (parent, kind, C, axis, moving, slot) in enumerate(self.steps, start=1):
             A = T[k]
             _compose(T[parent], C, A, scratch)
             if kind == Kind.FIXED:
@@ -112,17 +117,12 @@ class Kernel:
                 motion = free[:, slot].transpose(1, 2, 0)  # (4, 4, n), or (4, 4, 1): one motion for every row
                 _compose(A.copy(), motion, A, scratch)
                 continue
-            phi = scale * q[:, column] + shift
-            finite = np.isfinite(phi)
-            if not finite.all():
-                bad |= ~finite
-                phi[~finite] = 0.0  # the motion is left out, as in C: cos 0 = 1 and sin 0 = 0 keep A exactly
             if kind == Kind.TRANSLATE:
                 # A[:3, 3] += phi * (A[:3, 0] a0 + A[:3, 1] a1 + A[:3, 2] a2)
                 along = A[:, 0] * axis[0] + A[:, 1] * axis[1] + A[:, 2] * axis[2]
-                A[:, 3] += phi * along
+                A[:, 3] += phi[moving] * along
                 continue
-            c, s = np.cos(phi), np.sin(phi)
+            c, s = cos[moving], sin[moving]
             if kind in _ROTATED:
                 a, b = _ROTATED[kind]
                 xa = A[:, a].copy()
