@@ -366,14 +366,14 @@ def test_batch_relative_to(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
 def record_chunks(monkeypatch: pytest.MonkeyPatch) -> list[int]:
     """Sizes of the chunks ConfigSource yields, appended as they are read."""
     sizes: list[int] = []
-    original_iter = config_source.ConfigSource.__iter__
+    original_chunks = config_source.ConfigSource.chunks  # what iterating a ConfigSource reads too
 
-    def recording_iter(self: config_source.ConfigSource) -> Iterator[np.ndarray]:
-        for chunk in original_iter(self):
+    def recording_chunks(self: config_source.ConfigSource) -> Iterator[tuple[np.ndarray, list[list[str]]]]:
+        for chunk, copied in original_chunks(self):
             sizes.append(len(chunk))
-            yield chunk
+            yield chunk, copied
 
-    monkeypatch.setattr(config_source.ConfigSource, "__iter__", recording_iter)
+    monkeypatch.setattr(config_source.ConfigSource, "chunks", recording_chunks)
     return sizes
 
 

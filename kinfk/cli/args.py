@@ -43,7 +43,7 @@ def parse_joint_values(robot: Robot, items: Sequence[str], all_degrees: bool) ->
         if name not in independent:
             if name not in {j.name for j in robot.joints}:
                 raise UnknownNameError("joint", name, robot.joint_names, robot.name)
-            raise UsageError(f"-q {item}: {_not_in_q(robot, name)}")
+            raise UsageError(f"-q {item}: {why_not_in_q(robot, name)}")
         prismatic = robot.joint(name).type == "prismatic"
         read = read_number(text)
         if read is None:
@@ -73,7 +73,7 @@ def read_number(text: str) -> tuple[float, bool] | None:
     return float(number), suffixed
 
 
-def _not_in_q(robot: Robot, name: str) -> str:
+def why_not_in_q(robot: Robot, name: str) -> str:
     """Why joint ``name`` takes no -q value, and what sets it instead."""
     kind = robot.joint(name).type
     if kind == "floating":

@@ -8,20 +8,22 @@ follow the URDF reader's grammar (ASCII decimal, no ``1_0``), as ``-q`` values d
 
 from __future__ import annotations
 
+import argparse
 import csv
 import itertools
 import os
 import re
-from collections.abc import Iterator, Sequence
+from collections.abc import Collection, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import IO
 
 import numpy as np
 
-from ..errors import InputFileError, UnknownNameError
+from ..errors import InputFileError
 from ..robot import Robot
-from .args import note
+from .args import note, why_not_in_q
 from .command import UsageError
+from .config_header import read_header
 
 CHUNK_ROWS = 16_384
 CONFIG_FORMATS = (".csv", ".npy")
@@ -30,21 +32,44 @@ CONFIG_FORMATS = (".csv", ".npy")
 # take '1_0' as 10 and Arabic-Indic or fullwidth digits; inf and nan parse, to be refused as such.
 _NUMBER = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|[+-]?(?:inf|infinity|nan)"
 NUMBER = re.compile(_NUMBER, re.IGNORECASE)
-_FIELD = re.compile(rb"[ \t\r\n]*(?:" + _NUMBER.encode() + rb")[ \t\r\n]*", re.IGNORECASE)  # blanks as in XML
+_DEG = r"(?:[ \t]*(?-i:deg))?"  # degrees, as -q takes them: 90deg, 90 deg
+_FIELD = re.compile(
+    rb"[ \t\r\n]*(?:" + _NUMBER.encode() + rb")" + _DEG.encode() + rb"[ \t\r\n]*", re.IGNORECASE
+)  # blanks as in XML
 _PLAIN = b"0123456789.eE+-, \t\r\n"  # a chunk of only these bytes needs no per-field check (see _parse)
 
 
 class ConfigSource:
     """Configurations from ``path`` (.csv with a header of joint names, or .npy of shape (N, dof)).
 
-    Iterating yields float arrays of shape (n <= chunk_rows, dof) in ``joint_names`` order; joints
-    missing from a CSV header sit at 0 (listed in ``missing``).
+    Iterating yields float arrays of shape (n <= chunk_rows, dof) in ``joint_names`` order (radians
+    and metres); joints missing from a CSV header sit at 0 (listed in ``missing``). :meth:`chunks`
+    also yields the cells of the CSV's columns that are not joints (``extra_names``), to copy.
+
+    A CSV cell may carry a ``deg`` suffix (``90deg``), as ``-q`` values do; ``all_degrees`` (--deg)
+    reads every angle as degrees. Joints in ``prismatic`` take metres only. ``not_in_q`` names the
+    robot's other joints with why they take no value; ``strict_columns`` refuses every column that is
+    not a joint (see :mod:`kinfk.cli.config_header`).
     """
 
-    def __init__(self, path: str, joint_names: Sequence[str], robot_name: str, chunk_rows: int | None = None) -> None:
+    def __init__(
+        self,
+        path: str,
+        joint_names: Sequence[str],
+        robot_name: str,
+        chunk_rows: int | None = None,
+        *,
+        prismatic: Collection[str] = (),
+        not_in_q: Mapping[str, str] | None = None,
+        strict_columns: bool = False,
+        all_degrees: bool = False,
+    ) -> None:
         self.path, self.joint_names = path, tuple(joint_names)
         self.chunk_rows = chunk_rows or CHUNK_ROWS  # read at call time, so tests can lower it
         self.missing: tuple[str, ...] = ()
+        self.extra_names: tuple[str, ...] = ()
+        self.all_degrees = all_degrees
+        self._angular = np.array([name not in prismatic for name in self.joint_names], dtype=bool)  # per joint of q
         suffix = Path(path).suffix.lower()
         if suffix not in CONFIG_FORMATS:
             raise UsageError(f"{path}: configurations must be .csv or .npy, not '{suffix or 'no extension'}'")
@@ -55,10 +80,12 @@ class ConfigSource:
             self.rows: int | None = self._npy[0]
             return
         with self._open() as handle:
-            header = handle.readline()
-        self._columns = self._header(header, robot_name)
+            line = handle.readline()
+        self._header = read_header(path, line, self.joint_names, robot_name, not_in_q or {}, strict_columns)
+        self._columns = list(self._header.joints)
         given = set(self._columns)
         self.missing = tuple(n for k, n in enumerate(self.joint_names) if k not in given)
+        self.extra_names = self._header.extra_names
         self.rows = None  # counted only when an output needs it (see count())
 
     def _open(self) -> IO[bytes]:
@@ -66,31 +93,6 @@ class ConfigSource:
             return open(self.path, "rb")  # bytes: line numbers and counts cannot disagree with a decoder's
         except OSError as err:
             raise InputFileError(self.path, err.strerror or "cannot be read") from None
-
-    def _header(self, header: bytes, robot_name: str) -> list[int]:
-        """The CSV header line -> the joint index of each column; every problem names line 1."""
-        if header.startswith((b"\xff\xfe", b"\xfe\xff")) or b"\x00" in header:
-            raise UsageError(f"{self.path}:1: UTF-16 text; expected a UTF-8 (or ASCII) CSV")
-        body = header.removeprefix(b"\xef\xbb\xbf")
-        try:
-            text = body.decode("utf-8")
-        except UnicodeDecodeError as err:
-            raise UsageError(f"{self.path}:1: not UTF-8 (byte 0x{body[err.start]:02x}, Latin-1?); expected a UTF-8 CSV") from None
-        row = next(csv.reader([text.rstrip("\r\n")], skipinitialspace=True), [])  # RFC 4180: "a,b" is one name
-        columns = [c.strip() for c in row]
-        if not text.strip() or any(not c for c in columns):
-            raise UsageError(f"{self.path}:1: expected a header of joint names, e.g. {','.join(self.joint_names[:3])}")
-        index = {name: k for k, name in enumerate(self.joint_names)}
-        seen: dict[str, int] = {}  # name -> its column (1-based): one pass, however long the header
-        for number, column in enumerate(columns, start=1):
-            if column not in index:
-                raise UsageError(f"{self.path}:1: header: {UnknownNameError('joint', column, self.joint_names, robot_name)}")
-            if column in seen:
-                raise UsageError(
-                    f"{self.path}:1: joint '{column}' appears twice in the header (columns {seen[column]} and {number})"
-                )
-            seen[column] = number
-        return [index[c] for c in columns]
 
     def count(self) -> int:
         """Number of configurations (for a CSV: one pass over the file)."""
@@ -136,6 +138,12 @@ class ConfigSource:
         return shape[0], dtype, offset
 
     def __iter__(self) -> Iterator[np.ndarray]:
+        for q, _ in self.chunks():
+            yield q
+
+    def chunks(self) -> Iterator[tuple[np.ndarray, list[list[str]]]]:
+        """Chunks of (n, dof) configurations, each with its rows' cells of the columns that are not
+        joints (``extra_names``; an empty list when there are none)."""
         if hasattr(self, "_npy"):
             # Read chunk by chunk rather than memory-mapping, so resident memory stays one chunk.
             rows, dtype, offset = self._npy
@@ -149,7 +157,9 @@ class ConfigSource:
                         raise UsageError(f"{self.path}: file ends after {start + chunk.size // max(width, 1)} of {rows} rows")
                     chunk = chunk.reshape(n, width).astype(float)
                     self._finite(chunk, start)
-                    yield chunk
+                    if self.all_degrees:
+                        chunk[:, self._angular] = np.radians(chunk[:, self._angular])
+                    yield chunk, []
             return
         with self._open() as handle:
             next(handle)
@@ -157,35 +167,66 @@ class ConfigSource:
             while lines := list(itertools.islice(numbered, self.chunk_rows)):
                 yield self._parse(lines)
 
-    def _parse(self, rows: list[tuple[int, bytes]]) -> np.ndarray:
-        """Rows of (line number, bytes) -> (n, dof) joint values; every problem names its line."""
-        width = len(self._columns)
-        fields = [line.split(b",") for _, line in rows]
+    def _parse(self, rows: list[tuple[int, bytes]]) -> tuple[np.ndarray, list[list[str]]]:
+        """Rows of (line number, bytes) -> (n, dof) joint values and the other columns' cells; every
+        problem names its line."""
+        header = self._header
+        width, extra = header.width, header.extra
+        if extra and any(b'"' in line for _, line in rows):  # a quoted cell may hold a comma
+            fields = [_split_quoted(self.path, n, line) if b'"' in line else line.split(b",") for n, line in rows]
+        else:
+            fields = [line.split(b",") for _, line in rows]
         for (line_no, _), row in zip(rows, fields, strict=True):
             if len(row) != width:
-                raise UsageError(
-                    f"{self.path}:{line_no}: {len(row)} values; expected {width} numbers per row (the header names {width} joints)"
-                )
+                what = f"{width} values per row (the header names {width} columns)" if extra else (
+                    f"{width} numbers per row (the header names {width} joints)"
+                )  # fmt: skip
+                raise UsageError(f"{self.path}:{line_no}: {len(row)} values; expected {what}")
+        copied: list[list[str]] = []
+        if extra:
+            copied = [[_cell(self.path, n, row[k]) for k, _ in extra] for (n, _), row in zip(rows, fields, strict=True)]
+            fields = [[row[k] for k in header.positions] for row in fields]
+            text = b",".join(t for row in fields for t in row)
+        else:
+            text = b"".join(line for _, line in rows)
         # Digits, signs, '.', 'e' and blanks alone can only spell what both the grammar and float()
-        # take (or what float() refuses too); only other bytes (inf, nan, '_', non-ASCII) need a check.
-        plain = not b"".join(line for _, line in rows).translate(None, _PLAIN)
+        # take (or what float() refuses too); only other bytes (inf, nan, '_', 'deg', non-ASCII) need a check.
+        plain = not text.translate(None, _PLAIN)
+        suffixed = None
         try:
-            if not plain and not all(_FIELD.fullmatch(text) for row in fields for text in row):
+            if not plain and not all(_FIELD.fullmatch(t) for row in fields for t in row):
                 raise ValueError
-            values = np.array(fields, dtype=float)
+            if not plain and b"deg" in text:
+                suffixed = np.array([[t.rstrip().endswith(b"deg") for t in row] for row in fields], dtype=bool).reshape(
+                    len(fields), len(self._columns)
+                )
+                fields = [[t.replace(b"deg", b"") for t in row] for row in fields]
+            values = np.array(fields, dtype=float).reshape(len(fields), len(self._columns))
         except ValueError:
             # the grammar is a subset of float()'s, so a field numpy refused is one the grammar refuses
-            line_no, text = next((n, t) for (n, _), row in zip(rows, fields, strict=True) for t in row if not _FIELD.fullmatch(t))
-            shown = "".join(
-                c if c.isprintable() else repr(c)[1:-1] for c in text.strip()[:60].decode("utf-8", "backslashreplace")
+            line_no, c, t = next(
+                (n, c, t) for (n, _), row in zip(rows, fields, strict=True) for c, t in enumerate(row) if not _FIELD.fullmatch(t)
             )
-            raise UsageError(f"{self.path}:{line_no}: '{shown}' is not a number; expected {width} numbers per row") from None
+            expected = f"a number for joint '{self.joint_names[self._columns[c]]}'" if extra else f"{width} numbers per row"
+            raise UsageError(f"{self.path}:{line_no}: '{_shown(t)}' is not a number; expected {expected}") from None
         bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
         if bad.size:
             raise UsageError(f"{self.path}:{rows[int(bad[0])][0]}: NaN or infinite joint value; expected finite numbers")
+        angular = self._angular[self._columns]  # per joint column
+        if suffixed is not None:
+            wrong = suffixed & ~angular
+            if wrong.any():
+                r, c = (int(i) for i in np.argwhere(wrong)[0])
+                joint = self.joint_names[self._columns[c]]
+                raise UsageError(f"{self.path}:{rows[r][0]}: joint '{joint}' is prismatic; give metres, not degrees")
+        degrees = suffixed
+        if self.all_degrees:
+            degrees = np.broadcast_to(angular, values.shape) if degrees is None else degrees | angular
+        if degrees is not None:
+            values = np.where(degrees, np.radians(values), values)
         q = np.zeros((values.shape[0], len(self.joint_names)))
         q[:, self._columns] = values
-        return q
+        return q, copied
 
     def _finite(self, values: np.ndarray, first_row: int) -> None:
         bad = np.flatnonzero(~np.isfinite(values).all(axis=1))
@@ -195,10 +236,52 @@ class ConfigSource:
             )
 
 
-def read_configs(path: str, robot: Robot) -> ConfigSource:
+def _shown(text: bytes) -> str:
+    """A cell as a message shows it: at most 60 characters, control characters escaped."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text.strip()[:60].decode("utf-8", "backslashreplace"))
+
+
+def _split_quoted(path: str, line_no: int, line: bytes) -> list[bytes]:
+    """The cells of a line holding a quoted cell, read as RFC 4180 (a quoted cell may hold commas)."""
+    try:
+        text = line.decode("utf-8")
+    except UnicodeDecodeError:
+        raise UsageError(f"{path}:{line_no}: not UTF-8; expected a UTF-8 CSV") from None
+    return [cell.encode("utf-8") for cell in next(csv.reader([text.rstrip("\r\n")]), [])]
+
+
+def _cell(path: str, line_no: int, cell: bytes) -> str:
+    """A cell of a column that is not a joint, as text (blanks around it dropped)."""
+    try:
+        return cell.strip(b" \t\r\n").decode("utf-8")
+    except UnicodeDecodeError:
+        raise UsageError(f"{path}:{line_no}: '{_shown(cell)}' is not UTF-8; expected a UTF-8 CSV") from None
+
+
+def add_strict_columns_option(parser: argparse.ArgumentParser, extra_use: str) -> None:
+    parser.add_argument(
+        "--strict-columns",
+        action="store_true",
+        help=f"refuse a batch CSV column that is not a joint (default: listed on stderr and {extra_use}; a column"
+        " named close to a joint the header lacks is refused either way, as a likely typo)",
+    )
+
+
+def read_configs(
+    path: str, robot: Robot, *, strict_columns: bool = False, all_degrees: bool = False, extra_use: str = "not used"
+) -> ConfigSource:
     """The configurations in ``path`` for ``robot``; joints its CSV header leaves out (they sit at 0)
-    are said once on stderr."""
-    source = ConfigSource(path, robot.joint_names, robot.name)  # looked up here, so tests can patch it
+    and columns that are not joints (``extra_use`` says what becomes of them) are said once on stderr."""
+    independent = set(robot.joint_names)
+    not_in_q = {j.name: why_not_in_q(robot, j.name) for j in robot.joints if j.name not in independent}
+    prismatic = {j.name for j in robot.joints if j.type == "prismatic"}
+    source = ConfigSource(  # looked up here, so tests can patch it
+        path, robot.joint_names, robot.name, prismatic=prismatic, not_in_q=not_in_q,
+        strict_columns=strict_columns, all_degrees=all_degrees,
+    )  # fmt: skip
+    if source.extra_names:
+        names = ", ".join(f'"{n}"' if not n or n != n.strip() or "," in n else n for n in source.extra_names)
+        note(f"columns of {path} that are not joints, {extra_use}: {names} (--strict-columns refuses them)")
     if source.missing:
         note(f"joints not in {path} sit at 0: {', '.join(source.missing)}")
     return source

@@ -11,9 +11,11 @@ numbers are ``null``).
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 import os
+import re
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager, suppress
@@ -24,12 +26,13 @@ import numpy as np
 
 from ..errors import InputFileError, OutputError
 from .command import UsageError
-from .config_source import ConfigSource
+from .config_source import NUMBER, ConfigSource
 from .orientation import DEFAULT_ORIENTATION, Orientation
 
 OUTPUT_FORMATS = (".csv", ".npy", ".jsonl")
 PARTIAL = ".kinfk-partial-"  # OUT + PARTIAL + PID: an output being written
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")  # what spreadsheets read as the start of a formula
+_JSON_NUMBER = re.compile(r"-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?")  # RFC 8259's grammar
 
 
 class _Sink:
@@ -150,6 +153,28 @@ def csv_text(name: str) -> str:
     return "'" + name if name.startswith(_FORMULA_START) else name
 
 
+def copied_csv(cell: str) -> str:
+    """A copied cell (of an input column that is not a joint) for a CSV output: a number as it was
+    written, any other text made safe for spreadsheets (:func:`csv_text`)."""
+    return cell if not cell or NUMBER.fullmatch(cell) else csv_text(cell)
+
+
+def copied_json(cell: str) -> str:
+    """A copied cell as a JSON value: a number in JSON's grammar as written (a nanosecond time stamp
+    keeps every digit), another finite number as its float, an empty cell null, other text a string."""
+    if _JSON_NUMBER.fullmatch(cell):
+        return cell
+    if NUMBER.fullmatch(cell) and math.isfinite(float(cell)):
+        return repr(float(cell))
+    return "null" if not cell else json.dumps(cell)
+
+
+def _csv_lines(rows: list[list[str]]) -> list[str]:
+    buffer = io.StringIO()
+    csv.writer(buffer, lineterminator="\n").writerows(rows)
+    return buffer.getvalue().split("\n")[:-1]  # cells hold no newline: each came from one input line
+
+
 def write_poses(
     source: ConfigSource,
     links: Sequence[str],
@@ -164,11 +189,16 @@ def write_poses(
     ``solve(q)`` returns one (n, 4, 4) array per link. CSV and JSON Lines hold per link
     ``x, y, z`` and the quaternion in ``orientation``'s order (``qw, qx, qy, qz`` by default);
     .npy holds the (N, len(links), 4, 4) matrices. The format is ``out``'s extension, or
-    ``stdout_format`` (.csv or .jsonl) when ``out`` is None.
+    ``stdout_format`` (.csv or .jsonl) when ``out`` is None. The source's columns that are not
+    joints are copied to CSV (first, as in the input) and JSON Lines (keys before ``poses``).
     """
     suffix = Path(out).suffix.lower() if out else stdout_format
     if suffix not in OUTPUT_FORMATS:
         raise UsageError(f"-o {out}: output must be .csv, .npy or .jsonl")
+    extra = source.extra_names if suffix != ".npy" else ()
+    if suffix == ".jsonl" and "poses" in extra:
+        raise UsageError(f"{source.path}: its column 'poses' would clash with the JSON Lines key 'poses'; rename it")
+    keys = [f"{json.dumps(name)}: " for name in extra]
     rows, quat = 0, orientation.quat_key
     with atomic_output(out, binary=suffix == ".npy") as handle:
         if suffix == ".npy":
@@ -177,20 +207,33 @@ def write_poses(
             np.lib.format.write_array_header_2_0(handle, header)
         elif suffix == ".csv":
             fields = ("x", "y", "z", *orientation.quat_columns)
-            csv.writer(handle, lineterminator="\n").writerow([csv_text(f"{link}.{c}") for link in links for c in fields])
-        for q in source:
+            names = [*(csv_text(name) for name in extra), *(csv_text(f"{link}.{c}") for link in links for c in fields)]
+            csv.writer(handle, lineterminator="\n").writerow(names)
+        for q, copied in source.chunks():
             Ts = np.stack(solve(q), axis=1)  # (n, L, 4, 4)
             if suffix == ".npy":
                 handle.write(np.ascontiguousarray(Ts, dtype="<f8").tobytes())
             else:
                 flat = np.concatenate([Ts[..., :3, 3], orientation.quaternion(Ts[..., :3, :3])], axis=-1)  # (n, L, 7)
-                if suffix == ".csv":
+                if suffix == ".csv" and not extra:
                     np.savetxt(handle, flat.reshape(len(q), -1), delimiter=",", fmt="%.17g")  # numbers need no quotes
+                elif suffix == ".csv":
+                    numbers = io.StringIO()
+                    np.savetxt(numbers, flat.reshape(len(q), -1), delimiter=",", fmt="%.17g")
+                    cells = _csv_lines([[copied_csv(cell) for cell in row] for row in copied])
+                    handle.write("".join(f"{c},{n}\n" for c, n in zip(cells, numbers.getvalue().splitlines(), strict=True)))
                 else:
                     finite = np.isfinite(flat).all(axis=(1, 2))
-                    for row, ok in zip(flat.tolist(), finite, strict=True):
+                    for k, (row, ok) in enumerate(zip(flat.tolist(), finite, strict=True)):
                         record = {link: {"xyz": r[:3], quat: r[3:]} for link, r in zip(links, row, strict=True)}
-                        handle.write(json.dumps({"poses": record if ok else json_safe(record)}, allow_nan=False) + "\n")
+                        head = (
+                            "".join(f"{key}{copied_json(cell)}, " for key, cell in zip(keys, copied[k], strict=True))
+                            if extra
+                            else ""
+                        )
+                        handle.write(
+                            "{" + head + json.dumps({"poses": record if ok else json_safe(record)}, allow_nan=False)[1:] + "\n"
+                        )
             rows += len(q)
             progress(len(q))
         if suffix == ".npy" and rows != expected:  # the header's shape must be what was written

@@ -14,7 +14,7 @@ from .. import transforms
 from ..robot import Robot
 from .args import LimitCheck, add_q_options, configuration, fmt, note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
-from .config_source import ConfigSource, read_configs
+from .config_source import ConfigSource, add_strict_columns_option, read_configs
 from .describe import tips
 from .free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
 from .orientation import Orientation, add_quat_option
@@ -28,12 +28,15 @@ examples:
   kinfk pose robots/ur5.urdf --all --relative-to base_link --csv
   kinfk pose robots/ur5.urdf --configs qs.csv --link tool0 -o tool.csv     # one row per configuration
 batches: a .csv with a header of joint names (joints not in it sit at 0), or a .npy of shape (N, dof)
-in joint_names order; values are plain ASCII numbers (0.5, -1e-3; not 1_0). Output by -o extension:
-.csv and .jsonl hold x y z qw qx qy qz per link, .npy the (N, links, 4, 4) matrices; without -o, CSV
-(or, with --json, JSON Lines) on stdout. -o is written as OUT.kinfk-partial-PID and renamed when
-complete (a killed run's file is removed by the next run writing OUT). CSV is RFC 4180 (a name with
-a comma or quote is quoted; one starting with = + - @ gets a leading ' so spreadsheets keep it text);
-JSON is strict: a pose that overflows to infinity or NaN is written as null.
+in joint_names order; values are plain ASCII numbers (0.5, -1e-3; not 1_0), or degrees with a 'deg'
+suffix (90deg; --deg: every angle). Other CSV columns (time, pandas' unnamed index) are copied to CSV
+and JSON Lines output (--strict-columns refuses them; a name close to a missing joint is refused as a
+typo). Output by -o extension: .csv and .jsonl hold x y z qw qx qy qz per link (--quat xyzw: qx qy qz
+qw), .npy the (N, links, 4, 4) matrices; without -o, CSV (or, with --json, JSON Lines) on stdout.
+-o is written as OUT.kinfk-partial-PID and renamed when complete (a killed run's file is removed by
+the next run writing OUT). CSV is RFC 4180 (a name with a comma or quote is quoted; text starting
+with = + - @ gets a leading ' so spreadsheets keep it text); JSON is strict: a pose that overflows to
+infinity or NaN is written as null.
 """ + exit_codes(
     EXIT_OK,
     EXIT_BAD_ROBOT,
@@ -69,6 +72,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_quat_option(parser)
     parser.add_argument("--matrix", action="store_true", help="also print the 4x4 matrix (text output)")
     parser.add_argument("--configs", metavar="FILE", help="batch: configurations from a .csv or .npy file")
+    add_strict_columns_option(parser, "copied to a CSV or JSON Lines output")
     parser.add_argument("-o", "--output", metavar="OUT", help="batch: write to OUT.csv, OUT.npy or OUT.jsonl")
 
 
@@ -144,12 +148,12 @@ def _batch(robot: Robot, args: argparse.Namespace, links: list[str], frame: str)
         raise UsageError("--matrix applies to one configuration; with --configs use -o OUT.npy for the matrices")
     if args.output and (args.json or args.csv):
         raise UsageError("with -o the output format follows its extension (.csv, .npy, .jsonl); drop --json/--csv")
-    if args.deg:
-        raise UsageError("--deg applies to -q values; batch files hold radians and metres")
-    if args.quat and args.output and args.output.lower().endswith(".npy"):
+    npy = bool(args.output) and args.output.lower().endswith(".npy")
+    if args.quat and npy:
         raise UsageError(f"--quat: {args.output} holds 4x4 matrices, no quaternions; drop --quat or write .csv or .jsonl")
     free = free_joints(robot, args)
-    source = read_configs(args.configs, robot)
+    use = f"not copied ({args.output} holds the matrices only)" if npy else "copied to the output"
+    source = read_configs(args.configs, robot, strict_columns=args.strict_columns, all_degrees=args.deg, extra_use=use)
     note_unset(robot, free)
     solve = _solver(robot, links, frame, free)
     limits = LimitCheck(robot, args.strict_limits)

@@ -21,7 +21,7 @@ from ..urdf.packages import PackageSearch
 from ..urdf.xacro_reads import recording
 from .args import add_q_options, configuration, note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
-from .config_source import read_configs
+from .config_source import add_strict_columns_option, read_configs
 from .free_joints import add_free_joint_options, free_joints, note_unset
 from .output import atomic_output
 from .robot_file import add_robot_arguments, load_robot, parse_packages, read_options, robot_file
@@ -61,6 +61,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--trajectory", metavar="FILE", help="animate configurations from a .csv or .npy file (as pose --configs)"
     )
+    add_strict_columns_option(parser, "not used")
     parser.add_argument("--fps", type=float, default=30.0, help="frames per second of the animation (default 30)")
     parser.add_argument("--html", metavar="OUT", help="write a self-contained page to OUT.html instead of serving")
     parser.add_argument(
@@ -88,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
     if args.trajectory and args.q:
         raise UsageError("--trajectory and -q cannot be combined")
     free = free_joints(robot, args)  # a trajectory's every frame has them there
-    trajectory = _trajectory(robot, args.trajectory) if args.trajectory else None
+    trajectory = _trajectory(robot, args) if args.trajectory else None
     q = configuration(robot, args) if trajectory is None else None
     note_unset(robot, free)
     if args.html and Path(args.html).suffix.lower() not in (".html", ".htm"):
@@ -172,8 +173,9 @@ def _follow(viewer: Viewer, args: argparse.Namespace, watch: Watch, stop: thread
             note(f"warning: {warning}")
 
 
-def _trajectory(robot: Robot, path: str) -> np.ndarray:
-    rows = list(read_configs(path, robot))
+def _trajectory(robot: Robot, args: argparse.Namespace) -> np.ndarray:
+    path = args.trajectory
+    rows = list(read_configs(path, robot, strict_columns=args.strict_columns, all_degrees=args.deg))
     if not rows:
         raise UsageError(f"{path}: no configurations in it")
     return np.vstack(rows)
