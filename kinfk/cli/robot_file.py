@@ -1,16 +1,23 @@
 """The robot FILE argument of the subcommands, the options that say how to read it (--xacro-arg,
---package, --package-dir, --xacro, --xacro-env, --trust-xacro), and the robot they load."""
+--package, --package-dir, --xacro, --xacro-env, --trust-xacro), and the robot they load.
+
+FILE ``-`` is standard input (``xacro robot.urdf.xacro | kinfk pose -``), read as a file is (at
+most the reader's size limit) and named ``<stdin>`` in messages; it is URDF unless ``--xacro``
+says xacro. Relative mesh paths and xacro includes in it are resolved from the working directory,
+the folder a file named there would sit in.
+"""
 
 from __future__ import annotations
 
 import argparse
 import os
 import re
+import sys
 from collections.abc import Mapping, Sequence
 from typing import TypedDict
 
 from ..errors import InputFileError, UnknownNameError
-from ..robot import Robot, load
+from ..robot import Robot, load, load_string
 from ..urdf.packages import PackageSearch
 from .args import note, plural
 from .command import UsageError
@@ -18,7 +25,9 @@ from .command import UsageError
 # xacro's own positional form, ``xacro robot.urdf.xacro prefix:=left_``: a NAME:=VALUE after FILE
 # is an argument, not a file (a name that is not an identifier, say './a:=b', stays a file name).
 XACRO_ARG = re.compile(r"[A-Za-z_][A-Za-z0-9_]*:=.*", re.DOTALL)
-FILE_HELP = "NAME:=VALUE arguments after it set <xacro:arg> values, as with xacro itself"
+FILE_HELP = "'-' reads it from stdin (URDF; xacro with --xacro); NAME:=VALUE arguments after it set <xacro:arg> values"
+FILES_HELP = "NAME:=VALUE arguments among them set <xacro:arg> values, as with xacro itself"
+STDIN, STDIN_LABEL = "-", "<stdin>"
 
 
 class ReadOptions(TypedDict):
@@ -42,7 +51,7 @@ def add_robot_arguments(parser: argparse.ArgumentParser, several: bool = False) 
             nargs="*",
             action=_FilesAndXacroArgs,
             metavar="FILE",
-            help=f"URDF or xacro files, or installed robots' names (kinfk robots); {FILE_HELP}",
+            help=f"URDF or xacro files, or installed robots' names (kinfk robots); {FILES_HELP}",
         )
     else:
         parser.add_argument(
@@ -160,16 +169,53 @@ def robot_file(file: str, package_dirs: Sequence[str] = ()) -> str:
         raise
 
 
+def read_stdin() -> bytes:
+    """The robot file on stdin: at most one byte past the size limit (the reader refuses that many).
+    A terminal is refused rather than waited on: nothing was piped in."""
+    stream = getattr(sys.stdin, "buffer", None)
+    if stream is None:
+        raise InputFileError(STDIN_LABEL, "cannot be read (no standard input)")
+    if sys.stdin.isatty():
+        raise UsageError("FILE -: stdin is a terminal; pipe a robot into it, e.g. xacro robot.urdf.xacro | kinfk pose -")
+    from ..urdf.safexml import MAX_FILE_BYTES
+
+    try:
+        return bytes(stream.read(MAX_FILE_BYTES + 1))
+    except OSError as err:
+        raise InputFileError(STDIN_LABEL, f"cannot be read: {err.strerror or err}") from None
+
+
+def _load_stdin(args: argparse.Namespace) -> Robot:
+    """The robot on stdin: URDF, or with --xacro a xacro file expanded as if it sat in the working directory."""
+    data = read_stdin()
+    if not args.xacro:
+        return load_string(data, STDIN_LABEL)
+    from .. import urdf
+    from ..urdf.xacro_files import expand
+
+    options = read_options(args)
+    text = expand(
+        STDIN_LABEL, options["xacro_args"], options["packages"],
+        trust=options["trust_xacro"], env=options["xacro_env"], data=data,
+    )  # fmt: skip
+    return Robot(urdf.parse(text, f"{STDIN_LABEL}#expanded"))
+
+
 def load_robot(args: argparse.Namespace) -> Robot:
-    """The robot of ``args.file`` (a path or a robot name), xacro expanded with ``--xacro-arg``.
-    Errors that leave the poses defined are said once on stderr, with where to see them."""
-    file = robot_file(args.file, args.package_dir)
-    robot = load(file, **read_options(args))
+    """The robot of ``args.file`` (a path, a robot name or ``-``: stdin), xacro expanded with
+    ``--xacro-arg``. Errors that leave the poses defined are said once on stderr, with where to see them."""
+    stdin = args.file == STDIN
+    file = STDIN_LABEL if stdin else robot_file(args.file, args.package_dir)
+    robot = _load_stdin(args) if stdin else load(file, **read_options(args))
     if args.xacro_arg and not (file.endswith(".xacro") if args.xacro is None else args.xacro):
         names = ", ".join(dict.fromkeys(item.partition(":=")[0] for item in args.xacro_arg))
         note(f"{file} is read as URDF, not expanded with xacro: its xacro arguments are not used ({names}); --xacro expands it")
     errors = sum(f.severity == "error" for f in robot.findings)
     if errors:
         flag = (" --xacro" if args.xacro else "") + (" --trust-xacro" if args.trust_xacro else "")
-        note(f"{file} has {plural(errors, 'error')} (none blocks posing); kinfk check{flag} {file} lists them")
+        how = (
+            f"kinfk check - lists them, given {'the URDF xacro makes of it' if args.xacro else 'the same input'}"
+            if stdin else f"kinfk check{flag} {file} lists them"
+        )  # fmt: skip
+        note(f"{robot.model.file if stdin else file} has {plural(errors, 'error')} (none blocks posing); {how}")
     return robot

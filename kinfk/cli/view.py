@@ -24,7 +24,7 @@ from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_comman
 from .config_source import add_strict_columns_option, read_configs
 from .free_joints import add_free_joint_options, free_joints, note_unset
 from .output import atomic_output
-from .robot_file import add_robot_arguments, load_robot, parse_packages, read_options, robot_file
+from .robot_file import STDIN, add_robot_arguments, load_robot, parse_packages, read_options, robot_file
 
 if TYPE_CHECKING:
     from ..view.viewer import Viewer
@@ -82,6 +82,8 @@ def run(args: argparse.Namespace) -> int:
             "--watch redraws a served page as FILE changes; --html writes a page once" if args.html
             else "--watch and --trajectory cannot be combined (a reloaded robot is posed with the page's sliders)"
         )  # fmt: skip
+    if args.watch and args.file == STDIN:
+        raise UsageError("--watch re-reads FILE when it changes on disk; stdin (-) is read once")
     robot, watch = _load(args)
     packages = parse_packages(args.package)
     if args.fps <= 0:

@@ -45,10 +45,13 @@ def expand(
     *,
     trust: bool = False,
     env: Collection[str] = (),
+    data: bytes | None = None,
 ) -> bytes:
     """The URDF that xacro makes of ``path`` with ``args`` (``<xacro:arg>`` values); ``env`` names the
-    environment variables ``$(env)`` may read, ``trust`` lifts the sandbox. Raises
-    :class:`URDFSyntaxError` (code ``xacro-error``) naming the file when expansion fails or is refused."""
+    environment variables ``$(env)`` may read, ``trust`` lifts the sandbox. ``data`` is the file's
+    content read elsewhere (stdin: ``path`` then need not exist; its includes and the sandbox's
+    folder are relative to ``path``'s folder). Raises :class:`URDFSyntaxError` (code
+    ``xacro-error``) naming the file when expansion fails or is refused."""
     import xacro  # only for .xacro files
 
     name = os.fspath(path)
@@ -59,7 +62,7 @@ def expand(
         sandbox = contextlib.nullcontext() if trust else _sandbox(xacro, budget, _Confinement(home, packages or {}, found), env)
         try:
             with sandbox, _patched(xacro, **noting(xacro)):  # noting: the files read, for view --watch
-                doc = xacro.process_file(name, mappings=given)
+                doc = xacro.process_file(name, mappings=given) if data is None else _process_data(xacro, name, data, given)
                 text = _serialise(doc)
         except Refused as refusal:
             hint = "" if trust else TRUST_HINT
@@ -81,6 +84,16 @@ def expand(
         )
         raise ArgumentError(f'{name}: --xacro-arg {unknown[0]}: the file declares no <xacro:arg name="{unknown[0]}">; {hint}')
     return text.encode("utf-8")
+
+
+def _process_data(xacro: Any, name: str, data: bytes, given: dict[str, str]) -> Any:
+    """``xacro.process_file`` of a file whose content ``data`` was read elsewhere, as if it were ``name``."""
+    from xml.dom import minidom
+
+    xacro.init_stacks(name)  # relative includes resolve from name's folder, as for a file there
+    doc = minidom.parseString(data)  # how xacro.parse reads a file's text
+    xacro.process_doc(doc, mappings=given)
+    return doc
 
 
 class _Arguments(dict[str, str]):
