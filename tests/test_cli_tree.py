@@ -5,11 +5,13 @@ Expected drawings and counts are written out here from the URDF files, not produ
 
 from __future__ import annotations
 
+import itertools
 import json
 import re
 import shlex
 import xml.etree.ElementTree as ET
 from pathlib import Path
+from xml.sax.saxutils import quoteattr
 
 import pytest
 
@@ -84,7 +86,8 @@ def test_help_exits_0_and_its_example_runs(
 @pytest.mark.parametrize("command", ["tree", "info"])
 def test_help_through_a_subprocess(command: str) -> None:
     result = run_cli(command, "--help")
-    assert result.returncode == 0 and result.stderr == "" and f"example: kinfk {command} robots/" in result.stdout
+    assert result.returncode == 0 and result.stderr == ""
+    assert re.search(EXAMPLE_LINE.format(command=command) + "", result.stdout, re.MULTILINE), result.stdout
 
 
 # --- tree ----------------------------------------------------------------------------------------
@@ -146,6 +149,123 @@ def test_deep_chain_draws_without_recursion(tmp_path: Path) -> None:
     tip = f"… (depth {DEEP_LINKS}) └── l{DEEP_LINKS}  ← j{DEEP_LINKS - 1}: revolute about +z, [-1, 1] rad"
     assert lines[-1] == " " * 4 * 32 + tip
     assert max(map(len, lines)) < 250  # linear output: a 3,000-deep chain once printed 18 MB
+
+
+# --- tree --dot ----------------------------------------------------------------------------------
+def dot_tokens(text: str) -> list[tuple[str, str]]:
+    """DOT's tokens as Graphviz's scanner (lib/cgraph/scan.l) reads them: ("q", quoted string's
+    text, with \\" turned into a quote and a backslash pair kept whole) or ("p", punctuation/word)."""
+    tokens, k = [], 0
+    while k < len(text):
+        c = text[k]
+        if c.isspace():
+            k += 1
+        elif c == '"':
+            out, k = [], k + 1
+            while text[k] != '"':
+                if text[k] == "\\" and text[k + 1] == '"':
+                    out.append('"')
+                    k += 2
+                elif text[k] == "\\" and text[k + 1] == "\\":
+                    out.append("\\\\")
+                    k += 2
+                elif text[k] == "\\" and text[k + 1] == "\n":
+                    k += 2  # an escaped newline is dropped
+                else:
+                    out.append(text[k])
+                    k += 1
+            tokens.append(("q", "".join(out)))
+            k += 1
+        elif text.startswith("->", k):
+            tokens.append(("p", "->"))
+            k += 2
+        elif c in "{}[];=,":
+            tokens.append(("p", c))
+            k += 1
+        else:
+            end = re.match(r"[A-Za-z0-9_.]+", text[k:])
+            assert end, f"unexpected {text[k : k + 20]!r}"
+            tokens.append(("p", end.group()))
+            k += end.end()
+    return tokens
+
+
+def dot_graph(text: str) -> tuple[str, list[str], list[tuple[str, str, dict[str, str]]]]:
+    """(graph name, node ids, edges (tail, head, attributes)) of ``kinfk tree --dot``'s statements."""
+    tokens = dot_tokens(text)
+    assert tokens[0] == ("p", "digraph") and tokens[1][0] == "q" and tokens[2] == ("p", "{") and tokens[-1] == ("p", "}")
+    statements: list[list[tuple[str, str]]] = [[]]
+    for token in tokens[3:-1]:
+        if token == ("p", ";"):
+            statements.append([])
+        else:
+            statements[-1].append(token)
+    nodes, edges = [], []
+    for st in statements[:-1]:
+        if st[0] == ("p", "node"):
+            continue
+        if len(st) == 1:
+            nodes.append(st[0][1])
+            continue
+        assert st[0][0] == "q" and st[1] == ("p", "->") and st[2][0] == "q" and st[3] == ("p", "[") and st[-1] == ("p", "]")
+        attributes = [t for t in st[4:-1] if t != ("p", ",")]
+        edges.append((st[0][1], st[2][1], {attributes[i][1]: attributes[i + 2][1] for i in range(0, len(attributes), 3)}))
+    assert statements[-1] == []
+    return tokens[1][1], nodes, edges
+
+
+def drawn(escstring: str) -> str:
+    """What Graphviz draws for a label: a backslash pair is one backslash, \\n a new line."""
+    return re.sub(r"\\(.)", lambda m: "\n" if m.group(1) == "n" else m.group(1), escstring)
+
+
+HOSTILE = ['a"b', "c\\", 'd\\"e', 'x" -> "evil" [label="x', "\\N", "new\nline", "<b>html</b>", "π"]
+
+
+def hostile_urdf() -> str:
+    """A chain whose every name is one of HOSTILE (XML-escaped: &#10; keeps the newline)."""
+
+    def attr(name: str) -> str:
+        return quoteattr(name, {"\n": "&#10;"})
+
+    links = [f"<link name={attr(n)}/>" for n in HOSTILE]
+    joints = [
+        f'<joint name={attr("j " + n)} type="fixed"><parent link={attr(p)}/><child link={attr(c)}/></joint>'
+        for n, p, c in zip(HOSTILE[1:], HOSTILE[:-1], HOSTILE[1:], strict=True)
+    ]
+    return "\n".join([f"<robot name={attr(HOSTILE[0])}>", *links, *joints, "</robot>"]) + "\n"
+
+
+def test_dot_of_the_gripper(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["tree", GRIPPER, "--dot"]) == 0
+    name, nodes, edges = dot_graph(capsys.readouterr().out)
+    assert name == "gripper" and nodes == ["mount", "palm", "left_finger", "right_finger", "thumb"]
+    summary = {words: TREE_PREFIX.sub("", link) for link, words in (line.split("  ← ") for line in GRIPPER_TREE.splitlines()[2:])}
+    labelled = {f"{drawn(a['label']).replace(chr(10), ': ', 1)}": head for _, head, a in edges}
+    assert labelled == summary
+    assert [(tail, head) for tail, head, _ in edges] == [("mount", "palm")] + [
+        ("palm", f) for f in ("left_finger", "right_finger", "thumb")
+    ]
+
+
+def test_dot_names_cannot_break_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "hostile.urdf"
+    path.write_text(hostile_urdf())
+    assert main(["tree", str(path), "--dot"]) == 0
+    name, nodes, edges = dot_graph(capsys.readouterr().out)
+    assert drawn(name) == HOSTILE[0]
+    assert [drawn(n) for n in nodes] == HOSTILE  # every name one node, drawn as written
+    assert len(set(nodes)) == len(HOSTILE)
+    assert [(drawn(t), drawn(h)) for t, h, _ in edges] == list(itertools.pairwise(HOSTILE))
+    assert [drawn(a["label"]) for _, _, a in edges] == [f"j {n}\nfixed" for n in HOSTILE[1:]]
+    assert all(a["style"] == "dashed" for _, _, a in edges)
+
+
+def test_dot_through_a_subprocess() -> None:
+    result = run_cli("tree", UR5, "--dot")
+    assert result.returncode == 0 and result.stderr == ""
+    name, nodes, edges = dot_graph(result.stdout)
+    assert name == "ur5" and len(nodes) == 8 and len(edges) == 7
 
 
 # --- info ----------------------------------------------------------------------------------------

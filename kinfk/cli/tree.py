@@ -26,7 +26,12 @@ than that is drawn at that indentation with its depth (joints from the root) bef
   │   │   … (depth 40) └── link40  ← j40: revolute about +z, [-1, 1] rad
 and its parent is the nearest line above it of depth one less. Every line then stays short, so a
 100,000-link chain prints in time and memory linear in its size.
-example: kinfk tree robots/quadruped.urdf
+--dot writes the tree as Graphviz DOT instead (urdf_to_graphviz's habit): links are boxes, joints
+edges labelled with their name and the words above, fixed joints dashed; every name is quoted and
+escaped, so no name can change the graph. To draw it: ... --dot | dot -Tpdf -o robot.pdf
+examples:
+  kinfk tree robots/quadruped.urdf
+  kinfk tree robots/ur5.urdf --dot
 {exit_codes(EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE)}"""
 
 
@@ -47,6 +52,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         metavar="N",
         help=f"indent at most N levels; deeper links show their depth (default {MAX_INDENT})",
     )
+    parser.add_argument("--dot", action="store_true", help="write Graphviz DOT instead: links as nodes, joints as labelled edges")
 
 
 def _levels(text: str) -> int:
@@ -87,8 +93,35 @@ def tree_lines(robot: Robot, max_indent: int = MAX_INDENT) -> Iterator[str]:
             stack.append((below, 0, inner, depth + 1))
 
 
+def dot_id(text: str) -> str:
+    """``text`` as a DOT quoted string no name can break out of: a quote is escaped (``\\"``, the one
+    escape of DOT's quoted strings) and a backslash doubled (the lexer keeps a pair whole, so a
+    name ending in a backslash cannot escape the closing quote, and a label's ``\\n`` or ``\\N`` cannot
+    be spelled by a name: Graphviz draws a pair as one backslash). Distinct names stay distinct
+    (graphviz.org/doc/info/lang.html; lib/cgraph/scan.l)."""
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def dot_lines(robot: Robot) -> Iterator[str]:
+    """The tree as a Graphviz digraph, one statement a line: every link a box (root first, then
+    depth first), every joint an edge parent -> child labelled ``name`` and its summary (fixed
+    joints dashed). Linear in the robot, as :func:`tree_lines` is."""
+    yield f"digraph {dot_id(robot.name)} {{"
+    yield "  node [shape=box];"
+    for link in robot.link_names:
+        yield f"  {dot_id(link)};"
+    for joint in robot.joints:
+        label = dot_id(joint.name)[:-1] + "\\n" + dot_id(joint_summary(robot, joint))[1:]  # two lines
+        style = ", style=dashed" if joint.type == "fixed" else ""
+        yield f"  {dot_id(joint.parent)} -> {dot_id(joint.child)} [label={label}{style}];"
+    yield "}"
+
+
 def run(args: argparse.Namespace) -> int:
     robot = load_robot(args)
+    if args.dot:
+        write_lines(dot_lines(robot))
+        return EXIT_OK
     print(f"{robot.name}: {len(robot.link_names)} links, {robot.dof} degrees of freedom")
     write_lines(tree_lines(robot, args.max_indent))
     return EXIT_OK
