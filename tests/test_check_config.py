@@ -75,6 +75,16 @@ def test_the_summary_counts_what_is_reported(run, tmp_path: pathlib.Path, capsys
     assert capsys.readouterr().out.splitlines()[-1] == "kinfk check: 1 file, 0 errors, 0 warnings, 1 info"
 
 
+def test_an_unreadable_file_is_reported_whatever_is_selected(run, tmp_path: pathlib.Path) -> None:
+    robot = write(tmp_path / "r.urdf", ROBOT)
+    assert run("--select", "axis-zero", robot, "missing.urdf")[:2] == (2, ["file-unreadable"])
+    code, found, err = run("--ignore", "file-unreadable", robot)
+    assert (code, found) == (2, []) and one_line(err) and "--ignore file-unreadable: a file that cannot be read" in err
+    write(tmp_path / "kinfk.toml", 'ignore = ["file-unreadable"]\n')
+    code, found, err = run(robot)
+    assert (code, found) == (2, []) and one_line(err) and "kinfk.toml: ignore: file-unreadable: " in err
+
+
 def test_an_ignored_error_does_not_fail(run, tmp_path: pathlib.Path) -> None:
     robot = write(tmp_path / "r.urdf", ROBOT.replace('xyz="0 0 2"', 'xyz="0 0 0"'))
     assert run(robot)[:2] == (1, ["axis-zero", "joint-floating"])

@@ -193,7 +193,7 @@ def test_a_folder_without_robot_files(run, tmp_path: pathlib.Path) -> None:
     assert one_line(err) and "no robot files in empty" in err
     write(tmp_path / "macros" / "m.xacro", XACRO_FILES["macros.xacro"])
     code, _, err = run("macros", str(ROBOTS / "ur5.urdf"))
-    assert code == 0 and one_line(err) and "no robot files in macros (1 .xacro files of macros only)" in err
+    assert code == 0 and one_line(err) and "no robot files in macros (1 .xacro file of macros only)" in err
 
 
 def test_robots_only_skips_named_macro_files(run, tmp_path: pathlib.Path) -> None:

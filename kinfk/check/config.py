@@ -38,6 +38,10 @@ else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
 KINFK_TOML, PYPROJECT = "kinfk.toml", "pyproject.toml"
+# Reported whatever is selected: a file that cannot be read was not checked at all (exit 2), and a
+# typo in a path must not pass as a clean run.
+ALWAYS = frozenset({"file-unreadable"})
+NOT_IGNORABLE = "a file that cannot be read was not checked; it is always reported"
 KEYS = ("select", "ignore", "per-file-ignores", "strict")
 TABLE = "[tool.kinfk.check]"
 
@@ -92,7 +96,9 @@ class Settings:
         return frozenset(off)
 
     def reports(self, code: str, ignored: frozenset[str] = frozenset()) -> bool:
-        """Whether rule ``code`` is reported, given the per-file ``ignored`` rules."""
+        """Whether rule ``code`` is reported, given the per-file ``ignored`` rules (:data:`ALWAYS` is)."""
+        if code in ALWAYS:
+            return True
         return (self.select is None or code in self.select) and code not in self.ignore and code not in ignored
 
 
@@ -179,7 +185,7 @@ def _settings(table: Any, shown: str, where: str, path: str) -> Settings:
     if not isinstance(per_file, dict):
         raise ConfigFileError(shown, key("per-file-ignores"), 'expected a table of glob = ["code", ...]')
     return Settings(
-        select=_codes(table["select"], shown, key("select")) if "select" in table else None,
+        select=_codes(table["select"], shown, key("select"), ignoring=False) if "select" in table else None,
         ignore=_codes(table.get("ignore", []), shown, key("ignore")),
         per_file_ignores=tuple(
             (glob, _codes(codes, shown, key(f'per-file-ignores "{glob}"'))) for glob, codes in per_file.items()
@@ -190,12 +196,14 @@ def _settings(table: Any, shown: str, where: str, path: str) -> Settings:
     )
 
 
-def _codes(value: Any, shown: str, key: str) -> frozenset[str]:
+def _codes(value: Any, shown: str, key: str, ignoring: bool = True) -> frozenset[str]:
     if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
         raise ConfigFileError(shown, key, 'expected a list of rule codes, e.g. ["mass-not-positive"]')
     for code in value:
         if code not in RULES:
             raise ConfigFileError(shown, key, unknown_rule(code))
+        if ignoring and code in ALWAYS:
+            raise ConfigFileError(shown, key, f"{code}: {NOT_IGNORABLE}")
     return frozenset(value)
 
 
@@ -266,9 +274,10 @@ class ConfigFinder:
         return None
 
 
-def parse_codes(items: Iterable[str], option: str) -> list[str]:
+def parse_codes(items: Iterable[str], option: str, ignoring: bool = False) -> list[str]:
     """``["a,b", "c"]`` (a repeatable option of comma-separated codes) -> ``["a", "b", "c"]``;
-    an unknown code raises :class:`ArgumentError` naming ``option`` and close matches."""
+    an unknown code (or, ``ignoring``, one of :data:`ALWAYS`) raises :class:`ArgumentError`
+    naming ``option`` (and close matches)."""
     codes: list[str] = []
     for item in items:
         parts = [p.strip() for p in item.split(",")]
@@ -277,5 +286,7 @@ def parse_codes(items: Iterable[str], option: str) -> list[str]:
         for code in filter(None, parts):
             if code not in RULES:
                 raise ArgumentError(f"{option} {code}: {unknown_rule(code)}")
+            if ignoring and code in ALWAYS:
+                raise ArgumentError(f"{option} {code}: {NOT_IGNORABLE}")
             codes.append(code)
     return codes

@@ -77,7 +77,7 @@ def robot_files(folder: str) -> Walk:
         entries += len(names)
         if entries > MAX_ENTRIES:
             raise ArgumentError(f"{folder}: more than {MAX_ENTRIES} files and folders; name the folder that holds the robots")
-        if ".git" in names:
+        if depth == 0 or ".git" in names:  # the folder given, and each repository met
             ignored = ignored | git_ignored(path)
         for name in names:
             if name.startswith("."):
@@ -103,7 +103,7 @@ def robot_files(folder: str) -> Walk:
 
     top = os.stat(folder)
     seen.add((top.st_dev, top.st_ino))
-    walk(folder, 0, git_ignored(folder))
+    walk(folder, 0, frozenset())
     shown = [_shown(folder, path) for path in files]
     return Walk(tuple(shown), tuple(_shown(folder, path) for path in macros))
 

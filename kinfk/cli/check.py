@@ -15,7 +15,7 @@ from ..check.files import macro_file, robot_files
 from ..check.report import FORMATS, render, summary
 from ..errors import Finding, KinfkError
 from ..urdf.safexml import MAX_FILE_BYTES
-from .args import note
+from .args import note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
 from .robot_file import add_robot_arguments, read_options, robot_file
 
@@ -64,8 +64,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         run,
         help="validate URDF files: structure, meaning, meshes",
         description=(
-            "Check URDF and xacro files (a folder: every robot file below it; -: URDF on stdin) and print one line"
-            " per finding: file:line: severity CODE element: message; hint."
+            "Check URDF and xacro files (a folder: every robot file below it; -: URDF on stdin) and print\n"
+            "one line per finding: file:line: severity CODE element: message; hint."
         ),
         epilog=EPILOG,
     )
@@ -120,7 +120,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.files:
         raise UsageError("check: no FILE given; e.g. kinfk check robots/*.urdf, kinfk check urdf/ or kinfk check -")
     select = parse_codes(args.select, "--select") if args.select is not None else None
-    ignore = parse_codes(args.ignore, "--ignore")
+    ignore = parse_codes(args.ignore, "--ignore", ignoring=True)
     configs = ConfigFinder(args.config, isolated=args.no_config)
     targets = _targets(args)
     if args.show_files:
@@ -164,7 +164,7 @@ def _targets(args: argparse.Namespace) -> list[Target]:
         elif os.path.isdir(file):
             walk = robot_files(file)
             if not walk.files:
-                skipped = f" ({len(walk.macro_files)} .xacro files of macros only)" if walk.macro_files else ""
+                skipped = f" ({plural(len(walk.macro_files), '.xacro file')} of macros only)" if walk.macro_files else ""
                 note(f"check: no robot files in {file}{skipped}; it looks for *.urdf and *.xacro files that describe a robot")
             targets += [Target(path, path) for path in walk.files]
         elif args.robots_only and macro_file(file):
@@ -177,6 +177,8 @@ def _targets(args: argparse.Namespace) -> list[Target]:
 
 def _read_stdin() -> bytes:
     """stdin's bytes, never more than one past the size limit (the reader then refuses them)."""
+    if sys.stdin is None:  # pythonw, or a service started without one
+        raise UsageError("check -: there is no stdin to read")
     return sys.stdin.buffer.read(MAX_FILE_BYTES + 1)
 
 
