@@ -202,3 +202,11 @@ def test_xacro_drops_a_comment_before_a_macro_call(tmp_path: pathlib.Path) -> No
 
 def test_the_shipped_robots_have_no_kinfk_comments() -> None:
     assert not [p for p in (REPO / "robots").glob("*.urdf") if b"kinfk:" in p.read_bytes()]
+
+
+def test_a_long_comment_is_quoted_short(tmp_path: pathlib.Path) -> None:
+    path = tmp_path / "robot.urdf"
+    path.write_text(robot(mass_comment=f"<!-- kinfk: ignore[{'x' * 5000}] -->"))
+    (invalid,) = [f for f in check_file(path) if f.code == "suppression-invalid"]
+    assert invalid.message.startswith("<!-- kinfk: ignore[xxx") and "... -->" in invalid.message
+    assert len(invalid.message) < 400

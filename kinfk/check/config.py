@@ -87,7 +87,10 @@ class Settings:
         if path is None or not self._globs:
             return frozenset()
         full = os.path.abspath(path)
-        relative = os.path.relpath(full, self.root or os.getcwd()).replace(os.sep, "/")
+        try:
+            relative = os.path.relpath(full, self.root or os.getcwd()).replace(os.sep, "/")
+        except ValueError:  # another drive (Windows)
+            relative = "../"
         inside = not relative.startswith("../")
         off: set[str] = set()
         for regex, by_name, codes in self._globs:
@@ -209,7 +212,10 @@ def _codes(value: Any, shown: str, key: str, ignoring: bool = True) -> frozenset
 
 def _shown(path: str) -> str:
     """``path`` relative to the working directory when it is below it (messages stay short)."""
-    relative = os.path.relpath(path)
+    try:
+        relative = os.path.relpath(path)
+    except ValueError:  # another drive (Windows)
+        return path
     return path if relative.startswith("..") else relative
 
 

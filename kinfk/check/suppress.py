@@ -26,6 +26,7 @@ from ..catalogue import RULES, finding
 from ..errors import Finding, Location
 
 MARKER = b"kinfk:"
+SHOWN = 200  # characters of a comment quoted in a finding
 # The rules a comment cannot silence, and why (docs/rules.md shows it); --ignore and config can.
 NOT_INLINE = {
     "file-unreadable": "the file is not read",
@@ -68,11 +69,14 @@ def apply(findings: Sequence[Finding], data: bytes, file: str) -> list[Finding]:
     kept: list[Finding] = []
     unused: list[Finding] = []
     used: set[tuple[int, str]] = set()  # (comment line, code or "")
+    at: dict[int, list[Suppression]] = {}
+    for s in suppressions:
+        at.setdefault(s.target, []).append(s)
     for f in findings:
         silenced = False
         if f.code not in NOT_INLINE and f.location.line:
-            for s in suppressions:
-                if s.target == f.location.line and (not s.codes or f.code in s.codes):
+            for s in at.get(f.location.line, ()):
+                if not s.codes or f.code in s.codes:
                     used.add((s.line, f.code if s.codes else ""))
                     silenced = True
         if not silenced:
@@ -101,14 +105,15 @@ def scan(data: bytes, file: str) -> tuple[list[Suppression], list[Finding]]:
         text = body.decode("utf-8", "replace").strip()
         if not text.startswith("kinfk:"):
             continue
+        shown = text if len(text) <= SHOWN else text[:SHOWN] + "..."
         line = line_of(match.start())
         where = Location(file, line, "")
         codes, problem = _read(text)
         if problem:
-            invalid.append(finding("suppression-invalid", where, f"<!-- {text} -->: {problem}", USAGE))
+            invalid.append(finding("suppression-invalid", where, f"<!-- {shown} -->: {problem}", USAGE))
         if codes is not None:
             target = _next_element(data, match.end())
-            suppressions.append(Suppression(line, line_of(target) if target is not None else 0, codes, text))
+            suppressions.append(Suppression(line, line_of(target) if target is not None else 0, codes, shown))
     return suppressions, invalid
 
 
@@ -141,7 +146,8 @@ def unknown_rule(code: str) -> str:
     """``unknown rule 'x'; did you mean 'y'?`` (or where the list of rules is)."""
     close = difflib.get_close_matches(code, list(RULES), n=3, cutoff=0.6)
     hint = "did you mean " + " or ".join(f"'{c}'" for c in close) + "?" if close else "kinfk check --rules lists them"
-    return f"unknown rule '{code}'; {hint}"
+    shown = code if len(code) <= 60 else code[:60] + "..."
+    return f"unknown rule '{shown}'; {hint}"
 
 
 def _next_element(data: bytes, at: int) -> int | None:
