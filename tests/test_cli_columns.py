@@ -256,3 +256,18 @@ def test_log_with_deg_cells_through_a_subprocess(tmp_path: Path) -> None:
     assert [float(v) for v in rows[1][2:4]] == pytest.approx([0.0, 1.5], abs=TOL)
     assert [float(v) for v in rows[2][2:4]] == pytest.approx([1.0, 0.5], abs=TOL)
     assert 'copied to the output: "", time' in result.stderr
+
+
+def test_one_joint_column_beside_others(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    configs = write(tmp_path / "qs.csv", ["time", "shoulder", "note"], [["0", "90deg", "a"], ["1", "0", "b"]])
+    assert main(["pose", PLANAR, "--configs", str(configs), "--link", "tool"]) == 0
+    rows = list(csv.reader(io.StringIO(capsys.readouterr().out)))
+    assert [row[:2] for row in rows[1:]] == [["0", "a"], ["1", "b"]]
+    assert [float(v) for v in rows[1][2:4]] == pytest.approx([0.0, 1.5], abs=TOL)  # shoulder at 90 deg, elbow at 0
+
+
+def test_view_strict_columns(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["view", UR5, "--trajectory", str(logged(tmp_path, "Unnamed: 0")), "--html", str(tmp_path / "page.html")]
+    assert main([*args, "--strict-columns"]) == 2
+    err = capsys.readouterr().err
+    assert one_line(err) and "unknown joint 'Unnamed: 0'" in err and not (tmp_path / "page.html").exists()

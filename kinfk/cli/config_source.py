@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import csv
 import itertools
+import operator
 import os
 import re
 from collections.abc import Collection, Iterator, Mapping, Sequence
@@ -37,6 +38,7 @@ _FIELD = re.compile(
     rb"[ \t\r\n]*(?:" + _NUMBER.encode() + rb")" + _DEG.encode() + rb"[ \t\r\n]*", re.IGNORECASE
 )  # blanks as in XML
 _PLAIN = b"0123456789.eE+-, \t\r\n"  # a chunk of only these bytes needs no per-field check (see _parse)
+_BLANKS = b" \t\r\n"  # around a cell, as around a number
 
 
 class ConfigSource:
@@ -184,14 +186,21 @@ class ConfigSource:
                 raise UsageError(f"{self.path}:{line_no}: {len(row)} values; expected {what}")
         copied: list[list[str]] = []
         if extra:
-            copied = [[_cell(self.path, n, row[k]) for k, _ in extra] for (n, _), row in zip(rows, fields, strict=True)]
-            fields = [[row[k] for k in header.positions] for row in fields]
-            text = b",".join(t for row in fields for t in row)
-        else:
-            text = b"".join(line for _, line in rows)
+            places = [k for k, _ in extra]
+            try:  # one decode per cell, no call: the common case of a valid UTF-8 file
+                copied = [[row[k].strip(_BLANKS).decode() for k in places] for row in fields]
+            except UnicodeDecodeError:  # find and name the line
+                copied = [[_cell(self.path, n, row[k]) for k in places] for (n, _), row in zip(rows, fields, strict=True)]
         # Digits, signs, '.', 'e' and blanks alone can only spell what both the grammar and float()
         # take (or what float() refuses too); only other bytes (inf, nan, '_', 'deg', non-ASCII) need a check.
+        text = b"".join(line for _, line in rows)
         plain = not text.translate(None, _PLAIN)
+        if extra:
+            pick = operator.itemgetter(*header.positions)
+            fields = [[pick(row)] for row in fields] if len(header.positions) == 1 else list(map(pick, fields))
+            if not plain:  # the other columns' text may be what is not plain: look at the joints' cells alone
+                text = b",".join(b",".join(row) for row in fields)
+                plain = not text.translate(None, _PLAIN)
         suffixed = None
         try:
             if not plain and not all(_FIELD.fullmatch(t) for row in fields for t in row):
@@ -253,7 +262,7 @@ def _split_quoted(path: str, line_no: int, line: bytes) -> list[bytes]:
 def _cell(path: str, line_no: int, cell: bytes) -> str:
     """A cell of a column that is not a joint, as text (blanks around it dropped)."""
     try:
-        return cell.strip(b" \t\r\n").decode("utf-8")
+        return cell.strip(_BLANKS).decode("utf-8")
     except UnicodeDecodeError:
         raise UsageError(f"{path}:{line_no}: '{_shown(cell)}' is not UTF-8; expected a UTF-8 CSV") from None
 

@@ -156,7 +156,9 @@ def csv_text(name: str) -> str:
 def copied_csv(cell: str) -> str:
     """A copied cell (of an input column that is not a joint) for a CSV output: a number as it was
     written, any other text made safe for spreadsheets (:func:`csv_text`)."""
-    return cell if not cell or NUMBER.fullmatch(cell) else csv_text(cell)
+    if not cell.startswith(_FORMULA_START) or NUMBER.fullmatch(cell):  # only such a start needs the grammar
+        return cell
+    return "'" + cell
 
 
 def copied_json(cell: str) -> str:
