@@ -129,6 +129,9 @@ def test_info_names_stdin(monkeypatch: pytest.MonkeyPatch, capsys: pytest.Captur
     feed(monkeypatch, Path(UR5).read_bytes())
     assert main(["info", "-", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["file"] == "<stdin>"
+    feed(monkeypatch, (ROBOTS / "gripper.urdf").read_bytes())  # one warning, which check lists given the same URDF
+    assert main(["info", "-"]) == 0
+    assert "findings  1 warning (kinfk check - lists them, given the same URDF)" in capsys.readouterr().out.splitlines()
 
 
 def test_messages_name_stdin(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:

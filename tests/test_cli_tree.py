@@ -296,7 +296,7 @@ def test_info_floating_base_lists_the_floating_joint(capsys: pytest.CaptureFixtu
     assert "base_joint" not in info["joint_names"]
     assert main(["info", FLOATING]) == 0
     rows = capsys.readouterr().out.splitlines()
-    assert "floating  base_joint  (set with fk(..., floating={name: T}))" in rows
+    assert "floating  base_joint  (set with --floating NAME=x,y,z,roll,pitch,yaw, or fk(..., floating={name: T}))" in rows
     assert "joints    3: 2 revolute, 1 floating" in rows
 
 

@@ -95,14 +95,21 @@ def run(args: argparse.Namespace) -> int:
     if len(mimic) > NAMES_SHOWN:
         rows.append(("mimic", f"… and {len(mimic) - NAMES_SHOWN:,} more (--json lists them all)"))
     if robot.floating_joints:
-        rows.append(("floating", shown(robot.floating_joints) + "  (set with fk(..., floating={name: T}))"))
+        how = "--floating NAME=x,y,z,roll,pitch,yaw, or fk(..., floating={name: T})"
+        rows.append(("floating", shown(robot.floating_joints) + f"  (set with {how})"))
     if robot.planar_joints:
-        rows.append(("planar", shown(robot.planar_joints) + "  (set with fk(..., planar={name: (u, v, angle)}))"))
+        how = "--planar NAME=u,v,angle, or fk(..., planar={name: (u, v, angle)})"
+        rows.append(("planar", shown(robot.planar_joints) + f"  (set with {how})"))
     rows.append(("tips", shown(rec["tips"])))  # type: ignore[arg-type]
     if robot.findings:
         counts = Counter(f.severity for f in robot.findings)
         tally = ", ".join(plural(counts[s], s) for s in ("error", "warning", "info") if counts[s])
-        rows.append(("findings", f"{tally} (kinfk check {robot.model.file} lists them)"))
+        source = robot.model.file.removesuffix("#expanded")  # check expands it again
+        flag = " --xacro" if args.xacro and source != robot.model.file else ""
+        check = (
+            "kinfk check - lists them, given the same URDF" if source == "<stdin>" else f"kinfk check{flag} {source} lists them"
+        )
+        rows.append(("findings", f"{tally} ({check})"))
     rows.append(("kernel", str(rec["kernel"])))
     width = max(len(key) for key, _ in rows)
     print("\n".join(f"{key:<{width}}  {value}" for key, value in rows))
