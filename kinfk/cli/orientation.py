@@ -3,8 +3,8 @@ unit of roll-pitch-yaw (``--deg``: degrees). Every label says which: ``quat_wxyz
 ``quat_xyzw``, ``rpy`` (radians, as before) or ``rpy_deg``; CSV columns ``qw,qx,qy,qz`` or
 ``qx,qy,qz,qw``, ``roll,pitch,yaw`` or ``roll_deg,pitch_deg,yaw_deg``.
 
-wxyz is kinfk's own order (and Eigen's, pinocchio's, MuJoCo's); xyzw is ROS's, scipy's and
-pybullet's. Either way w >= 0.
+wxyz is kinfk's own order (and MuJoCo's, transforms3d's); xyzw is ROS's, scipy's, pybullet's and
+pinocchio's XYZQUAT's. Either way w >= 0.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ def add_quat_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--quat",
         choices=QUAT_ORDERS,
-        help="quaternion order of the output: wxyz (default; kinfk, Eigen, MuJoCo) or xyzw (ROS, scipy, pybullet);"
+        help="quaternion order of the output: wxyz (default; kinfk, MuJoCo) or xyzw (ROS, scipy, pybullet, pinocchio);"
         " labels, CSV columns and JSON keys say which (quat_wxyz, quat_xyzw)",
     )
 
