@@ -15,9 +15,9 @@ Every sum is written in the compiled kernel's order, term by term, so the two di
 NumPy's and the C library's sin and cos do (a few units in the last place, at most). A link
 whose phi is NaN or infinite keeps A, as in C; its row is counted bad.
 
-Layout: a pass holds its frames as T[k, i, j, n] (link, row 0-2, column, configuration), so each
-step works on contiguous runs of configurations; a pass covers at most CHUNK configurations (fewer
-for big trees) so that its frames stay in the CPU's cache, and is then copied into ``out``.
+Layout: a pass holds its frames as T[k, i, j, n] (link, row, column, configuration), so each step
+works on contiguous runs of configurations; a pass covers at most CHUNK configurations (fewer for
+big trees) so that its frames stay in the CPU's cache, and is then transposed into ``out``.
 """
 
 from __future__ import annotations
@@ -36,7 +36,9 @@ if TYPE_CHECKING:
 CHUNK = 2048  # configurations per pass, at most
 PASS_DOUBLES = 1 << 21  # at most 16 MB of frames per pass: big trees take fewer configurations
 _ROTATED = {Kind.R_X: (1, 2), Kind.R_Y: (2, 0), Kind.R_Z: (0, 1)}  # columns (a, b) <- (c a + s b, c b - s a)
+COPIED_ROWS = 64  # rows of a pass's frames (4 links) transposed into out at a time
 _IDENTITY_ROWS = np.eye(4)[:3, :, None]  # (3, 4, 1): rows 0-2 of the root's frame
+_LAST_ROW = np.array([0.0, 0.0, 0.0, 1.0])[:, None]  # (4, 1): row 3 of every frame
 
 
 class Step(NamedTuple):
@@ -105,7 +107,9 @@ class Kernel:
         if bad.any():
             phi[~finite] = 0.0  # that link's motion is left out, as in C: cos 0 = 1 and sin 0 = 0 keep A exactly
         cos, sin = np.cos(phi), np.sin(phi)
-        T = np.empty((self.links, 3, 4, n))
+        frames = np.empty((self.links, 4, 4, n))
+        frames[:, 3] = _LAST_ROW
+        T = frames[:, :3]  # rows 0-2, which the steps write
         T[0] = _IDENTITY_ROWS
         scratch = np.empty((3, 4, n))
         for k, (parent, kind, C, axis, moving, slot) in enumerate(self.steps, start=1):
@@ -130,9 +134,18 @@ class Kernel:
                 A[:, b] = c * A[:, b] - s * xa
             else:  # R_AXIS
                 _rodrigues(A, axis, c, s)
-        out[:, :, :3, :] = T.transpose(3, 0, 1, 2)
-        out[:, :, 3, :] = (0.0, 0.0, 0.0, 1.0)
+        _transpose_into(frames.reshape(-1, n), out)
         return int(np.count_nonzero(bad))
+
+
+def _transpose_into(rows: Array, out: Array) -> None:
+    """out (n, L, 4, 4) <- rows (16 L, n), i.e. out.reshape(n, 16 L) = rows.T, a block of
+    COPIED_ROWS rows at a time: one transposed copy of the whole pass strides across memory
+    (Talos, 60 links: 6 µs a configuration, against 1.2 µs in blocks)."""
+    assert out.flags.c_contiguous, "out must be C-contiguous (as the compiled kernel's is)"
+    flat = out.reshape(out.shape[0], -1)  # a view
+    for start in range(0, rows.shape[0], COPIED_ROWS):
+        flat[:, start : start + COPIED_ROWS] = rows[start : start + COPIED_ROWS].T
 
 
 def _compose(P: Array, C: Array, out: Array, scratch: Array) -> None:
