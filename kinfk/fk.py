@@ -47,21 +47,24 @@ def _kernels() -> tuple[dict[str, Callable[..., Kernel]], bool]:
 KERNELS, OPENMP = _kernels()
 
 
-def _chosen(asked: str) -> str:
-    """The kernel KINFK_KERNEL (``asked``) selects: empty means the compiled one where it was built."""
+def _chosen(asked: str) -> tuple[str, str]:
+    """The kernel KINFK_KERNEL (``asked``) selects, and why it cannot be used ('' when it can):
+    empty means the compiled one where it was built. A bad value is reported when a robot is
+    first compiled (a one-line ConfigurationError, exit 2 on the command line), not at import."""
+    default = next(iter(KERNELS))
     if asked == "":
-        return next(iter(KERNELS))
+        return default, ""
     if asked not in ("compiled", "numpy"):
-        raise ImportError(f"KINFK_KERNEL={asked!r}: expected 'compiled' or 'numpy', or unset for the compiled kernel where built")
+        return default, f"KINFK_KERNEL={asked!r}: expected 'compiled' or 'numpy', or unset for the compiled kernel where built"
     if asked not in KERNELS:
-        raise ImportError(
+        return default, (
             "KINFK_KERNEL=compiled, but this kinfk was installed without its compiled kernel (no C compiler at install "
             "time); unset KINFK_KERNEL to run the NumPy kernel"
         )
-    return asked
+    return asked, ""
 
 
-KERNEL = _chosen(os.environ.get("KINFK_KERNEL", ""))  # the kernel compile_program builds: "compiled" or "numpy"
+KERNEL, _KERNEL_PROBLEM = _chosen(os.environ.get("KINFK_KERNEL", ""))  # the kernel compile_program builds
 
 
 def kernel_description() -> str:
@@ -151,6 +154,8 @@ def compile_program(model: RobotModel, targets: Iterable[str] | None = None) -> 
         _readonly(np.array(shift)), _readonly(np.array(slot, dtype=np.intp)),
     )  # fmt: skip
     reads_all = set(index) >= set(range(len(model.joint_names)))
+    if _KERNEL_PROBLEM:
+        raise ConfigurationError(_KERNEL_PROBLEM)
     kernel = KERNELS[KERNEL](*arrays, _identity_motions(len(free))[0])
     return Program(names, tuple(free), kernel, reads_all)
 

@@ -69,11 +69,11 @@ def test_the_install_has_no_compiled_kernel_and_says_numpy(venv: pathlib.Path) -
 
 
 def test_kinfk_kernel_compiled_says_this_install_has_no_compiled_kernel(venv: pathlib.Path) -> None:
-    done = run([str(venv / "kinfk"), "--version"], venv, KINFK_KERNEL="compiled")
-    assert done.returncode == 1
-    assert done.stderr.splitlines()[-1] == (
-        "ImportError: KINFK_KERNEL=compiled, but this kinfk was installed without its compiled kernel (no C compiler at "
-        "install time); unset KINFK_KERNEL to run the NumPy kernel"
+    done = run([str(venv / "kinfk"), "pose", str(REPO / "robots" / "ur5.urdf")], venv, KINFK_KERNEL="compiled")
+    assert done.returncode == 2
+    assert done.stderr == (
+        "kinfk: KINFK_KERNEL=compiled, but this kinfk was installed without its compiled kernel (no C compiler at "
+        "install time); unset KINFK_KERNEL to run the NumPy kernel\n"
     )
 
 

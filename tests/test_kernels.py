@@ -213,9 +213,12 @@ def test_by_default_the_compiled_kernel_runs_and_version_says_so() -> None:
     assert done.stdout == f"kinfk {kinfk.__version__} (kernel: compiled{openmp})\n", done.stderr
 
 
-def test_an_unknown_kinfk_kernel_is_an_import_error_naming_the_choices() -> None:
-    done = python("import kinfk", KINFK_KERNEL="fast")
-    assert done.returncode == 1
-    assert done.stderr.splitlines()[-1] == (
-        "ImportError: KINFK_KERNEL='fast': expected 'compiled' or 'numpy', or unset for the compiled kernel where built"
+def test_an_unknown_kinfk_kernel_is_one_line_naming_the_choices_and_exit_2() -> None:
+    """import kinfk still works (so --version can say which kernel runs); posing a robot says what is wrong."""
+    done = python(
+        "import kinfk; from kinfk.cli import main; raise SystemExit(main(['pose', 'robots/ur5.urdf']))", KINFK_KERNEL="fast"
+    )
+    assert done.returncode == 2, done.stderr
+    assert done.stderr == (
+        "kinfk: KINFK_KERNEL='fast': expected 'compiled' or 'numpy', or unset for the compiled kernel where built\n"
     )
