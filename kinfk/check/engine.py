@@ -82,7 +82,7 @@ def _check_data(data: bytes, label: str, path: str, packages: Mapping[str, str] 
     """The findings of URDF ``data`` named ``label`` (meshes resolved from ``path``, and named by
     it), after the file's own suppression comments."""
     analysis = urdf.analyse(data, label)
-    found = list(analysis.findings) + mesh_findings(path, analysis.links, packages or {})
+    found = list(analysis.findings) + mesh_findings(path, analysis.links, {} if packages is None else packages)
     return suppress.apply(sorted(found, key=lambda f: f.location.line), data, label)
 
 

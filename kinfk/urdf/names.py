@@ -62,7 +62,7 @@ class Description:
 
 def package_folders(search: PackageSearch | None = None) -> list[tuple[Path, str, tuple[str, ...]]]:
     """``(folder, name, aliases)`` of every package robot names come from, in the documented order."""
-    search = search or PackageSearch()
+    search = PackageSearch() if search is None else search
     found: list[tuple[Path, str, tuple[str, ...]]] = []
 
     def shares(folders: Iterable[Path]) -> None:
@@ -91,7 +91,7 @@ def package_folders(search: PackageSearch | None = None) -> list[tuple[Path, str
 def places(search: PackageSearch | None = None) -> list[str]:
     """Where :func:`descriptions` looks, in its order, for messages: each crawled folder with its
     package count, each share folder that exists."""
-    search = search or PackageSearch()
+    search = PackageSearch() if search is None else search
     where = [str(search.crawl(root)) for root in search.package_dirs]
     where += [str(share) for share in packages.installed_shares() if share.is_dir()]
     where += [str(search.crawl(root)) for root in packages.ros_package_path()]

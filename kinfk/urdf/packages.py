@@ -117,11 +117,6 @@ class PackageSearch(Mapping[str, str]):
     def __len__(self) -> int:
         return len(self._named)
 
-    def __bool__(self) -> bool:
-        # Never empty as a search (it always looks above the file and in the environment): the
-        # readers' `packages or {}` must hand this object on, its folders and crawls with it.
-        return True
-
     def roots(self, name: str, base: Path) -> Iterator[Path]:
         """Folders of package ``name`` for a file in folder ``base``, in the documented order
         (existing ones only, each once), found as they are asked for: a caller that stops at the

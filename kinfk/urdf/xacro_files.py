@@ -58,8 +58,16 @@ def expand(
     given = _Arguments({k: str(v) for k, v in (args or {}).items()})
     budget = Budget(2 * MAX_FILE_BYTES)  # the files read, and the text they expand to, each up to the file limit
     home = _home(Path(name))
-    with _TURNS, _find_through(Path(name), packages or {}) as found, contextlib.redirect_stderr(_Tail()) as noise:
-        sandbox = contextlib.nullcontext() if trust else _sandbox(xacro, budget, _Confinement(home, packages or {}, found), env)
+    with (
+        _TURNS,
+        _find_through(Path(name), {} if packages is None else packages) as found,
+        contextlib.redirect_stderr(_Tail()) as noise,
+    ):
+        sandbox = (
+            contextlib.nullcontext()
+            if trust
+            else _sandbox(xacro, budget, _Confinement(home, {} if packages is None else packages, found), env)
+        )
         try:
             with sandbox, _patched(xacro, **noting(xacro)):  # noting: the files read, for view --watch
                 doc = xacro.process_file(name, mappings=given) if data is None else _process_data(xacro, name, data, given)
