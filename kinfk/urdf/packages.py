@@ -199,12 +199,6 @@ def search(packages: Mapping[str, str] | None) -> PackageSearch:
     return packages if isinstance(packages, PackageSearch) else PackageSearch(packages)
 
 
-def package_roots(name: str, base: Path, packages: Mapping[str, str] | None) -> list[Path]:
-    """Candidate folders for package ``name`` seen from folder ``base``, in the documented order
-    (existing ones only); ``packages`` may be a :class:`PackageSearch` (its folders are crawled)."""
-    return list(search(packages).roots(name, base))
-
-
 def crawl(root: Path, name_of: Callable[[Path], str | None] | None = None) -> Crawl:
     """The packages below ``root`` (``root`` itself when it holds package.xml), as rospack finds
     them (the module docstring); ``name_of`` reads a package folder's ``<name>``."""
