@@ -15,7 +15,7 @@ from pathlib import Path
 from .. import urdf
 from ..catalogue import finding, merge_repeats
 from ..errors import Finding, InputFileError, InvalidRobotError, Location
-from ..model import Geometry, Link
+from ..model import Geometry, Link, RobotModel
 from ..urdf import meshes
 from ..urdf.packages import PackageSearch
 from . import suppress
@@ -67,6 +67,36 @@ def check_file(
     except InvalidRobotError as err:
         return list(err.findings)
     return _check_data(data, label, name, packages)
+
+
+def load_and_check(
+    path: str | os.PathLike[str],
+    packages: Mapping[str, str] | None = None,
+    xacro_args: Mapping[str, str] | None = None,
+    xacro: bool | None = None,
+    *,
+    trust_xacro: bool = False,
+    xacro_env: Collection[str] = (),
+    package_dirs: Iterable[str | os.PathLike[str]] = (),
+) -> tuple[RobotModel, list[Finding]]:
+    """The robot file's model as :func:`kinfk.load` reads it and its findings as :func:`check_file`
+    gives them, from one read (and one xacro expansion) of the file: what ``kinfk view --watch``
+    needs after every save.
+
+    Args:
+        path, packages, xacro_args, xacro, trust_xacro, xacro_env, package_dirs: as for :func:`check_file`.
+
+    Returns:
+        ``(model, findings)``: the model (``kinfk.Robot(model)`` is the robot ``kinfk.load`` gives)
+        and the findings, sorted by line, after the file's suppression comments.
+
+    Raises:
+        InputFileError, InvalidRobotError, ArgumentError: as :func:`kinfk.load`.
+    """
+    packages = PackageSearch(packages, package_dirs)
+    name = os.fspath(path)
+    data, label = urdf.read_robot_file(name, xacro_args, packages, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env)
+    return urdf.parse(data, label), _check_data(data, label, name, packages)
 
 
 def check_text(data: bytes | str, label: str = "<stdin>", packages: Mapping[str, str] | None = None) -> list[Finding]:

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import KinfkError
-from ..robot import Robot, load
+from ..robot import Robot
 from ..urdf.packages import PackageSearch
 from ..urdf.xacro_reads import recording
 from .args import add_q_options, configuration, note, plural
@@ -149,7 +149,7 @@ def _follow(viewer: Viewer, args: argparse.Namespace, watch: Watch, stop: thread
     """``--watch``: until ``stop`` is set, reload the robot file when a file it depends on changes, and
     redraw it with its findings (as kinfk check prints them), or show why it no longer loads, the
     last good robot staying on screen. Each reload is one line on stderr."""
-    from ..check.engine import check_file
+    from ..check.engine import check_file, load_and_check
     from ..check.report import line
     from ..view.watch import robot_files
 
@@ -159,14 +159,14 @@ def _follow(viewer: Viewer, args: argparse.Namespace, watch: Watch, stop: thread
     while watch.wait(stop):
         with recording() as read:
             try:
-                robot = load(file, **options)
+                model, found = load_and_check(file, **options)  # one read (and xacro expansion) for both
             except KinfkError as err:
                 note(str(err))
                 viewer.show_error(str(err))
                 files = tuple(dict.fromkeys([*files, *robot_files(file, None, None, read)]))  # the fix may be in either
                 watch.follow(files)
                 continue
-        lines = [line(f) for f in check_file(file, **options)]
+        robot, lines = Robot(model), [line(f) for f in found]
         viewer.set_robot(robot, lines)  # clears a shown error
         files = robot_files(file, robot.model, PackageSearch(options["packages"], options["package_dirs"]), read)
         watch.follow(files)
