@@ -24,6 +24,8 @@ from .errors import OutputError as OutputError
 from .errors import Severity as Severity
 from .errors import UnknownNameError as UnknownNameError
 from .errors import URDFSyntaxError as URDFSyntaxError
+from .loading import load as load
+from .loading import load_string as load_string
 from .model import Collision as Collision
 from .model import Geometry as Geometry
 from .model import GeometryKind as GeometryKind
@@ -39,8 +41,6 @@ from .model import RobotModel as RobotModel
 from .model import Visual as Visual
 from .poses import Poses as Poses
 from .robot import Robot as Robot
-from .robot import load as load
-from .robot import load_string as load_string
 from .urdf import find_robot as find_robot
 
 if TYPE_CHECKING:  # what __getattr__ below provides, spelled out for type checkers

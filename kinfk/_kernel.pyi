@@ -22,3 +22,16 @@ class Kernel:
     ) -> None: ...
     def solve(self, q: NDArray[np.float64], free: NDArray[np.float64], out: NDArray[np.float64], threads: int) -> int: ...
     def solve_one(self, q: NDArray[np.float64], out: NDArray[np.float64]) -> int: ...
+    def solve_select(
+        self, q: NDArray[np.float64], free: NDArray[np.float64], select: NDArray[np.intp], out: NDArray[np.float64], threads: int
+    ) -> int: ...
+    def jacobian(
+        self,
+        q: NDArray[np.float64],
+        free: NDArray[np.float64],
+        point: NDArray[np.float64],
+        local: bool,
+        J: NDArray[np.float64],
+        out: NDArray[np.float64],
+        threads: int,
+    ) -> int: ...

@@ -19,8 +19,11 @@ Configurations are independent, so the loop over n runs in parallel threads for 
 Each 4 x 4 is addressed through a pointer to its first element (row-major, 16 doubles).
 """
 
-from cython.parallel cimport prange
+from cython.parallel cimport prange, threadid
 from libc.math cimport cos, sin, isfinite
+from libc.string cimport memcpy, memset
+
+import numpy as np
 
 from ._kernel_api import Kind
 
@@ -159,6 +162,78 @@ cdef inline Py_ssize_t _solve_one(const Program* p, const double* q, const doubl
     return bad
 
 
+cdef inline void _jacobian(const Program* p, const double* frames, const double* point, int local, Py_ssize_t dof, double* J) noexcept nogil:
+    # J (6 x dof, row-major: v; omega) of the point ``point`` (link frame) of the last link, from
+    # every frame of one configuration: a joint moving link k adds scale[k] times its world axis
+    # a_k to its q column, [a_k x (p - o_k); a_k] for a rotation, [a_k; 0] for a translation, o_k
+    # the origin of T[k]; a_k = T[k][:3, :3] @ axis (a principal rotation: the column of its axis,
+    # the sign of a negative axis being in scale). ``local`` re-expresses rows in the link's axes.
+    cdef const double* T = frames + 16 * (p.links - 1)
+    cdef double px, py, pz, ax, ay, az, dx, dy, dz, c
+    cdef const double* F
+    cdef const double* u
+    cdef Py_ssize_t k, col, i
+    cdef int motion
+    px = T[3] + T[0] * point[0] + T[1] * point[1] + T[2] * point[2]
+    py = T[7] + T[4] * point[0] + T[5] * point[1] + T[6] * point[2]
+    pz = T[11] + T[8] * point[0] + T[9] * point[1] + T[10] * point[2]
+    memset(J, 0, 6 * dof * sizeof(double))
+    for k in range(1, p.links):
+        motion = p.kind[k]
+        if motion == FIXED or motion == FREE:
+            continue
+        F = frames + 16 * k
+        c = p.scale[k]
+        if motion == R_X or motion == R_Y or motion == R_Z:
+            i = motion - R_X
+            ax = c * F[i]
+            ay = c * F[4 + i]
+            az = c * F[8 + i]
+        else:
+            u = p.axis + 3 * k
+            ax = c * (F[0] * u[0] + F[1] * u[1] + F[2] * u[2])
+            ay = c * (F[4] * u[0] + F[5] * u[1] + F[6] * u[2])
+            az = c * (F[8] * u[0] + F[9] * u[1] + F[10] * u[2])
+        col = p.index[k]
+        if motion == TRANSLATE:
+            J[col] += ax
+            J[dof + col] += ay
+            J[2 * dof + col] += az
+            continue
+        dx = px - F[3]
+        dy = py - F[7]
+        dz = pz - F[11]
+        J[col] += ay * dz - az * dy
+        J[dof + col] += az * dx - ax * dz
+        J[2 * dof + col] += ax * dy - ay * dx
+        J[3 * dof + col] += ax
+        J[4 * dof + col] += ay
+        J[5 * dof + col] += az
+    if local:
+        for col in range(dof):
+            for i in range(0, 6, 3):
+                ax = J[i * dof + col]
+                ay = J[(i + 1) * dof + col]
+                az = J[(i + 2) * dof + col]
+                J[i * dof + col] = T[0] * ax + T[4] * ay + T[8] * az  # R^T @ (ax, ay, az)
+                J[(i + 1) * dof + col] = T[1] * ax + T[5] * ay + T[9] * az
+                J[(i + 2) * dof + col] = T[2] * ax + T[6] * ay + T[10] * az
+
+
+cdef inline Py_ssize_t _solve_into(
+    const Program* p, const double* q, const double* free, double* frames, const Py_ssize_t* select,
+    Py_ssize_t count, double* out, const double* point, int local, Py_ssize_t dof, double* J,
+) noexcept nogil:
+    # One configuration's frames into ``frames`` (L x 16 scratch), then ``count`` of them
+    # (positions ``select``) into ``out`` and, where J is not NULL, the last link's Jacobian.
+    cdef Py_ssize_t bad = _solve_one(p, q, free, frames), i
+    for i in range(count):
+        memcpy(out + 16 * i, frames + 16 * select[i], 16 * sizeof(double))
+    if J != NULL:
+        _jacobian(p, frames, point, local, dof, J)
+    return bad
+
+
 cdef class Kernel:
     """The constant arrays of one program, held as typed views so a call converts only its inputs."""
 
@@ -224,3 +299,58 @@ cdef class Kernel:
         cdef Program p = self._program(out.shape[0])
         cdef const double* q0 = &q[0] if q.shape[0] else NULL
         return _solve_one(&p, q0, &self.identity[0, 0, 0], &out[0, 0, 0])
+
+    def solve_select(
+        self, const double[:, ::1] q, const double[:, :, :, ::1] free, const Py_ssize_t[::1] select,
+        double[:, :, :, ::1] out, int threads,
+    ):
+        """Fill ``out`` (N, K, 4, 4) with the poses of the K links at positions ``select`` only
+        (the other frames stay in a per-thread scratch: a one-link batch writes 128 bytes a
+        configuration, not 128 per link of its path); otherwise as :meth:`solve`."""
+        assert select.shape[0] == out.shape[1]
+        return self._batch(q, free, &select[0] if select.shape[0] else NULL, out, NULL, 0, NULL, threads)
+
+    def jacobian(
+        self, const double[:, ::1] q, const double[:, :, :, ::1] free, const double[::1] point, bint local,
+        double[:, :, ::1] J, double[:, :, :, ::1] out, int threads,
+    ):
+        """Fill ``J`` (N, 6, dof) with the Jacobian of ``point`` (3,), given in the last link's
+        frame (rows v; omega, in root axes, or in the link's axes if ``local``), and ``out``
+        (N, 1, 4, 4) with the last link's pose, in one pass; otherwise as :meth:`solve`."""
+        cdef Py_ssize_t last = self.parent.shape[0] - 1
+        assert J.shape[0] == out.shape[0] and J.shape[1] == 6 and J.shape[2] == q.shape[1] and out.shape[1] == 1
+        cdef double* J0 = &J[0, 0, 0] if J.shape[0] and J.shape[2] else NULL
+        return self._batch(q, free, &last, out, &point[0], local, J0, threads)
+
+    cdef Py_ssize_t _batch(
+        self, const double[:, ::1] q, const double[:, :, :, ::1] free, const Py_ssize_t* select,
+        double[:, :, :, ::1] out, const double* point, int local, double* J, int threads,
+    ) except -1:
+        # Each configuration's frames go to the scratch rows of the thread computing it
+        # (threadid()); ``out`` gets the selected ones, J (6 x dof a configuration) the Jacobian.
+        cdef Py_ssize_t links = self.parent.shape[0]
+        cdef Program p = self._program(links)
+        cdef Py_ssize_t N = out.shape[0], n, dof = q.shape[1], count = out.shape[1]
+        cdef Py_ssize_t bad = 0, jstride = 6 * dof
+        if N == 0:
+            return 0
+        cdef const double* q0 = &q[0, 0] if dof else NULL
+        cdef const double* f0 = &free[0, 0, 0, 0]
+        cdef Py_ssize_t fstride = 16 * free.shape[1] if free.shape[0] == N else 0
+        cdef double[:, ::1] scratch = np.empty((max(threads, 1), 16 * links))
+        cdef double* s0 = &scratch[0, 0]
+        cdef double* o0 = &out[0, 0, 0, 0] if count else NULL
+        if threads > 1:
+            for n in prange(N, nogil=True, schedule="static", num_threads=threads):
+                bad += _solve_into(
+                    &p, q0 + n * dof, f0 + n * fstride, s0 + threadid() * 16 * links, select, count,
+                    o0 + n * 16 * count, point, local, dof, J + n * jstride if J != NULL else NULL,
+                )
+        else:
+            with nogil:  # no OpenMP call at all, as in solve
+                for n in range(N):
+                    bad += _solve_into(
+                        &p, q0 + n * dof, f0 + n * fstride, s0, select, count,
+                        o0 + n * 16 * count, point, local, dof, J + n * jstride if J != NULL else NULL,
+                    )
+        return bad

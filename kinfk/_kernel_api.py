@@ -42,3 +42,25 @@ class Kernel(Protocol):
         """One configuration ``q`` (dof,) into ``out`` (L, 4, 4), free joints at identity; 1 when a
         joint value that reaches a link is NaN or infinite, else 0."""
         ...
+
+    def solve_select(
+        self, q: NDArray[np.float64], free: NDArray[np.float64], select: NDArray[np.intp], out: NDArray[np.float64], threads: int
+    ) -> int:
+        """Fill ``out`` (N, K, 4, 4) with the poses of the links at positions ``select`` (K,) only;
+        otherwise as :meth:`solve`."""
+        ...
+
+    def jacobian(
+        self,
+        q: NDArray[np.float64],
+        free: NDArray[np.float64],
+        point: NDArray[np.float64],
+        local: bool,
+        J: NDArray[np.float64],
+        out: NDArray[np.float64],
+        threads: int,
+    ) -> int:
+        """Fill ``J`` (N, 6, dof) with the Jacobian of ``point`` (3,), given in the last link's
+        frame: rows (v; omega) in root axes, or in the link's axes if ``local``; columns in q's
+        order; and ``out`` (N, 1, 4, 4) with that link's pose, in one pass; otherwise as :meth:`solve`."""
+        ...

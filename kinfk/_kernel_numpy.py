@@ -22,6 +22,7 @@ big trees) so that its frames stay in the CPU's cache, and is then transposed in
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
@@ -86,21 +87,84 @@ class Kernel:
         compiled kernel's and ignored. Returns how many rows hold a NaN or infinite joint value
         that reaches a link (those rows' poses are meaningless)."""
         del threads  # NumPy's element-wise loops run on one core
+        return self._passes(q, free, out, _write_all)
+
+    def solve_select(self, q: Array, free: Array, select: NDArray[np.intp], out: Array, threads: int) -> int:
+        """Fill ``out`` (N, K, 4, 4) with the poses of the links at positions ``select`` (K,) only;
+        otherwise as :meth:`solve`."""
+        del threads
+
+        def write(frames: Array, rows: Array) -> None:
+            rows[:] = frames[select].transpose(3, 0, 1, 2)
+
+        return self._passes(q, free, out, write)
+
+    def jacobian(self, q: Array, free: Array, point: Array, local: bool, J: Array, out: Array, threads: int) -> int:
+        """Fill ``J`` (N, 6, dof) with the Jacobian of ``point`` (3,), given in the last link's
+        frame (rows v; omega in root axes, or in the link's axes if ``local``), and ``out``
+        (N, 1, 4, 4) with the last link's pose; otherwise as :meth:`solve`. The sums are the
+        compiled kernel's, in its order."""
+        del threads
+        done = 0
+
+        def write(frames: Array, rows: Array) -> None:
+            nonlocal done
+            rows[:, 0] = frames[-1].transpose(2, 0, 1)
+            J[done : done + rows.shape[0]] = self._jacobian(frames, point, local, J.shape[2]).transpose(2, 0, 1)
+            done += rows.shape[0]
+
+        return self._passes(q, free, out, write)
+
+    def _jacobian(self, frames: Array, point: Array, local: bool, dof: int) -> Array:
+        """(6, dof, n) from one pass's frames (L, 4, 4, n), as _kernel.pyx's _jacobian."""
+        T = frames[-1]
+        p = [T[i, 3] + T[i, 0] * point[0] + T[i, 1] * point[1] + T[i, 2] * point[2] for i in range(3)]
+        J = np.zeros((6, dof, frames.shape[-1]))
+        for k, (_, kind, _, axis, moving, _) in enumerate(self.steps, start=1):
+            if moving < 0:
+                continue
+            F, c, col = frames[k], self.scale[moving, 0], self.columns[moving]
+            if kind in (Kind.R_X, Kind.R_Y, Kind.R_Z):
+                a = [c * F[i, kind - Kind.R_X] for i in range(3)]
+            else:
+                a = [c * (F[i, 0] * axis[0] + F[i, 1] * axis[1] + F[i, 2] * axis[2]) for i in range(3)]
+            if kind == Kind.TRANSLATE:
+                for i in range(3):
+                    J[i, col] += a[i]
+                continue
+            d = [p[i] - F[i, 3] for i in range(3)]
+            J[0, col] += a[1] * d[2] - a[2] * d[1]
+            J[1, col] += a[2] * d[0] - a[0] * d[2]
+            J[2, col] += a[0] * d[1] - a[1] * d[0]
+            for i in range(3):
+                J[3 + i, col] += a[i]
+        if local:
+            R = T[:3, :3]
+            for i in (0, 3):
+                x, y, z = J[i].copy(), J[i + 1].copy(), J[i + 2].copy()
+                J[i], J[i + 1], J[i + 2] = (R[0, j] * x + R[1, j] * y + R[2, j] * z for j in range(3))
+        return J
+
+    def solve_one(self, q: Array, out: Array) -> int:
+        """One configuration ``q`` (dof,) into ``out`` (L, 4, 4), free joints at identity; returns 1
+        when a joint value that reaches a link is NaN or infinite, else 0."""
+        return self._passes(q[None, :], self.identity[None], out[None], _write_all)
+
+    def _passes(self, q: Array, free: Array, out: Array, write: Callable[[Array, Array], None]) -> int:
+        """Every pass of at most ``per_pass`` rows: its frames, then ``write(frames, rows of out)``."""
         n_rows = out.shape[0]
         shared = free.shape[0] != n_rows
         bad = 0
         for start in range(0, n_rows, self.per_pass):
             stop = min(start + self.per_pass, n_rows)
-            bad += self._solve_pass(q[start:stop], free[:1] if shared else free[start:stop], out[start:stop])
+            frames, bad_rows = self._frames(q[start:stop], free[:1] if shared else free[start:stop])
+            write(frames, out[start:stop])
+            bad += bad_rows
         return bad
 
-    def solve_one(self, q: Array, out: Array) -> int:
-        """One configuration ``q`` (dof,) into ``out`` (L, 4, 4), free joints at identity; returns 1
-        when a joint value that reaches a link is NaN or infinite, else 0."""
-        return self._solve_pass(q[None, :], self.identity[None], out[None])
-
-    def _solve_pass(self, q: Array, free: Array, out: Array) -> int:
-        n = out.shape[0]
+    def _frames(self, q: Array, free: Array) -> tuple[Array, int]:
+        """One pass's frames (L, 4, 4, n) and how many of its rows are bad."""
+        n = q.shape[0]
         phi = self.scale * q.T[self.columns] + self.shift  # (moving links, n)
         finite = np.isfinite(phi)
         bad = ~finite.all(axis=0)  # the rows where a joint value that reaches a link is NaN or infinite
@@ -134,8 +198,12 @@ class Kernel:
                 A[:, b] = c * A[:, b] - s * xa
             else:  # R_AXIS
                 _rodrigues(A, axis, c, s)
-        _transpose_into(frames.reshape(-1, n), out)
-        return int(np.count_nonzero(bad))
+        return frames, int(np.count_nonzero(bad))
+
+
+def _write_all(frames: Array, rows: Array) -> None:
+    """rows (n, L, 4, 4) <- a pass's frames (L, 4, 4, n)."""
+    _transpose_into(frames.reshape(-1, frames.shape[-1]), rows)
 
 
 def _transpose_into(rows: Array, out: Array) -> None:

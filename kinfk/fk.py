@@ -179,17 +179,52 @@ def run(program: Program, q: Array, free: Mapping[str, Array] | None = None, out
     n = q.shape[0]
     if out is None:
         out = np.empty((n, len(program.link_names), 4, 4))
-    motions = _NO_FREE
-    if program.free_joints:
-        motions = np.zeros((n, len(program.free_joints), 4, 4))
-        motions[:] = np.eye(4)
-        for f, joint in enumerate(program.free_joints):
-            if free and joint.name in free:
-                motions[:, f] = free_motion(joint, free[joint.name])
-    if program.kernel.solve(q, motions, out, _threads(n)):
+    _refuse_bad(q, program.kernel.solve(q, _motions(program, n, free), out, _threads(n)))
+    return out
+
+
+def run_select(program: Program, q: Array, positions: NDArray[np.intp], free: Mapping[str, Array] | None = None) -> Array:
+    """Only the links at ``positions`` (intp indices into ``program.link_names``): (N, K, 4, 4).
+    The other frames of the paths stay in the kernel's scratch; otherwise as :func:`run`."""
+    n = q.shape[0]
+    out = np.empty((n, len(positions), 4, 4))
+    _refuse_bad(q, program.kernel.solve_select(q, _motions(program, n, free), positions, out, _threads(n)))
+    return out
+
+
+def run_jacobian(
+    program: Program, q: Array, point: Array, local: bool, free: Mapping[str, Array] | None = None
+) -> tuple[Array, Array]:
+    """The Jacobian of ``point`` (3,), given in the frame of ``program``'s last link, and that
+    link's pose, from one pass: ``(J, T)``, J (N, 6, dof) with rows (v; omega) in root axes (or the
+    link's axes when ``local``), columns in q's order, T (N, 4, 4) ``T_root_link``.
+
+    ``program`` must be compiled for the one link (:func:`compile_program` with ``targets=[link]``:
+    its last link is that link and every other is on its path); otherwise as :func:`run`.
+    """
+    n = q.shape[0]
+    J, out = np.empty((n, 6, q.shape[1])), np.empty((n, 1, 4, 4))
+    _refuse_bad(q, program.kernel.jacobian(q, _motions(program, n, free), point, local, J, out, _threads(n)))
+    return J, out[:, 0]
+
+
+def _motions(program: Program, n: int, free: Mapping[str, Array] | None) -> Array:
+    """The kernel's free-joint motions (N, F, 4, 4): a free joint not in ``free`` at identity."""
+    if not program.free_joints:
+        return _NO_FREE
+    motions = np.zeros((n, len(program.free_joints), 4, 4))
+    motions[:] = np.eye(4)
+    for f, joint in enumerate(program.free_joints):
+        if free and joint.name in free:
+            motions[:, f] = free_motion(joint, free[joint.name])
+    return motions
+
+
+def _refuse_bad(q: Array, bad: int) -> None:
+    """A ConfigurationError naming the first configuration of ``q`` that is not finite, if ``bad``."""
+    if bad:
         row = int(np.argmax(~np.isfinite(q).all(axis=1)))
         raise ConfigurationError(f"q holds NaN or infinite values (configuration {row})")
-    return out
 
 
 def _threads(n: int) -> int:

@@ -21,9 +21,9 @@ class Poses(Mapping[str, np.ndarray]):
     Built by :meth:`kinfk.Robot.fk`.
 
     Attributes:
-        array: every pose the solver computed, float64, metres: for ``fk(q)`` all links, in the
-            order of :attr:`names` (``robot.link_names``); for ``fk(q, links=...)`` every link on
-            the paths to those links, in the solver's order (look a link up by name).
+        array: the poses, float64, metres, in the order of :attr:`names`: for ``fk(q)`` all links
+            (``robot.link_names``); for ``fk(q, links=...)`` only those links (the other frames
+            of their paths are computed in the kernel's scratch and not kept).
         names: the links of the mapping: ``robot.link_names``, or the ``links`` asked for, in
             their order without repeats.
     """

@@ -9,89 +9,23 @@
 
 from __future__ import annotations
 
-import os
-from collections.abc import Collection, Iterable, Mapping
+from collections.abc import Iterable, Mapping
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from . import configuration, transforms, urdf
-from .errors import ConfigurationError, Finding, UnknownNameError
-from .fk import Program, compile_program, run
+from . import configuration, transforms
+from .errors import ArgumentError, ConfigurationError, Finding, UnknownNameError
+from .fk import Program, compile_program, run, run_jacobian, run_select
 from .model import Joint, Link, RobotModel
 from .poses import Poses
-from .urdf.packages import PackageSearch
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike, NDArray
 
     Array = NDArray[np.float64]
     Configuration = ArrayLike | Mapping[str, ArrayLike]
-
-
-def load(
-    path: str | os.PathLike[str],
-    *,
-    xacro_args: Mapping[str, str] | None = None,
-    packages: Mapping[str, str] | None = None,
-    package_dirs: Iterable[str | os.PathLike[str]] = (),
-    strict: bool = False,
-    xacro: bool | None = None,
-    trust_xacro: bool = False,
-    xacro_env: Collection[str] = (),
-) -> Robot:
-    """Load the robot file at ``path``: URDF, or ``.xacro`` expanded with the xacro package.
-
-    Lenient by default: a file loads when its kinematics is defined, and every finding about the
-    rest (inertials, geometry, limits, ...) is kept in ``robot.findings``. xacro runs without code
-    execution, reading files only below the file's folder (or package) and the package folders
-    (README, Safety); messages about its output name it ``PATH#expanded``.
-
-    Args:
-        path: the URDF or xacro file (an installed robot's: ``find_robot("panda")``).
-        xacro_args: ``<xacro:arg>`` values, name -> value.
-        packages: package name -> folder for ``$(find pkg)`` and ``package://``, looked at before
-            ``package_dirs``, the package above the file, ``ROS_PACKAGE_PATH``,
-            ``AMENT_PREFIX_PATH`` and installed description packages (:mod:`kinfk.urdf.packages`).
-        package_dirs: folders to crawl for packages, as ROS_PACKAGE_PATH is (a package is found by
-            its package.xml ``<name>`` or its folder's name), like pinocchio's ``package_dirs``.
-        strict: refuse the file on any error, not only on a blocking one.
-        xacro: True expands a file of any name, False reads even a ``.xacro`` file as URDF, None
-            expands the files whose name ends in ``.xacro``.
-        trust_xacro: xacro's full behaviour (any Python, file or variable), for a file you trust.
-        xacro_env: the environment variables a sandboxed file may read with ``$(env NAME)``.
-
-    Returns:
-        the :class:`Robot`.
-
-    Raises:
-        InvalidRobotError: a blocking error leaves the poses undefined (with ``strict``: any
-            error); every error found is in ``.findings``. :class:`~kinfk.URDFSyntaxError`, a
-            subclass, when the file is not well-formed, safe XML or a xacro file cannot be expanded.
-        InputFileError: the file is missing, a folder, not a regular file or not readable.
-        ArgumentError: ``xacro_args`` names an argument the file does not declare, or a
-            ``package_dirs`` entry is not a folder.
-    """
-    search = PackageSearch(packages, package_dirs)  # one crawl for every $(find) of the expansion
-    return Robot(urdf.load(path, xacro_args, search, strict, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env))
-
-
-def load_string(text: str | bytes, file: str = "<string>", *, strict: bool = False) -> Robot:
-    """Load a robot from URDF text (not xacro: expand it first, or :func:`load` the file).
-
-    Args:
-        text: the URDF document, str or bytes.
-        file: the name used in error messages and findings.
-        strict: refuse the text on any error, not only on a blocking one.
-
-    Returns:
-        the :class:`Robot`.
-
-    Raises:
-        InvalidRobotError: as for :func:`load` (:class:`~kinfk.URDFSyntaxError`: not well-formed, safe XML).
-    """
-    return Robot(urdf.parse(text, file, strict))
 
 
 class Robot:
@@ -106,7 +40,7 @@ class Robot:
         self.model = model
         self._program = compile_program(model)
         self._paths: dict[frozenset[str], Program] = {}
-        self._selections: dict[tuple[str, ...], tuple[Program, tuple[str, ...], dict[str, int]]] = {}
+        self._selections: dict[tuple[str, ...], tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]] = {}
         self._joint_by_name = {j.name: j for j in model.joints}
         self._joint_set = frozenset(model.joint_names)
         self._position = {name: k for k, name in enumerate(self._program.link_names)}
@@ -269,7 +203,7 @@ class Robot:
 
         Returns:
             a read-only :class:`~kinfk.Poses` mapping link name -> ``T_root_link``, (4, 4), or
-            (N, 4, 4) for a batch, viewing one array (``.array``: (L, 4, 4) or (N, L, 4, 4)).
+            (N, 4, 4) for a batch, viewing one array (``.array``: (L, 4, 4) or (N, L, 4, 4), L the links returned).
 
         Raises:
             ConfigurationError: ``q`` or a free joint's value has the wrong shape, is not finite
@@ -278,22 +212,25 @@ class Robot:
             UnknownNameError: ``links``, ``q``, ``floating`` or ``planar`` names a link or joint
                 the robot does not have.
         """
-        program, wanted, index = self._program, None, self._position
-        if links is not None:
-            program, wanted, index = self._selection(links if isinstance(links, tuple) else tuple(links))
-        if (
-            floating is None and planar is None and out is None and type(q) is np.ndarray
-            and q.dtype == np.float64 and q.shape == (self.dof,) and q.flags.c_contiguous
-        ):  # fmt: skip
+        lean = self._lean(q) if floating is None and planar is None and out is None else None
+        if links is None and lean is not None:
             # The common single-configuration call, kept lean: the kernel checks the values it reads.
-            T = np.empty((len(program.link_names), 4, 4))
-            if program.kernel.solve_one(q, T) or not (program.reads_every_joint or np.isfinite(q).all()):
+            T = np.empty((len(self.link_names), 4, 4))
+            if self._program.kernel.solve_one(lean, T):
                 raise ConfigurationError("q holds NaN or infinite values")
-            return Poses(T, program.link_names if wanted is None else wanted, index)
-        if wanted is not None and out is not None:
+            return Poses(T, self.link_names, self._position)
+        if links is None:
+            q_batch, free, single = self._inputs(self._program, q, floating, planar, out)
+            Ts = run(self._program, q_batch, free, out)
+            return Poses(Ts[0] if single else Ts, self.link_names, self._position)
+        if out is not None:
             raise ConfigurationError("out= applies to fk of every link (links=None)")
-        Ts, single = self._solve(program, q, floating, planar, out)
-        return Poses(Ts[0] if single else Ts, program.link_names if wanted is None else wanted, index)
+        program, wanted, positions, index = self._selection(links if isinstance(links, tuple) else tuple(links))
+        if lean is not None and (program.reads_every_joint or np.isfinite(lean).all()):
+            return Poses(run_select(program, lean[None], positions)[0], wanted, index)
+        q_batch, free, single = self._inputs(program, q, floating, planar)
+        Ts = run_select(program, q_batch, positions, free)  # only the links asked for: the rest stay in the kernel
+        return Poses(Ts[0] if single else Ts, wanted, index)
 
     def pose(
         self,
@@ -346,8 +283,61 @@ class Robot:
         T_root_a, T_root_b = self._poses([frame_a, frame_b], q, floating, planar)
         return transforms.inverse(T_root_a) @ T_root_b
 
-    def _selection(self, links: tuple[str, ...]) -> tuple[Program, tuple[str, ...], dict[str, int]]:
-        """(program of the paths to ``links``, the links without repeats, link -> index), cached."""
+    def _lean(self, q: Configuration) -> Array | None:
+        """``q`` when it is one C-contiguous float64 configuration (the call kept lean), else None."""
+        if type(q) is np.ndarray and q.dtype == np.float64 and q.shape == (self.dof,) and q.flags.c_contiguous:
+            return q
+        return None
+
+    def jacobian(
+        self,
+        link: str,
+        q: Configuration,
+        *,
+        frame: Literal["world", "local"] = "world",
+        point: ArrayLike | None = None,
+        floating: Mapping[str, ArrayLike] | None = None,
+        planar: Mapping[str, ArrayLike] | None = None,
+    ) -> Array:
+        """The geometric Jacobian of ``link`` (or of a point fixed to it): ``(v; omega) = J @ q_dot``.
+
+        ``v`` is the velocity of the link origin (or of ``point``), ``omega`` the link's angular
+        velocity, both in the root frame's axes for ``frame="world"`` (pinocchio's
+        LOCAL_WORLD_ALIGNED) or in the link's own axes for ``"local"`` (pinocchio's LOCAL). Column
+        i is joint ``joint_names[i]``'s: ``[a × (p - o); a]`` for a revolute joint and ``[a; 0]``
+        for a prismatic one, ``a`` its axis and ``o`` its origin in the root frame, ``p`` the point;
+        a mimic follower adds ``multiplier ×`` its own column to its leader's; joints off the path
+        to ``link`` give zero columns. Floating and planar joints have no columns: their values
+        place the chain, their motion is not differentiated. Computed with the pose in one pass of
+        the kernel, along the path to ``link`` only.
+
+        Args:
+            link: one of :attr:`link_names`.
+            q: (dof,) or (N, dof), or a mapping; ``floating`` and ``planar`` as for :meth:`fk`.
+            frame: ``"world"`` (root axes) or ``"local"`` (the link's axes).
+            point: an offset (3,) in the link's frame, metres (a tool tip); default its origin.
+
+        Returns:
+            ``J``, (6, dof), or (N, 6, dof) for a batch: rows vx, vy, vz (m/s per joint unit),
+            wx, wy, wz (rad/s per joint unit); columns in :attr:`joint_names` order.
+
+        Raises:
+            ArgumentError: ``frame`` is not "world" or "local", or ``point`` is not 3 finite numbers.
+            UnknownNameError, ConfigurationError: as for :meth:`fk`.
+        """
+        if frame not in ("world", "local"):
+            raise ArgumentError(f"frame={frame!r}: expected 'world' (root axes) or 'local' (the link's axes)")
+        offset = np.zeros(3) if point is None else np.asarray(point, dtype=float).reshape(-1)
+        if offset.shape != (3,) or not np.isfinite(offset).all():
+            raise ArgumentError(f"point={point!r}: expected 3 finite numbers, an offset in the frame of '{link}' (metres)")
+        program = self._selection((link,))[0]
+        q_batch, free, single = self._inputs(program, q, floating, planar)
+        J = run_jacobian(program, q_batch, np.ascontiguousarray(offset), frame == "local", free)[0]
+        return J[0] if single else J
+
+    def _selection(self, links: tuple[str, ...]) -> tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]:
+        """(program of the paths to ``links``, the links without repeats, their positions in the
+        program (intp), link -> index in those), cached."""
         if links not in self._selections:
             wanted = tuple(dict.fromkeys(links))
             for link in wanted:
@@ -357,7 +347,9 @@ class Robot:
                 self._paths[key] = compile_program(self.model, wanted)
             program = self._paths[key]
             position = {name: k for k, name in enumerate(program.link_names)}
-            self._selections[links] = (program, wanted, {link: position[link] for link in wanted})
+            positions = np.array([position[link] for link in wanted], dtype=np.intp)
+            positions.setflags(write=False)
+            self._selections[links] = (program, wanted, positions, {link: i for i, link in enumerate(wanted)})
         return self._selections[links]
 
     def _poses(
@@ -370,14 +362,13 @@ class Robot:
         poses = self.fk(q, links=tuple(links), floating=floating, planar=planar)
         return [poses[link] for link in links]
 
-    def _solve(
+    def _inputs(
         self,
         program: Program,
         q: Configuration,
         floating: Mapping[str, ArrayLike] | None,
         planar: Mapping[str, ArrayLike] | None,
         out: Array | None = None,
-    ) -> tuple[Array, bool]:
+    ) -> tuple[Array, dict[str, Array], bool]:
         q_batch, single = configuration.batch(q, self.joint_names, self._joint_set, self.name)
-        q_batch, free, single = configuration.checked(program, q_batch, single, self.joint, floating, planar, out)
-        return run(program, q_batch, free, out), single
+        return configuration.checked(program, q_batch, single, self.joint, floating, planar, out)

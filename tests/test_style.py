@@ -55,6 +55,7 @@ LAYERS: dict[str, tuple[int, str]] = {
     "kinfk._kernel_numpy": (2, "solver"),
     "kinfk.configuration": (2, "solver"),
     "kinfk.robot": (2, "solver"),
+    "kinfk.loading": (2, "solver"),
     "kinfk.check": (3, "check"),
     "kinfk.view": (3, "view"),
     "kinfk": (4, "public API"),  # kinfk/__init__.py itself, not the modules below it

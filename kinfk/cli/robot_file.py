@@ -17,7 +17,8 @@ from collections.abc import Mapping, Sequence
 from typing import TypedDict
 
 from ..errors import InputFileError, UnknownNameError
-from ..robot import Robot, load, load_string
+from ..loading import load, load_string
+from ..robot import Robot
 from ..urdf.packages import PackageSearch
 from .args import note, plural
 from .command import UsageError
