@@ -20,7 +20,7 @@ Each 4 x 4 is addressed through a pointer to its first element (row-major, 16 do
 """
 
 from cython.parallel cimport prange, threadid
-from libc.math cimport cos, sin, isfinite
+from libc.math cimport isfinite
 from libc.string cimport memcpy, memset
 
 import numpy as np
@@ -45,17 +45,13 @@ if _C_KINDS != {name: int(kind) for name, kind in Kind.__members__.items()}:
     raise ImportError(f"kinfk._kernel was built with motion kinds {_C_KINDS}, not kinfk._kernel_api.Kind's: rebuild it")
 
 
-cdef extern from *:
-    """
-    #ifdef _OPENMP
-    #define KINFK_OPENMP 1
-    #else
-    #define KINFK_OPENMP 0
-    #endif
-    """
+cdef extern from "_kernel.h":
     int KINFK_OPENMP
+    int KINFK_VECTOR_TRIG
+    void kinfk_cos_sin(const double* x, double* c, double* s, Py_ssize_t n) noexcept nogil
 
 OPENMP = bool(KINFK_OPENMP)  # whether this build threads large batches (compiled with OpenMP)
+VECTOR_TRIG = bool(KINFK_VECTOR_TRIG)  # whether sin and cos come from libmvec, two at a time
 
 
 cdef inline void _compose(const double* P, const double* Ck, double* T) noexcept nogil:
@@ -114,7 +110,9 @@ cdef inline void _times(double* T, const double* M) noexcept nogil:
 
 
 cdef struct Program:
-    # the constant arrays of kinfk.fk.Program, as pointers (C and axis row-major: 16 and 3 per link)
+    # the constant arrays of kinfk.fk.Program, as pointers (C and axis row-major: 16 and 3 per link),
+    # and the moving links (R_X, R_Y, R_Z, R_AXIS, TRANSLATE): ``row[k]`` is link k's row in the
+    # angle scratch (-1: not moving); ``moving`` rows, padded to an even count, of link ``mlink[m]``.
     Py_ssize_t links
     const Py_ssize_t* parent
     const int* kind
@@ -124,16 +122,37 @@ cdef struct Program:
     const double* scale
     const double* shift
     const Py_ssize_t* slot
+    const Py_ssize_t* row
+    const Py_ssize_t* mlink
+    Py_ssize_t moving
 
 
-cdef inline Py_ssize_t _solve_one(const Program* p, const double* q, const double* free, double* out) noexcept nogil:
-    # One configuration: out (L x 16 doubles) from q (dof) and free (F x 16); returns 1 when a joint
-    # value reaching a link is NaN or infinite.
-    cdef Py_ssize_t k, i
-    cdef double phi
+cdef inline Py_ssize_t _angles(const Program* p, const double* q, double* trig) noexcept nogil:
+    # trig <- [phi | cos phi | sin phi], ``moving`` values each, phi = scale q[index] + shift of each
+    # moving link (padding rows: 0); a NaN or infinite phi is kept in phi, its cos and sin taken of
+    # 0. Returns 1 when one is NaN or infinite.
+    cdef Py_ssize_t m, k, M = p.moving, bad = 0
+    cdef double* x = trig + 3 * M  # the angles handed to cos and sin
+    for m in range(M):
+        k = p.mlink[m]
+        trig[m] = p.scale[k] * q[p.index[k]] + p.shift[k] if k else 0.0
+        if isfinite(trig[m]):
+            x[m] = trig[m]
+        else:
+            x[m] = 0.0
+            bad = 1
+    kinfk_cos_sin(x, trig + M, trig + 2 * M, M)
+    return bad
+
+
+cdef inline Py_ssize_t _solve_one(const Program* p, const double* q, const double* free, double* trig, double* out) noexcept nogil:
+    # One configuration: out (L x 16 doubles) from q (dof) and free (F x 16), through the angle
+    # scratch ``trig`` (4 x moving doubles); returns 1 when a joint value reaching a link is NaN or infinite.
+    cdef Py_ssize_t k, i, m, M = p.moving
+    cdef double phi, c, s
     cdef double* T
     cdef int motion
-    cdef Py_ssize_t bad = 0
+    cdef Py_ssize_t bad = _angles(p, q, trig)
     for i in range(16):
         out[i] = 1.0 if i % 5 == 0 else 0.0
     for k in range(1, p.links):
@@ -145,20 +164,23 @@ cdef inline Py_ssize_t _solve_one(const Program* p, const double* q, const doubl
         if motion == FREE:
             _times(T, free + 16 * p.slot[k])
             continue
-        phi = p.scale[k] * q[p.index[k]] + p.shift[k]
+        m = p.row[k]
+        phi = trig[m]
         if not isfinite(phi):
-            bad = 1
-        elif motion == TRANSLATE:
+            continue  # that link's motion is left out; the row is reported bad
+        c = trig[M + m]
+        s = trig[2 * M + m]
+        if motion == TRANSLATE:
             for i in range(3):
                 T[4 * i + 3] = T[4 * i + 3] + phi * (T[4 * i] * p.axis[3 * k] + T[4 * i + 1] * p.axis[3 * k + 1] + T[4 * i + 2] * p.axis[3 * k + 2])
         elif motion == R_X:
-            _rotate(T, 1, 2, cos(phi), sin(phi))
+            _rotate(T, 1, 2, c, s)
         elif motion == R_Y:
-            _rotate(T, 2, 0, cos(phi), sin(phi))
+            _rotate(T, 2, 0, c, s)
         elif motion == R_Z:
-            _rotate(T, 0, 1, cos(phi), sin(phi))
+            _rotate(T, 0, 1, c, s)
         else:  # R_AXIS
-            _rodrigues(T, p.axis + 3 * k, cos(phi), sin(phi))
+            _rodrigues(T, p.axis + 3 * k, c, s)
     return bad
 
 
@@ -221,16 +243,16 @@ cdef inline void _jacobian(const Program* p, const double* frames, const double*
 
 
 cdef inline Py_ssize_t _solve_into(
-    const Program* p, const double* q, const double* free, double* frames, const Py_ssize_t* select,
+    const Program* p, const double* q, const double* free, double* scratch, const Py_ssize_t* select,
     Py_ssize_t count, double* out, const double* point, int local, Py_ssize_t dof, double* J,
 ) noexcept nogil:
-    # One configuration's frames into ``frames`` (L x 16 scratch), then ``count`` of them
+    # One configuration's frames into ``scratch`` (L x 16, then the angles), then ``count`` of them
     # (positions ``select``) into ``out`` and, where J is not NULL, the last link's Jacobian.
-    cdef Py_ssize_t bad = _solve_one(p, q, free, frames), i
+    cdef Py_ssize_t bad = _solve_one(p, q, free, scratch + 16 * p.links, scratch), i
     for i in range(count):
-        memcpy(out + 16 * i, frames + 16 * select[i], 16 * sizeof(double))
+        memcpy(out + 16 * i, scratch + 16 * select[i], 16 * sizeof(double))
     if J != NULL:
-        _jacobian(p, frames, point, local, dof, J)
+        _jacobian(p, scratch, point, local, dof, J)
     return bad
 
 
@@ -246,6 +268,8 @@ cdef class Kernel:
     cdef const double[::1] shift
     cdef const Py_ssize_t[::1] slot
     cdef const double[:, :, ::1] identity  # free-joint motions at identity, for solve_one
+    cdef Py_ssize_t[::1] row, mlink  # see Program
+    cdef double[::1] trig  # solve_one's angle scratch (it holds the GIL: one call at a time)
 
     def __init__(self, parent, kind, C, axis, index, scale, shift, slot, identity):
         self.parent = parent
@@ -257,10 +281,16 @@ cdef class Kernel:
         self.shift = shift
         self.slot = slot
         self.identity = identity
+        moving = [k for k in range(1, len(kind)) if kind[k] not in (FIXED, FREE)]
+        self.mlink = np.array(moving + [0] * (len(moving) % 2) or [0, 0], dtype=np.intp)  # padded to even
+        row = np.full(len(kind), -1, dtype=np.intp)
+        row[moving] = np.arange(len(moving))
+        self.row = row
+        self.trig = np.empty(4 * self.mlink.shape[0])
 
-    cdef Program _program(self, Py_ssize_t links) noexcept:
+    cdef Program _program(self) noexcept:
         cdef Program p
-        p.links = links
+        p.links = self.parent.shape[0]
         p.parent = &self.parent[0]
         p.kind = &self.kind[0]
         p.C = &self.C[0, 0, 0]
@@ -269,36 +299,43 @@ cdef class Kernel:
         p.scale = &self.scale[0]
         p.shift = &self.shift[0]
         p.slot = &self.slot[0]
+        p.row = &self.row[0]
+        p.mlink = &self.mlink[0]
+        p.moving = self.mlink.shape[0]
         return p
 
     def solve(self, const double[:, ::1] q, const double[:, :, :, ::1] free, double[:, :, :, ::1] out, int threads):
         """Fill ``out`` (N, L, 4, 4) for configurations ``q`` (N, dof) and free-joint motions
         ``free`` (N, F, 4, 4) on ``threads`` OpenMP threads (1: without OpenMP); returns how many
         rows hold a NaN or infinite joint value that reaches a link (those rows' poses are meaningless)."""
-        cdef Program p = self._program(out.shape[1])
-        cdef Py_ssize_t N = out.shape[0], n, dof = q.shape[1]
+        cdef Program p = self._program()
+        cdef Py_ssize_t N = out.shape[0], n, dof = q.shape[1], width = 4 * p.moving
         cdef Py_ssize_t bad = 0
+        if N == 0:
+            return 0
         cdef const double* q0 = &q[0, 0] if dof else NULL
         cdef const double* f0 = &free[0, 0, 0, 0]
         cdef Py_ssize_t fstride = 16 * free.shape[1] if free.shape[0] == N else 0  # one set for all rows
+        cdef double[:, ::1] scratch = np.empty((max(threads, 1), width))
+        cdef double* s0 = &scratch[0, 0]
         if threads > 1:
             for n in prange(N, nogil=True, schedule="static", num_threads=threads):
-                bad += _solve_one(&p, q0 + n * dof, f0 + n * fstride, &out[n, 0, 0, 0])
+                bad += _solve_one(&p, q0 + n * dof, f0 + n * fstride, s0 + threadid() * width, &out[n, 0, 0, 0])
         else:
             # A plain loop, no OpenMP call at all: the path for a process forked after a threaded
             # batch, where GNU OpenMP's thread pool is a copy whose threads do not exist (fk.py).
             # Each row is the same _solve_one as in the threaded loop, so the values are identical.
             with nogil:
                 for n in range(N):
-                    bad += _solve_one(&p, q0 + n * dof, f0 + n * fstride, &out[n, 0, 0, 0])
+                    bad += _solve_one(&p, q0 + n * dof, f0 + n * fstride, s0, &out[n, 0, 0, 0])
         return bad
 
     def solve_one(self, const double[::1] q, double[:, :, ::1] out):
         """One configuration ``q`` (dof,) into ``out`` (L, 4, 4), free joints at identity; returns 1
         when a joint value that reaches a link is NaN or infinite, else 0."""
-        cdef Program p = self._program(out.shape[0])
+        cdef Program p = self._program()
         cdef const double* q0 = &q[0] if q.shape[0] else NULL
-        return _solve_one(&p, q0, &self.identity[0, 0, 0], &out[0, 0, 0])
+        return _solve_one(&p, q0, &self.identity[0, 0, 0], &self.trig[0], &out[0, 0, 0])
 
     def solve_select(
         self, const double[:, ::1] q, const double[:, :, :, ::1] free, const Py_ssize_t[::1] select,
@@ -326,24 +363,23 @@ cdef class Kernel:
         self, const double[:, ::1] q, const double[:, :, :, ::1] free, const Py_ssize_t* select,
         double[:, :, :, ::1] out, const double* point, int local, double* J, int threads,
     ) except -1:
-        # Each configuration's frames go to the scratch rows of the thread computing it
+        # Each configuration's frames go to the scratch row of the thread computing it
         # (threadid()); ``out`` gets the selected ones, J (6 x dof a configuration) the Jacobian.
-        cdef Py_ssize_t links = self.parent.shape[0]
-        cdef Program p = self._program(links)
+        cdef Program p = self._program()
         cdef Py_ssize_t N = out.shape[0], n, dof = q.shape[1], count = out.shape[1]
-        cdef Py_ssize_t bad = 0, jstride = 6 * dof
+        cdef Py_ssize_t bad = 0, jstride = 6 * dof, width = 16 * p.links + 4 * p.moving
         if N == 0:
             return 0
         cdef const double* q0 = &q[0, 0] if dof else NULL
         cdef const double* f0 = &free[0, 0, 0, 0]
         cdef Py_ssize_t fstride = 16 * free.shape[1] if free.shape[0] == N else 0
-        cdef double[:, ::1] scratch = np.empty((max(threads, 1), 16 * links))
+        cdef double[:, ::1] scratch = np.empty((max(threads, 1), width))
         cdef double* s0 = &scratch[0, 0]
-        cdef double* o0 = &out[0, 0, 0, 0] if count else NULL
+        cdef double* o0 = &out[0, 0, 0, 0]
         if threads > 1:
             for n in prange(N, nogil=True, schedule="static", num_threads=threads):
                 bad += _solve_into(
-                    &p, q0 + n * dof, f0 + n * fstride, s0 + threadid() * 16 * links, select, count,
+                    &p, q0 + n * dof, f0 + n * fstride, s0 + threadid() * width, select, count,
                     o0 + n * 16 * count, point, local, dof, J + n * jstride if J != NULL else NULL,
                 )
         else:
