@@ -57,8 +57,6 @@ class OptionalBuildExt(build_ext):
         )
 
 
-
-
 def libmvec() -> bool:
     """Whether glibc's vector math library is there for the kernel's sin and cos, two at a time
     (x86_64 Linux: its SSE variants, which need no CPU feature beyond the platform's baseline)."""
