@@ -36,8 +36,13 @@ _UNDECLARED_PREFIX = re.compile(r"^Namespace prefix (\S+) (?:on|for) ")
 _UNDECLARED_URI = "urn:kinfk:undeclared:"  # where kinfk puts a prefix the file never declares
 _ROOT_NAME = re.compile(rb"<[^ \t\r\n/>]+")
 # A quoted attribute value holding a TAB, CR or LF, anchored at its '=' (the engine looks for '='
-# first; a value holds neither its quote nor '<'), the attribute's name just before the '='.
-_WHITESPACE_VALUE = re.compile(rb"""=[ \t\r\n]*(?:"([^"<]*[\t\r\n][^"<]*)"|'([^'<]*[\t\r\n][^'<]*)')""")
+# first; a value holds neither its quote nor '<'), the attribute's name just before the '='. The
+# run before the first TAB, CR or LF is taken atomically ("(?=(X*))\2", possessive X*+ before
+# Python 3.11): a value without one then fails at its quote at once instead of backtracking over
+# every character (Talos's 110 kB: 0.58 -> 0.28 ms).
+_WHITESPACE_VALUE = re.compile(
+    rb"""=[ \t\r\n]*(?:"((?=([^"<\t\r\n]*))\2[\t\r\n][^"<]*)"|'((?=([^'<\t\r\n]*))\4[\t\r\n][^'<]*)')"""
+)
 _ATTRIBUTE_NAME = re.compile(rb"([A-Za-z_][\w.:-]*)[ \t\r\n]*$")
 _SEPARATOR = re.compile(rb"[\t\r\n]")
 _COMMENT = re.compile(rb"<!--.*?-->", re.DOTALL)
@@ -160,7 +165,7 @@ def _separators(data: bytes, file: str) -> list[Finding]:
     found: list[Finding] = []
     comments: list[tuple[int, int]] | None = None
     for match in _WHITESPACE_VALUE.finditer(data):
-        value = match.group(1) if match.group(1) is not None else match.group(2)
+        value = match.group(1) if match.group(1) is not None else match.group(3)
         if not _SEPARATOR.search(value.lstrip(b" \t\r\n")):
             continue  # leading whitespace of any kind is skipped by urdfdom too
         name = _ATTRIBUTE_NAME.search(data, max(0, match.start() - 100), match.start())
