@@ -284,6 +284,25 @@ def test_xacro_in_a_urdf_file_says_kinfk_expands_it_and_xacro_flag_does(tmp_path
     assert result.returncode == 0 and "1.500000" in result.stdout
 
 
+@pytest.mark.parametrize(
+    "marked",
+    [
+        '<x:link xmlns:x="urn:xacro"/>',  # a xacro element under any prefix
+        '<link xmlns\t="urn:xacro"/>',  # or in a default namespace
+        '<link name="&#36;{a}"/>',  # a character reference makes the mark
+        '<foo><![CDATA[<!--]]></foo><link name="${a}"/><!-- -->',  # "<!--" inside CDATA is no comment
+        '<?pi <!-- ?><link name="${a}"/><!-- -->',  # nor inside a processing instruction
+    ],
+)
+def test_xacro_marks_in_comments_are_quiet_but_cannot_hide_one_outside(marked: str) -> None:
+    """Generated URDFs keep xacro's ${...} in comments: those spare the scan, nothing else does."""
+    commented = PLANAR.replace("<robot ", "<!-- ${pi} $(arg x) xacro:macro --><robot ", 1)
+    assert kinfk.load_string(commented).findings == kinfk.load_string(PLANAR).findings
+    with pytest.raises(kinfk.InvalidRobotError) as info:
+        kinfk.load_string(commented.replace("</robot>", marked + "</robot>"))
+    assert "xacro-unexpanded" in {f.code for f in info.value.findings}
+
+
 # --- bounded work on hostile text -----------------------------------------------------------------
 def test_a_30000_digit_number_is_refused_at_once() -> None:
     """The number grammar is unambiguous: '111...1x' cannot backtrack quadratically (it took 32 s)."""

@@ -252,6 +252,57 @@ def children_by_tag(el: etree._Element) -> dict[str, etree._Element]:
     return parts
 
 
-def may_hold_xacro(data: bytes) -> bool:
-    """Whether the raw text has any of xacro's marks (a cheap test that spares the full scan)."""
-    return b"${" in data or b"$(" in data or b"xacro:" in data  # not xmlns:xacro=, which generated URDFs keep
+def may_hold_xacro(data: bytes, root: etree._Element) -> bool:
+    """Whether the raw text has any of xacro's marks (a cheap test that spares the full scan) where
+    they can reach the tree ``root`` parsed from it: marks only in comments, as xacro leaves them in
+    the URDFs it generates (62 of 73 such files among 1,800 real ones; Talos's scan took 1 ms), cannot."""
+    if not (b"${" in data or b"$(" in data or b"xacro:" in data):  # not xmlns:xacro=, which generated URDFs keep
+        return False
+    return not _marks_only_in_comments(data, root)
+
+
+_DECLARATION = re.compile(rb"[ \t\r\n]*<\?xml[ \t\r\n][^>]*>")
+_PLAIN_ENCODING = re.compile(rb"""encoding[ \t\r\n]*=[ \t\r\n]*(["'])(?:utf-8|us-ascii|ascii)\1""", re.IGNORECASE)
+_NAMESPACE_DECLARATION = re.compile(rb"""xmlns(?::[^ \t\r\n=]*)?[ \t\r\n]*=[ \t\r\n]*(?:"([^"]*)"|'([^']*)')""")
+_XML_NAMESPACE = "http://www.w3.org/XML/1998/namespace"
+
+
+def _marks_only_in_comments(data: bytes, root: etree._Element) -> bool:
+    """Whether no element or attribute of ``root`` can hold a xacro mark or be a xacro element, as
+    the text shows: its bytes are its characters (ASCII, not UTF-16, no other encoding declared, no
+    character reference that could make a '$'), only comments hold "<!--" (no CDATA section, no
+    processing instruction but the XML declaration), every "${" and "$(" is inside a comment, and
+    no element in a namespace has "xacro" in its tag. When in doubt it says False (the full scan runs).
+    Single-byte tests come first: a two-byte search of 110 kB takes 0.1 ms, memchr a hundredth of it."""
+    if not data.isascii() or b"\x00" in data:
+        return False
+    if (b"&" in data and b"&#" in data) or (b"[" in data and b"<![" in data):
+        return False
+    after = 0
+    if b"?" in data:
+        declaration = _DECLARATION.match(data)
+        if declaration is not None:
+            if b"encoding" in declaration.group() and not _PLAIN_ENCODING.search(declaration.group()):
+                return False
+            after = declaration.end()
+        if data.find(b"?", after) >= 0 and data.find(b"<?", after) >= 0:
+            return False
+    at = data.find(b"$")
+    while at >= 0:
+        if data[at + 1 : at + 2] in (b"{", b"(") and not _in_comment(data, at):
+            return False
+        at = data.find(b"$", at + 1)
+    uris = {_XML_NAMESPACE, *(v for v in root.nsmap.values() if v)}
+    for match in _NAMESPACE_DECLARATION.finditer(data):  # the elements' namespaces are declared here or on the root
+        uri = match.group(1) if match.group(1) is not None else match.group(2)
+        if any(c in uri for c in (b"&", b"{", b"}", b"\t", b"\r", b"\n")):  # not compared as written
+            return False
+        uris.add(uri.decode("ascii"))
+    return not any("xacro" in el.tag for el in root.iter(*(f"{{{uri}}}*" for uri in uris)))
+
+
+def _in_comment(data: bytes, at: int) -> bool:
+    """Whether offset ``at`` is inside a comment: after the last "<!--" before it and before that
+    comment's first "-->" (a comment holds no "--")."""
+    start = data.rfind(b"<!--", 0, at)
+    return start >= 0 and data.find(b"-->", start + 4) > at

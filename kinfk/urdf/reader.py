@@ -155,7 +155,7 @@ def analyse(data: bytes | str, file: str = "<string>") -> Analysis:
 
 
 def _analyse(raw: bytes, file: str, root: etree._Element, xml_findings: list[Finding]) -> Analysis:
-    reader = _RobotReader(file, may_hold_xacro(raw))
+    reader = _RobotReader(file, may_hold_xacro(raw, root))
     model = reader.robot(root)
     findings = tuple(sorted(xml_findings + reader.merged_findings(), key=lambda f: f.location.line))
     if model is not None:
