@@ -2,14 +2,25 @@
 
 One process, example-robot-data's Panda and Talos (talos_reduced), every number the best of
 several repeats with ``time.perf_counter``, printed as microseconds per configuration; then the
-ratios issue 6 states its targets in, each marked PASS or FAIL:
+ratios issues 6 and 15 state their targets in, each marked PASS or FAIL under its issue:
 
-- kinfk batched (N = 10^5 random configurations within limits, seeded): all links, and one link
-  (the tip: its path only); kinfk single-configuration in a loop: ``robot.fk(q)``, ``robot.pose(tip, q)``;
-  on the kernel kinfk picks (the compiled one where built), then the same rows on the NumPy kernel
+- kinfk batched (N = 10^5 random configurations within limits, seeded): all links (a new array,
+  and ``out=`` a preallocated one), and one link (the tip: its path only) as ``robot.pose(tip, Q)``
+  and as ``robot.fk(Q, links=[tip])``; kinfk single-configuration in a loop: ``robot.fk(q)``,
+  ``robot.pose(tip, q)``;
+- kinfk's Jacobian of the tip, ``robot.jacobian(tip, Q)`` batched and ``robot.jacobian(tip, q)``
+  in a loop ((6, dof) each, frame="world");
+- all of those on the kernel kinfk picks (the compiled one where built), then on the NumPy kernel
   (what an install without a C compiler runs), with their ratios to the compiled kernel and pinocchio;
-- pinocchio: ``forwardKinematics`` + ``updateFramePlacements`` in a Python loop (q vectors built
-  beforehand, continuous joints as (cos, sin));
+- pinocchio in a Python loop (q vectors built beforehand, continuous joints as (cos, sin)):
+  ``forwardKinematics`` + ``updateFramePlacements`` (all links), ``forwardKinematics`` +
+  ``updateFramePlacement`` (the tip), ``forwardKinematics`` alone (joint placements only, less
+  work than any kinfk row: shown, not a target's denominator), and
+  ``computeFrameJacobian(model, data, q, tip, LOCAL_WORLD_ALIGNED)``;
+- write rates, GB/s of the output array: kinfk's batched all-link ``fk(Q, out=buffer)``
+  (``buffer.nbytes`` / its time) next to ``np.copyto(buffer, src)`` and ``buffer.fill(0.0)`` on
+  the same buffer (numpy's copy and fill run on one thread, the compiled kernel's large batches on
+  its OpenMP threads);
 - yourdfpy: ``update_cfg(q)`` then ``get_transform(link, base)`` for every link (few configurations: slow);
 - urchin (if installed): ``link_fk_batch``;
 - load time of each, and ``kinfk pose PANDA --link panda_hand`` as a whole process next to
@@ -17,12 +28,20 @@ ratios issue 6 states its targets in, each marked PASS or FAIL:
 - with ``--big``: a 10^7-configuration one-link batch streamed through ``kinfk pose --configs``,
   its wall time and peak resident memory (``/usr/bin/time -f %M``).
 
-Before timing, kinfk and pinocchio (and yourdfpy, urchin) must agree on one configuration, so the
-table compares equal work. The kinfk measured is this working tree's (``import kinfk`` and
-``python -m kinfk`` with the repository first on the path), not a copy installed in site-packages.
+Issue 15's targets: single-configuration ``robot.fk(q)`` within 1.2x the time of pinocchio's
+forwardKinematics + updateFramePlacements (the same work: every link's pose); ``kinfk.load`` within
+1.5x of ``pin.buildModelFromUrdf``; on Panda, batched one-link poses (the faster of ``pose`` and
+``fk(links=)``) and batched Jacobians at least 10x faster per configuration than pinocchio's
+loops; and batched all-link fk "near the memory bandwidth of writing the output", read here as a
+write rate at least 50% of ``np.copyto``'s on the same buffer.
+
+Before timing, kinfk and pinocchio (and yourdfpy, urchin) must agree on one configuration, poses
+and the tip's Jacobian, so the table compares equal work. The kinfk measured is this working
+tree's (``import kinfk`` and ``python -m kinfk`` with the repository first on the path), not a
+copy installed in site-packages.
 Environment variables are left as they are (see OPENBLAS_CORETYPE in the printed header).
 
-    python scripts/bench.py                  # about half a minute
+    python scripts/bench.py                  # about a minute
     python scripts/bench.py --big            # adds the streamed 10^7 batch (+30 s or more, 2 GB of temporary files)
     python scripts/bench.py --json bench.json
 """
@@ -54,6 +73,16 @@ sys.path.insert(0, str(REPO))
 
 import numpy as np  # noqa: E402
 import pinocchio as pin  # noqa: E402
+from bench_jacobian import (  # noqa: E402  (scripts/, first on the path when this script runs)
+    JAC_BATCH,
+    JAC_SINGLE,
+    NP_JAC_BATCH,
+    NP_JAC_SINGLE,
+    PIN_JAC,
+    pinocchio_columns,
+    pinocchio_jacobian,
+)
+from bench_jacobian import agreement as jacobian_agreement  # noqa: E402
 
 import kinfk  # noqa: E402
 from kinfk import fk  # noqa: E402
@@ -77,6 +106,7 @@ ROBOTS = {  # name -> (path under example-robot-data/robots, tip link for the on
 }
 # Row names, as printed.
 BATCH_ALL, BATCH_ONE = "kinfk batched, all links", "kinfk batched, one link"
+BATCH_SELECT = "kinfk batched, one link, fk(links=)"
 # The same batch written into a preallocated array (fk(Q, out=buffer)): what a loop over chunks
 # does, and the fair match for pinocchio's loop, which also writes into memory it owns.
 BATCH_OUT = "kinfk batched, all links, out="
@@ -85,19 +115,32 @@ NP_BATCH_ALL, NP_BATCH_OUT = "kinfk numpy batched, all links", "kinfk numpy batc
 NP_BATCH_ONE, NP_SINGLE_ALL = "kinfk numpy batched, one link", "kinfk numpy single, all links"
 NP_SINGLE_ONE = "kinfk numpy single, one link"
 PIN_ALL, PIN_ONE = "pinocchio loop, all links", "pinocchio loop, one link"
+PIN_JOINTS = "pinocchio loop, forwardKinematics only"
 YDF_ALL, YDF_ONE = "yourdfpy loop, all links", "yourdfpy loop, one link"
 URCHIN_ALL, URCHIN_ONE = "urchin batched, all links", "urchin batched, one link"
 LOAD_KINFK, LOAD_PIN = "kinfk.load", "pin.buildModelFromUrdf"
 LOAD_YDF, LOAD_URCHIN = "yourdfpy URDF.load (no meshes)", "urchin URDF.load (lazy meshes)"
 POSE_CMD, NUMPY_CMD = "kinfk pose PANDA --link panda_hand", 'python -c "import numpy"'
-# Issue 6's targets: ratio = numerator row / denominator row, against a bound (per robot, or for every robot).
-TARGETS: tuple[tuple[str, str, str, str, float | dict[str, float], str], ...] = (
-    ("batched all-link (out=) vs pinocchio loop", PIN_ALL, BATCH_OUT, ">=", {"Panda": 3.0, "Talos": 2.0}, "x faster"),
-    ("batched one-link vs batched all-link", BATCH_ALL, BATCH_ONE, ">", 1.0, "x faster"),
-    ("single-config kinfk vs pinocchio", SINGLE_ALL, PIN_ALL, "<=", 5.0, "x slower"),
-    ("single-config kinfk vs yourdfpy", YDF_ALL, SINGLE_ALL, ">=", 30.0, "x faster"),
-    ("load kinfk vs yourdfpy", LOAD_KINFK, LOAD_YDF, "<=", 1.0, "x the time"),
-    ("kinfk pose process vs import numpy", POSE_CMD, NUMPY_CMD, "<=", {"Panda": 1.5}, "x the time"),
+# Write rates (GB/s of the output array of the batched all-link fk, N_BATCH configurations).
+RATE_KINFK, RATE_NUMPY = "kinfk fk(Q, out=buffer)", "kinfk numpy fk(Q, out=buffer)"
+RATE_COPYTO, RATE_FILL = "np.copyto(buffer, src)", "buffer.fill(0.0)"
+# Targets: (issue, label, numerator row, denominator row, op, bound per robot or for every robot, unit);
+# ratio = numerator / denominator; a tuple of rows stands for the fastest of them (least µs).
+Rows = str | tuple[str, ...]
+TARGETS: tuple[tuple[int, str, Rows, Rows, str, float | dict[str, float], str], ...] = (
+    (6, "batched all-link (out=) vs pinocchio loop", PIN_ALL, BATCH_OUT, ">=", {"Panda": 3.0, "Talos": 2.0}, "x faster"),
+    (6, "batched one-link vs batched all-link", BATCH_ALL, BATCH_ONE, ">", 1.0, "x faster"),
+    (6, "single-config kinfk vs pinocchio", SINGLE_ALL, PIN_ALL, "<=", 5.0, "x slower"),
+    (6, "single-config kinfk vs yourdfpy", YDF_ALL, SINGLE_ALL, ">=", 30.0, "x faster"),
+    (6, "load kinfk vs yourdfpy", LOAD_KINFK, LOAD_YDF, "<=", 1.0, "x the time"),
+    (6, "kinfk pose process vs import numpy", POSE_CMD, NUMPY_CMD, "<=", {"Panda": 1.5}, "x the time"),
+    # pinocchio's forwardKinematics + updateFramePlacements: every link's pose, as robot.fk(q) returns.
+    (15, "single-config fk(q) vs pinocchio fk + frames", SINGLE_ALL, PIN_ALL, "<=", 1.2, "x the time"),
+    (15, "kinfk.load vs pin.buildModelFromUrdf", LOAD_KINFK, LOAD_PIN, "<=", 1.5, "x the time"),
+    (15, "batched one-link vs pinocchio loop", PIN_ONE, (BATCH_ONE, BATCH_SELECT), ">=", {"Panda": 10.0}, "x faster"),
+    (15, "batched jacobian vs pinocchio loop", PIN_JAC, JAC_BATCH, ">=", {"Panda": 10.0}, "x faster"),
+    # "Near the memory bandwidth of writing the output", read as at least half of numpy's copy rate.
+    (15, "batched all-link (out=) write rate vs np.copyto", RATE_KINFK, RATE_COPYTO, ">=", 0.5, "x the rate"),
 )
 # The NumPy kernel next to the compiled one and the contenders: (label, numerator row, denominator row, unit).
 NUMPY_RATIOS = (
@@ -107,6 +150,10 @@ NUMPY_RATIOS = (
     ("numpy batched all-link (out=) vs pinocchio loop", NP_BATCH_OUT, PIN_ALL, "x the time"),
     ("numpy single-config vs pinocchio", NP_SINGLE_ALL, PIN_ALL, "x the time"),
     ("numpy single-config vs yourdfpy", NP_SINGLE_ALL, YDF_ALL, "x the time"),
+    ("numpy batched jacobian vs compiled", NP_JAC_BATCH, JAC_BATCH, "x the time"),
+    ("numpy single jacobian vs compiled", NP_JAC_SINGLE, JAC_SINGLE, "x the time"),
+    ("numpy batched jacobian vs pinocchio loop", NP_JAC_BATCH, PIN_JAC, "x the time"),
+    ("numpy write rate vs np.copyto", RATE_NUMPY, RATE_COPYTO, "x the rate"),
 )
 BIG_PEAK_MB = 1000.0  # --big: peak resident memory under 1 GB (MB of 10^6 bytes; /usr/bin/time %M reports KiB)
 OPS = {">=": operator.ge, "<=": operator.le, ">": operator.gt, "<": operator.lt}
@@ -145,6 +192,8 @@ class Results:
     configs: dict[str, int] = dataclasses.field(default_factory=dict)  # row -> configurations per repeat
     load_ms: dict[str, dict[str, Value]] = dataclasses.field(default_factory=dict)
     process_s: dict[str, dict[str, Value]] = dataclasses.field(default_factory=dict)
+    write_gb_per_s: dict[str, dict[str, Value]] = dataclasses.field(default_factory=dict)
+    output_mb: dict[str, float] = dataclasses.field(default_factory=dict)  # robot -> the batched all-link output array
     big: dict[str, Any] = dataclasses.field(default_factory=dict)
     targets: list[dict[str, Any]] = dataclasses.field(default_factory=list)
     numpy_ratios: list[dict[str, Any]] = dataclasses.field(default_factory=list)
@@ -162,7 +211,7 @@ class Results:
             self.raw_s[f"{row} / {robot}"] = times
 
     def value(self, row: str, robot: str) -> Value | None:
-        for table in (self.us_per_config, self.load_ms, self.process_s):
+        for table in (self.us_per_config, self.load_ms, self.process_s, self.write_gb_per_s):
             if row in table:
                 return table[row].get(robot)
         return None
@@ -317,14 +366,32 @@ def bench_robot(name: str, path: pathlib.Path, tip: str, res: Results) -> bool:
         print(f"  MISMATCH (> {AGREE_TOL:g}): the NumPy kernel's timings would compare different work; stopping")
         return False
 
+    # The tip's Jacobian, frame="world" (pinocchio's LOCAL_WORLD_ALIGNED), through each call timed below.
+    pin_jacobian, columns = pinocchio_jacobian(model, data, tip), pinocchio_columns(model, robot.joint_names)
+    kernels = {fk.KERNEL: robot, "numpy": robot_np}
+    diffs = jacobian_agreement(kernels, pin_jacobian, columns, tip, qs_single[0], pin_qs[0], qs_batch[:1000])
+    for kernel, diff in diffs.items():
+        res.agreement.setdefault(f"kinfk {kernel} kernel jacobian vs pinocchio", {})[name] = diff
+    print(
+        f"  Jacobian of {tip}, max |kinfk - pinocchio computeFrameJacobian (LOCAL_WORLD_ALIGNED)|: "
+        + ", ".join(f"{kernel} kernel {diff:.1e}" for kernel, diff in diffs.items())
+    )
+    if not max(diffs.values()) < AGREE_TOL:
+        print(f"  MISMATCH (> {AGREE_TOL:g}): the Jacobian timings would compare different work; stopping")
+        return False
+
     buffer = np.empty((len(qs_batch), len(robot.link_names), 4, 4))
     qs_np = qs_single[:N_NUMPY_SINGLE]
+    robot.fk(qs_batch[:1], links=[tip])  # compiles the selection's program now, outside the timing
+    robot.jacobian(tip, qs_batch[:1])
+    robot_np.jacobian(tip, qs_batch[:1])
     res.per_config(
         name,
         {
             BATCH_ALL: (lambda: robot.fk(qs_batch), N_BATCH, SLOW_REPEATS),
             BATCH_OUT: (lambda: robot.fk(qs_batch, out=buffer), N_BATCH, SLOW_REPEATS),
             BATCH_ONE: (lambda: robot.pose(tip, qs_batch), N_BATCH, SLOW_REPEATS),
+            BATCH_SELECT: (lambda: robot.fk(qs_batch, links=[tip]), N_BATCH, SLOW_REPEATS),
             SINGLE_ALL: (loop(robot.fk, qs_single), N_SINGLE, REPEATS),
             SINGLE_ONE: (loop(lambda q: robot.pose(tip, q), qs_single), N_SINGLE, REPEATS),
             NP_BATCH_ALL: (lambda: robot_np.fk(qs_batch), N_BATCH, SLOW_REPEATS),
@@ -334,8 +401,15 @@ def bench_robot(name: str, path: pathlib.Path, tip: str, res: Results) -> bool:
             NP_SINGLE_ONE: (loop(lambda q: robot_np.pose(tip, q), qs_np), N_NUMPY_SINGLE, REPEATS),
             PIN_ALL: (loop(pin_all, pin_qs), N_SINGLE, REPEATS),
             PIN_ONE: (loop(pin_one, pin_qs), N_SINGLE, REPEATS),
+            PIN_JOINTS: (loop(lambda q: pin.forwardKinematics(model, data, q), pin_qs), N_SINGLE, REPEATS),
+            JAC_BATCH: (lambda: robot.jacobian(tip, qs_batch), N_BATCH, SLOW_REPEATS),
+            JAC_SINGLE: (loop(lambda q: robot.jacobian(tip, q), qs_single), N_SINGLE, REPEATS),
+            NP_JAC_BATCH: (lambda: robot_np.jacobian(tip, qs_batch), N_BATCH, SLOW_REPEATS),
+            NP_JAC_SINGLE: (loop(lambda q: robot_np.jacobian(tip, q), qs_np), N_NUMPY_SINGLE, REPEATS),
+            PIN_JAC: (loop(pin_jacobian, pin_qs), N_SINGLE, REPEATS),
         },
     )
+    write_rates(name, buffer, res)
     qs_y = qs_single[:N_YOURDFPY]
     ydf_rows = {YDF_ALL: (loop(ydf_all, qs_y), N_YOURDFPY, SLOW_REPEATS)}
     ydf_rows[YDF_ONE] = (loop(ydf_one, qs_y), N_YOURDFPY, SLOW_REPEATS)
@@ -355,6 +429,20 @@ def bench_robot(name: str, path: pathlib.Path, tip: str, res: Results) -> bool:
         ms = f"n/a: {why}" if why else min(best_of(loader, SLOW_REPEATS)) * 1e3
         res.load_ms.setdefault(row, {})[name] = ms
     return True
+
+
+def write_rates(robot: str, buffer: np.ndarray, res: Results) -> None:
+    """GB/s of ``buffer`` (the batched all-link output) written by kinfk's fk(Q, out=buffer), both
+    kernels (from their rows' best times), and by numpy's copy into it and fill of it (best of
+    SLOW_REPEATS each): how near kinfk comes to the rate memory takes the output at."""
+    seconds = {row: min(res.raw_s[f"{batch} / {robot}"]) for row, batch in ((RATE_KINFK, BATCH_OUT), (RATE_NUMPY, NP_BATCH_OUT))}
+    src = np.ones_like(buffer)  # written once here, so the copy times copying, not page faults
+    for row, fn in ((RATE_COPYTO, lambda: np.copyto(buffer, src)), (RATE_FILL, lambda: buffer.fill(0.0))):
+        res.raw_s[f"{row} / {robot}"] = times = best_of(fn, SLOW_REPEATS)
+        seconds[row] = min(times)
+    for row, s in seconds.items():
+        res.write_gb_per_s.setdefault(row, {})[robot] = buffer.nbytes / s / 1e9
+    res.output_mb[robot] = buffer.nbytes / 1e6
 
 
 def bench_process(panda: pathlib.Path, res: Results) -> None:
@@ -464,16 +552,23 @@ def busy(res: Results, when: str) -> None:
     print(f"load average at {when}: {load:.2f}{warning}")
 
 
+def fastest(res: Results, rows: Rows, robot: str) -> Value | None:
+    """The row's value; for a tuple of rows, the least of those measured (n/a if none is)."""
+    if isinstance(rows, str):
+        return res.value(rows, robot)
+    values = [v for v in (res.value(row, robot) for row in rows) if isinstance(v, float)]
+    return min(values) if values else "n/a"
+
+
 def evaluate(res: Results) -> None:
-    """Issue 6's ratios; a ratio with an n/a input is left out."""
-    for label, top, bottom, op, bounds, unit in TARGETS:
+    """Issues 6's and 15's ratios; a ratio with an n/a input is left out."""
+    for issue, label, top, bottom, op, bounds, unit in TARGETS:
         for robot, bound in (bounds if isinstance(bounds, dict) else dict.fromkeys(ROBOTS, bounds)).items():
-            a, b = res.value(top, robot), res.value(bottom, robot)
+            a, b = fastest(res, top, robot), fastest(res, bottom, robot)
             if isinstance(a, float) and isinstance(b, float):
                 passed = OPS[op](a / b, bound)
-                res.targets.append(
-                    {"target": f"{robot}: {label}", "value": a / b, "goal": f"{op} {bound:g}{unit}", "pass": passed}
-                )
+                goal = f"{op} {bound:g}{unit}"
+                res.targets.append({"issue": issue, "target": f"{robot}: {label}", "value": a / b, "goal": goal, "pass": passed})
     for label, top, bottom, unit in NUMPY_RATIOS:
         for robot in ROBOTS:
             a, b = res.value(top, robot), res.value(bottom, robot)
@@ -481,7 +576,8 @@ def evaluate(res: Results) -> None:
                 res.numpy_ratios.append({"ratio": f"{robot}: {label}", "value": a / b, "unit": unit})
     if "peak_rss_MB" in res.big:
         peak, label = res.big["peak_rss_MB"], f"Panda: {N_BIG:.0e} one-link batch, peak RSS MB"
-        res.targets.append({"target": label, "value": peak, "goal": f"< {BIG_PEAK_MB:g} MB", "pass": peak < BIG_PEAK_MB})
+        goal, passed = f"< {BIG_PEAK_MB:g} MB", peak < BIG_PEAK_MB
+        res.targets.append({"issue": 6, "target": label, "value": peak, "goal": goal, "pass": passed})
 
 
 def cell(value: Value | None, fmt: str) -> str:
@@ -494,6 +590,7 @@ def report(res: Results, robots: list[str]) -> None:
         (f"µs per configuration (best of {SLOW_REPEATS} or {REPEATS}; N configurations per repeat)", res.us_per_config, ".3f"),
         (f"load time, ms (best of {SLOW_REPEATS})", res.load_ms, ".2f"),
         (f"whole process, s (best of {REPEATS})", res.process_s, ".3f"),
+        (write_title(res), res.write_gb_per_s, ".2f"),
     )
     width = max(len(row) for _, table, _ in tables for row in table) + 2
     for title, table, fmt in tables:
@@ -524,13 +621,25 @@ def report(res: Results, robots: list[str]) -> None:
     for r in res.numpy_ratios:
         print(f"{r['ratio']:<{rwidth}}{r['value']:>10.2f}{r['unit']}")
 
-    print("\ntargets (issue 6)")
     twidth, gwidth = (max(len(t[key]) for t in res.targets) + 2 for key in ("target", "goal"))
-    for t in res.targets:
-        print(f"{t['target']:<{twidth}}{t['value']:>10.2f}   {t['goal']:<{gwidth}}{'PASS' if t['pass'] else 'FAIL'}")
+    for issue in sorted({t["issue"] for t in res.targets}):
+        print(f"\ntargets (issue {issue})")
+        for t in (t for t in res.targets if t["issue"] == issue):
+            print(f"{t['target']:<{twidth}}{t['value']:>10.2f}   {t['goal']:<{gwidth}}{'PASS' if t['pass'] else 'FAIL'}")
     m = res.machine
-    passed = sum(t["pass"] for t in res.targets)
-    print(f"{passed} of {len(res.targets)} targets met; numpy {m['numpy']}, pinocchio {m['pinocchio']}, {m['cpus_usable']} CPUs")
+    met = ", ".join(
+        f"issue {i}: {sum(t['pass'] for t in res.targets if t['issue'] == i)} of {sum(t['issue'] == i for t in res.targets)}"
+        for i in sorted({t["issue"] for t in res.targets})
+    )
+    print(f"\ntargets met: {met}; numpy {m['numpy']}, pinocchio {m['pinocchio']}, {m['cpus_usable']} CPUs")
+
+
+def write_title(res: Results) -> str:
+    sizes = ", ".join(f"{robot} {mb:.0f} MB" for robot, mb in res.output_mb.items())
+    return (
+        f"write rate, GB/s of the batched all-link output array ({sizes}; best of {SLOW_REPEATS};"
+        f" numpy's copy and fill on one thread, kinfk's kernel: {res.machine['kinfk_kernel']})"
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
