@@ -137,6 +137,7 @@ def _stop_signals() -> Iterator[None]:
 # `kinfk pose` query does not pay for `check` or `view` (the top-level --help imports them all).
 COMMANDS = {
     "pose": "kinfk.cli.pose",
+    "jacobian": "kinfk.cli.jacobian",
     "check": "kinfk.cli.check",
     "view": "kinfk.cli.view",
     "tree": "kinfk.cli.tree",
