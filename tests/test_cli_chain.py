@@ -303,3 +303,131 @@ def test_from_a_link_to_itself_is_the_identity(q_args: list[str], capsys: pytest
     assert main(["chain", QUADRUPED, "--from", "fl_foot", "--to", "fl_foot", *q_args]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert lines == ["quadruped: chain fl_foot -> fl_foot, W = fl_foot, 0 joints", "^W T_fl_foot = I"]
+
+
+# --- --velocity ----------------------------------------------------------------------------------
+VELOCITY_COLUMN = re.compile(r"^   J_(\S+) = (.*?):  v (.*?)   ω (.*)$", re.MULTILINE)
+VELOCITY_STEP = re.compile(r"^(\d+)\. (\S+): a_\1 (.*?)   o_\1 (.*?)(?:   \(.*\))?$", re.MULTILINE)
+LEVER = re.compile(r"^   a_(\d+) × \(p − o_\1\) = (.*)$", re.MULTILINE)
+# A leader and its mimic follower on one path: J_leader = own term + multiplier × the follower's.
+MIMIC_CHAIN = """<robot name="mimic_chain">
+<link name="base"/><link name="a"/><link name="b"/><link name="tip"/>
+<joint name="leader" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+<joint name="follower" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0.4 0 0"/><axis xyz="0 1 0"/>
+<limit lower="-3" upper="3" effort="1" velocity="1"/><mimic joint="leader" multiplier="-2" offset="0.1"/></joint>
+<joint name="tip_joint" type="fixed"><parent link="b"/><child link="tip"/><origin xyz="0.3 0 0.1"/></joint>
+</robot>
+"""
+
+
+def velocity_columns(out: str) -> dict[str, tuple[str, np.ndarray]]:
+    """Every printed column ``J_NAME = SUM:  v ...   ω ...``: name -> (the sum, its 6 numbers)."""
+    return {name: (total, np.array([float(x) for x in f"{v} {w}".split()])) for name, total, v, w in VELOCITY_COLUMN.findall(out)}
+
+
+def assert_columns_equal_jacobian(out: str, path: str, link: str, q: np.ndarray) -> dict[str, tuple[str, np.ndarray]]:
+    robot = kinfk.load(path)
+    J = robot.jacobian(link, q)
+    printed = velocity_columns(out)
+    assert printed, out
+    for name, (_, column) in printed.items():
+        np.testing.assert_allclose(column, J[:, robot.joint_names.index(name)], rtol=0, atol=PRINT_TOL, err_msg=name)
+    others = [k for k, name in enumerate(robot.joint_names) if name not in printed]
+    assert not J[:, others].any()  # the columns not printed are the zero ones
+    return printed
+
+
+@pytest.mark.parametrize("phis", LECTURE_CONFIGS, ids=["config-a", "config-b"])
+def test_velocity_axes_origins_and_columns(phis: tuple[float, ...], capsys: pytest.CaptureFixture[str]) -> None:
+    q_args = [arg for k, phi in enumerate(phis, start=1) for arg in ("-q", f"joint{k}={phi!r}")]
+    assert main(["chain", LECTURE, "--to", "tool", *q_args, "--velocity"]) == 0
+    out = capsys.readouterr().out
+    hand = lecture_partial_products(phis)
+    p = hand[-1][:3, 3]
+    printed_steps = VELOCITY_STEP.findall(out)
+    assert [(int(i), name) for i, name, _, _ in printed_steps] == [(1, "joint1"), (2, "joint2"), (3, "joint3")]
+    levers = dict(LEVER.findall(out))
+    for (i, name, a, o), T in zip(printed_steps, hand, strict=False):
+        # each joint moves about the x axis of its own frame (R_x), through that frame's origin
+        a_hand, o_hand = T[:3, 0], T[:3, 3]
+        np.testing.assert_allclose([float(x) for x in a.split()], a_hand, rtol=0, atol=PRINT_TOL, err_msg=name)
+        np.testing.assert_allclose([float(x) for x in o.split()], o_hand, rtol=0, atol=PRINT_TOL, err_msg=name)
+        lever = np.cross(a_hand, p - o_hand)
+        np.testing.assert_allclose([float(x) for x in levers[i].split()], lever, rtol=0, atol=PRINT_TOL, err_msg=name)
+        total, column = velocity_columns(out)[name]
+        assert total == f"(a_{i} × (p − o_{i}); a_{i})"
+        np.testing.assert_allclose(column, np.concatenate([lever, a_hand]), rtol=0, atol=2 * PRINT_TOL, err_msg=name)
+    assert_columns_equal_jacobian(out, LECTURE, "tool", np.array(phis))
+
+
+def test_velocity_without_q_is_at_zeros(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["chain", LECTURE, "--to", "tool", "--velocity"]) == 0
+    out = capsys.readouterr().out
+    assert partial_products(out) == []  # what chain prints without -q stays symbolic
+    assert "velocity of tool's origin p in W at q (the -q values; joints not given: 0):" in out.splitlines()
+    assert_columns_equal_jacobian(out, LECTURE, "tool", np.zeros(3))
+
+
+def test_velocity_prismatic_has_no_omega_term(capsys: pytest.CaptureFixture[str]) -> None:
+    q = np.array([0.5, 0.2, 0.4])
+    assert (
+        main(["chain", LINEAR, "--to", "tool", "-q", "x_axis=0.5", "-q", "z_axis=0.2", "-q", "head_yaw=0.4", "--velocity"]) == 0
+    )
+    out = capsys.readouterr().out
+    assert "   v += a_1 ḋ_1  (prismatic: no ω term)" in out.splitlines()
+    printed = assert_columns_equal_jacobian(out, LINEAR, "tool", q)
+    assert printed["x_axis"][0] == "(a_1; 0)" and printed["head_yaw"][0] == "(a_3 × (p − o_3); a_3)"
+    np.testing.assert_array_equal(printed["x_axis"][1], [1, 0, 0, 0, 0, 0])  # along +x of the rail
+    np.testing.assert_array_equal(printed["z_axis"][1], [0, 0, 1, 0, 0, 0])
+
+
+def test_velocity_mimic_follower_adds_to_its_leader(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["chain", GRIPPER, "--to", "thumb", "-q", "wrist=0.3", "-q", "left_finger_joint=0.02", "--velocity"]) == 0
+    out = capsys.readouterr().out
+    assert "(ḋ_2 = -0.5 × rate of left_finger_joint: mimic)" in out
+    printed = assert_columns_equal_jacobian(out, GRIPPER, "thumb", np.array([0.3, 0.02]))
+    assert printed["left_finger_joint"][0] == "-0.5 × (a_2; 0)"
+    # thumb_joint slides along the palm's +x, turned by the wrist: -0.5 (cos 0.3, sin 0.3, 0)
+    np.testing.assert_allclose(
+        printed["left_finger_joint"][1], [-0.5 * math.cos(0.3), -0.5 * math.sin(0.3), 0, 0, 0, 0], atol=PRINT_TOL
+    )
+
+
+def test_velocity_leader_and_follower_on_one_path(tmp_path, capsys: pytest.CaptureFixture[str]) -> None:  # type: ignore[no-untyped-def]
+    path = tmp_path / "mimic_chain.urdf"
+    path.write_text(MIMIC_CHAIN)
+    phi = 0.6
+    assert main(["chain", str(path), "--to", "tip", "-q", f"leader={phi}", "--velocity"]) == 0
+    out = capsys.readouterr().out
+    printed = assert_columns_equal_jacobian(out, str(path), "tip", np.array([phi]))
+    assert printed["leader"][0] == "(a_1 × (p − o_1); a_1) - 2 × (a_2 × (p − o_2); a_2)"
+    # by hand: a_1 = z at the origin; a_2 = R_z(phi) y at o_2 = R_z(phi) (0.4, 0, 0), follower angle -2 phi + 0.1
+    theta = -2 * phi + 0.1
+    Rz = R_z(phi)
+    o2 = Rz @ np.array([0.4, 0, 0])
+    p = o2 + Rz @ R_y(theta) @ np.array([0.3, 0, 0.1])
+    a1, a2 = np.array([0.0, 0, 1]), Rz @ np.array([0.0, 1, 0])
+    expected = np.concatenate([np.cross(a1, p), a1]) - 2 * np.concatenate([np.cross(a2, p - o2), a2])
+    np.testing.assert_allclose(printed["leader"][1], expected, rtol=0, atol=2 * PRINT_TOL)
+
+
+def test_velocity_floating_joint_has_no_column(capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["chain", FLOATING, "--to", "camera", "--floating", "base_joint=1,2,0.5,0,0,90deg", "-q", "camera_tilt=0.3"]
+    assert main([*argv, "--velocity"]) == 0
+    out = capsys.readouterr().out
+    assert "1. base_joint: floating, no column (its value places the chain; its motion is not in q)" in out.splitlines()
+    robot = kinfk.load(FLOATING)
+    q = np.zeros(robot.dof)
+    q[robot.joint_names.index("camera_tilt")] = 0.3
+    J = robot.jacobian("camera", q, floating={"base_joint": kinfk.transforms.from_xyz_rpy([1, 2, 0.5], [0, 0, math.pi / 2])})
+    column = velocity_columns(out)["camera_tilt"][1]
+    np.testing.assert_allclose(column, J[:, robot.joint_names.index("camera_tilt")], rtol=0, atol=PRINT_TOL)
+    assert "(1 other column of J is 0: its joint does not move camera)" in out
+
+
+def test_velocity_needs_the_root_as_w(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["chain", QUADRUPED, "--from", "fl_foot", "--to", "hr_foot", "--velocity"]) == 2
+    captured = capsys.readouterr()
+    assert one_line(captured.err) and "--velocity: J is relative to the root 'torso'; drop --from fl_foot" in captured.err
+    assert captured.out == ""

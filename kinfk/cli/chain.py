@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import itertools
 import math
 from collections.abc import Iterator
 
@@ -12,7 +13,7 @@ from .. import transforms
 from ..model import Joint
 from ..robot import Robot
 from .args import add_q_options, configuration, fmt, plural
-from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, add_command, exit_codes
+from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
 from .describe import joint_summary, matrix_lines, motion_term, value_source, write_lines
 from .free_joints import FIELDS, FreeJoints, add_free_joint_options, free_joints, note_unset
 from .orientation import Orientation
@@ -23,10 +24,15 @@ Each joint i is T_parent_child = C_i M_i(φ_i): C_i is the constant offset (the 
 M_i the motion about or along its axis (R_x, R_y, R_z for principal axes, R_axis otherwise,
 T_x ... T_axis for prismatic joints). With -q (or --floating, --planar), the partial products ^W T_i
 are printed so a hand calculation can be checked step by step (W is the --from link, the root by default).
+--velocity then writes the velocity of the --to link's origin p as the sum over the moving joints,
+ω = Σ a_i φ̇_i and v = Σ a_i × (p − o_i) φ̇_i (prismatic: v += a_i ḋ_i, no ω term), a_i and o_i the
+joint's axis and origin in W, and each column of J (kinfk jacobian --frame world) as its terms add up;
+a mimic follower's term goes to its leader's column, times its multiplier (at -q, default zeros).
 examples:
   kinfk chain robots/lecture_chain.urdf --to tool
   kinfk chain robots/ur5.urdf --to tool0 -q shoulder_lift_joint=-90deg --matrix
   kinfk chain robots/quadruped.urdf --from fl_foot --to hr_foot
+  kinfk chain robots/planar_2r.urdf --to tool -q shoulder=30deg -q elbow=45deg --velocity
 {exit_codes(EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE)}"""
 
 
@@ -42,6 +48,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--to", required=True, metavar="LINK", help="last link of the chain")
     parser.add_argument("--from", dest="start", metavar="LINK", help="first link, the frame W (default: the root)")
     parser.add_argument("--matrix", action="store_true", help="print each C_i as a 4x4 matrix")
+    parser.add_argument(
+        "--velocity",
+        action="store_true",
+        help="then each joint's axis a_i and origin o_i in W and J's columns as sums of their terms (W must be the root)",
+    )
     add_q_options(parser)
     add_free_joint_options(parser)
     add_robot_arguments(parser)
@@ -82,12 +93,18 @@ def run(args: argparse.Namespace) -> int:
     on_path = {j.name for j in climb + descend} | {
         robot.model.mimic_of[j.name].joint for j in climb + descend if j.name in robot.model.mimic_of
     }
+    if args.velocity and start != robot.root:
+        raise UsageError(f"--velocity: J is relative to the root '{robot.root}'; drop --from {start}")
     posed = bool(args.q or args.floating or args.planar)
     free = free_joints(robot, args)
-    q = configuration(robot, args, relevant=on_path) if posed else None
-    if posed:
+    q = configuration(robot, args, relevant=on_path) if posed or args.velocity else None
+    if posed or args.velocity:
         note_unset(robot, free, relevant=on_path)
-    write_lines(chain_lines(robot, start, end, climb, descend, q, args.matrix, free, args.deg))
+    lines = chain_lines(robot, start, end, climb, descend, q if posed else None, args.matrix, free, args.deg)
+    if args.velocity:
+        assert q is not None
+        lines = itertools.chain(lines, velocity_lines(robot, end, descend, q, free))
+    write_lines(lines)
     return EXIT_OK
 
 
@@ -151,6 +168,59 @@ def chain_lines(
             # lecture eq. (16): the position is the sum of the steps, each expressed in W
             yield f"   ^W r_O{i - 1}O{i} = {fmt(T[:3, 3] - previous)}  (the step this joint adds to ^W r)"
             previous = T[:3, 3]
+
+
+def velocity_lines(robot: Robot, end: str, joints: list[Joint], q: dict[str, float], free: FreeJoints) -> Iterator[str]:
+    """The velocity of ``end``'s origin p as the lecture's sums over ``joints`` (the root's path to
+    ``end``, numbered as :func:`chain_lines` numbers them), then each column of J: a_i and o_i from
+    robot.fk's poses and the joint's axis, the columns' values from robot.jacobian."""
+    q_vector = np.array(list(q.values()), dtype=float)
+    poses = robot.fk(q_vector, links=(end, *(j.child for j in joints)), floating=free.floating, planar=free.planar)
+    J = robot.jacobian(end, q_vector, floating=free.floating, planar=free.planar)
+    p = poses[end][:3, 3]
+    yield ""
+    yield f"velocity of {end}'s origin p in W at q (the -q values; joints not given: 0):"
+    yield "   ω = Σ a_i φ̇_i,  v = Σ a_i × (p − o_i) φ̇_i  (a prismatic joint: v += a_i ḋ_i, no ω term)"
+    yield f"   p = ^W r_{end}: {fmt(p)}"
+    terms: dict[str, list[tuple[float, str]]] = {}  # column (independent joint) -> (multiplier, term), in path order
+    for i, joint in enumerate(joints, start=1):
+        if joint.type == "fixed":
+            continue
+        if joint.type in ("floating", "planar"):
+            yield f"{i}. {joint.name}: {joint.type}, no column (its value places the chain; its motion is not in q)"
+            continue
+        T = poses[joint.child]
+        a, o = T[:3, :3] @ joint.axis, T[:3, 3]  # the axis turns with the joint frame, which M_i leaves fixed
+        prismatic = joint.type == "prismatic"
+        rate = f"{'ḋ' if prismatic else 'φ̇'}_{i}"
+        mimic = robot.model.mimic_of.get(joint.name)
+        leader, m = (mimic.joint, mimic.multiplier) if mimic is not None else (joint.name, 1.0)
+        driven = f"   ({rate} = {m:g} × rate of {leader}: mimic)" if mimic is not None else ""
+        yield f"{i}. {joint.name}: a_{i} {fmt(a)}   o_{i} {fmt(o)}{driven}"
+        if prismatic:
+            yield f"   v += a_{i} {rate}  (prismatic: no ω term)"
+        else:
+            yield f"   a_{i} × (p − o_{i}) = {fmt(np.cross(a, p - o))}"
+        term = f"(a_{i}; 0)" if prismatic else f"(a_{i} × (p − o_{i}); a_{i})"
+        terms.setdefault(leader, []).append((m, term))
+    yield "columns of J (v; ω), per unit joint rate (robot.jacobian, frame world):"
+    index = {name: k for k, name in enumerate(robot.joint_names)}  # a dict: a long chain stays linear
+    for name, column_terms in terms.items():
+        column = J[:, index[name]]
+        yield f"   J_{name} = {_signed_sum(column_terms)}:  v {fmt(column[:3])}   ω {fmt(column[3:])}"
+    others = robot.dof - len(terms)
+    if others:
+        them = "its joint does" if others == 1 else "their joints do"
+        yield f"   ({plural(others, 'other column')} of J {'is' if others == 1 else 'are'} 0: {them} not move {end})"
+
+
+def _signed_sum(terms: list[tuple[float, str]]) -> str:
+    """``[(1, "A"), (-0.5, "B")]`` -> ``A - 0.5 × B``; ``[(-1, "A")]`` -> ``-A``."""
+    text = ""
+    for k, (m, term) in enumerate(terms):
+        sign = ("-" if m < 0 else "") if k == 0 else (" - " if m < 0 else " + ")
+        text += sign + (term if abs(m) == 1 else f"{abs(m):g} × {term}")
+    return text
 
 
 def _joint_values(robot: Robot, q: dict[str, float]) -> dict[str, float]:
