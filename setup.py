@@ -14,6 +14,7 @@ import os
 import platform
 import sys
 
+import numpy
 from Cython.Build import cythonize
 from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
@@ -71,7 +72,8 @@ kernel = Extension(
     "kinfk._kernel",
     ["kinfk/_kernel.pyx"],
     depends=["kinfk/_kernel.h"],
-    define_macros=[("KINFK_LIBMVEC", "1")] if vector_trig else [],
+    include_dirs=[numpy.get_include()],  # the kernel makes its single-configuration result with numpy's C API
+    define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")] + ([("KINFK_LIBMVEC", "1")] if vector_trig else []),
     libraries=["mvec", "m"] if vector_trig else [],
     extra_compile_args=["-O3", *openmp],
     extra_link_args=openmp,

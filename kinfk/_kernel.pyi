@@ -1,9 +1,12 @@
 """Types of the compiled kernel (kinfk/_kernel.pyx), for type checkers: the .so has none of its own."""
 
+from collections.abc import Mapping
+
 import numpy as np
 from numpy.typing import NDArray
 
-from ._kernel_api import Kind as Kind  # the .pyx switches on its numbers and re-exports it
+from ._kernel_api import Kind as Kind
+from .poses import Poses  # the .pyx switches on its numbers and re-exports it
 
 OPENMP: bool  # whether this build threads large batches (compiled with OpenMP)
 
@@ -21,6 +24,7 @@ class Kernel:
         identity: NDArray[np.float64],
     ) -> None: ...
     def solve(self, q: NDArray[np.float64], free: NDArray[np.float64], out: NDArray[np.float64], threads: int) -> int: ...
+    def solve_lean(self, q: object, dof: int, names: tuple[str, ...], index: Mapping[str, int]) -> Poses | None: ...
     def solve_one(self, q: NDArray[np.float64], out: NDArray[np.float64]) -> int: ...
     def solve_select(
         self, q: NDArray[np.float64], free: NDArray[np.float64], select: NDArray[np.intp], out: NDArray[np.float64], threads: int

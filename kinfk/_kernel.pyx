@@ -24,8 +24,12 @@ from libc.math cimport isfinite
 from libc.string cimport memcpy, memset
 
 import numpy as np
+cimport numpy as cnp
 
 from ._kernel_api import Kind
+from .poses import Poses
+
+cnp.import_array()
 
 
 cdef enum:
@@ -49,64 +53,14 @@ cdef extern from "_kernel.h":
     int KINFK_OPENMP
     int KINFK_VECTOR_TRIG
     void kinfk_cos_sin(const double* x, double* c, double* s, Py_ssize_t n) noexcept nogil
+    # the 4 x 4 arithmetic (row-major, 16 doubles, rigid: row 3 is 0 0 0 1), see _kernel.h
+    void _compose "kinfk_compose"(const double* P, const double* Ck, double* T) noexcept nogil
+    void _rotate "kinfk_rotate"(double* T, int a, int b, double c, double s) noexcept nogil
+    void _rodrigues "kinfk_rodrigues"(double* T, const double* u, double c, double s) noexcept nogil
+    void _times "kinfk_times"(double* T, const double* M) noexcept nogil
 
 OPENMP = bool(KINFK_OPENMP)  # whether this build threads large batches (compiled with OpenMP)
 VECTOR_TRIG = bool(KINFK_VECTOR_TRIG)  # whether sin and cos come from libmvec, two at a time
-
-
-cdef inline void _compose(const double* P, const double* Ck, double* T) noexcept nogil:
-    # T = P @ Ck for rigid transforms (rows 0-2 computed, row 3 set to 0 0 0 1)
-    cdef int i
-    cdef double p0, p1, p2
-    for i in range(3):
-        p0 = P[4 * i]
-        p1 = P[4 * i + 1]
-        p2 = P[4 * i + 2]
-        T[4 * i] = p0 * Ck[0] + p1 * Ck[4] + p2 * Ck[8]
-        T[4 * i + 1] = p0 * Ck[1] + p1 * Ck[5] + p2 * Ck[9]
-        T[4 * i + 2] = p0 * Ck[2] + p1 * Ck[6] + p2 * Ck[10]
-        T[4 * i + 3] = p0 * Ck[3] + p1 * Ck[7] + p2 * Ck[11] + P[4 * i + 3]
-    T[12] = 0.0
-    T[13] = 0.0
-    T[14] = 0.0
-    T[15] = 1.0
-
-
-cdef inline void _rotate(double* T, int a, int b, double c, double s) noexcept nogil:
-    # columns (a, b) <- (c a + s b, c b - s a): right-multiplying by a rotation about the third axis
-    cdef int i
-    cdef double xa, xb
-    for i in range(3):
-        xa = T[4 * i + a]
-        xb = T[4 * i + b]
-        T[4 * i + a] = c * xa + s * xb
-        T[4 * i + b] = c * xb - s * xa
-
-
-cdef inline void _rodrigues(double* T, const double* u, double c, double s) noexcept nogil:
-    # T[:3, :3] <- T[:3, :3] @ (c I + s [u]x + (1 - c) u u^T)
-    cdef double t = 1.0 - c
-    cdef double r00 = c + t * u[0] * u[0], r01 = t * u[0] * u[1] - s * u[2], r02 = t * u[0] * u[2] + s * u[1]
-    cdef double r10 = t * u[0] * u[1] + s * u[2], r11 = c + t * u[1] * u[1], r12 = t * u[1] * u[2] - s * u[0]
-    cdef double r20 = t * u[0] * u[2] - s * u[1], r21 = t * u[1] * u[2] + s * u[0], r22 = c + t * u[2] * u[2]
-    cdef int i
-    cdef double d0, d1, d2
-    for i in range(3):
-        d0 = T[4 * i]
-        d1 = T[4 * i + 1]
-        d2 = T[4 * i + 2]
-        T[4 * i] = d0 * r00 + d1 * r10 + d2 * r20
-        T[4 * i + 1] = d0 * r01 + d1 * r11 + d2 * r21
-        T[4 * i + 2] = d0 * r02 + d1 * r12 + d2 * r22
-
-
-cdef inline void _times(double* T, const double* M) noexcept nogil:
-    # T <- T @ M for a rigid M (floating and planar joints): the same product, on a copy of T
-    cdef double P[12]
-    cdef int i
-    for i in range(12):
-        P[i] = T[i]
-    _compose(P, M, T)
 
 
 cdef struct Program:
@@ -336,6 +290,31 @@ cdef class Kernel:
         cdef Program p = self._program()
         cdef const double* q0 = &q[0] if q.shape[0] else NULL
         return _solve_one(&p, q0, &self.identity[0, 0, 0], &self.trig[0], &out[0, 0, 0])
+
+    def solve_lean(self, object q, Py_ssize_t dof, object names, object index):
+        """Every link's pose, as ``Poses(array (L, 4, 4), names, index)``, for one configuration
+        ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) whose values reaching a
+        link are finite, free joints at identity; otherwise None (the caller's general path checks
+        and explains). The single-configuration call kept lean: checks, allocation and the
+        result built in C."""
+        if type(q) is not np.ndarray:
+            return None
+        cdef cnp.ndarray a = <cnp.ndarray> q
+        if cnp.PyArray_TYPE(a) != cnp.NPY_DOUBLE or cnp.PyArray_NDIM(a) != 1 or cnp.PyArray_DIMS(a)[0] != dof or not cnp.PyArray_IS_C_CONTIGUOUS(a):
+            return None
+        cdef cnp.npy_intp dims[3]
+        dims[0] = self.parent.shape[0]
+        dims[1] = 4
+        dims[2] = 4
+        cdef cnp.ndarray out = cnp.PyArray_EMPTY(3, dims, cnp.NPY_DOUBLE, 0)
+        cdef Program p = self._program()
+        if _solve_one(&p, <const double*> cnp.PyArray_DATA(a), &self.identity[0, 0, 0], &self.trig[0], <double*> cnp.PyArray_DATA(out)):
+            return None
+        result = Poses.__new__(Poses)
+        result.array = out
+        result.names = names
+        result._index = index
+        return result
 
     def solve_select(
         self, const double[:, ::1] q, const double[:, :, :, ::1] free, const Py_ssize_t[::1] select,

@@ -12,8 +12,12 @@ from enum import IntEnum
 from typing import TYPE_CHECKING, Protocol
 
 if TYPE_CHECKING:
+    from collections.abc import Mapping
+
     import numpy as np
     from numpy.typing import NDArray
+
+    from .poses import Poses
 
 
 class Kind(IntEnum):
@@ -36,6 +40,13 @@ class Kernel(Protocol):
         """Fill ``out`` (N, L, 4, 4) from ``q`` (N, dof) and free-joint motions ``free`` (N, F, 4, 4)
         (or (1, F, 4, 4): one set for every row); returns how many rows hold a NaN or infinite
         joint value that reaches a link."""
+        ...
+
+    def solve_lean(self, q: object, dof: int, names: tuple[str, ...], index: Mapping[str, int]) -> Poses | None:
+        """Every link's pose, as ``Poses(array (L, 4, 4), names, index)``, for one configuration
+        ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) whose values reaching a
+        link are finite, free joints at identity; otherwise None (the caller's general path
+        checks and explains)."""
         ...
 
     def solve_one(self, q: NDArray[np.float64], out: NDArray[np.float64]) -> int:

@@ -22,12 +22,13 @@ big trees) so that its frames stay in the CPU's cache, and is then transposed in
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from ._kernel_api import Kind
+from .poses import Poses
 
 if TYPE_CHECKING:
     from numpy.typing import NDArray
@@ -144,6 +145,16 @@ class Kernel:
                 x, y, z = J[i].copy(), J[i + 1].copy(), J[i + 2].copy()
                 J[i], J[i + 1], J[i + 2] = (R[0, j] * x + R[1, j] * y + R[2, j] * z for j in range(3))
         return J
+
+    def solve_lean(self, q: object, dof: int, names: tuple[str, ...], index: Mapping[str, int]) -> Poses | None:
+        """Every link's pose, as ``Poses(array (L, 4, 4), names, index)``, for one configuration
+        ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) whose values reaching a
+        link are finite, free joints at identity; otherwise None (the caller's general path
+        checks and explains)."""
+        if type(q) is not np.ndarray or q.dtype != np.float64 or q.shape != (dof,) or not q.flags.c_contiguous:
+            return None
+        out = np.empty((self.links, 4, 4))
+        return None if self.solve_one(q, out) else Poses(out, names, index)
 
     def solve_one(self, q: Array, out: Array) -> int:
         """One configuration ``q`` (dof,) into ``out`` (L, 4, 4), free joints at identity; returns 1

@@ -39,6 +39,11 @@ class Robot:
     def __init__(self, model: RobotModel) -> None:
         self.model = model
         self._program = compile_program(model)
+        self._kernel, self._dof, self._link_names = (
+            self._program.kernel,
+            len(model.joint_names),
+            self._program.link_names,
+        )  # fk's lean path
         self._paths: dict[frozenset[str], Program] = {}
         self._selections: dict[tuple[str, ...], tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]] = {}
         self._joint_by_name = {j.name: j for j in model.joints}
@@ -212,13 +217,12 @@ class Robot:
             UnknownNameError: ``links``, ``q``, ``floating`` or ``planar`` names a link or joint
                 the robot does not have.
         """
-        lean = self._lean(q) if floating is None and planar is None and out is None else None
-        if links is None and lean is not None:
-            # The common single-configuration call, kept lean: the kernel checks the values it reads.
-            T = np.empty((len(self.link_names), 4, 4))
-            if self._program.kernel.solve_one(lean, T):
-                raise ConfigurationError("q holds NaN or infinite values")
-            return Poses(T, self.link_names, self._position)
+        if links is None and floating is None and planar is None and out is None:
+            # The common single-configuration call, kept lean: checks and allocation in the kernel;
+            # None for anything else (a batch, a mapping, NaN), which the general path handles.
+            poses = self._kernel.solve_lean(q, self._dof, self._link_names, self._position)
+            if poses is not None:
+                return poses
         if links is None:
             q_batch, free, single = self._inputs(self._program, q, floating, planar, out)
             Ts = run(self._program, q_batch, free, out)
@@ -226,6 +230,7 @@ class Robot:
         if out is not None:
             raise ConfigurationError("out= applies to fk of every link (links=None)")
         program, wanted, positions, index = self._selection(links if isinstance(links, tuple) else tuple(links))
+        lean = self._lean(q) if floating is None and planar is None else None
         if lean is not None and (program.reads_every_joint or np.isfinite(lean).all()):
             return Poses(run_select(program, lean[None], positions)[0], wanted, index)
         q_batch, free, single = self._inputs(program, q, floating, planar)
@@ -327,7 +332,10 @@ class Robot:
         """
         if frame not in ("world", "local"):
             raise ArgumentError(f"frame={frame!r}: expected 'world' (root axes) or 'local' (the link's axes)")
-        offset = np.zeros(3) if point is None else np.asarray(point, dtype=float).reshape(-1)
+        try:
+            offset = np.zeros(3) if point is None else np.asarray(point, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            offset = np.zeros(0)  # not numbers: refused below
         if offset.shape != (3,) or not np.isfinite(offset).all():
             raise ArgumentError(f"point={point!r}: expected 3 finite numbers, an offset in the frame of '{link}' (metres)")
         program = self._selection((link,))[0]

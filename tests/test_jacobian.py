@@ -473,13 +473,8 @@ def test_an_unknown_link_names_close_matches() -> None:
         ({"point": [0.1, 0.2]}, "point="),
         ({"point": [[0.1, 0.2, 0.3]] * 2}, "point="),
         ({"point": [0.1, np.nan, 0.3]}, "point="),
-        pytest.param(
-            {"point": "tip"},
-            "point=",
-            marks=pytest.mark.xfail(
-                strict=True, raises=ValueError, reason="kinfk bug: np.asarray(point, dtype=float) raises a bare ValueError first"
-            ),
-        ),
+        ({"point": "tip"}, "point="),
+        ({"point": {"x": 1}}, "point="),
     ],
 )
 def test_a_bad_frame_or_point_is_an_argument_error(arguments: dict, message: str) -> None:
