@@ -71,9 +71,9 @@ def from_rpy(rpy: ArrayLike) -> Array:
 
 def from_xyz_rpy(xyz: Sequence[float], rpy: Sequence[float]) -> Array:
     """Homogeneous (4, 4) transform of a URDF ``<origin xyz rpy>`` (plain numbers: this runs per joint)."""
-    x, y, z = (float(v) for v in xyz)
-    rows = _rpy_rows(*(float(v) for v in rpy))
-    return np.array([[*rows[0], x], [*rows[1], y], [*rows[2], z], [0.0, 0.0, 0.0, 1.0]])
+    x, y, z = map(float, xyz)
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = _rpy_rows(*map(float, rpy))
+    return np.array([[r00, r01, r02, x], [r10, r11, r12, y], [r20, r21, r22, z], [0.0, 0.0, 0.0, 1.0]])
 
 
 def from_xyz_quat_xyzw(xyz: Sequence[float], quat_xyzw: Sequence[float]) -> Array:

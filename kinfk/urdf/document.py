@@ -14,13 +14,15 @@ from lxml import etree
 from .. import transforms
 from ..catalogue import finding, merge_repeats
 from ..errors import Finding, Location
-from .safexml import NUMBERS
+from .safexml import NUMBERS, PLAIN_NUMBER
 
 XACRO_MARK = re.compile(r"\$\{|\$\(")
 _XACRO_EXPRESSION = re.compile(r"\$\{[^}]*\}|\$\([^)]*\)")
 KINEMATIC_PARTS = ("origin", "axis", "parent", "child", "mimic")  # a joint's children that decide the poses
 _UNIT_TOL = 1e-9  # float noise of exporters that print 17 digits
 MAX_NUMBER_TEXT = 1000  # characters of a number attribute: four 17-digit numbers take 100
+_IDENTITY = np.eye(4)  # an absent <origin>; read-only, as origins are shared (see Reader._origins)
+_IDENTITY.setflags(write=False)
 
 
 class Reader:
@@ -40,6 +42,9 @@ class Reader:
         self.features: dict[str, int] = {}
         self._repeats: dict[int, Hashable] = {}  # index in findings -> cause shared by its repeats
         self._valid: dict[tuple[str, int], tuple[float, ...]] = {}  # number texts read without a finding
+        # C of each <origin xyz rpy> text pair read: files repeat rpy="0 0 0" xyz="0 0 0" hundreds of
+        # times. Keyed by text, not value (0.0 == -0.0); shared safely: the model values copy their arrays.
+        self._origins: dict[tuple[str | None, str | None], np.ndarray] = {}
 
     def report(
         self, code: str, el: etree._Element, element: str, message: str, hint: str = "", *, cause: Hashable = None
@@ -114,6 +119,11 @@ class Reader:
                 f"expected {count} number{'s' if count > 1 else ''}; kinfk reads at most {MAX_NUMBER_TEXT} characters",
             )
             return None
+        if count == 1 and PLAIN_NUMBER.fullmatch(text):  # the usual case, as the general path below reads it
+            value = float(text)
+            if math.isfinite(value):  # "1e999" is not
+                one = self._valid[(text, 1)] = (value,)
+                return one
         if self.xacro and XACRO_MARK.search(text):
             return None  # reported once by scan_xacro
         if NUMBERS.fullmatch(text):
@@ -148,23 +158,33 @@ class Reader:
 
     def number(self, el: etree._Element, what: str, attr: str, required: bool, default: float = 0.0) -> float | None:
         """One finite number; a missing required attribute is reported and None returned."""
-        if el.get(attr) is None:
+        text = el.get(attr)
+        if text is None:
             if required:
                 self.report("attribute-missing", el, what, f"<{el.tag}> has no {attr}", f'expected <{el.tag} {attr}="...">')
                 return None
             return default
-        values = self.floats(el, what, attr, 1, "")
+        known = self._valid.get((text, 1))
+        values = known if known is not None else self.floats(el, what, attr, 1, "")
         return values[0] if values else None
 
     def origin(self, el: etree._Element | None, what: str) -> np.ndarray | None:
         """C = [R xyz; 0 0 0 1] of an ``<origin>`` (identity when absent), R from ``rpy`` or, in a
-        file of version 1.1 or later, ``quat_xyzw`` (as urdfdom reads it); None if malformed."""
+        file of version 1.1 or later, ``quat_xyzw`` (as urdfdom reads it); None if malformed.
+        Read-only: one array serves every origin written alike."""
         if el is None:
-            return np.eye(4)
+            return _IDENTITY
         xyz = self.floats(el, what, "xyz", 3, "0 0 0")
         if el.get("quat_xyzw") is None:
             rpy = self.floats(el, what, "rpy", 3, "0 0 0")
-            return None if xyz is None or rpy is None else transforms.from_xyz_rpy(xyz, rpy)
+            if xyz is None or rpy is None:
+                return None
+            key = (el.get("xyz"), el.get("rpy"))
+            origin = self._origins.get(key)
+            if origin is None:
+                origin = self._origins[key] = transforms.from_xyz_rpy(xyz, rpy)
+                origin.setflags(write=False)
+            return origin
         self.feature("quat_xyzw", el)
         if self.version < (1, 1):  # urdfdom reads quat_xyzw from version 1.1 on, and ignores it before
             rpy = self.floats(el, what, "rpy", 3, "0 0 0")

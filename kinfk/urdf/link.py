@@ -47,27 +47,30 @@ def read_link(reader: Reader, el: etree._Element) -> Link:
     inertial_el = None
     visuals: list[Visual] = []
     collisions: list[Collision] = []
+    frame = True  # no visual or collision: a massless frame link is an idiom
     for sub in el:
-        if sub.tag == "inertial" and inertial_el is None:
+        tag = sub.tag
+        if tag == "inertial" and inertial_el is None:
             inertial_el = sub
-        elif sub.tag in ("visual", "collision"):
-            origin = reader.origin(children_by_tag(sub).get("origin"), what)
-            geometry = _geometry(reader, sub, what)
+        elif tag == "visual" or tag == "collision":
+            frame = False
+            parts = children_by_tag(sub)
+            origin = reader.origin(parts.get("origin"), what)
+            geometry = _geometry(reader, sub, parts.get("geometry"), what)
             if origin is None or geometry is None:
                 continue
-            if sub.tag == "visual":
-                material_el = children_by_tag(sub).get("material")
+            if tag == "visual":
+                material_el = parts.get("material")
                 material = read_material(reader, material_el, what) if material_el is not None else None
                 visuals.append(Visual(origin, geometry, material, sub.get("name"), sub.sourceline or 0))
             else:
                 collisions.append(Collision(origin, geometry, sub.get("name"), sub.sourceline or 0))
-    frame = not any(sub.tag in ("visual", "collision") for sub in el)  # a massless frame link is an idiom
     inertial = _inertial(reader, inertial_el, what, frame) if inertial_el is not None else None
     return Link(name or "", el.sourceline or 0, inertial, tuple(visuals), tuple(collisions))
 
 
-def _geometry(reader: Reader, el: etree._Element, what: str) -> Geometry | None:
-    geometry = children_by_tag(el).get("geometry")
+def _geometry(reader: Reader, el: etree._Element, geometry: etree._Element | None, what: str) -> Geometry | None:
+    """The shape of ``el`` (a visual or collision) from its first ``<geometry>`` child, ``geometry``."""
     shapes = [s for s in geometry if isinstance(s.tag, str)] if geometry is not None else []
     if not shapes:
         reader.report(
@@ -90,9 +93,9 @@ def _geometry(reader: Reader, el: etree._Element, what: str) -> Geometry | None:
         )
         return None
     line = shape.sourceline or 0
-    if shape.tag == "capsule":
+    if kind == "capsule":
         reader.feature("<capsule>", shape)
-    if shape.tag == "mesh":
+    if kind == "mesh":
         filename = shape.get("filename")
         if not filename:
             reader.report("attribute-missing", shape, what, "<mesh> has no filename", 'expected <mesh filename="...">')
@@ -150,23 +153,24 @@ def _inertial(reader: Reader, el: etree._Element, what: str, frame: bool) -> Ine
     if "inertia" not in parts:
         reader.report("inertia-missing", el, what, "<inertial> has no <inertia>", 'expected <inertia ixx="..." ixy="..." .../>')
         return None
-    values = [reader.number(parts["inertia"], what, attr, required=True) for attr in INERTIA_ATTRS]
+    inertia_el = parts["inertia"]
+    values = [reader.number(inertia_el, what, attr, required=True) for attr in INERTIA_ATTRS]
     read = [float(v) for v in values if v is not None]
     if origin is None or mass is None or len(read) < len(values):
         return None
     ixx, ixy, ixz, iyy, iyz, izz = read
-    inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-    if mass > 0.0 or inertia.any():  # a massless frame's all-zero inertia is moot
-        _check_inertia(reader, parts["inertia"], what, inertia)
-    return Inertial(mass, origin, inertia, el.sourceline or 0)
+    inertia = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]
+    if mass > 0.0 or any(read):  # a massless frame's all-zero inertia is moot
+        _check_inertia(reader, inertia_el, what, inertia)
+    return Inertial(mass, origin, np.array(inertia), el.sourceline or 0)
 
 
-def _check_inertia(reader: Reader, el: etree._Element, what: str, inertia: np.ndarray) -> None:
+def _check_inertia(reader: Reader, el: etree._Element, what: str, inertia: list[list[float]]) -> None:
     """Positive definite (Sylvester: leading minors > 0), and principal moments I1 + I2 >= I3, which
     holds exactly when S = tr(I)/2 E - I, the body's second moment of mass, is positive semidefinite
     (all principal minors >= 0). Plain floats: eigenvalues are computed only to report a problem.
     A negative principal moment is impossible (an error); a zero one degenerate (a warning)."""
-    (a, d, e), (_, b, f), (_, _, c) = inertia.tolist()  # ixx ixy ixz / iyy iyz / izz
+    (a, d, e), (_, b, f), (_, _, c) = inertia  # ixx ixy ixz / iyy iyz / izz
     det = a * (b * c - f * f) - d * (d * c - f * e) + e * (d * f - b * e)
     if not (a > 0.0 and a * b - d * d > 0.0 and det > 0.0):
         moments = np.linalg.eigvalsh(inertia)

@@ -26,6 +26,7 @@ _NUMBER = r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|[+-]?(?:in
 # A whole attribute of ASCII numbers separated by XML whitespace (float() alone would take '1_0'
 # as 10 and Arabic-Indic or fullwidth digits as numbers).
 NUMBERS = re.compile(rf"[ \t\r\n]*(?:(?:{_NUMBER})(?:[ \t\r\n]+(?:{_NUMBER}))*)?[ \t\r\n]*", re.IGNORECASE)
+PLAIN_NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")  # one, no inf or nan
 _XML_OPTIONS = dict(
     resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False, remove_comments=True, remove_pis=True
 )
