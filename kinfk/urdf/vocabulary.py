@@ -62,18 +62,20 @@ EXTENSIONS: dict[str, tuple[str, ...]] = {
 def check_vocabulary(reader: Reader, root: etree._Element) -> None:
     """Warnings for every unknown attribute and child of URDF's elements under ``root`` (a
     ``<robot>``), and for every second occurrence of a child that counts once."""
-    _check_attributes(reader, root, "<robot>")
+    hints: dict[tuple[str, str], str] = {}  # (parent, name) -> its suggestion: files repeat a misspelling on every joint
+    _check_attributes(reader, root, "<robot>", hints)
     stack: list[tuple[etree._Element, str]] = [(root, "<robot>")]
     while stack:
         el, owner = stack.pop()
         parent = el.tag
         _, children, once = URDF[parent]
-        first: dict[str, etree._Element] = {}
+        first: dict[str, etree._Element] = {}  # of the children that count once (and a geometry's shape)
+        geometry = parent == "geometry"
         for sub in el:
             tag = sub.tag
             if tag.__class__ is not str or tag[0] == "{":
                 continue  # comments are removed already; namespaced elements are extensions
-            if parent == "geometry" and first:
+            if geometry and first:
                 (shape,) = first.values()
                 reader.report(
                     "element-duplicate",
@@ -84,7 +86,7 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
                 )
                 continue
             if tag not in children:
-                if parent != "geometry" and tag not in EXTENSIONS.get(parent, ()):  # an unknown shape is geometry-unknown
+                if not geometry and tag not in EXTENSIONS.get(parent, ()):  # an unknown shape is geometry-unknown
                     reader.report(
                         "element-unknown",
                         sub,
@@ -94,19 +96,20 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
                         cause=(parent, tag),
                     )
                 continue
-            if tag in first and tag in once:
-                reader.report(
-                    "element-duplicate",
-                    sub,
-                    owner,
-                    f"<{parent}> has a second <{tag}>; the first (line {first[tag].sourceline}) is used, as urdfdom and yourdfpy read it",
-                    f"remove one of the two <{tag}> elements",
-                )
-                continue
-            first.setdefault(tag, sub)
+            if tag in once or geometry:
+                if tag in first and tag in once:
+                    reader.report(
+                        "element-duplicate",
+                        sub,
+                        owner,
+                        f"<{parent}> has a second <{tag}>; the first (line {first[tag].sourceline}) is used, as urdfdom and yourdfpy read it",
+                        f"remove one of the two <{tag}> elements",
+                    )
+                    continue
+                first.setdefault(tag, sub)
             inner = _owner(sub, owner) if tag in _NAMED else owner
             if not URDF[tag][0].issuperset(sub.keys()):  # inline: this runs for every element
-                _check_attributes(reader, sub, inner)
+                _check_attributes(reader, sub, inner, hints)
             if len(sub):  # leaves (origin, axis, ...) have nothing more to look at
                 stack.append((sub, inner))
 
@@ -114,20 +117,24 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
 _NAMED = frozenset(("link", "joint", "material"))
 
 
-def _check_attributes(reader: Reader, el: etree._Element, owner: str) -> None:
+def _check_attributes(reader: Reader, el: etree._Element, owner: str, hints: dict[tuple[str, str], str]) -> None:
     """One finding for the attributes of ``el`` URDF does not define (namespaced ones are extensions);
     elements with the same unknown attributes are merged into one."""
-    attributes = URDF[el.tag][0]
+    tag = el.tag
+    attributes = URDF[tag][0]
     unknown = [a for a in el.keys() if a not in attributes and a[0] != "{"]
     if unknown:
         names = ", ".join(f"'{a}'" for a in unknown)
+        hint = hints.get((tag, unknown[0]))
+        if hint is None:
+            hint = hints[(tag, unknown[0])] = _suggest(unknown[0], attributes, "attribute")
         reader.report(
             "attribute-unknown",
             el,
             owner,
-            f"<{el.tag}> has {'attributes' if len(unknown) > 1 else 'an attribute'} {names} that URDF does not define; ignored",
-            _suggest(unknown[0], attributes, "attribute"),
-            cause=(el.tag, tuple(unknown)),
+            f"<{tag}> has {'attributes' if len(unknown) > 1 else 'an attribute'} {names} that URDF does not define; ignored",
+            hint,
+            cause=(tag, tuple(unknown)),
         )
 
 
