@@ -56,7 +56,11 @@ def read_file(path: str | os.PathLike[str]) -> bytes:
             raise InputFileError(name, f"is not a regular file (a {_file_kind(info.st_mode)}); expected a URDF file")
         if info.st_size <= MAX_FILE_BYTES:
             with open(fd, "rb", closefd=False) as file:
-                data = file.read(MAX_FILE_BYTES + 1)  # bounded even if the file grows meanwhile
+                # The size first: read(MAX_FILE_BYTES + 1) alone allocates 256 MiB each time (Talos's
+                # 110 kB took 0.1-0.4 ms to read, now 0.01). Bounded even if the file grows meanwhile.
+                data = file.read(info.st_size + 1)
+                if len(data) > info.st_size:
+                    data += file.read(MAX_FILE_BYTES + 1 - len(data))
     except InputFileError:
         raise
     except OSError as err:
