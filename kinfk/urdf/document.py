@@ -14,7 +14,7 @@ from lxml import etree
 from .. import transforms
 from ..catalogue import finding, merge_repeats
 from ..errors import Finding, Location
-from .safexml import NUMBERS, PLAIN_NUMBER
+from .safexml import NUMBERS, PLAIN_NUMBERS
 
 XACRO_MARK = re.compile(r"\$\{|\$\(")
 _XACRO_EXPRESSION = re.compile(r"\$\{[^}]*\}|\$\([^)]*\)")
@@ -119,11 +119,12 @@ class Reader:
                 f"expected {count} number{'s' if count > 1 else ''}; kinfk reads at most {MAX_NUMBER_TEXT} characters",
             )
             return None
-        if count == 1 and PLAIN_NUMBER.fullmatch(text):  # the usual case, as the general path below reads it
-            value = float(text)
-            if math.isfinite(value):  # "1e999" is not
-                one = self._valid[(text, 1)] = (value,)
-                return one
+        plain = PLAIN_NUMBERS.get(count)
+        if plain is not None and plain.fullmatch(text):  # the usual case, as the general path below reads it
+            read = tuple(map(float, text.split(" ")))
+            if all(map(math.isfinite, read)):  # "1e999" is not
+                self._valid[(text, count)] = read
+                return read
         if self.xacro and XACRO_MARK.search(text):
             return None  # reported once by scan_xacro
         if NUMBERS.fullmatch(text):
@@ -174,16 +175,18 @@ class Reader:
         Read-only: one array serves every origin written alike."""
         if el is None:
             return _IDENTITY
+        quat = el.get("quat_xyzw")
+        key = (el.get("xyz"), el.get("rpy"))
+        origin = self._origins.get(key) if quat is None else None
+        if origin is not None:  # both texts were read before without a finding: they would be again
+            return origin
         xyz = self.floats(el, what, "xyz", 3, "0 0 0")
-        if el.get("quat_xyzw") is None:
+        if quat is None:
             rpy = self.floats(el, what, "rpy", 3, "0 0 0")
             if xyz is None or rpy is None:
                 return None
-            key = (el.get("xyz"), el.get("rpy"))
-            origin = self._origins.get(key)
-            if origin is None:
-                origin = self._origins[key] = transforms.from_xyz_rpy(xyz, rpy)
-                origin.setflags(write=False)
+            origin = self._origins[key] = transforms.from_xyz_rpy(xyz, rpy)
+            origin.setflags(write=False)
             return origin
         self.feature("quat_xyzw", el)
         if self.version < (1, 1):  # urdfdom reads quat_xyzw from version 1.1 on, and ignores it before
@@ -267,8 +270,9 @@ def children_by_tag(el: etree._Element) -> dict[str, etree._Element]:
     """The first child of each tag (one pass instead of a find() per tag)."""
     parts: dict[str, etree._Element] = {}
     for sub in el:
-        if isinstance(sub.tag, str):
-            parts.setdefault(sub.tag, sub)
+        tag = sub.tag
+        if tag not in parts and tag.__class__ is str:
+            parts[tag] = sub
     return parts
 
 
@@ -276,7 +280,8 @@ def may_hold_xacro(data: bytes, root: etree._Element) -> bool:
     """Whether the raw text has any of xacro's marks (a cheap test that spares the full scan) where
     they can reach the tree ``root`` parsed from it: marks only in comments, as xacro leaves them in
     the URDFs it generates (62 of 73 such files among 1,800 real ones; Talos's scan took 1 ms), cannot."""
-    if not (b"${" in data or b"$(" in data or b"xacro:" in data):  # not xmlns:xacro=, which generated URDFs keep
+    marks = b"$" in data and (b"${" in data or b"$(" in data)  # memchr first: "${" alone is a slow search
+    if not (marks or b"xacro:" in data):  # not xmlns:xacro=, which generated URDFs keep
         return False
     return not _marks_only_in_comments(data, root)
 

@@ -26,7 +26,9 @@ _NUMBER = r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|[+-]?(?:in
 # A whole attribute of ASCII numbers separated by XML whitespace (float() alone would take '1_0'
 # as 10 and Arabic-Indic or fullwidth digits as numbers).
 NUMBERS = re.compile(rf"[ \t\r\n]*(?:(?:{_NUMBER})(?:[ \t\r\n]+(?:{_NUMBER}))*)?[ \t\r\n]*", re.IGNORECASE)
-PLAIN_NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")  # one, no inf or nan
+_PLAIN = r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"  # _NUMBER without inf and nan
+# count -> that many plain numbers separated by single spaces: how exporters write them, read fast.
+PLAIN_NUMBERS = {count: re.compile(" ".join([_PLAIN] * count)) for count in (1, 3, 4)}
 _XML_OPTIONS = dict(
     resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False, remove_comments=True, remove_pis=True
 )
@@ -46,6 +48,7 @@ _WHITESPACE_VALUE = re.compile(
 )
 _ATTRIBUTE_NAME = re.compile(rb"([A-Za-z_][\w.:-]*)[ \t\r\n]*$")
 _SEPARATOR = re.compile(rb"[\t\r\n]")
+_DEFAULT_NAMESPACE = re.compile(rb"xmlns ?=")  # a regex: 'b"xmlns=" in data' took 0.08 ms of 110 kB ('=' is everywhere)
 _COMMENT = re.compile(rb"<!--.*?-->", re.DOTALL)
 _NUMBER_LISTS = {
     "origin": ("xyz", "rpy", "quat_xyzw"),
@@ -115,7 +118,7 @@ def read_xml(data: bytes, file: str) -> tuple[etree._Element, list[Finding]]:
                 f'declare it: <robot xmlns:{prefix}="..." ...>',
             )
     warnings.extend(_separators(data, file))
-    for uri, line in (_drop_default_namespaces(root) if b"xmlns=" in data or b"xmlns =" in data else {}).items():
+    for uri, line in (_drop_default_namespaces(root) if _DEFAULT_NAMESPACE.search(data) else {}).items():
         warn(
             "xml-namespace-default",
             line,
