@@ -68,36 +68,40 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
     while stack:
         el, owner = stack.pop()
         parent = el.tag
-        _, children, once = URDF[parent]
+        children = URDF[parent][1]
+        table = _CHILDREN[parent]
         first: dict[str, etree._Element] = {}  # of the children that count once (and a geometry's shape)
         geometry = parent == "geometry"
         for sub in el:
             tag = sub.tag
-            if tag.__class__ is not str or tag[0] == "{":
-                continue  # comments are removed already; namespaced elements are extensions
-            if geometry and first:
-                (shape,) = first.values()
-                reader.report(
-                    "element-duplicate",
-                    sub,
-                    owner,
-                    f"<geometry> has a second shape <{tag}>; the first, <{shape.tag}> (line {shape.sourceline}), is used",
-                    "give one shape per <geometry>",
-                )
-                continue
-            if tag not in children:
-                if not geometry and tag not in EXTENSIONS.get(parent, ()):  # an unknown shape is geometry-unknown
+            known = table.get(tag)
+            if known is None or geometry:
+                if tag.__class__ is not str or tag[0] == "{":
+                    continue  # comments are removed already; namespaced elements are extensions
+                if geometry and first:
+                    (shape,) = first.values()
                     reader.report(
-                        "element-unknown",
+                        "element-duplicate",
                         sub,
                         owner,
-                        f"<{parent}> has a child <{tag}> that URDF does not define; it is ignored",
-                        _suggest(tag, children, "element"),
-                        cause=(parent, tag),
+                        f"<geometry> has a second shape <{tag}>; the first, <{shape.tag}> (line {shape.sourceline}), is used",
+                        "give one shape per <geometry>",
                     )
-                continue
-            if tag in once or geometry:
-                if tag in first and tag in once:
+                    continue
+                if known is None:
+                    if not geometry and tag not in EXTENSIONS.get(parent, ()):  # an unknown shape is geometry-unknown
+                        reader.report(
+                            "element-unknown",
+                            sub,
+                            owner,
+                            f"<{parent}> has a child <{tag}> that URDF does not define; it is ignored",
+                            _suggest(tag, children, "element"),
+                            cause=(parent, tag),
+                        )
+                    continue
+                first[tag] = sub
+            elif known[1]:
+                if tag in first:
                     reader.report(
                         "element-duplicate",
                         sub,
@@ -106,15 +110,21 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
                         f"remove one of the two <{tag}> elements",
                     )
                     continue
-                first.setdefault(tag, sub)
-            inner = _owner(sub, owner) if tag in _NAMED else owner
-            if not URDF[tag][0].issuperset(sub.keys()):  # inline: this runs for every element
+                first[tag] = sub
+            attributes, _, named = known
+            inner = _owner(sub, owner) if named else owner
+            if not attributes.issuperset(sub.keys()):  # inline: this runs for every element
                 _check_attributes(reader, sub, inner, hints)
             if len(sub):  # leaves (origin, axis, ...) have nothing more to look at
                 stack.append((sub, inner))
 
 
 _NAMED = frozenset(("link", "joint", "material"))
+# parent -> {child URDF defines there: (the child's attributes, whether it counts once, whether it is named)}
+_CHILDREN = {
+    parent: {child: (URDF[child][0], child in once, child in _NAMED) for child in children}
+    for parent, (_, children, once) in URDF.items()
+}
 
 
 def _check_attributes(reader: Reader, el: etree._Element, owner: str, hints: dict[tuple[str, str], str]) -> None:
