@@ -6,7 +6,7 @@ from __future__ import annotations
 import contextlib
 import math
 import re
-from collections.abc import Hashable, Iterable, Iterator
+from collections.abc import Hashable, Iterable
 
 import numpy as np
 from lxml import etree
@@ -59,14 +59,9 @@ class Reader:
             self._repeats[len(self.findings)] = (code, cause)
         self.findings.append(finding(code, Location(self.file, line, element), message, hint, kinematic=self.kinematic))
 
-    @contextlib.contextmanager
-    def kinematics(self) -> Iterator[None]:
+    def kinematics(self) -> contextlib.AbstractContextManager[None]:
         """Read what follows as part of the kinematics (its errors stop loading)."""
-        before, self.kinematic = self.kinematic, True
-        try:
-            yield
-        finally:
-            self.kinematic = before
+        return _Kinematics(self)
 
     def merged_findings(self) -> list[Finding]:
         """The findings, each group of repeats of one cause as its first, with a count and lines."""
@@ -225,6 +220,20 @@ class Reader:
         return transforms.from_xyz_quat_xyzw(xyz, quat)
 
 
+class _Kinematics(contextlib.AbstractContextManager[None]):
+    """What :meth:`Reader.kinematics` returns: a class, not a generator (it runs for every joint)."""
+
+    def __init__(self, reader: Reader) -> None:
+        self.reader = reader
+        self.before = reader.kinematic
+
+    def __enter__(self) -> None:
+        self.before, self.reader.kinematic = self.reader.kinematic, True
+
+    def __exit__(self, *exc: object) -> None:
+        self.reader.kinematic = self.before
+
+
 def rounding(texts: Iterable[str]) -> float:
     """How far the numbers written as ``texts`` may be from what their author computed: the
     Euclidean norm of half a unit in the last written digit of each (an integer is exact)."""
@@ -246,7 +255,7 @@ def not_unit(norm: float, text: str) -> bool:
     number to the digits it is written with explains (``0.707107 0.707107 0`` is unit, and so is
     ``0 0 1.0000000000000002``; ``0 0 2`` is not). The length moves by at most the vector's own
     rounding (triangle inequality)."""
-    return abs(norm - 1.0) > rounding([text]) + _UNIT_TOL
+    return norm != 1.0 and abs(norm - 1.0) > rounding([text]) + _UNIT_TOL  # (rounding is never negative)
 
 
 def length_text(norm: float) -> str:
