@@ -21,6 +21,7 @@ _XACRO_EXPRESSION = re.compile(r"\$\{[^}]*\}|\$\([^)]*\)")
 KINEMATIC_PARTS = ("origin", "axis", "parent", "child", "mimic")  # a joint's children that decide the poses
 _UNIT_TOL = 1e-9  # float noise of exporters that print 17 digits
 MAX_NUMBER_TEXT = 1000  # characters of a number attribute: four 17-digit numbers take 100
+_PLAIN_ONE = PLAIN_NUMBERS[1]
 _IDENTITY = np.eye(4)  # an absent <origin>; read-only, as origins are shared (see Reader._origins)
 _IDENTITY.setflags(write=False)
 
@@ -161,7 +162,14 @@ class Reader:
                 return None
             return default
         known = self._valid.get((text, 1))
-        values = known if known is not None else self.floats(el, what, attr, 1, "")
+        if known is not None:
+            return known[0]
+        if len(text) <= MAX_NUMBER_TEXT and _PLAIN_ONE.fullmatch(text):  # what floats() does first, inline
+            value = float(text)
+            if math.isfinite(value):
+                self._valid[(text, 1)] = (value,)
+                return value
+        values = self.floats(el, what, attr, 1, "")
         return values[0] if values else None
 
     def origin(self, el: etree._Element | None, what: str) -> np.ndarray | None:
