@@ -2,8 +2,7 @@
 where a C compiler works.
 
 Everything else is in pyproject.toml. OpenMP threads the loop over configurations where the
-compiler supports it (GCC on Linux); elsewhere the same loop runs on one core. On x86_64 Linux the
-kernel takes sin and cos two at a time from glibc's libmvec (kinfk/_kernel.h), elsewhere from libm. Without a working
+compiler supports it (GCC on Linux); elsewhere the same loop runs on one core. Without a working
 compiler (none installed, ``CC=false``, or a failed compile or link) the install goes on without
 the extension, after a one-line warning: kinfk then runs the same recursion in NumPy
 (kinfk/_kernel_numpy.py; ``kinfk --version`` says which). ``KINFK_REQUIRE_COMPILED=1`` makes that
@@ -11,7 +10,6 @@ failure an error instead, for builds that must ship the compiled kernel.
 """
 
 import os
-import platform
 import sys
 
 import numpy
@@ -58,23 +56,13 @@ class OptionalBuildExt(build_ext):
         )
 
 
-def libmvec() -> bool:
-    """Whether glibc's vector math library is there for the kernel's sin and cos, two at a time
-    (x86_64 Linux: its SSE variants, which need no CPU feature beyond the platform's baseline)."""
-    import ctypes.util  # imported here: only the build asks
-
-    return sys.platform.startswith("linux") and platform.machine() == "x86_64" and ctypes.util.find_library("mvec") is not None
-
-
 openmp = ["-fopenmp"] if sys.platform.startswith("linux") else []
-vector_trig = libmvec()
 kernel = Extension(
     "kinfk._kernel",
     ["kinfk/_kernel.pyx"],
     depends=["kinfk/_kernel.h"],
     include_dirs=[numpy.get_include()],  # the kernel makes its single-configuration result with numpy's C API
-    define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")] + ([("KINFK_LIBMVEC", "1")] if vector_trig else []),
-    libraries=["mvec", "m"] if vector_trig else [],
+    define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")],
     extra_compile_args=["-O3", *openmp],
     extra_link_args=openmp,
 )

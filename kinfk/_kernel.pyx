@@ -2,7 +2,7 @@
 """The compiled forward-kinematics kernel: T_root_child = T_root_parent @ C_k @ M_k(phi_k), in C.
 
 Called by :func:`kinfk.fk.run` with the flat, read-only arrays of a :class:`kinfk.fk.Program`.
-For each configuration n and each link k > 0 in topological order:
+For each configuration n and each link k > 0 in topological order (kinfk/_kernel_solve.h):
 
 - A = T[parent[k]] @ C[k]                       (C[k] is the constant offset C_i; last rows are 0 0 0 1)
 - phi = scale[k] * q[n, index[k]] + shift[k]     (mimic multiplier/offset and axis sign folded in)
@@ -14,14 +14,14 @@ For each configuration n and each link k > 0 in topological order:
   - ``TRANSLATE`` (prismatic, any axis): A[:3, 3] += phi * A[:3, :3] @ axis[k]
   - ``FREE`` (floating or planar): A @ free[n, slot[k]] (a motion matrix given by the caller)
 
-Configurations are independent, so the loop over n runs in parallel threads for large batches
-(or, asked for one thread, as a plain loop that never enters OpenMP).
-Each 4 x 4 is addressed through a pointer to its first element (row-major, 16 doubles).
+and, for a Jacobian, each moving joint's column from its world axis and origin. A batch computes
+LANES configurations at once, one in each lane of a vector (the same operations, in the same
+order, as one configuration alone: the values do not depend on the batch), and runs its blocks
+in parallel threads when large (or, asked for one thread, as a plain loop that never enters
+OpenMP). Each 4 x 4 is row-major, 16 doubles.
 """
 
 from cython.parallel cimport prange, threadid
-from libc.math cimport isfinite
-from libc.string cimport memcpy, memset
 
 import numpy as np
 cimport numpy as cnp
@@ -32,182 +32,52 @@ from .poses import Poses
 cnp.import_array()
 
 
-cdef enum:
-    # The motion kinds of the switch below: kinfk._kernel_api.Kind's numbers (defined there, for
-    # both kernels) as plain C int constants, as fast as literals; checked against Kind on import.
-    FIXED = 0
-    R_X = 1
-    R_Y = 2
-    R_Z = 3
-    R_AXIS = 4
-    TRANSLATE = 5
-    FREE = 6
-
-
-_C_KINDS = {"FIXED": FIXED, "R_X": R_X, "R_Y": R_Y, "R_Z": R_Z, "R_AXIS": R_AXIS, "TRANSLATE": TRANSLATE, "FREE": FREE}
-if _C_KINDS != {name: int(kind) for name, kind in Kind.__members__.items()}:
-    raise ImportError(f"kinfk._kernel was built with motion kinds {_C_KINDS}, not kinfk._kernel_api.Kind's: rebuild it")
-
-
 cdef extern from "_kernel.h":
     int KINFK_OPENMP
-    int KINFK_VECTOR_TRIG
-    void kinfk_cos_sin(const double* x, double* c, double* s, Py_ssize_t n) noexcept nogil
-    # the 4 x 4 arithmetic (row-major, 16 doubles, rigid: row 3 is 0 0 0 1), see _kernel.h
-    void _compose "kinfk_compose"(const double* P, const double* Ck, double* T) noexcept nogil
-    void _rotate "kinfk_rotate"(double* T, int a, int b, double c, double s) noexcept nogil
-    void _rodrigues "kinfk_rodrigues"(double* T, const double* u, double c, double s) noexcept nogil
-    void _times "kinfk_times"(double* T, const double* M) noexcept nogil
+    int KINFK_LANES  # configurations a batch computes at once, one in each lane of a vector
+    int KINFK_FIXED, KINFK_R_X, KINFK_R_Y, KINFK_R_Z, KINFK_R_AXIS, KINFK_TRANSLATE, KINFK_FREE
+    ctypedef struct Program "kinfk_program":
+        # the constant arrays of kinfk.fk.Program, as pointers; the moving links' rows (see _kernel.h)
+        Py_ssize_t links
+        const Py_ssize_t* parent
+        const int* kind
+        const double* C
+        const double* axis
+        const Py_ssize_t* index
+        const double* scale
+        const double* shift
+        const Py_ssize_t* slot
+        const Py_ssize_t* row
+        const Py_ssize_t* mlink
+        Py_ssize_t moving
+    # The recursion and the Jacobian (kinfk/_kernel_solve.h, whose comment gives the arguments):
+    # one configuration, or KINFK_LANES at once; returns the lanes, as bits, whose joint values
+    # reaching a link are not all finite.
+    int kinfk_solve1(
+        const Program* p, const double* q, Py_ssize_t dof, const double* f, Py_ssize_t fstride, int live, double* trig,
+        void* work, const Py_ssize_t* select, Py_ssize_t count, double* out, Py_ssize_t ostride, const double* point,
+        int local, double* J, void* jwork,
+    ) noexcept nogil
+    int kinfk_solve_lanes(
+        const Program* p, const double* q, Py_ssize_t dof, const double* f, Py_ssize_t fstride, int live, double* trig,
+        void* work, const Py_ssize_t* select, Py_ssize_t count, double* out, Py_ssize_t ostride, const double* point,
+        int local, double* J, void* jwork,
+    ) noexcept nogil
 
+_C_KINDS = {"FIXED": KINFK_FIXED, "R_X": KINFK_R_X, "R_Y": KINFK_R_Y, "R_Z": KINFK_R_Z, "R_AXIS": KINFK_R_AXIS,
+            "TRANSLATE": KINFK_TRANSLATE, "FREE": KINFK_FREE}  # fmt: skip
+if _C_KINDS != {name: int(kind) for name, kind in Kind.__members__.items()}:
+    raise ImportError(f"kinfk._kernel was built with motion kinds {_C_KINDS}, not kinfk._kernel_api.Kind's: rebuild it")
 OPENMP = bool(KINFK_OPENMP)  # whether this build threads large batches (compiled with OpenMP)
-VECTOR_TRIG = bool(KINFK_VECTOR_TRIG)  # whether sin and cos come from libmvec, two at a time
+LANES = KINFK_LANES
 
 
-cdef struct Program:
-    # the constant arrays of kinfk.fk.Program, as pointers (C and axis row-major: 16 and 3 per link),
-    # and the moving links (R_X, R_Y, R_Z, R_AXIS, TRANSLATE): ``row[k]`` is link k's row in the
-    # angle scratch (-1: not moving); ``moving`` rows, padded to an even count, of link ``mlink[m]``.
-    Py_ssize_t links
-    const Py_ssize_t* parent
-    const int* kind
-    const double* C
-    const double* axis
-    const Py_ssize_t* index
-    const double* scale
-    const double* shift
-    const Py_ssize_t* slot
-    const Py_ssize_t* row
-    const Py_ssize_t* mlink
-    Py_ssize_t moving
-
-
-cdef inline Py_ssize_t _angles(const Program* p, const double* q, double* trig) noexcept nogil:
-    # trig <- [phi | cos phi | sin phi], ``moving`` values each, phi = scale q[index] + shift of each
-    # moving link (padding rows: 0); a NaN or infinite phi is kept in phi, its cos and sin taken of
-    # 0. Returns 1 when one is NaN or infinite.
-    cdef Py_ssize_t m, k, M = p.moving, bad = 0
-    cdef double* x = trig + 3 * M  # the angles handed to cos and sin
-    for m in range(M):
-        k = p.mlink[m]
-        trig[m] = p.scale[k] * q[p.index[k]] + p.shift[k] if k else 0.0
-        if isfinite(trig[m]):
-            x[m] = trig[m]
-        else:
-            x[m] = 0.0
-            bad = 1
-    kinfk_cos_sin(x, trig + M, trig + 2 * M, M)
-    return bad
-
-
-cdef inline Py_ssize_t _solve_one(const Program* p, const double* q, const double* free, double* trig, double* out) noexcept nogil:
-    # One configuration: out (L x 16 doubles) from q (dof) and free (F x 16), through the angle
-    # scratch ``trig`` (4 x moving doubles); returns 1 when a joint value reaching a link is NaN or infinite.
-    cdef Py_ssize_t k, i, m, M = p.moving
-    cdef double phi, c, s
-    cdef double* T
-    cdef int motion
-    cdef Py_ssize_t bad = _angles(p, q, trig)
-    for i in range(16):
-        out[i] = 1.0 if i % 5 == 0 else 0.0
-    for k in range(1, p.links):
-        T = out + 16 * k
-        _compose(out + 16 * p.parent[k], p.C + 16 * k, T)
-        motion = p.kind[k]
-        if motion == FIXED:
-            continue
-        if motion == FREE:
-            _times(T, free + 16 * p.slot[k])
-            continue
-        m = p.row[k]
-        phi = trig[m]
-        if not isfinite(phi):
-            continue  # that link's motion is left out; the row is reported bad
-        c = trig[M + m]
-        s = trig[2 * M + m]
-        if motion == TRANSLATE:
-            for i in range(3):
-                T[4 * i + 3] = T[4 * i + 3] + phi * (T[4 * i] * p.axis[3 * k] + T[4 * i + 1] * p.axis[3 * k + 1] + T[4 * i + 2] * p.axis[3 * k + 2])
-        elif motion == R_X:
-            _rotate(T, 1, 2, c, s)
-        elif motion == R_Y:
-            _rotate(T, 2, 0, c, s)
-        elif motion == R_Z:
-            _rotate(T, 0, 1, c, s)
-        else:  # R_AXIS
-            _rodrigues(T, p.axis + 3 * k, c, s)
-    return bad
-
-
-cdef inline void _jacobian(const Program* p, const double* frames, const double* point, int local, Py_ssize_t dof, double* J) noexcept nogil:
-    # J (6 x dof, row-major: v; omega) of the point ``point`` (link frame) of the last link, from
-    # every frame of one configuration: a joint moving link k adds scale[k] times its world axis
-    # a_k to its q column, [a_k x (p - o_k); a_k] for a rotation, [a_k; 0] for a translation, o_k
-    # the origin of T[k]; a_k = T[k][:3, :3] @ axis (a principal rotation: the column of its axis,
-    # the sign of a negative axis being in scale). ``local`` re-expresses rows in the link's axes.
-    cdef const double* T = frames + 16 * (p.links - 1)
-    cdef double px, py, pz, ax, ay, az, dx, dy, dz, c
-    cdef const double* F
-    cdef const double* u
-    cdef Py_ssize_t k, col, i
-    cdef int motion
-    px = T[3] + T[0] * point[0] + T[1] * point[1] + T[2] * point[2]
-    py = T[7] + T[4] * point[0] + T[5] * point[1] + T[6] * point[2]
-    pz = T[11] + T[8] * point[0] + T[9] * point[1] + T[10] * point[2]
-    memset(J, 0, 6 * dof * sizeof(double))
-    for k in range(1, p.links):
-        motion = p.kind[k]
-        if motion == FIXED or motion == FREE:
-            continue
-        F = frames + 16 * k
-        c = p.scale[k]
-        if motion == R_X or motion == R_Y or motion == R_Z:
-            i = motion - R_X
-            ax = c * F[i]
-            ay = c * F[4 + i]
-            az = c * F[8 + i]
-        else:
-            u = p.axis + 3 * k
-            ax = c * (F[0] * u[0] + F[1] * u[1] + F[2] * u[2])
-            ay = c * (F[4] * u[0] + F[5] * u[1] + F[6] * u[2])
-            az = c * (F[8] * u[0] + F[9] * u[1] + F[10] * u[2])
-        col = p.index[k]
-        if motion == TRANSLATE:
-            J[col] += ax
-            J[dof + col] += ay
-            J[2 * dof + col] += az
-            continue
-        dx = px - F[3]
-        dy = py - F[7]
-        dz = pz - F[11]
-        J[col] += ay * dz - az * dy
-        J[dof + col] += az * dx - ax * dz
-        J[2 * dof + col] += ax * dy - ay * dx
-        J[3 * dof + col] += ax
-        J[4 * dof + col] += ay
-        J[5 * dof + col] += az
-    if local:
-        for col in range(dof):
-            for i in range(0, 6, 3):
-                ax = J[i * dof + col]
-                ay = J[(i + 1) * dof + col]
-                az = J[(i + 2) * dof + col]
-                J[i * dof + col] = T[0] * ax + T[4] * ay + T[8] * az  # R^T @ (ax, ay, az)
-                J[(i + 1) * dof + col] = T[1] * ax + T[5] * ay + T[9] * az
-                J[(i + 2) * dof + col] = T[2] * ax + T[6] * ay + T[10] * az
-
-
-cdef inline Py_ssize_t _solve_into(
-    const Program* p, const double* q, const double* free, double* scratch, const Py_ssize_t* select,
-    Py_ssize_t count, double* out, const double* point, int local, Py_ssize_t dof, double* J,
-) noexcept nogil:
-    # One configuration's frames into ``scratch`` (L x 16, then the angles), then ``count`` of them
-    # (positions ``select``) into ``out`` and, where J is not NULL, the last link's Jacobian.
-    cdef Py_ssize_t bad = _solve_one(p, q, free, scratch + 16 * p.links, scratch), i
-    for i in range(count):
-        memcpy(out + 16 * i, scratch + 16 * select[i], 16 * sizeof(double))
-    if J != NULL:
-        _jacobian(p, scratch, point, local, dof, J)
-    return bad
+cdef inline Py_ssize_t _bits(int bits, Py_ssize_t live) noexcept nogil:
+    # how many of the first ``live`` bits are set
+    cdef Py_ssize_t n = 0, w
+    for w in range(live):
+        n += (bits >> w) & 1
+    return n
 
 
 cdef class Kernel:
@@ -235,8 +105,8 @@ cdef class Kernel:
         self.shift = shift
         self.slot = slot
         self.identity = identity
-        moving = [k for k in range(1, len(kind)) if kind[k] not in (FIXED, FREE)]
-        self.mlink = np.array(moving + [0] * (len(moving) % 2) or [0, 0], dtype=np.intp)  # padded to even
+        moving = [k for k in range(1, len(kind)) if kind[k] not in (KINFK_FIXED, KINFK_FREE)]
+        self.mlink = np.array(moving or [0], dtype=np.intp)  # a row of link 0 (angle 0) when none moves
         row = np.full(len(kind), -1, dtype=np.intp)
         row[moving] = np.arange(len(moving))
         self.row = row
@@ -258,38 +128,23 @@ cdef class Kernel:
         p.moving = self.mlink.shape[0]
         return p
 
+    cdef int _one(self, const double* q, double* out, const double* point, int local, double* J, Py_ssize_t dof) noexcept:
+        # One configuration, free joints at identity: every frame into ``out`` (L x 16) and, where
+        # J is not NULL, the last link's Jacobian into J (6 x dof); 1 when q is not finite where read.
+        cdef Program p = self._program()
+        return kinfk_solve1(&p, q, dof, &self.identity[0, 0, 0], 0, 1, &self.trig[0], out, NULL, 0, out, 0, point, local, J, J)
+
     def solve(self, const double[:, ::1] q, const double[:, :, :, ::1] free, double[:, :, :, ::1] out, int threads):
         """Fill ``out`` (N, L, 4, 4) for configurations ``q`` (N, dof) and free-joint motions
-        ``free`` (N, F, 4, 4) on ``threads`` OpenMP threads (1: without OpenMP); returns how many
-        rows hold a NaN or infinite joint value that reaches a link (those rows' poses are meaningless)."""
-        cdef Program p = self._program()
-        cdef Py_ssize_t N = out.shape[0], n, dof = q.shape[1], width = 4 * p.moving
-        cdef Py_ssize_t bad = 0
-        if N == 0:
-            return 0
-        cdef const double* q0 = &q[0, 0] if dof else NULL
-        cdef const double* f0 = &free[0, 0, 0, 0]
-        cdef Py_ssize_t fstride = 16 * free.shape[1] if free.shape[0] == N else 0  # one set for all rows
-        cdef double[:, ::1] scratch = np.empty((max(threads, 1), width))
-        cdef double* s0 = &scratch[0, 0]
-        if threads > 1:
-            for n in prange(N, nogil=True, schedule="static", num_threads=threads):
-                bad += _solve_one(&p, q0 + n * dof, f0 + n * fstride, s0 + threadid() * width, &out[n, 0, 0, 0])
-        else:
-            # A plain loop, no OpenMP call at all: the path for a process forked after a threaded
-            # batch, where GNU OpenMP's thread pool is a copy whose threads do not exist (fk.py).
-            # Each row is the same _solve_one as in the threaded loop, so the values are identical.
-            with nogil:
-                for n in range(N):
-                    bad += _solve_one(&p, q0 + n * dof, f0 + n * fstride, s0, &out[n, 0, 0, 0])
-        return bad
+        ``free`` (N, F, 4, 4), or (1, F, 4, 4) for one set for every row, on ``threads`` OpenMP
+        threads (1: without OpenMP); returns how many rows hold a NaN or infinite joint value that
+        reaches a link (those rows' poses are meaningless)."""
+        return self._batch(q, free, NULL, out, NULL, 0, NULL, threads)
 
     def solve_one(self, const double[::1] q, double[:, :, ::1] out):
         """One configuration ``q`` (dof,) into ``out`` (L, 4, 4), free joints at identity; returns 1
         when a joint value that reaches a link is NaN or infinite, else 0."""
-        cdef Program p = self._program()
-        cdef const double* q0 = &q[0] if q.shape[0] else NULL
-        return _solve_one(&p, q0, &self.identity[0, 0, 0], &self.trig[0], &out[0, 0, 0])
+        return self._one(&q[0] if q.shape[0] else NULL, &out[0, 0, 0], NULL, 0, NULL, q.shape[0])
 
     def solve_lean(self, object q, Py_ssize_t dof, object names, object index):
         """Every link's pose, as ``Poses(array (L, 4, 4), names, index)``, for one configuration
@@ -307,8 +162,7 @@ cdef class Kernel:
         dims[1] = 4
         dims[2] = 4
         cdef cnp.ndarray out = cnp.PyArray_EMPTY(3, dims, cnp.NPY_DOUBLE, 0)
-        cdef Program p = self._program()
-        if _solve_one(&p, <const double*> cnp.PyArray_DATA(a), &self.identity[0, 0, 0], &self.trig[0], <double*> cnp.PyArray_DATA(out)):
+        if self._one(<const double*> cnp.PyArray_DATA(a), <double*> cnp.PyArray_DATA(out), NULL, 0, NULL, dof):
             return None
         result = Poses.__new__(Poses)
         result.array = out
@@ -321,10 +175,10 @@ cdef class Kernel:
         double[:, :, :, ::1] out, int threads,
     ):
         """Fill ``out`` (N, K, 4, 4) with the poses of the K links at positions ``select`` only
-        (the other frames stay in a per-thread scratch: a one-link batch writes 128 bytes a
+        (the other frames stay in the kernel's scratch: a one-link batch writes 128 bytes a
         configuration, not 128 per link of its path); otherwise as :meth:`solve`."""
-        assert select.shape[0] == out.shape[1]
-        return self._batch(q, free, &select[0] if select.shape[0] else NULL, out, NULL, 0, NULL, threads)
+        assert select.shape[0] == out.shape[1] and select.shape[0] > 0
+        return self._batch(q, free, &select[0], out, NULL, 0, NULL, threads)
 
     def jacobian(
         self, const double[:, ::1] q, const double[:, :, :, ::1] free, const double[::1] point, bint local,
@@ -333,39 +187,74 @@ cdef class Kernel:
         """Fill ``J`` (N, 6, dof) with the Jacobian of ``point`` (3,), given in the last link's
         frame (rows v; omega, in root axes, or in the link's axes if ``local``), and ``out``
         (N, 1, 4, 4) with the last link's pose, in one pass; otherwise as :meth:`solve`."""
-        cdef Py_ssize_t last = self.parent.shape[0] - 1
         assert J.shape[0] == out.shape[0] and J.shape[1] == 6 and J.shape[2] == q.shape[1] and out.shape[1] == 1
-        cdef double* J0 = &J[0, 0, 0] if J.shape[0] and J.shape[2] else NULL
-        return self._batch(q, free, &last, out, &point[0], local, J0, threads)
+        cdef Py_ssize_t last = self.parent.shape[0] - 1
+        return self._batch(q, free, &last, out, &point[0], local, &J[0, 0, 0] if J.shape[0] and J.shape[2] else NULL, threads)
 
     cdef Py_ssize_t _batch(
         self, const double[:, ::1] q, const double[:, :, :, ::1] free, const Py_ssize_t* select,
         double[:, :, :, ::1] out, const double* point, int local, double* J, int threads,
     ) except -1:
-        # Each configuration's frames go to the scratch row of the thread computing it
-        # (threadid()); ``out`` gets the selected ones, J (6 x dof a configuration) the Jacobian.
+        # Blocks of LANES configurations, each thread with its own scratch row (threadid()):
+        # ``out`` gets the selected frames, J the Jacobians; every frame (``select`` NULL) is
+        # written by _every_frame (the lanes would only add a copy of every frame).
         cdef Program p = self._program()
-        cdef Py_ssize_t N = out.shape[0], n, dof = q.shape[1], count = out.shape[1]
-        cdef Py_ssize_t bad = 0, jstride = 6 * dof, width = 16 * p.links + 4 * p.moving
+        cdef Py_ssize_t N = out.shape[0], b, n, dof = q.shape[1], count = out.shape[1]
+        cdef Py_ssize_t bad = 0, blocks = (N + KINFK_LANES - 1) // KINFK_LANES
+        cdef Py_ssize_t trig_size = 4 * KINFK_LANES * p.moving, work_size = 16 * KINFK_LANES * p.links
+        cdef Py_ssize_t width = trig_size + work_size + (6 * dof * KINFK_LANES if J != NULL else 0)
         if N == 0:
             return 0
         cdef const double* q0 = &q[0, 0] if dof else NULL
         cdef const double* f0 = &free[0, 0, 0, 0]
-        cdef Py_ssize_t fstride = 16 * free.shape[1] if free.shape[0] == N else 0
+        cdef Py_ssize_t fstride = 16 * free.shape[1] if free.shape[0] == N else 0  # 0: one set for all rows
+        cdef Py_ssize_t ostride = 16 * count
         cdef double[:, ::1] scratch = np.empty((max(threads, 1), width))
         cdef double* s0 = &scratch[0, 0]
         cdef double* o0 = &out[0, 0, 0, 0]
+        cdef double* s
+        if select == NULL:  # every frame: one configuration at a time, straight into out
+            return self._every_frame(&p, q0, dof, f0, fstride, o0, N, threads)
+        if threads > 1:
+            for b in prange(blocks, nogil=True, schedule="static", num_threads=threads):
+                n = b * KINFK_LANES
+                s = s0 + threadid() * width
+                bad += _bits(kinfk_solve_lanes(
+                    &p, q0 + n * dof, dof, f0 + n * fstride, fstride, min(KINFK_LANES, N - n), s, s + trig_size,
+                    select, count, o0 + n * ostride, ostride, point, local, J + n * 6 * dof if J != NULL else NULL,
+                    s + trig_size + work_size,
+                ), min(KINFK_LANES, N - n))
+        else:
+            # A plain loop, no OpenMP call at all: the path for a process forked after a threaded
+            # batch, where GNU OpenMP's thread pool is a copy whose threads do not exist (fk.py).
+            # Each block is the same call as in the threaded loop, so the values are identical.
+            with nogil:
+                for b in range(blocks):
+                    n = b * KINFK_LANES
+                    bad += _bits(kinfk_solve_lanes(
+                        &p, q0 + n * dof, dof, f0 + n * fstride, fstride, min(KINFK_LANES, N - n), s0, s0 + trig_size,
+                        select, count, o0 + n * ostride, ostride, point, local, J + n * 6 * dof if J != NULL else NULL,
+                        s0 + trig_size + work_size,
+                    ), min(KINFK_LANES, N - n))
+        return bad
+
+    cdef Py_ssize_t _every_frame(
+        self, const Program* p, const double* q0, Py_ssize_t dof, const double* f0, Py_ssize_t fstride, double* o0,
+        Py_ssize_t N, int threads,
+    ) noexcept:
+        cdef Py_ssize_t n, bad = 0, L16 = 16 * p.links, trig_size = 4 * p.moving
+        cdef double[:, ::1] scratch = np.empty((max(threads, 1), trig_size))
+        cdef double* s0 = &scratch[0, 0]
         if threads > 1:
             for n in prange(N, nogil=True, schedule="static", num_threads=threads):
-                bad += _solve_into(
-                    &p, q0 + n * dof, f0 + n * fstride, s0 + threadid() * width, select, count,
-                    o0 + n * 16 * count, point, local, dof, J + n * jstride if J != NULL else NULL,
+                bad += kinfk_solve1(
+                    p, q0 + n * dof, dof, f0 + n * fstride, 0, 1, s0 + threadid() * trig_size, o0 + n * L16,
+                    NULL, 0, o0 + n * L16, 0, NULL, 0, NULL, NULL,
                 )
         else:
-            with nogil:  # no OpenMP call at all, as in solve
+            with nogil:  # no OpenMP call at all, as in _batch
                 for n in range(N):
-                    bad += _solve_into(
-                        &p, q0 + n * dof, f0 + n * fstride, s0, select, count,
-                        o0 + n * 16 * count, point, local, dof, J + n * jstride if J != NULL else NULL,
+                    bad += kinfk_solve1(
+                        p, q0 + n * dof, dof, f0 + n * fstride, 0, 1, s0, o0 + n * L16, NULL, 0, o0 + n * L16, 0, NULL, 0, NULL, NULL
                     )
         return bad

@@ -155,7 +155,7 @@ def test_the_built_package_holds_every_module_py_typed_and_the_stub(tmp_path: Pa
     modules = {p.relative_to(REPO).as_posix() for p in (REPO / "kinfk").rglob("*.py")}
     assert modules - built == set()
     assert {f"kinfk/{sub}/__init__.py" for sub in ("urdf", "check", "view", "cli")} <= built
-    assert {"kinfk/py.typed", "kinfk/_kernel.pyi", "kinfk/_kernel.pyx", "kinfk/_kernel.h"} <= built
+    assert {"kinfk/py.typed", "kinfk/_kernel.pyi", "kinfk/_kernel.pyx", "kinfk/_kernel.h", "kinfk/_kernel_solve.h"} <= built
 
 
 def test_the_kernel_stub_types_the_compiled_module_with_the_one_kind() -> None:

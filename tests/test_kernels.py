@@ -66,13 +66,13 @@ def assert_agree(a: np.ndarray, b: np.ndarray) -> None:
 
 
 # --- the one Kind ---------------------------------------------------------------------------------
-def test_the_pyx_switches_on_the_numbers_of_kind() -> None:
-    """The .pyx's C constants are kinfk._kernel_api.Kind's numbers, name for name (the source; the
-    built module checks the same when it loads, see the next test)."""
-    text = (REPO / "kinfk" / "_kernel.pyx").read_text()
-    block = re.search(r"^cdef enum:\n((?:    .*\n)+)", text, re.MULTILINE)
-    assert block is not None, "no `cdef enum:` block in kinfk/_kernel.pyx"
-    constants = dict(re.findall(r"^    ([A-Z_]+) = (\d+)$", block.group(1), re.MULTILINE))
+def test_the_compiled_kernel_switches_on_the_numbers_of_kind() -> None:
+    """The C constants of kinfk/_kernel.h are kinfk._kernel_api.Kind's numbers, name for name (the
+    source; the built module checks the same when it loads, see the next test)."""
+    text = (REPO / "kinfk" / "_kernel.h").read_text()
+    block = re.search(r"^enum \{(.*)\};$", text, re.MULTILINE)
+    assert block is not None, "no `enum { ... };` line in kinfk/_kernel.h"
+    constants = dict(re.findall(r"KINFK_([A-Z_]+) = (\d+)", block.group(1)))
     assert {name: int(value) for name, value in constants.items()} == {k.name: k.value for k in _kernel_api.Kind}
 
 
