@@ -22,6 +22,8 @@ OpenMP). Each 4 x 4 is row-major, 16 doubles.
 """
 
 from cython.parallel cimport prange, threadid
+from libc.math cimport isfinite
+from libc.string cimport memcpy
 
 import numpy as np
 cimport numpy as cnp
@@ -93,7 +95,8 @@ cdef class Kernel:
     cdef const Py_ssize_t[::1] slot
     cdef const double[:, :, ::1] identity  # free-joint motions at identity, for solve_one
     cdef Py_ssize_t[::1] row, mlink  # see Program
-    cdef double[::1] trig  # solve_one's angle scratch (it holds the GIL: one call at a time)
+    cdef double[::1] trig  # the angle scratch of one configuration (those calls hold the GIL: one at a time)
+    cdef double[::1] frames  # the frames of one configuration, for pose_lean and jacobian_lean
 
     def __init__(self, parent, kind, C, axis, index, scale, shift, slot, identity):
         self.parent = parent
@@ -111,6 +114,7 @@ cdef class Kernel:
         row[moving] = np.arange(len(moving))
         self.row = row
         self.trig = np.empty(4 * self.mlink.shape[0])
+        self.frames = np.empty(16 * len(parent))
 
     cdef Program _program(self) noexcept:
         cdef Program p
@@ -146,23 +150,65 @@ cdef class Kernel:
         when a joint value that reaches a link is NaN or infinite, else 0."""
         return self._one(&q[0] if q.shape[0] else NULL, &out[0, 0, 0], NULL, 0, NULL, q.shape[0])
 
+    cdef const double* _lean(self, object q, Py_ssize_t dof) noexcept:
+        # q's data when it is a C-contiguous float64 ndarray of shape (dof,) of finite values, else
+        # NULL (the caller's general path then checks and explains)
+        if type(q) is not np.ndarray:
+            return NULL
+        cdef cnp.ndarray a = <cnp.ndarray> q
+        if cnp.PyArray_TYPE(a) != cnp.NPY_DOUBLE or cnp.PyArray_NDIM(a) != 1 or cnp.PyArray_DIMS(a)[0] != dof or not cnp.PyArray_IS_C_CONTIGUOUS(a):
+            return NULL
+        cdef const double* q0 = <const double*> cnp.PyArray_DATA(a)
+        cdef Py_ssize_t i
+        for i in range(dof):  # every value, read by this program or not, as the general path checks
+            if not isfinite(q0[i]):
+                return NULL
+        return q0 if dof else <const double*> &self.trig[0]
+
+    def pose_lean(self, object q, Py_ssize_t dof):
+        """The last link's pose (4, 4), a new array, for one lean configuration ``q`` (as for
+        :meth:`solve_lean`); otherwise None."""
+        cdef const double* q0 = self._lean(q, dof)
+        if q0 == NULL:
+            return None
+        cdef cnp.npy_intp dims[2]
+        dims[0] = 4
+        dims[1] = 4
+        cdef cnp.ndarray out = cnp.PyArray_EMPTY(2, dims, cnp.NPY_DOUBLE, 0)
+        if self._one(q0, &self.frames[0], NULL, 0, NULL, dof):
+            return None
+        memcpy(cnp.PyArray_DATA(out), &self.frames[16 * (self.parent.shape[0] - 1)], 16 * sizeof(double))
+        return out
+
+    def jacobian_lean(self, object q, Py_ssize_t dof, const double[::1] point, bint local):
+        """The last link's Jacobian (6, dof), a new array, as :meth:`jacobian` computes it, for one
+        lean configuration ``q`` (as for :meth:`solve_lean`); otherwise None."""
+        cdef const double* q0 = self._lean(q, dof)
+        if q0 == NULL:
+            return None
+        cdef cnp.npy_intp dims[2]
+        dims[0] = 6
+        dims[1] = dof
+        cdef cnp.ndarray J = cnp.PyArray_EMPTY(2, dims, cnp.NPY_DOUBLE, 0)
+        if self._one(q0, &self.frames[0], &point[0], local, <double*> cnp.PyArray_DATA(J) if dof else NULL, dof):
+            return None
+        return J
+
     def solve_lean(self, object q, Py_ssize_t dof, object names, object index):
         """Every link's pose, as ``Poses(array (L, 4, 4), names, index)``, for one configuration
         ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) whose values reaching a
         link are finite, free joints at identity; otherwise None (the caller's general path checks
         and explains). The single-configuration call kept lean: checks, allocation and the
         result built in C."""
-        if type(q) is not np.ndarray:
-            return None
-        cdef cnp.ndarray a = <cnp.ndarray> q
-        if cnp.PyArray_TYPE(a) != cnp.NPY_DOUBLE or cnp.PyArray_NDIM(a) != 1 or cnp.PyArray_DIMS(a)[0] != dof or not cnp.PyArray_IS_C_CONTIGUOUS(a):
+        cdef const double* q0 = self._lean(q, dof)
+        if q0 == NULL:
             return None
         cdef cnp.npy_intp dims[3]
         dims[0] = self.parent.shape[0]
         dims[1] = 4
         dims[2] = 4
         cdef cnp.ndarray out = cnp.PyArray_EMPTY(3, dims, cnp.NPY_DOUBLE, 0)
-        if self._one(<const double*> cnp.PyArray_DATA(a), <double*> cnp.PyArray_DATA(out), NULL, 0, NULL, dof):
+        if self._one(q0, <double*> cnp.PyArray_DATA(out), NULL, 0, NULL, dof):
             return None
         result = Poses.__new__(Poses)
         result.array = out

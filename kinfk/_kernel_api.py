@@ -42,6 +42,16 @@ class Kernel(Protocol):
         joint value that reaches a link."""
         ...
 
+    def pose_lean(self, q: object, dof: int) -> NDArray[np.float64] | None:
+        """The last link's pose (4, 4), a new array, for one lean configuration ``q`` (as for
+        :meth:`solve_lean`); otherwise None."""
+        ...
+
+    def jacobian_lean(self, q: object, dof: int, point: NDArray[np.float64], local: bool) -> NDArray[np.float64] | None:
+        """The last link's Jacobian (6, dof), a new array, as :meth:`jacobian` computes it, for one
+        lean configuration ``q`` (as for :meth:`solve_lean`); otherwise None."""
+        ...
+
     def solve_lean(self, q: object, dof: int, names: tuple[str, ...], index: Mapping[str, int]) -> Poses | None:
         """Every link's pose, as ``Poses(array (L, 4, 4), names, index)``, for one configuration
         ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) whose values reaching a

@@ -146,15 +146,31 @@ class Kernel:
                 J[i], J[i + 1], J[i + 2] = (R[0, j] * x + R[1, j] * y + R[2, j] * z for j in range(3))
         return J
 
+    def pose_lean(self, q: object, dof: int) -> Array | None:
+        """The last link's pose (4, 4), a new array, for one lean configuration ``q`` (as for
+        :meth:`solve_lean`); otherwise None."""
+        if not _lean(q, dof):
+            return None
+        out = np.empty((1, 1, 4, 4))
+        return None if self.solve_select(q[None], self.identity[None], np.array([self.links - 1]), out, 1) else out[0, 0]  # type: ignore[index]
+
+    def jacobian_lean(self, q: object, dof: int, point: Array, local: bool) -> Array | None:
+        """The last link's Jacobian (6, dof), a new array, as :meth:`jacobian` computes it, for one
+        lean configuration ``q`` (as for :meth:`solve_lean`); otherwise None."""
+        if not _lean(q, dof):
+            return None
+        J, out = np.empty((1, 6, dof)), np.empty((1, 1, 4, 4))
+        return None if self.jacobian(q[None], self.identity[None], point, local, J, out, 1) else J[0]  # type: ignore[index]
+
     def solve_lean(self, q: object, dof: int, names: tuple[str, ...], index: Mapping[str, int]) -> Poses | None:
         """Every link's pose, as ``Poses(array (L, 4, 4), names, index)``, for one configuration
         ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) whose values reaching a
         link are finite, free joints at identity; otherwise None (the caller's general path
         checks and explains)."""
-        if type(q) is not np.ndarray or q.dtype != np.float64 or q.shape != (dof,) or not q.flags.c_contiguous:
+        if not _lean(q, dof):
             return None
         out = np.empty((self.links, 4, 4))
-        return None if self.solve_one(q, out) else Poses(out, names, index)
+        return None if self.solve_one(q, out) else Poses(out, names, index)  # type: ignore[arg-type]
 
     def solve_one(self, q: Array, out: Array) -> int:
         """One configuration ``q`` (dof,) into ``out`` (L, 4, 4), free joints at identity; returns 1
@@ -210,6 +226,17 @@ class Kernel:
             else:  # R_AXIS
                 _rodrigues(A, axis, c, s)
         return frames, int(np.count_nonzero(bad))
+
+
+def _lean(q: object, dof: int) -> bool:
+    """Whether ``q`` is one C-contiguous float64 configuration of shape (dof,) of finite values."""
+    return (
+        type(q) is np.ndarray
+        and q.dtype == np.float64
+        and q.shape == (dof,)
+        and q.flags.c_contiguous
+        and bool(np.isfinite(q).all())
+    )
 
 
 def _write_all(frames: Array, rows: Array) -> None:

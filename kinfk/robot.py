@@ -28,6 +28,10 @@ if TYPE_CHECKING:
     Configuration = ArrayLike | Mapping[str, ArrayLike]
 
 
+_ORIGIN = np.zeros(3)  # jacobian's default point: the link's origin
+_ORIGIN.setflags(write=False)
+
+
 class Robot:
     """A robot ready for forward kinematics. Poses are ``T_root_link``: link frame -> root frame.
 
@@ -257,6 +261,10 @@ class Robot:
         Raises:
             UnknownNameError, ConfigurationError: as for :meth:`fk`.
         """
+        if floating is None and planar is None:
+            T = self._selection((link,))[0].kernel.pose_lean(q, self._dof)  # one configuration, kept lean
+            if T is not None:
+                return T
         return self._poses([link], q, floating, planar)[0]
 
     def transform(
@@ -330,6 +338,11 @@ class Robot:
             ArgumentError: ``frame`` is not "world" or "local", or ``point`` is not 3 finite numbers.
             UnknownNameError, ConfigurationError: as for :meth:`fk`.
         """
+        program = self._selection((link,))[0]
+        if point is None and floating is None and planar is None and (frame == "world" or frame == "local"):
+            J = program.kernel.jacobian_lean(q, self._dof, _ORIGIN, frame == "local")  # one configuration, kept lean
+            if J is not None:
+                return J
         if frame not in ("world", "local"):
             raise ArgumentError(f"frame={frame!r}: expected 'world' (root axes) or 'local' (the link's axes)")
         try:
@@ -338,7 +351,6 @@ class Robot:
             offset = np.zeros(0)  # not numbers: refused below
         if offset.shape != (3,) or not np.isfinite(offset).all():
             raise ArgumentError(f"point={point!r}: expected 3 finite numbers, an offset in the frame of '{link}' (metres)")
-        program = self._selection((link,))[0]
         q_batch, free, single = self._inputs(program, q, floating, planar)
         J = run_jacobian(program, q_batch, np.ascontiguousarray(offset), frame == "local", free)[0]
         return J[0] if single else J
