@@ -7,6 +7,8 @@ import shlex
 import subprocess
 import sys
 
+import pytest
+
 from conftest import REPO
 
 README = (REPO / "README.md").read_text()
@@ -38,10 +40,11 @@ def test_first_command_runs() -> None:
     assert "tool0" in result.stdout
 
 
-def test_tour_commands_run_and_show_what_they_print() -> None:
-    tour = README.split("## Tour", 1)[1].split("```console", 1)[1].split("```", 1)[0]
+@pytest.mark.parametrize("section", ["## Tour", "## Velocity kinematics"])
+def test_console_commands_run_and_show_what_they_print(section: str) -> None:
+    tour = README.split(section, 1)[1].split("```console", 1)[1].split("```", 1)[0]
     commands = [(line[2:].split("  #")[0], i) for i, line in enumerate(tour.splitlines()) if line.startswith("$ ")]
-    assert len(commands) >= 3
+    assert len(commands) >= (3 if section == "## Tour" else 1)
     lines = tour.splitlines()
     for command, at in commands:
         args = [
