@@ -93,7 +93,7 @@ cdef class Kernel:
     cdef const double[::1] scale
     cdef const double[::1] shift
     cdef const Py_ssize_t[::1] slot
-    cdef const double[:, :, ::1] identity  # free-joint motions at identity, for solve_one
+    cdef const double[:, :, ::1] identity  # free-joint motions at identity, for one configuration
     cdef Py_ssize_t[::1] row, mlink  # see Program
     cdef double[::1] trig  # the angle scratch of one configuration (those calls hold the GIL: one at a time)
     cdef double[::1] frames  # the frames of one configuration, for pose_lean and jacobian_lean
@@ -145,11 +145,6 @@ cdef class Kernel:
         reaches a link (those rows' poses are meaningless)."""
         return self._batch(q, free, NULL, out, NULL, 0, NULL, threads)
 
-    def solve_one(self, const double[::1] q, double[:, :, ::1] out):
-        """One configuration ``q`` (dof,) into ``out`` (L, 4, 4), free joints at identity; returns 1
-        when a joint value that reaches a link is NaN or infinite, else 0."""
-        return self._one(&q[0] if q.shape[0] else NULL, &out[0, 0, 0], NULL, 0, NULL, q.shape[0])
-
     cdef const double* _lean(self, object q, Py_ssize_t dof) noexcept:
         # q's data when it is a C-contiguous float64 ndarray of shape (dof,) of finite values, else
         # NULL (the caller's general path then checks and explains)
@@ -196,8 +191,8 @@ cdef class Kernel:
 
     def solve_lean(self, object q, Py_ssize_t dof, object names, object index):
         """Every link's pose, as ``Poses(array (L, 4, 4), names, index)``, for one configuration
-        ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) whose values reaching a
-        link are finite, free joints at identity; otherwise None (the caller's general path checks
+        ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) of finite values, free
+        joints at identity; otherwise None (the caller's general path checks
         and explains). The single-configuration call kept lean: checks, allocation and the
         result built in C."""
         cdef const double* q0 = self._lean(q, dof)

@@ -54,14 +54,9 @@ class Kernel(Protocol):
 
     def solve_lean(self, q: object, dof: int, names: tuple[str, ...], index: Mapping[str, int]) -> Poses | None:
         """Every link's pose, as ``Poses(array (L, 4, 4), names, index)``, for one configuration
-        ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) whose values reaching a
-        link are finite, free joints at identity; otherwise None (the caller's general path
+        ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) of finite values, free
+        joints at identity; otherwise None (the caller's general path
         checks and explains)."""
-        ...
-
-    def solve_one(self, q: NDArray[np.float64], out: NDArray[np.float64]) -> int:
-        """One configuration ``q`` (dof,) into ``out`` (L, 4, 4), free joints at identity; 1 when a
-        joint value that reaches a link is NaN or infinite, else 0."""
         ...
 
     def solve_select(

@@ -2,7 +2,7 @@
 
 kinfk runs it where the compiled kernel (kinfk/_kernel.pyx) was not built, for want of a C
 compiler at install time, or when KINFK_KERNEL=numpy asks for it (see :mod:`kinfk.fk`). Same
-constructor, same ``solve`` / ``solve_one``, same rows reported bad; for each link k > 0 in
+constructor, the same methods (``solve``, ``solve_select``, ``jacobian`` and the lean ones), same rows reported bad; for each link k > 0 in
 topological order, over every configuration n of a pass at once:
 
 - A = T[parent[k]] @ C[k]                       (rows 0-2; row 3 is 0 0 0 1)
@@ -79,7 +79,7 @@ class Kernel:
         # phi = scale * q[column] + shift, one row per moving link, for a whole pass at once
         self.columns, self.scale, self.shift = index[moving], scale[moving, None], shift[moving, None]
         assert (self.columns >= 0).all(), "a moving joint without a q column"
-        self.identity = identity  # (F, 4, 4): free-joint motions at identity, for solve_one
+        self.identity = identity  # (F, 4, 4): free-joint motions at identity, for one configuration
         self.per_pass = max(1, min(CHUNK, PASS_DOUBLES // (12 * self.links)))
 
     def solve(self, q: Array, free: Array, out: Array, threads: int) -> int:
@@ -164,15 +164,15 @@ class Kernel:
 
     def solve_lean(self, q: object, dof: int, names: tuple[str, ...], index: Mapping[str, int]) -> Poses | None:
         """Every link's pose, as ``Poses(array (L, 4, 4), names, index)``, for one configuration
-        ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) whose values reaching a
-        link are finite, free joints at identity; otherwise None (the caller's general path
+        ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) of finite values, free
+        joints at identity; otherwise None (the caller's general path
         checks and explains)."""
         if not _lean(q, dof):
             return None
         out = np.empty((self.links, 4, 4))
-        return None if self.solve_one(q, out) else Poses(out, names, index)  # type: ignore[arg-type]
+        return None if self._one(q, out) else Poses(out, names, index)  # type: ignore[arg-type]
 
-    def solve_one(self, q: Array, out: Array) -> int:
+    def _one(self, q: Array, out: Array) -> int:
         """One configuration ``q`` (dof,) into ``out`` (L, 4, 4), free joints at identity; returns 1
         when a joint value that reaches a link is NaN or infinite, else 0."""
         return self._passes(q[None, :], self.identity[None], out[None], _write_all)

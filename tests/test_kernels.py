@@ -104,9 +104,10 @@ def test_the_kernels_agree_on_every_example_robot(path: pathlib.Path, monkeypatc
     Q = configurations(compiled)
     assert_agree(numpy.fk(Q).array, compiled.fk(Q).array)
     for q in Q[:3]:
-        assert_agree(numpy.fk(q).array, compiled.fk(q).array)  # solve_one
+        assert_agree(numpy.fk(q).array, compiled.fk(q).array)  # solve_lean
     tip = compiled.link_names[-1]
     assert_agree(numpy.pose(tip, Q), compiled.pose(tip, Q))
+    assert_agree(numpy.pose(tip, Q[0]), compiled.pose(tip, Q[0]))  # pose_lean
     if compiled.dof == 0:
         return
     # NaN and infinite values: the same rows reported bad, the other rows' poses alike.
@@ -117,8 +118,10 @@ def test_the_kernels_agree_on_every_example_robot(path: pathlib.Path, monkeypatc
     assert bad_c == bad_n == (len(BAD_ROWS) if compiled._program.reads_every_joint else bad_c)
     good = [n for n in range(len(Q)) if n not in BAD_ROWS]
     assert_agree(out_n[good], out_c[good])
-    q_bad = Q[2].copy()
-    assert compiled._program.kernel.solve_one(q_bad, out_c[0]) == numpy._program.kernel.solve_one(q_bad, out_n[0])
+    q_bad = Q[2].copy()  # one configuration: neither lean path takes it (the general path explains)
+    for robot in (compiled, numpy):
+        kernel, dof = robot._program.kernel, robot.dof
+        assert kernel.solve_lean(q_bad, dof, robot.link_names, {}) is None and kernel.pose_lean(q_bad, dof) is None
 
 
 @needs_compiled
