@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+import kinfk
 from kinfk import fk
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
@@ -161,3 +162,13 @@ def page(chromium: Any, requests: list[str]) -> Iterator[Any]:
     tab.on("websocket", lambda websocket: requests.append(websocket.url))
     yield tab
     context.close()
+
+
+def path_joints(robot: kinfk.Robot, link: str) -> list[kinfk.Joint]:
+    """Joints from the root down to ``link``, root first."""
+    by_child = {j.child: j for j in robot.joints}
+    path = []
+    while link in by_child:
+        path.append(by_child[link])
+        link = by_child[link].parent
+    return path[::-1]

@@ -22,7 +22,7 @@ import pytest
 import kinfk
 from kinfk import fk
 
-from conftest import KERNELS, ORACLE_TOL, ROBOTS, SEED, erd_id, erd_urdfs, pinocchio_q
+from conftest import KERNELS, ORACLE_TOL, ROBOTS, SEED, erd_id, erd_urdfs, path_joints, pinocchio_q
 
 Frame = Literal["world", "local"]
 FRAMES: tuple[Frame, ...] = ("world", "local")
@@ -107,16 +107,6 @@ def _row(values: dict[str, np.ndarray], k: int) -> dict[str, np.ndarray]:
     return {name: value[k] for name, value in values.items()}
 
 
-def _path(robot: kinfk.Robot, link: str) -> list[kinfk.Joint]:
-    """The joints from the root to ``link``, root first."""
-    by_child = {j.child: j for j in robot.joints}
-    path = []
-    while link in by_child:
-        path.append(by_child[link])
-        link = by_child[link].parent
-    return path[::-1]
-
-
 def _leader(robot: kinfk.Robot, joint: kinfk.Joint) -> tuple[str, float]:
     """The joint of ``joint_names`` that drives ``joint``, and the factor: followers of followers fold."""
     multiplier = 1.0
@@ -133,11 +123,11 @@ def _moving(path: list[kinfk.Joint]) -> list[kinfk.Joint]:
 def _cases(robot: kinfk.Robot) -> list[tuple[str, np.ndarray | None]]:
     """(link, point) to compare: the deepest link, one half-way along its path, the deepest link
     below a mimic follower (if any), and the deepest link with a point offset."""
-    depth = {link: len(_moving(_path(robot, link))) for link in robot.link_names}
+    depth = {link: len(_moving(path_joints(robot, link))) for link in robot.link_names}
     deepest = max(robot.link_names, key=lambda link: depth[link])
-    moving = _moving(_path(robot, deepest))
+    moving = _moving(path_joints(robot, deepest))
     links = [deepest, moving[(len(moving) - 1) // 2].child]
-    mimicked = [link for link in robot.link_names if any(j.mimic for j in _moving(_path(robot, link)))]
+    mimicked = [link for link in robot.link_names if any(j.mimic for j in _moving(path_joints(robot, link)))]
     if mimicked:
         links.append(max(mimicked, key=lambda link: depth[link]))
     return [(link, None) for link in dict.fromkeys(links)] + [(deepest, POINT)]
@@ -224,9 +214,9 @@ def test_the_cases_reach_mimic_followers_and_cover_the_deep_links() -> None:
     robot = kinfk.load(next(p for p in erd_urdfs() if erd_id(p) == "pr2_description/urdf/pr2.urdf"))
     cases = _cases(robot)
     assert len(cases) >= 3 and cases[-1][1] is POINT and all(point is None for _, point in cases[:-1])
-    below_mimic = [link for link, _ in cases if any(j.mimic for j in _path(robot, link))]
+    below_mimic = [link for link, _ in cases if any(j.mimic for j in path_joints(robot, link))]
     assert below_mimic
-    leaders = [_leader(robot, j)[0] for j in _moving(_path(robot, below_mimic[0]))]
+    leaders = [_leader(robot, j)[0] for j in _moving(path_joints(robot, below_mimic[0]))]
     assert len(leaders) > len(set(leaders)), "a leader and its follower on one path"
 
 
@@ -411,7 +401,7 @@ def test_properties_on_every_link(path: pathlib.Path, kernel: str) -> None:
     for link in links:
         J = robot.jacobian(link, q, **free)
         drivers: dict[str, list[tuple[kinfk.Joint, float]]] = {}
-        for joint in _moving(_path(robot, link)):
+        for joint in _moving(path_joints(robot, link)):
             leader, multiplier = _leader(robot, joint)
             drivers.setdefault(leader, []).append((joint, multiplier))
         off_path = [column[name] for name in robot.joint_names if name not in drivers]

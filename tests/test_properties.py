@@ -23,7 +23,7 @@ from hypothesis import strategies as st
 import kinfk
 from kinfk import fk
 
-from conftest import ROBOTS, SEED, erd_share
+from conftest import ROBOTS, SEED, erd_share, path_joints
 
 TOL = 1e-12  # absolute, on rotation entries (O(1))
 SCALE_TOL = 1e-12  # relative: entries must agree to SCALE_TOL * (1 + largest magnitude involved)
@@ -82,16 +82,6 @@ def random_rigid(rng: np.random.Generator) -> np.ndarray:
 def assert_close(actual: np.ndarray, expected: np.ndarray) -> None:
     scale = 1.0 + max(np.abs(actual).max(), np.abs(expected).max())
     np.testing.assert_allclose(actual, expected, rtol=0, atol=SCALE_TOL * scale)
-
-
-def path_joints(robot: kinfk.Robot, link: str) -> list[kinfk.Joint]:
-    """Joints from the root down to ``link``."""
-    by_child = {j.child: j for j in robot.joints}
-    path = []
-    while link in by_child:
-        path.append(by_child[link])
-        link = by_child[link].parent
-    return path[::-1]
 
 
 def zero_angle(robot: kinfk.Robot, joint: kinfk.Joint) -> float:
