@@ -47,8 +47,10 @@ typedef struct {
    same multiplications and additions, rounded the same way. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
 #define KINFK_LANES_ATTRIBUTES __attribute__((target_clones("avx2", "default")))
+static inline const char* kinfk_lanes_isa(void) { return __builtin_cpu_supports("avx2") ? "AVX2" : "SSE2"; }
 #else
 #define KINFK_LANES_ATTRIBUTES
+static inline const char* kinfk_lanes_isa(void) { return "generic"; }
 #endif
 #define KINFK_SOLVE_ATTRIBUTES
 #define KINFK_W 1

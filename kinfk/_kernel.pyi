@@ -9,6 +9,8 @@ from ._kernel_api import Kind as Kind
 from .poses import Poses  # the .pyx switches on its numbers and re-exports it
 
 OPENMP: bool  # whether this build threads large batches (compiled with OpenMP)
+LANES: int  # configurations a batch computes at once, one in each lane of a vector
+LANES_ISA: str  # the instructions those lanes run on this CPU: AVX2, SSE2 or generic
 
 class Kernel:
     def __init__(

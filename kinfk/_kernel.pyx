@@ -37,6 +37,7 @@ cnp.import_array()
 cdef extern from "_kernel.h":
     int KINFK_OPENMP
     int KINFK_LANES  # configurations a batch computes at once, one in each lane of a vector
+    const char* kinfk_lanes_isa()  # the instructions the lanes run on this CPU: AVX2, SSE2 or generic
     int KINFK_FIXED, KINFK_R_X, KINFK_R_Y, KINFK_R_Z, KINFK_R_AXIS, KINFK_TRANSLATE, KINFK_FREE
     ctypedef struct Program "kinfk_program":
         # the constant arrays of kinfk.fk.Program, as pointers; the moving links' rows (see _kernel.h)
@@ -72,6 +73,7 @@ if _C_KINDS != {name: int(kind) for name, kind in Kind.__members__.items()}:
     raise ImportError(f"kinfk._kernel was built with motion kinds {_C_KINDS}, not kinfk._kernel_api.Kind's: rebuild it")
 OPENMP = bool(KINFK_OPENMP)  # whether this build threads large batches (compiled with OpenMP)
 LANES = KINFK_LANES
+LANES_ISA = kinfk_lanes_isa().decode()
 
 
 cdef inline Py_ssize_t _bits(int bits, Py_ssize_t live) noexcept nogil:

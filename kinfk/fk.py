@@ -31,20 +31,21 @@ if TYPE_CHECKING:
     Array = NDArray[np.float64]
 
 
-def _kernels() -> tuple[dict[str, Callable[..., Kernel]], bool]:
-    """The kernels this installation has, by name, and whether the compiled one threads with OpenMP."""
+def _kernels() -> tuple[dict[str, Callable[..., Kernel]], str]:
+    """The kernels this installation has, by name, and how the compiled one runs batches (''
+    without it): ``OpenMP, 4 lanes AVX2``, say."""
     kernels: dict[str, Callable[..., Kernel]] = {"numpy": _kernel_numpy.Kernel}
     try:
-        from ._kernel import OPENMP as COMPILED_OPENMP
-        from ._kernel import Kernel as Compiled
+        from . import _kernel
     except ModuleNotFoundError as err:
         if err.name != f"{__package__}._kernel":
             raise  # the module is there but needs something missing: not a build without a compiler
-        return kernels, False  # installed without a C compiler (setup.py builds the extension where it can)
-    return {"compiled": Compiled, **kernels}, COMPILED_OPENMP
+        return kernels, ""  # installed without a C compiler (setup.py builds the extension where it can)
+    how = f"{'OpenMP, ' if _kernel.OPENMP else ''}{_kernel.LANES} lanes {_kernel.LANES_ISA}"
+    return {"compiled": _kernel.Kernel, **kernels}, how
 
 
-KERNELS, OPENMP = _kernels()
+KERNELS, _COMPILED_HOW = _kernels()
 
 
 def _chosen(asked: str) -> tuple[str, str]:
@@ -68,8 +69,8 @@ KERNEL, _KERNEL_PROBLEM = _chosen(os.environ.get("KINFK_KERNEL", ""))  # the ker
 
 
 def kernel_description() -> str:
-    """``compiled, OpenMP``, ``compiled`` (a build without OpenMP: one thread) or ``numpy``."""
-    return f"compiled{', OpenMP' if OPENMP else ''}" if KERNEL == "compiled" else KERNEL
+    """``compiled, OpenMP, 4 lanes AVX2`` (no OpenMP: one thread), or ``numpy``."""
+    return f"compiled, {_COMPILED_HOW}" if KERNEL == "compiled" else KERNEL
 
 
 # The kernel's kind for each M_i; R_x, R_y, R_z rotate two columns of T_parent @ C_i, every

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import os
 import pathlib
+import platform
 import re
 import subprocess
 import sys
@@ -211,9 +212,14 @@ def test_kinfk_kernel_numpy_selects_the_numpy_kernel_and_version_says_so() -> No
 
 @needs_compiled
 def test_by_default_the_compiled_kernel_runs_and_version_says_so() -> None:
+    from kinfk import _kernel
+
     done = python("from kinfk.cli import main; main(['--version'])")
-    openmp = ", OpenMP" if fk.OPENMP else ""
-    assert done.stdout == f"kinfk {kinfk.__version__} (kernel: compiled{openmp})\n", done.stderr
+    openmp = "OpenMP, " if _kernel.OPENMP else ""
+    cpu = "generic"  # the lanes are cloned for AVX2 and SSE2 on x86_64 Linux only (kinfk/_kernel.h)
+    if sys.platform.startswith("linux") and platform.machine() == "x86_64":
+        cpu = "AVX2" if "avx2" in pathlib.Path("/proc/cpuinfo").read_text().split() else "SSE2"
+    assert done.stdout == f"kinfk {kinfk.__version__} (kernel: compiled, {openmp}4 lanes {cpu})\n", done.stderr
 
 
 def test_an_unknown_kinfk_kernel_is_one_line_naming_the_choices_and_exit_2() -> None:
