@@ -239,8 +239,7 @@ cdef class Kernel:
         double[:, :, :, ::1] out, const double* point, int local, double* J, int threads,
     ) except -1:
         # Blocks of LANES configurations, each thread with its own scratch row (threadid()):
-        # ``out`` gets the selected frames, J the Jacobians; every frame (``select`` NULL) is
-        # written by _every_frame (the lanes would only add a copy of every frame).
+        # ``out`` gets every frame (``select`` NULL) or the selected ones, J the Jacobians.
         cdef Program p = self._program()
         cdef Py_ssize_t N = out.shape[0], b, n, dof = q.shape[1], count = out.shape[1]
         cdef Py_ssize_t bad = 0, blocks = (N + KINFK_LANES - 1) // KINFK_LANES
@@ -256,8 +255,6 @@ cdef class Kernel:
         cdef double* s0 = &scratch[0, 0]
         cdef double* o0 = &out[0, 0, 0, 0]
         cdef double* s
-        if select == NULL:  # every frame: one configuration at a time, straight into out
-            return self._every_frame(&p, q0, dof, f0, fstride, o0, N, threads)
         if threads > 1:
             for b in prange(blocks, nogil=True, schedule="static", num_threads=threads):
                 n = b * KINFK_LANES
@@ -279,25 +276,4 @@ cdef class Kernel:
                         select, count, o0 + n * ostride, ostride, point, local, J + n * 6 * dof if J != NULL else NULL,
                         s0 + trig_size + work_size,
                     ), min(KINFK_LANES, N - n))
-        return bad
-
-    cdef Py_ssize_t _every_frame(
-        self, const Program* p, const double* q0, Py_ssize_t dof, const double* f0, Py_ssize_t fstride, double* o0,
-        Py_ssize_t N, int threads,
-    ) noexcept:
-        cdef Py_ssize_t n, bad = 0, L16 = 16 * p.links, trig_size = 4 * p.moving
-        cdef double[:, ::1] scratch = np.empty((max(threads, 1), trig_size))
-        cdef double* s0 = &scratch[0, 0]
-        if threads > 1:
-            for n in prange(N, nogil=True, schedule="static", num_threads=threads):
-                bad += kinfk_solve1(
-                    p, q0 + n * dof, dof, f0 + n * fstride, 0, 1, s0 + threadid() * trig_size, o0 + n * L16,
-                    NULL, 0, o0 + n * L16, 0, NULL, 0, NULL, NULL,
-                )
-        else:
-            with nogil:  # no OpenMP call at all, as in _batch
-                for n in range(N):
-                    bad += kinfk_solve1(
-                        p, q0 + n * dof, dof, f0 + n * fstride, 0, 1, s0, o0 + n * L16, NULL, 0, o0 + n * L16, 0, NULL, 0, NULL, NULL
-                    )
         return bad
