@@ -13,6 +13,7 @@ the environment variable ``KINFK_KERNEL=numpy`` (or ``compiled``) chooses it whe
 from __future__ import annotations
 
 import functools
+import importlib
 import os
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
@@ -36,7 +37,7 @@ def _kernels() -> tuple[dict[str, Callable[..., Kernel]], str]:
     without it): ``OpenMP, 4 lanes AVX2``, say."""
     kernels: dict[str, Callable[..., Kernel]] = {"numpy": _kernel_numpy.Kernel}
     try:
-        from . import _kernel
+        _kernel = importlib.import_module(f"{__package__}._kernel")  # `from . import` would raise ImportError
     except ModuleNotFoundError as err:
         if err.name != f"{__package__}._kernel":
             raise  # the module is there but needs something missing: not a build without a compiler
