@@ -58,6 +58,8 @@ LAYERS: dict[str, tuple[int, str]] = {
     "kinfk.loading": (2, "solver"),
     "kinfk.check": (3, "check"),
     "kinfk.view": (3, "view"),
+    "kinfk.data": (3, "data"),
+    "kinfk.dask": (3, "data"),
     "kinfk": (4, "public API"),  # kinfk/__init__.py itself, not the modules below it
     "kinfk.cli": (5, "cli"),
     "kinfk.__main__": (6, "python -m kinfk"),

@@ -1,0 +1,77 @@
+"""Files that appear under their name only when complete: written as ``NAME.kinfk-partial-PID``
+beside it, renamed at the end, removed on any error (and, after a kill -9, by the next run that
+writes the same name once that PID is gone). The CLI's outputs (:mod:`kinfk.cli.output`) and
+:func:`kinfk.data.pose_file` share this.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from contextlib import contextmanager, suppress
+from pathlib import Path
+
+from ..errors import OutputError
+
+PARTIAL = ".kinfk-partial-"  # OUT + PARTIAL + PID: an output being written
+
+
+def alive(pid: int) -> bool:
+    """Whether process ``pid`` runs on this machine (another user's counts as running)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # e.g. another user's process: alive
+        return True
+    return True
+
+
+def remove_stale_partials(target: Path) -> None:
+    """Remove ``TARGET.kinfk-partial-PID`` files left by runs that were killed (their PID is gone)."""
+    prefix = target.name + PARTIAL
+    try:
+        entries = [e.name for e in os.scandir(target.parent) if e.name.startswith(prefix)]
+    except OSError:
+        return  # an unreadable folder: creating the temporary file will say what is wrong
+    for name in entries:
+        pid = name[len(prefix) :]
+        if pid.isascii() and pid.isdigit() and int(pid) > 0 and (int(pid) == os.getpid() or not alive(int(pid))):
+            try:
+                os.unlink(target.parent / name)
+            except OSError:
+                pass  # another run removed it first, or it is not ours to remove: leave it visible
+
+
+def partial_name(target: Path) -> Path:
+    """``TARGET.kinfk-partial-PID``, beside ``target`` (the rename needs the same file system)."""
+    return target.with_name(f"{target.name}{PARTIAL}{os.getpid()}")
+
+
+@contextmanager
+def partial_file(target: str | os.PathLike[str]) -> Iterator[Path]:
+    """The path to write ``target``'s data to; renamed to ``target`` when the block ends without
+    an error, removed when it raises (or is interrupted). ``target``'s folder is created if needed.
+
+    Raises:
+        OutputError: the folder cannot be made, or the rename fails.
+    """
+    final = Path(target)
+    if final.is_dir():
+        raise OutputError(str(final), "is a folder; expected an output file name")
+    try:
+        final.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise OutputError(str(final), err.strerror or str(err)) from None
+    remove_stale_partials(final)
+    tmp = partial_name(final)
+    try:
+        yield tmp
+        try:
+            os.replace(tmp, final)
+        except OSError as err:
+            raise OutputError(str(final), err.strerror or str(err)) from None
+    except BaseException:
+        with suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise

@@ -1,0 +1,197 @@
+"""Parquet in, Parquet out: one file of joint states to one file of link poses, streamed row group
+by row group (memory is one row group's, whatever the file's length), each input row group one
+output row group, the output appearing under its name only when complete (:mod:`kinfk.data.files`).
+
+The output schema: the input's other columns first, unchanged (same Arrow types, same field
+metadata), then the pose columns (:func:`kinfk.data.pose_columns`), float64, not nullable, each
+with field metadata ``unit`` (``m`` or ``1``) and ``frame`` (the link the poses are expressed in).
+The file's metadata (:func:`schema_metadata`) names kinfk's version, the robot, its file, the
+links, the frame, the quaternion order and whether the columns are matrices.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+import json
+import os
+from collections.abc import Callable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..errors import ConfigurationError, InputFileError, OutputError
+from .arrow import pyarrow
+from .columns import pose_columns, pose_units, pose_values, poses_in
+from .files import partial_file
+from .states import Layout, layout, states
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from ..robot import Robot
+
+
+def _version() -> str:
+    try:
+        return importlib.metadata.version("kinfk")
+    except importlib.metadata.PackageNotFoundError:  # run from a source tree that was never installed
+        return "unknown"
+
+
+def schema_metadata(
+    robot: Robot, links: Sequence[str], frame: str, *, matrix: bool = False, quat: str = "wxyz"
+) -> dict[str, str]:
+    """The file-level metadata of a pose file: ``kinfk.version``, ``kinfk.robot`` (its name),
+    ``kinfk.robot_file``, ``kinfk.links`` (a JSON list), ``kinfk.frame``, ``kinfk.quat``
+    (``wxyz`` or ``xyzw``; also with ``matrix``, for the reader's sake) and ``kinfk.pose``
+    (``xyz+quat`` or ``matrix``: row-major T_frame_link)."""
+    return {
+        "kinfk.version": _version(),
+        "kinfk.robot": robot.name,
+        "kinfk.robot_file": robot.model.file,
+        "kinfk.links": json.dumps(list(links)),
+        "kinfk.frame": frame,
+        "kinfk.quat": quat,
+        "kinfk.pose": "matrix" if matrix else "xyz+quat",
+    }
+
+
+def output_schema(
+    source_schema: Any, plan: Layout, robot: Robot, links: Sequence[str], frame: str, *, matrix: bool, quat: str, where: str
+) -> Any:
+    """The pyarrow schema of the output: the copied fields, then the pose fields (see the module)."""
+    pa = pyarrow()[0]
+    names = pose_columns(links, matrix=matrix, quat=quat)
+    clash = sorted(set(names) & set(plan.copied))
+    if clash:
+        raise ConfigurationError(f"{where}: column '{clash[0]}' would clash with a pose column; rename it")
+    units = pose_units(matrix) * len(links)
+    poses = [
+        pa.field(name, pa.float64(), nullable=False, metadata={"unit": unit, "frame": frame})
+        for name, unit in zip(names, units, strict=True)
+    ]
+    copied = [source_schema.field(name) for name in plan.copied]
+    return pa.schema(copied + poses, metadata=schema_metadata(robot, links, frame, matrix=matrix, quat=quat))
+
+
+def open_parquet(source: str | os.PathLike[str]) -> Any:
+    """A ``pyarrow.parquet.ParquetFile`` of ``source`` (its footer read, no data).
+
+    Raises:
+        InputFileError: missing, a folder, unreadable, or not Parquet.
+        ArgumentError: pyarrow is not installed.
+    """
+    pa, _, pq = pyarrow()
+    path = os.fspath(source)
+    if not os.path.exists(path):
+        raise InputFileError(path, "no such file")
+    if not os.path.isfile(path):
+        raise InputFileError(path, "is not a file")
+    try:
+        return pq.ParquetFile(path)
+    except (pa.ArrowException, OSError, ValueError) as err:
+        raise InputFileError(path, f"not a readable Parquet file ({_first(err)})") from None
+
+
+def _first(err: BaseException) -> str:
+    return (str(err).splitlines() or [type(err).__name__])[0][:200]
+
+
+def pose_file(
+    robot: Robot,
+    source: str | os.PathLike[str],
+    target: str | os.PathLike[str],
+    *,
+    links: Sequence[str],
+    state_column: str | None = None,
+    state_order: Sequence[str] | None = None,
+    matrix: bool = False,
+    quat: str = "wxyz",
+    relative_to: str | None = None,
+    floating: Mapping[str, ArrayLike] | None = None,
+    planar: Mapping[str, ArrayLike] | None = None,
+    check: Callable[[np.ndarray], None] | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> int:
+    """Write the poses of ``links`` for every row of Parquet file ``source`` to Parquet file
+    ``target``; returns the rows written.
+
+    Read and written one row group at a time (one output row group per input row group). The
+    joint values are read as :func:`kinfk.data.states` reads them; the other columns are copied
+    in front. ``relative_to`` expresses the poses in that link's frame (default: the root's).
+    ``floating`` and ``planar`` are as for :meth:`kinfk.Robot.fk` (one value for every row).
+    ``check(q)`` sees each row group's (n, dof) values before they are solved (a limit check),
+    ``progress(n)`` the rows of each row group written. ``target`` appears only when complete
+    (written as ``TARGET.kinfk-partial-PID``, removed on any error); its folder is created.
+
+    Raises:
+        InputFileError: ``source`` is missing, not Parquet, or a row group cannot be read.
+        ConfigurationError: a column is missing, not numbers, of the wrong list length, or holds
+            NaN, infinity or null (the message names the file, the row group and the column).
+        UnknownNameError: a link, ``relative_to`` or ``state_order`` name is not the robot's.
+        OutputError: ``target`` cannot be written.
+        ArgumentError: pyarrow is not installed.
+    """
+    pa = pyarrow()[0]
+    links = [robot.link(name).name for name in links]
+    frame = robot.root if relative_to is None else robot.link(relative_to).name
+    path = os.fspath(source)
+    reader = open_parquet(path)
+    plan = layout(reader.schema_arrow.names, robot, state_column=state_column, state_order=state_order, where=path)
+    schema = output_schema(reader.schema_arrow, plan, robot, links, frame, matrix=matrix, quat=quat, where=path)
+    names = [field.name for field in schema][len(plan.copied) :]
+    if os.path.exists(target) and os.path.samefile(path, target):
+        raise OutputError(os.fspath(target), "is the input file; write the poses to another file")
+    rows = 0
+    with partial_file(target) as tmp:
+        writer = _writer(tmp, schema, target)
+        try:
+            for group in range(reader.num_row_groups):
+                where = f"{path}, row group {group}"
+                table = _read(reader, group, where)
+                q = states(table, robot, plan=plan, where=where)
+                if check is not None:
+                    check(q)
+                values = pose_values(
+                    poses_in(robot, q, links, frame, floating=floating, planar=planar), links, matrix=matrix, quat=quat
+                )
+                columns = [table.column(name) for name in plan.copied] + [pa.array(values[name]) for name in names]
+                _write(writer, pa.Table.from_arrays(columns, schema=schema), target)
+                rows += len(q)
+                if progress is not None:
+                    progress(len(q))
+        finally:
+            _close(writer, target)
+    return rows
+
+
+def _read(reader: Any, group: int, where: str) -> Any:
+    pa = pyarrow()[0]
+    try:
+        return reader.read_row_group(group)
+    except (pa.ArrowException, OSError, ValueError) as err:
+        raise InputFileError(where, f"cannot be read ({_first(err)})") from None
+
+
+def _writer(tmp: os.PathLike[str], schema: Any, target: str | os.PathLike[str]) -> Any:
+    pa, _, pq = pyarrow()
+    try:
+        return pq.ParquetWriter(os.fspath(tmp), schema)
+    except (pa.ArrowException, OSError) as err:
+        raise OutputError(os.fspath(target), _first(err)) from None
+
+
+def _write(writer: Any, table: Any, target: str | os.PathLike[str]) -> None:
+    pa = pyarrow()[0]
+    try:
+        writer.write_table(table, row_group_size=max(len(table), 1))  # one row group, however long
+    except (pa.ArrowException, OSError) as err:
+        raise OutputError(os.fspath(target), _first(err)) from None
+
+
+def _close(writer: Any, target: str | os.PathLike[str]) -> None:
+    pa = pyarrow()[0]
+    try:
+        writer.close()
+    except (pa.ArrowException, OSError) as err:
+        raise OutputError(os.fspath(target), _first(err)) from None
