@@ -1,4 +1,5 @@
-"""Batches of configurations read in (``pose --configs``, ``view --trajectory``): CSV or .npy, chunk by chunk.
+"""Batches of configurations read in (``pose --configs``, ``view --trajectory``): CSV or .npy, chunk by chunk;
+for ``pose``, Parquet files too (:func:`parquet_jobs`; :mod:`kinfk.data` reads and writes them).
 
 Memory stays that of one chunk whatever the number of rows: CSV is read a chunk of lines at a
 time, .npy is read a chunk of rows at a time after its header is checked against the file's
@@ -20,6 +21,9 @@ from typing import IO
 
 import numpy as np
 
+from ..data.files import dataset_files
+from ..data.parquet import open_parquet
+from ..data.states import layout
 from ..errors import InputFileError
 from ..robot import Robot
 from .args import note, why_not_in_q
@@ -294,3 +298,47 @@ def read_configs(
     if source.missing:
         note(f"joints not in {path} sit at 0: {', '.join(source.missing)}")
     return source
+
+
+def is_parquet(path: str) -> bool:
+    """Whether ``--configs path`` means Parquet: a .parquet file, a folder, or a glob pattern."""
+    if os.path.isfile(path):
+        return path.lower().endswith(".parquet")
+    return os.path.isdir(path) or path.lower().endswith(".parquet") or any(c in path for c in "*?[")
+
+
+def parquet_jobs(
+    configs: str, output: str | None, robot: Robot, state_column: str | None, state_order: list[str] | None, strict_columns: bool
+) -> list[tuple[str, str, int]]:
+    """``(input, output, rows)`` of every Parquet file of ``configs`` (a file, a folder, a glob),
+    each file's columns checked for ``robot`` (a bad one is an error before anything is written);
+    joints they leave at 0 and the columns they copy are said once on stderr, as for a CSV."""
+    if output is None:
+        raise UsageError("Parquet --configs needs -o OUT.parquet or -o FOLDER (Parquet is not printed)")
+    files = dataset_files(configs)
+    one = os.path.isfile(configs)
+    folder = os.path.isdir(output) or output.endswith(("/", os.sep))
+    if not one and not folder and os.path.exists(output):
+        raise UsageError(f"-o {output}: is a file; a folder or a glob of Parquet files is written to a folder")
+    if not one and output.lower().endswith(".parquet") and not folder:
+        raise UsageError(f"-o {output}: {configs} holds {len(files)} file(s); give a folder, one output per input")
+    if one and not folder and not output.lower().endswith(".parquet"):
+        raise UsageError(f"-o {output}: Parquet output must be OUT.parquet or a folder")
+    said: dict[tuple[tuple[str, ...], tuple[str, ...]], list[str]] = {}
+    jobs = []
+    for source, relative in files:
+        reader = open_parquet(source)
+        plan = layout(reader.schema_arrow.names, robot, state_column=state_column, state_order=state_order, where=str(source))
+        if strict_columns and plan.copied:
+            raise UsageError(f"{source}: columns that are not joints: {', '.join(plan.copied)} (--strict-columns)")
+        said.setdefault((plan.copied, plan.missing), []).append(str(source))
+        target = os.path.join(output, *relative.parts) if (folder or not one) else output
+        jobs.append((str(source), target, int(reader.metadata.num_rows)))
+    for (copied, missing), sources in said.items():
+        where = sources[0] if len(sources) == 1 else configs if len(said) == 1 else f"{sources[0]} (and {len(sources) - 1} more)"
+        if copied:
+            names = ", ".join(f'"{n}"' if not n or n != n.strip() or "," in n else n for n in copied)
+            note(f"columns of {where} that are not joints, copied to the output: {names} (--strict-columns refuses them)")
+        if missing:
+            note(f"joints not in {where} sit at 0: {', '.join(missing)}")
+    return jobs

@@ -24,13 +24,13 @@ from typing import IO, Any
 
 import numpy as np
 
+from ..data.files import PARTIAL, remove_stale_partials
 from ..errors import InputFileError, OutputError
 from .command import UsageError
 from .config_source import NUMBER, ConfigSource
 from .orientation import DEFAULT_ORIENTATION, Orientation
 
 OUTPUT_FORMATS = (".csv", ".npy", ".jsonl")
-PARTIAL = ".kinfk-partial-"  # OUT + PARTIAL + PID: an output being written
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")  # what spreadsheets read as the start of a formula
 _JSON_NUMBER = re.compile(r"-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?")  # RFC 8259's grammar
 
@@ -52,32 +52,6 @@ class _Sink:
             self._handle.flush()
         except OSError as err:
             raise OutputError(self.name, err.strerror or str(err)) from None
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except OSError:  # e.g. another user's process: alive
-        return True
-    return True
-
-
-def _remove_stale_partials(target: Path) -> None:
-    """Remove ``TARGET.kinfk-partial-PID`` files left by runs that were killed (their PID is gone)."""
-    prefix = target.name + PARTIAL
-    try:
-        entries = [e.name for e in os.scandir(target.parent) if e.name.startswith(prefix)]
-    except OSError:
-        return  # an unreadable folder: creating the temporary file will say what is wrong
-    for name in entries:
-        pid = name[len(prefix) :]
-        if pid.isascii() and pid.isdigit() and int(pid) > 0 and (int(pid) == os.getpid() or not _alive(int(pid))):
-            try:
-                os.unlink(target.parent / name)
-            except OSError:
-                pass  # another run removed it first, or it is not ours to remove: leave it visible
 
 
 @contextmanager
@@ -105,7 +79,7 @@ def atomic_output(path: str | None, binary: bool) -> Iterator[Any]:
     options: dict[str, Any] = {"mode": "wb"} if binary else {"mode": "w", "newline": "", "encoding": "utf-8"}
     tmp = None
     if not target.exists() or target.is_file():
-        _remove_stale_partials(target)
+        remove_stale_partials(target)
         tmp = target.with_name(f"{target.name}{PARTIAL}{os.getpid()}")
     try:
         try:

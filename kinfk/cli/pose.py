@@ -10,11 +10,12 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .. import transforms
+from ..data.columns import poses_in
+from ..data.parquet import pose_file
 from ..robot import Robot
 from .args import LimitCheck, add_q_options, configuration, fmt, note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
-from .config_source import ConfigSource, add_strict_columns_option, read_configs
+from .config_source import add_strict_columns_option, is_parquet, parquet_jobs, read_configs
 from .describe import tips
 from .free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
 from .orientation import Orientation, add_quat_option
@@ -27,12 +28,18 @@ examples:
   kinfk pose robots/ur5.urdf -q elbow_joint=90deg --link tool0 --json
   kinfk pose robots/ur5.urdf --all --relative-to base_link --csv
   kinfk pose robots/ur5.urdf --configs qs.csv --link tool0 -o tool.csv     # one row per configuration
+  kinfk pose robots/ur5.urdf --configs data/ --state-column observation.state --link tool0 -o poses/
 batches: a .csv with a header of joint names (joints not in it sit at 0), or a .npy of shape (N, dof)
 in joint_names order; values are plain ASCII numbers (0.5, -1e-3; not 1_0), or degrees with a 'deg'
 suffix (90deg; --deg: every angle). Other CSV columns (time, pandas' unnamed index) are copied to CSV
 and JSON Lines output (--strict-columns refuses them; a name close to a missing joint is refused as a
 typo). Output by -o extension: .csv and .jsonl hold x y z qw qx qy qz per link (--quat xyzw: qx qy qz
 qw), .npy the (N, links, 4, 4) matrices; without -o, CSV (or, with --json, JSON Lines) on stdout.
+Parquet: --configs FILE.parquet, a folder of them or a quoted glob ('data/*.parquet'), -o OUT.parquet
+or a folder (one output per input, same relative names), read and written row group by row group;
+joint values from columns named like the joints or from --state-column; the other columns are copied
+first, then float64 columns LINK.x .. LINK.qz (--matrix: LINK.m00 .. LINK.m33), each with its unit
+and frame in the field metadata (docs/cli.md, Parquet).
 -o is written as OUT.kinfk-partial-PID and renamed when complete (a killed run's file is removed by
 the next run writing OUT). CSV is RFC 4180 (a name with a comma or quote is quoted; text starting
 with = + - @ gets a leading ' so spreadsheets keep it text); JSON is strict: a pose that overflows to
@@ -70,16 +77,41 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--csv", action="store_true", help="print CSV: link,x,y,z,qw,qx,qy,qz,roll,pitch,yaw (as --quat and --deg say)"
     )
     add_quat_option(parser)
-    parser.add_argument("--matrix", action="store_true", help="also print the 4x4 matrix (text output)")
-    parser.add_argument("--configs", metavar="FILE", help="batch: configurations from a .csv or .npy file")
-    add_strict_columns_option(parser, "copied to a CSV or JSON Lines output")
-    parser.add_argument("-o", "--output", metavar="OUT", help="batch: write to OUT.csv, OUT.npy or OUT.jsonl")
+    parser.add_argument(
+        "--matrix",
+        action="store_true",
+        help="one configuration: also print the 4x4 matrix (text output); Parquet output: the 16 columns"
+        " LINK.m00 .. LINK.m33 of each link instead of LINK.x .. LINK.qz",
+    )
+    parser.add_argument(
+        "--configs",
+        metavar="FILE",
+        help="batch: configurations from a .csv, .npy or .parquet file (Parquet: or a folder, a glob)",
+    )
+    parser.add_argument(
+        "--state-column",
+        metavar="COLUMN",
+        help="Parquet: joint values from this list column (e.g. observation.state) instead of columns named like the joints",
+    )
+    parser.add_argument(
+        "--state-order",
+        metavar="A,B,C",
+        help="Parquet: the joints of --state-column's lists, in order (default: joint_names; joints not named sit at 0)",
+    )
+    add_strict_columns_option(parser, "copied to a CSV, JSON Lines or Parquet output")
+    parser.add_argument(
+        "-o", "--output", metavar="OUT", help="batch: write to OUT.csv, OUT.npy, OUT.jsonl, OUT.parquet or (Parquet) a folder"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     robot = load_robot(args)
     links = list(robot.link_names) if args.all else [robot.link(n).name for n in args.link] or tips(robot)
     frame = robot.link(args.relative_to).name if args.relative_to else robot.root
+    if args.configs and is_parquet(args.configs):
+        return _parquet(robot, args, links, frame)
+    if args.state_column or args.state_order:
+        raise UsageError(f"--{'state-column' if args.state_column else 'state-order'} applies to Parquet --configs")
     if args.configs:
         return _batch(robot, args, links, frame)
     if args.output:
@@ -132,11 +164,7 @@ def _solver(robot: Robot, links: list[str], frame: str, free: FreeJoints) -> Cal
     the free joints where ``free`` puts them."""
 
     def solve(q: np.ndarray) -> list[np.ndarray]:
-        poses = robot.fk(q, links=[frame, *links], floating=free.floating, planar=free.planar)
-        if frame == robot.root:
-            return [poses[link] for link in links]
-        T_frame_root = transforms.inverse(poses[frame])
-        return [T_frame_root @ poses[link] for link in links]
+        return poses_in(robot, q, links, frame, floating=free.floating, planar=free.planar)
 
     return solve
 
@@ -162,7 +190,7 @@ def _batch(robot: Robot, args: argparse.Namespace, links: list[str], frame: str)
         limits.check(q)
         return solve(q)
 
-    progress, close = _progress(source)
+    progress, close = _progress(source.rows)
     try:
         stdout_format = ".jsonl" if args.json else ".csv"
         rows = write_poses(source, links, solve_checked, args.output, progress, stdout_format, Orientation.of(args))
@@ -174,11 +202,43 @@ def _batch(robot: Robot, args: argparse.Namespace, links: list[str], frame: str)
     return EXIT_OK
 
 
-def _progress(source: ConfigSource) -> tuple[Callable[[int], None], Callable[[], None]]:
+def _progress(total: int | None) -> tuple[Callable[[int], None], Callable[[], None]]:
     """A tqdm bar on stderr when it is a terminal (quiet otherwise, and tqdm is not even imported)."""
     if not sys.stderr.isatty():
         return (lambda n: None), (lambda: None)
     from tqdm import tqdm  # only for interactive batch runs
 
-    bar = tqdm(total=source.rows, unit="cfg", unit_scale=True, file=sys.stderr, mininterval=0.5, leave=False)
+    bar = tqdm(total=total, unit="cfg", unit_scale=True, file=sys.stderr, mininterval=0.5, leave=False)
     return bar.update, bar.close
+
+
+def _parquet(robot: Robot, args: argparse.Namespace, links: list[str], frame: str) -> int:
+    """Parquet in, Parquet out, file by file (:func:`kinfk.data.pose_file`); every input's columns
+    are checked before anything is written."""
+    if args.q:
+        raise UsageError("--configs and -q cannot be combined; put every joint value in the file")
+    if args.json or args.csv or args.deg:
+        flag = "--json" if args.json else "--csv" if args.csv else "--deg"
+        raise UsageError(f"{flag}: Parquet batches are written as Parquet and read in radians and metres; drop {flag}")
+    order = [name.strip() for name in args.state_order.split(",")] if args.state_order else None
+    if order is not None and not args.state_column:
+        raise UsageError("--state-order needs --state-column (named columns say their joints)")
+    free = free_joints(robot, args)
+    jobs = parquet_jobs(args.configs, args.output, robot, args.state_column, order, args.strict_columns)
+    note_unset(robot, free)
+    limits = LimitCheck(robot, args.strict_limits)
+    progress, close = _progress(sum(rows for _, _, rows in jobs))
+    total = 0
+    try:
+        for source, target, _ in jobs:
+            total += pose_file(
+                robot, source, target, links=links, state_column=args.state_column, state_order=order,
+                matrix=args.matrix, quat=args.quat or "wxyz", relative_to=frame,
+                floating=free.floating, planar=free.planar, check=limits.check, progress=progress,
+            )  # fmt: skip
+    finally:
+        close()
+    limits.report()
+    where = args.output if len(jobs) == 1 else f"{plural(len(jobs), 'file')} in {args.output}"
+    note(f"wrote {plural(total, 'configuration')} x {plural(len(links), 'link')} to {where}")
+    return EXIT_OK

@@ -8,10 +8,24 @@ from .columns import pose_columns as pose_columns
 from .columns import pose_units as pose_units
 from .columns import pose_values as pose_values
 from .columns import poses_in as poses_in
+from .files import dataset_files as dataset_files
+from .parquet import open_parquet as open_parquet
 from .parquet import pose_file as pose_file
 from .parquet import schema_metadata as schema_metadata
 from .states import Layout as Layout
 from .states import layout as layout
 from .states import states as states
 
-__all__ = ["Layout", "layout", "pose_columns", "pose_file", "pose_units", "pose_values", "poses_in", "schema_metadata", "states"]
+__all__ = [
+    "Layout",
+    "dataset_files",
+    "layout",
+    "open_parquet",
+    "pose_columns",
+    "pose_file",
+    "pose_units",
+    "pose_values",
+    "poses_in",
+    "schema_metadata",
+    "states",
+]

@@ -6,12 +6,13 @@ writes the same name once that PID is gone). The CLI's outputs (:mod:`kinfk.cli.
 
 from __future__ import annotations
 
+import glob
 import os
 from collections.abc import Iterator
 from contextlib import contextmanager, suppress
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
-from ..errors import OutputError
+from ..errors import InputFileError, OutputError
 
 PARTIAL = ".kinfk-partial-"  # OUT + PARTIAL + PID: an output being written
 
@@ -75,3 +76,38 @@ def partial_file(target: str | os.PathLike[str]) -> Iterator[Path]:
         with suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+_MAGIC = "*?["  # what makes a path a glob pattern
+
+
+def dataset_files(spec: str) -> list[tuple[Path, PurePosixPath]]:
+    """The Parquet files of ``spec`` with their names relative to it, sorted: a file (its own
+    name), a folder (every ``*.parquet`` below it, subfolders such as ``episode=3/`` included;
+    names starting with ``.`` or ``_`` skipped, as Spark and Dask write them for other things) or
+    a glob pattern (``data/*.parquet``, ``**`` recursive; names relative to its fixed part).
+
+    Raises:
+        InputFileError: ``spec`` does not exist, or names no Parquet file.
+    """
+    if any(c in spec for c in _MAGIC):
+        parts = Path(spec).parts
+        fixed = next((k for k, part in enumerate(parts) if any(c in part for c in _MAGIC)), len(parts))
+        base = Path(*parts[:fixed]) if fixed else Path(".")
+        found = [Path(p) for p in glob.glob(spec, recursive=True) if os.path.isfile(p)]
+        if not found:
+            raise InputFileError(spec, "no file matches the pattern")
+        return [(p, PurePosixPath(p.relative_to(base).as_posix())) for p in sorted(found)]
+    path = Path(spec)
+    if path.is_file():
+        return [(path, PurePosixPath(path.name))]
+    if not path.is_dir():
+        raise InputFileError(spec, "no such file or folder")
+    found = [
+        p
+        for p in sorted(path.rglob("*.parquet"))
+        if p.is_file() and not any(part.startswith((".", "_")) for part in p.relative_to(path).parts)
+    ]
+    if not found:
+        raise InputFileError(spec, "no Parquet files (*.parquet) in the folder")
+    return [(p, PurePosixPath(p.relative_to(path).as_posix())) for p in found]

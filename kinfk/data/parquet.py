@@ -11,7 +11,6 @@ links, the frame, the quaternion order and whether the columns are matrices.
 
 from __future__ import annotations
 
-import importlib.metadata
 import json
 import os
 from collections.abc import Callable, Mapping, Sequence
@@ -32,6 +31,8 @@ if TYPE_CHECKING:
 
 
 def _version() -> str:
+    import importlib.metadata  # only when a file is written: the CLI imports this package at start
+
     try:
         return importlib.metadata.version("kinfk")
     except importlib.metadata.PackageNotFoundError:  # run from a source tree that was never installed

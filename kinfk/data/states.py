@@ -11,7 +11,6 @@ joints in ``state_order`` (default ``robot.joint_names``). Every problem is a
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -91,6 +90,8 @@ def layout(
             f"{at}no column is a joint of robot '{robot.name}' (columns: {_shown(names)}); expected columns named like"
             f" its joints ({_shown(robot.joint_names)}) or a state column (--state-column)"
         )
+    import difflib  # only for a table of named columns
+
     given = {n for n, _ in joints}
     lowered = {n.lower(): n for n in robot.joint_names if n not in given}
     for name in names:
@@ -109,6 +110,8 @@ def _shown(names: Sequence[str], limit: int = 8) -> str:
 
 
 def _close(name: str, names: Sequence[str]) -> str:
+    import difflib  # only when a column is missing
+
     close = difflib.get_close_matches(name, list(names), n=1, cutoff=0.6)
     return f" (did you mean '{close[0]}'?)" if close else f" (columns: {_shown(names)})"
 
@@ -197,6 +200,10 @@ def _numbers(array: Any, name: str, at: str) -> np.ndarray:
     return values
 
 
+def _joints(count: int) -> str:
+    return f"{count} joint{'' if count == 1 else 's'}"
+
+
 def _list_values(array: Any, width: int, name: str, at: str) -> np.ndarray:
     """(n, width) values of a list or fixed-size-list column whose every entry has ``width`` numbers."""
     pa, pc, _ = pyarrow()
@@ -209,7 +216,7 @@ def _list_values(array: Any, width: int, name: str, at: str) -> np.ndarray:
         raise ConfigurationError(f"{at}column '{name}', row {row}: null state; expected a list of {width} joint values")
     if fixed and kind.list_size != width:
         raise ConfigurationError(
-            f"{at}column '{name}' holds lists of {kind.list_size} values; the state order names {width} joints"
+            f"{at}column '{name}' holds lists of {kind.list_size} values; the state order names {_joints(width)}"
         )
     if not fixed:
         lengths = np.asarray(pc.list_value_length(array))
@@ -217,7 +224,7 @@ def _list_values(array: Any, width: int, name: str, at: str) -> np.ndarray:
         if wrong.size:
             row = int(wrong[0])
             raise ConfigurationError(
-                f"{at}column '{name}', row {row}: a list of {int(lengths[row])} values; the state order names {width} joints"
+                f"{at}column '{name}', row {row}: a list of {int(lengths[row])} values; the state order names {_joints(width)}"
             )
     values = _numeric(array.flatten(), name, at, "lists of ")
     values = values.reshape(len(array), width)
