@@ -1,0 +1,336 @@
+"""Forward kinematics on Dask: a Dask DataFrame or array in, poses out; one task per Parquet file.
+
+:func:`fk` maps a Dask DataFrame (joint values in named columns or one list column, as
+:mod:`kinfk.data` reads them) to the same frame with pose columns appended, or a Dask array of
+joint vectors (N, dof) to an array (N, len(links), 4, 4). :func:`pose_files` runs
+:func:`kinfk.data.pose_file` once per input file on a ``distributed`` scheduler (``kinfk pose
+--dask``). Only ``import kinfk.dask`` loads Dask; ``import kinfk`` never does.
+
+The robot enters a graph once, as one key (``dask.delayed``), and travels pickled by its model
+(:meth:`kinfk.Robot.__reduce__`): each worker unpickles it once and compiles it once, and every
+partition it runs uses that copy. Each task runs the kernel on ``threads`` threads (default 1:
+Dask already runs a task per worker thread, and OpenMP threads on top would oversubscribe).
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import dask
+import dask.array as da
+import dask.dataframe as dd
+import numpy as np
+import pandas as pd
+
+from . import fk as solver
+from .data import layout, pose_columns, pose_file, pose_values, states
+from .errors import ArgumentError, ConfigurationError, InputFileError, KinfkError, OutputError
+from .robot import Robot
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+__all__ = ["fk", "pose_files"]
+
+LOCAL = "local"  # pose_files(scheduler=LOCAL): a LocalCluster of processes for the one call
+# No dashboard; the scheduler's HTTP server (health and metrics routes, there even without the
+# dashboard) on a free loopback port rather than 8787, which another cluster may hold.
+LOOPBACK_ONLY: dict[str, Any] = {"dashboard_address": None, "scheduler_kwargs": {"dashboard_address": "127.0.0.1:0"}}
+
+
+def fk(
+    data: dd.DataFrame | da.Array,
+    robot: Robot,
+    *,
+    links: Iterable[str],
+    state_column: str | None = None,
+    state_order: Sequence[str] | None = None,
+    matrix: bool = False,
+    quat: str = "wxyz",
+    threads: int = 1,
+) -> dd.DataFrame | da.Array:
+    """Poses ``T_root_link`` of ``links`` for every row of ``data``, lazily (nothing runs until computed).
+
+    Args:
+        data: a Dask DataFrame whose joint values are in columns named like ``robot.joint_names``
+            (radians, metres; a joint without a column sits at 0) or in one list column
+            ``state_column``; or a Dask array of shape (N, dof) in ``joint_names`` order (chunks
+            along axis 1 are merged: a block must hold whole joint vectors).
+        robot: the robot; it enters the graph as one key, pickled by its model.
+        links: the links whose poses to compute, in the order of the output.
+        state_column: the list column holding each row's joint values (DataFrames only).
+        state_order: the joints of ``state_column``'s entries, in order (default ``robot.joint_names``).
+        matrix: pose columns ``LINK.m00 ... LINK.m33`` (row-major ``T_root_link``) instead of
+            ``LINK.x LINK.y LINK.z`` (metres) and the quaternion (DataFrames only; arrays hold matrices).
+        quat: the quaternion's column order, ``wxyz`` or ``xyzw`` (DataFrames only).
+        threads: kernel threads per task (batches of at least ``kinfk.fk.THREADED_FROM`` rows).
+
+    Returns:
+        a Dask DataFrame: ``data``'s columns copied through, then :func:`kinfk.data.pose_columns`
+        (float64), same partitions and index; or a Dask array (N, len(links), 4, 4) float64,
+        chunked like ``data`` along axis 0.
+
+    Raises:
+        ArgumentError: ``data`` is neither, ``links`` is empty or repeats a link, ``threads`` is
+            not a positive integer, or an option that applies to DataFrames is given with an array.
+        ConfigurationError: the frame's columns hold no joint values as asked (as
+            :func:`kinfk.data.states` reports), a pose column is already a column, or the array's
+            shape is not (N, dof); at compute time, a partition's values (naming the partition).
+        UnknownNameError: ``links`` or ``state_order`` names what the robot does not have.
+    """
+    wanted = _links(robot, links)
+    if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
+        raise ArgumentError(f"threads={threads!r}; expected a positive integer")
+    if isinstance(data, da.Array):
+        if state_column is not None or state_order is not None or quat != "wxyz":
+            raise ArgumentError(
+                "state_column, state_order and quat apply to a Dask DataFrame; an array's rows are q in joint_names order"
+            )
+        return _fk_array(data, robot, wanted, threads)
+    if isinstance(data, dd.DataFrame):
+        return _fk_frame(data, robot, wanted, state_column, state_order, matrix, quat, threads)
+    raise ArgumentError(f"kinfk.dask.fk takes a Dask DataFrame or a Dask array of shape (N, dof); got {type(data).__name__}")
+
+
+def _links(robot: Robot, links: Iterable[str]) -> tuple[str, ...]:
+    if not isinstance(robot, Robot):
+        raise ArgumentError(f"robot must be a kinfk.Robot; got {type(robot).__name__}")
+    wanted = (links,) if isinstance(links, str) else tuple(links)
+    if not wanted:
+        raise ArgumentError("links is empty; name at least one link")
+    repeated = [link for k, link in enumerate(wanted) if link in wanted[:k]]
+    if repeated:
+        raise ArgumentError(f"links names '{repeated[0]}' twice; each pose column must be named once")
+    for link in wanted:
+        robot.link(link)  # UnknownNameError with close matches
+    return wanted
+
+
+def _shipped(robot: Robot) -> Any:
+    """The robot as one graph key: every task that takes it depends on that key, so each worker
+    receives it (pickled by its model) once, not once a partition."""
+    return dask.delayed(robot, name=f"kinfk-robot-{dask.base.tokenize(robot.model)}")
+
+
+def _fk_array(q: da.Array, robot: Robot, links: tuple[str, ...], threads: int) -> da.Array:
+    if q.ndim != 2 or q.shape[1] != robot.dof:
+        raise ConfigurationError(f"a Dask array of shape {q.shape}; expected (N, {robot.dof}), joint values in joint_names order")
+    if not np.issubdtype(q.dtype, np.number) or np.issubdtype(q.dtype, np.complexfloating):
+        raise ConfigurationError(f"a Dask array of dtype {q.dtype}; expected real numbers")
+    if len(q.chunks[1]) > 1:
+        q = q.rechunk({1: -1})  # a block must hold whole joint vectors
+    return da.map_blocks(
+        _array_block, q, _shipped(robot), links, threads,
+        dtype=np.float64, chunks=(q.chunks[0], (len(links),), (4,), (4,)), drop_axis=1, new_axis=[1, 2, 3],
+        meta=np.empty((0, 0, 0, 0)),
+    )  # fmt: skip
+
+
+def _array_block(q: np.ndarray, robot: Robot, links: tuple[str, ...], threads: int) -> np.ndarray:
+    with _kernel_threads(threads):
+        return robot.fk(np.ascontiguousarray(q, dtype=np.float64), links=links).array
+
+
+def _fk_frame(
+    frame: dd.DataFrame,
+    robot: Robot,
+    links: tuple[str, ...],
+    state_column: str | None,
+    state_order: Sequence[str] | None,
+    matrix: bool,
+    quat: str,
+    threads: int,
+) -> dd.DataFrame:
+    names = pose_columns(links, matrix=matrix, quat=quat)
+    taken = [name for name in names if name in frame.columns]
+    if taken:
+        raise ConfigurationError(f"the Dask DataFrame already has a column '{taken[0]}', a pose column; drop or rename it")
+    # The columns are checked now, with the messages a partition would give later.
+    layout([str(c) for c in frame.columns], robot, state_column=state_column, state_order=state_order, where="the Dask DataFrame")
+    meta = pd.concat([frame._meta, pd.DataFrame({name: np.empty(0) for name in names}, index=frame._meta.index)], axis=1)
+    options = {"state_column": state_column, "state_order": state_order, "matrix": matrix, "quat": quat, "threads": threads}
+    return frame.map_partitions(_frame_partition, _shipped(robot), links, meta=meta, **options)
+
+
+def _frame_partition(
+    part: pd.DataFrame,
+    robot: Robot,
+    links: tuple[str, ...],
+    *,
+    state_column: str | None,
+    state_order: Sequence[str] | None,
+    matrix: bool,
+    quat: str,
+    threads: int,
+    partition_info: dict[str, Any] | None = None,
+) -> pd.DataFrame:
+    where = f"partition {partition_info['number']}" if partition_info else "a partition"
+    q = states(part, robot, state_column=state_column, state_order=state_order, where=where)
+    with _kernel_threads(threads):
+        poses = robot.fk(q, links=links)
+    values = pose_values([poses[link] for link in links], links, matrix=matrix, quat=quat)
+    return pd.concat([part, pd.DataFrame(values, index=part.index)], axis=1)  # one concat: no fragmented frame
+
+
+# kinfk.fk.THREADS is read by every batch; a task sets it for as long as any task of this module
+# runs in the process, then puts the process's own value back (Dask's local threaded scheduler runs
+# tasks in the user's process). Tasks overlapping with different `threads` share the first one's.
+_threads_lock = threading.Lock()
+_threads_state = {"users": 0, "saved": solver.THREADS}
+
+
+@contextmanager
+def _kernel_threads(threads: int) -> Iterator[None]:
+    with _threads_lock:
+        if _threads_state["users"] == 0:
+            _threads_state["saved"], solver.THREADS = solver.THREADS, threads
+        _threads_state["users"] += 1
+    try:
+        yield
+    finally:
+        with _threads_lock:
+            _threads_state["users"] -= 1
+            if _threads_state["users"] == 0:
+                solver.THREADS = _threads_state["saved"]
+
+
+def pose_files(
+    robot: Robot,
+    inputs: Iterable[str | Path],
+    output_dir: str | Path,
+    *,
+    scheduler: str,
+    links: Iterable[str],
+    state_column: str | None = None,
+    state_order: Sequence[str] | None = None,
+    matrix: bool = False,
+    quat: str = "wxyz",
+    relative_to: str | None = None,
+    floating: Mapping[str, ArrayLike] | None = None,
+    planar: Mapping[str, ArrayLike] | None = None,
+    threads: int = 1,
+) -> int:
+    """Write ``output_dir/NAME`` for every input Parquet file ``NAME``, one Dask task a file; returns the rows written.
+
+    Each task is :func:`kinfk.data.pose_file` (streamed by row group, written under a partial name
+    and renamed when complete), so a worker lost mid-file is retried by Dask (up to
+    ``distributed.scheduler.allowed-failures`` times, 3 by default) and leaves no partial output.
+
+    Args:
+        robot: the robot; one graph key, so each worker receives it once.
+        inputs: the Parquet files (their names must differ: they name the outputs).
+        output_dir: the folder for the outputs (created if missing; not an input's folder).
+        scheduler: a scheduler's address (``tcp://host:port``), or ``"local"`` for a
+            ``distributed.LocalCluster`` of one-thread worker processes on 127.0.0.1, started
+            and closed by this call.
+        links, state_column, state_order, matrix, quat, relative_to, floating, planar: as
+            :func:`kinfk.data.pose_file` takes them.
+        threads: kernel threads per task.
+
+    Raises:
+        ArgumentError: no inputs, two inputs of one name, an output folder holding an input, a
+            scheduler that is not an address or ``local``, or one that cannot be reached.
+        KinfkError: the first file (in ``inputs`` order) whose task failed, raised once every task
+            has finished (none is cut off mid-write): pose_file's own error (a ConfigurationError
+            naming the file and row group, say); a KinfkError naming it when Dask gave up after
+            its workers died; an InputFileError naming it for anything else.
+    """
+    sources = [Path(p) for p in ([inputs] if isinstance(inputs, (str, Path)) else inputs)]
+    wanted = _links(robot, links)
+    if not sources:
+        raise ArgumentError("no input files")
+    seen: dict[str, Path] = {}
+    for source in sources:
+        if source.name in seen:
+            raise ArgumentError(f"{seen[source.name]} and {source}: two inputs named '{source.name}' would write one output")
+        seen[source.name] = source
+    folder = Path(output_dir)
+    inside = [s for s in sources if s.resolve().parent == folder.resolve()]
+    if inside:
+        raise ArgumentError(f"{inside[0]}: the output folder {folder} holds this input; its output would replace it")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise OutputError(str(folder), err.strerror or str(err)) from None
+    options = {
+        "links": wanted, "state_column": state_column, "state_order": state_order, "matrix": matrix, "quat": quat,
+        "relative_to": relative_to, "floating": floating, "planar": planar,
+    }  # fmt: skip
+    robot_key = _shipped(robot)
+    tasks = [
+        dask.delayed(_pose_one, pure=False)(robot_key, str(source), str(folder / source.name), threads, options)
+        for source in sources
+    ]
+    with _client(scheduler) as client:
+        futures = client.compute(tasks)
+        client.gather(futures, errors="skip")  # wait for every task: none is cut off by an early error
+        rows = 0
+        for source, future in zip(sources, futures, strict=True):
+            if future.status == "error":
+                raise _failure(source, future.exception()) from None
+            rows += int(future.result())
+        return rows
+
+
+def _pose_one(robot: Robot, source: str, target: str, threads: int, options: dict[str, Any]) -> int:
+    try:
+        with _kernel_threads(threads):
+            return int(pose_file(robot, source, target, **options))
+    except KinfkError as err:
+        raise _PortableError(err) from None
+
+
+class _PortableError(Exception):
+    """Carries a kinfk error from a worker: kinfk's errors take their fields in __init__, which
+    pickle's default (``cls(*args)``) cannot call; this rebuilds the original on the client."""
+
+    def __init__(self, error: KinfkError) -> None:
+        super().__init__(str(error))
+        self.error = error
+
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
+        return _rebuilt, (type(self.error), self.error.args, vars(self.error))
+
+
+def _rebuilt(cls: type[KinfkError], args: tuple[Any, ...], state: dict[str, Any]) -> KinfkError:
+    error = cls.__new__(cls)
+    error.args = args
+    vars(error).update(state)
+    return error
+
+
+def _failure(source: Path, error: BaseException | None) -> KinfkError:
+    """One error naming ``source`` for a failed task's ``error`` (a kinfk error keeps its type)."""
+    from distributed import KilledWorker
+
+    if isinstance(error, KinfkError):
+        if source.name not in str(error) and error.args:
+            error.args = (f"{source}: {error.args[0]}", *error.args[1:])
+        return error
+    if isinstance(error, KilledWorker):  # its workers died more often than allowed-failures (3 by default)
+        return KinfkError(f"{source}: Dask gave up on it, its workers died: {error}")
+    return InputFileError(str(source), f"{type(error).__name__}: {error}")
+
+
+@contextmanager
+def _client(scheduler: str) -> Iterator[Any]:
+    """A ``distributed.Client`` of ``scheduler`` (an address, or ``local``), closed on leaving."""
+    from distributed import Client, LocalCluster
+
+    if scheduler == LOCAL:
+        with LocalCluster(processes=True, threads_per_worker=1, host="127.0.0.1", **LOOPBACK_ONLY) as cluster:
+            with Client(cluster) as client:
+                yield client
+        return
+    if "://" not in scheduler:
+        raise ArgumentError(f"scheduler {scheduler!r}: expected a scheduler address (tcp://HOST:PORT) or '{LOCAL}'")
+    try:
+        client = Client(scheduler, timeout=dask.config.get("distributed.comm.timeouts.connect"))
+    except (OSError, ValueError) as err:
+        raise ArgumentError(f"scheduler {scheduler!r}: cannot reach it: {err}") from None
+    with client:
+        yield client
