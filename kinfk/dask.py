@@ -213,6 +213,7 @@ def pose_files(
     floating: Mapping[str, ArrayLike] | None = None,
     planar: Mapping[str, ArrayLike] | None = None,
     threads: int = 1,
+    targets: Iterable[str | Path] | None = None,
 ) -> int:
     """Write ``output_dir/NAME`` for every input Parquet file ``NAME``, one Dask task a file; returns the rows written.
 
@@ -230,6 +231,8 @@ def pose_files(
         links, state_column, state_order, matrix, quat, relative_to, floating, planar: as
             :func:`kinfk.data.pose_file` takes them.
         threads: kernel threads per task.
+        targets: the output files instead, one per input in order (``kinfk pose --dask`` keeps
+            a folder's relative names); ``output_dir`` is then only checked not to be an input's.
 
     Raises:
         ArgumentError: no inputs, two inputs of one name, an output folder holding an input, a
@@ -243,12 +246,15 @@ def pose_files(
     wanted = _links(robot, links)
     if not sources:
         raise ArgumentError("no input files")
-    seen: dict[str, Path] = {}
-    for source in sources:
-        if source.name in seen:
-            raise ArgumentError(f"{seen[source.name]} and {source}: two inputs named '{source.name}' would write one output")
-        seen[source.name] = source
     folder = Path(output_dir)
+    outputs = [Path(t) for t in targets] if targets is not None else [folder / source.name for source in sources]
+    if len(outputs) != len(sources):
+        raise ArgumentError(f"{len(outputs)} targets for {len(sources)} inputs; expected one target per input")
+    seen: dict[Path, Path] = {}
+    for source, target in zip(sources, outputs, strict=True):
+        if target in seen:
+            raise ArgumentError(f"{seen[target]} and {source}: both would write {target}")
+        seen[target] = source
     inside = [s for s in sources if s.resolve().parent == folder.resolve()]
     if inside:
         raise ArgumentError(f"{inside[0]}: the output folder {folder} holds this input; its output would replace it")
@@ -262,8 +268,8 @@ def pose_files(
     }  # fmt: skip
     robot_key = _shipped(robot)
     tasks = [
-        dask.delayed(_pose_one, pure=False)(robot_key, str(source), str(folder / source.name), threads, options)
-        for source in sources
+        dask.delayed(_pose_one, pure=False)(robot_key, str(source), str(target), threads, options)
+        for source, target in zip(sources, outputs, strict=True)
     ]
     with _client(scheduler) as client:
         futures = client.compute(tasks)
@@ -272,16 +278,21 @@ def pose_files(
         for source, future in zip(sources, futures, strict=True):
             if future.status == "error":
                 raise _failure(source, future.exception()) from None
-            rows += int(future.result())
+            result = future.result()  # rows, or the kinfk error _pose_one returned (rebuilt by _PortableError)
+            if isinstance(result, BaseException):
+                raise _failure(source, result) from None
+            rows += int(result)
         return rows
 
 
-def _pose_one(robot: Robot, source: str, target: str, threads: int, options: dict[str, Any]) -> int:
+def _pose_one(robot: Robot, source: str, target: str, threads: int, options: dict[str, Any]) -> int | _PortableError:
+    # A kinfk error is the task's result, not its exception: a failed task would have the worker
+    # log a many-line "Compute Failed" of its own, and the one-line error is the caller's to give.
     try:
         with _kernel_threads(threads):
             return int(pose_file(robot, source, target, **options))
     except KinfkError as err:
-        raise _PortableError(err) from None
+        return _PortableError(err)
 
 
 class _PortableError(Exception):

@@ -329,7 +329,10 @@ def test_columns_are_checked_when_the_graph_is_built(robot: kinfk.Robot, tmp_pat
         (lambda r: kinfk.dask.fk(da.zeros((3, 6)), r, links=[]), "links is empty"),
         (lambda r: kinfk.dask.fk(da.zeros((3, 6)), r, links=LINKS, threads=0), "threads=0"),
         (lambda r: kinfk.dask.pose_files(r, [], "out", scheduler="local", links=LINKS), "no input files"),
-        (lambda r: kinfk.dask.pose_files(r, ["a/x.parquet", "b/x.parquet"], "out", scheduler="local", links=LINKS), "two inputs"),
+        (
+            lambda r: kinfk.dask.pose_files(r, ["a/x.parquet", "b/x.parquet"], "out", scheduler="local", links=LINKS),
+            "both would write",
+        ),
         (lambda r: kinfk.dask.pose_files(r, ["x.parquet"], ".", scheduler="local", links=LINKS), "holds this input"),
     ],
     ids=["numpy", "shape", "array-options", "repeated-link", "no-links", "threads", "no-inputs", "same-name", "in-place"],

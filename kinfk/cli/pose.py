@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import logging
 import sys
 from collections.abc import Callable
 
@@ -102,6 +103,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "-o", "--output", metavar="OUT", help="batch: write to OUT.csv, OUT.npy, OUT.jsonl, OUT.parquet or (Parquet) a folder"
     )
+    parser.add_argument(
+        "--dask",
+        metavar="SCHEDULER",
+        help="Parquet: one Dask task per input file on SCHEDULER (tcp://HOST:PORT, or local for a LocalCluster of"
+        " this machine's cores); needs kinfk[data]; joint limits are not checked on the workers",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -110,8 +117,9 @@ def run(args: argparse.Namespace) -> int:
     frame = robot.link(args.relative_to).name if args.relative_to else robot.root
     if args.configs and is_parquet(args.configs):
         return _parquet(robot, args, links, frame)
-    if args.state_column or args.state_order:
-        raise UsageError(f"--{'state-column' if args.state_column else 'state-order'} applies to Parquet --configs")
+    if args.state_column or args.state_order or args.dask:
+        flag = "state-column" if args.state_column else "state-order" if args.state_order else "dask"
+        raise UsageError(f"--{flag} applies to Parquet --configs")
     if args.configs:
         return _batch(robot, args, links, frame)
     if args.output:
@@ -226,6 +234,8 @@ def _parquet(robot: Robot, args: argparse.Namespace, links: list[str], frame: st
     free = free_joints(robot, args)
     jobs = parquet_jobs(args.configs, args.output, robot, args.state_column, order, args.strict_columns)
     note_unset(robot, free)
+    if args.dask:
+        return _on_dask(robot, args, jobs, links, frame, order, free)
     limits = LimitCheck(robot, args.strict_limits)
     progress, close = _progress(sum(rows for _, _, rows in jobs))
     total = 0
@@ -241,4 +251,31 @@ def _parquet(robot: Robot, args: argparse.Namespace, links: list[str], frame: st
     limits.report()
     where = args.output if len(jobs) == 1 else f"{plural(len(jobs), 'file')} in {args.output}"
     note(f"wrote {plural(total, 'configuration')} x {plural(len(links), 'link')} to {where}")
+    return EXIT_OK
+
+
+def _on_dask(
+    robot: Robot,
+    args: argparse.Namespace,
+    jobs: list[tuple[str, str, int]],
+    links: list[str],
+    frame: str,
+    order: list[str] | None,
+    free: FreeJoints,
+) -> int:
+    """--dask: the same files, one Dask task each (:func:`kinfk.dask.pose_files`), written atomically."""
+    if args.strict_limits:
+        raise UsageError("--strict-limits: joint limits are not checked on Dask workers; drop it or --dask")
+    try:
+        from .. import dask as on_dask  # dask: only for --dask
+    except ModuleNotFoundError as err:
+        raise UsageError(f"--dask: install kinfk[data] ({err.name} is not installed)") from None
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)  # a failed task is our one-line error, not its log
+    note(f"joint limits are not checked with --dask; {plural(len(jobs), 'file')} on {args.dask}")
+    total = on_dask.pose_files(
+        robot, [source for source, _, _ in jobs], args.output, targets=[target for _, target, _ in jobs],
+        scheduler=args.dask, links=links, state_column=args.state_column, state_order=order, matrix=args.matrix,
+        quat=args.quat or "wxyz", relative_to=frame, floating=free.floating, planar=free.planar,
+    )  # fmt: skip
+    note(f"wrote {plural(total, 'configuration')} x {plural(len(links), 'link')} to {plural(len(jobs), 'file')} in {args.output}")
     return EXIT_OK
