@@ -120,16 +120,18 @@ def as_quaternion_wxyz(R: ArrayLike) -> Array:
     root = np.sqrt(np.maximum(np.take_along_axis(squares, best[..., None], -1)[..., 0], 0.0)) * 2.0
     d21, d02, d10 = R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]
     s21, s02, s10 = R[..., 2, 1] + R[..., 1, 2], R[..., 0, 2] + R[..., 2, 0], R[..., 1, 0] + R[..., 0, 1]
-    candidates = np.stack(
+    # Component by component, the branch of the largest square chosen with np.select: the same
+    # quotients as stacking all four candidates and picking one, without the (..., 4, 4) array.
+    branches = [best == 0, best == 1, best == 2, best == 3]
+    q = np.stack(
         [
-            np.stack([root / 4, d21 / root, d02 / root, d10 / root], -1),
-            np.stack([d21 / root, root / 4, s10 / root, s02 / root], -1),
-            np.stack([d02 / root, s10 / root, root / 4, s21 / root], -1),
-            np.stack([d10 / root, s02 / root, s21 / root, root / 4], -1),
+            np.select(branches, [root / 4, d21 / root, d02 / root, d10 / root]),
+            np.select(branches, [d21 / root, root / 4, s10 / root, s02 / root]),
+            np.select(branches, [d02 / root, s10 / root, root / 4, s21 / root]),
+            np.select(branches, [d10 / root, s02 / root, s21 / root, root / 4]),
         ],
-        -2,
+        -1,
     )
-    q = np.take_along_axis(candidates, best[..., None, None], -2)[..., 0, :]
     q = q / np.linalg.norm(q, axis=-1, keepdims=True)
     return np.where(q[..., :1] < 0, -q, q)
 
