@@ -44,6 +44,7 @@ Environment variables are left as they are (see OPENBLAS_CORETYPE in the printed
     python scripts/bench.py                  # about a minute
     python scripts/bench.py --big            # adds the streamed 10^7 batch (+30 s or more, 2 GB of temporary files)
     python scripts/bench.py --json bench.json
+    python scripts/bench.py --dask           # only: 10^8 Panda rows Parquet to Parquet, one process vs Dask (minutes, ~9 GB)
 """
 
 from __future__ import annotations
@@ -646,7 +647,15 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--big", action="store_true", help=f"also stream {N_BIG:,} configurations through `kinfk pose` (slow)")
     parser.add_argument("--json", metavar="OUT", help="write every number (and every repeat) to OUT as JSON")
+    parser.add_argument(
+        "--dask",
+        action="store_true",
+        help="instead: Panda configurations Parquet to Parquet, one process vs Dask (scripts/bench_dask.py)",
+    )
+    parser.add_argument("--dask-rows", type=float, default=1e8, metavar="N", help="rows of the --dask dataset (default 1e8)")
     args = parser.parse_args(argv)
+    if args.dask:
+        return dask_main(int(args.dask_rows), args.json)
 
     started = time.perf_counter()
     res = Results(machine=machine())
@@ -674,6 +683,28 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         pathlib.Path(args.json).write_text(json.dumps(dataclasses.asdict(res), indent=2) + "\n")
         print(f"wrote {args.json}")
+    return 0
+
+
+def dask_main(rows: int, json_out: str | None) -> int:
+    """The --dask run: scripts/bench_dask.py's table, the machine it ran on, and JSON if asked."""
+    from bench_dask import bench_dask  # here: pyarrow and dask only for this run
+
+    res = Results(machine=machine())
+    print(
+        f"kinfk bench --dask: kinfk from {res.machine['kinfk']} at {res.machine['kinfk_git']}, kernel {fk.kernel_description()}"
+    )
+    busy(res, "start")
+    runs = bench_dask(erd_robots() / ROBOTS["Panda"][0], rows)
+    busy(res, "end")
+    if json_out:
+        record = {
+            "machine": res.machine,
+            "rows": rows,
+            "runs": [dataclasses.asdict(run) | {"rows_per_s": run.rows_per_s} for run in runs],
+        }
+        pathlib.Path(json_out).write_text(json.dumps(record, indent=2) + "\n")
+        print(f"wrote {json_out}")
     return 0
 
 
