@@ -145,7 +145,7 @@ def pose_file(
         raise OutputError(os.fspath(target), "is the input file; write the poses to another file")
     rows = 0
     with partial_file(target) as tmp:
-        writer = _writer(tmp, schema, target)
+        writer = _writer(tmp, schema, target, plan.copied)
         try:
             for group in range(reader.num_row_groups):
                 where = f"{path}, row group {group}"
@@ -174,10 +174,12 @@ def _read(reader: Any, group: int, where: str) -> Any:
         raise InputFileError(where, f"cannot be read ({_first(err)})") from None
 
 
-def _writer(tmp: os.PathLike[str], schema: Any, target: str | os.PathLike[str]) -> Any:
+def _writer(tmp: os.PathLike[str], schema: Any, target: str | os.PathLike[str], copied: Sequence[str]) -> Any:
     pa, _, pq = pyarrow()
     try:
-        return pq.ParquetWriter(os.fspath(tmp), schema)
+        # Dictionary encoding for the copied columns only, as pyarrow's default would have them:
+        # tried on every pose column, whose values rarely repeat, it tripled the time of a write.
+        return pq.ParquetWriter(os.fspath(tmp), schema, use_dictionary=list(copied))
     except (pa.ArrowException, OSError) as err:
         raise OutputError(os.fspath(target), _first(err)) from None
 
