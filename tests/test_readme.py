@@ -6,7 +6,9 @@ import re
 import shlex
 import subprocess
 import sys
+from pathlib import Path
 
+import numpy as np
 import pytest
 
 from conftest import REPO
@@ -73,3 +75,29 @@ def test_python_snippet_runs() -> None:
 def test_every_robot_named_in_readme_exists() -> None:
     for name in re.findall(r"robots/([\w-]+\.urdf)", README):
         assert (REPO / "robots" / name).is_file(), name
+
+
+def test_the_datasets_section_runs_as_written(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Its Python writes a dataset, its commands pose it (one process, then --dask local), its
+    Dask snippet reads it back: every block as printed, in order, in a fresh folder."""
+    section = README.split("## Datasets", 1)[1].split("\n## ", 1)[0]
+    blocks = re.findall(r"```(python|sh)\n(.*?)```", section, re.S)
+    assert [kind for kind, _ in blocks] == ["python", "sh", "python"]
+    (tmp_path / "robots").symlink_to(REPO / "robots")
+    monkeypatch.chdir(tmp_path)
+    namespace: dict[str, object] = {}
+    for kind, code in blocks:
+        if kind == "python":
+            exec(compile(code, "README.md", "exec"), namespace)
+            continue
+        for line in code.strip().splitlines():
+            args = shlex.split(line)
+            assert args[0] == "kinfk"
+            done = subprocess.run([sys.executable, "-m", "kinfk", *args[1:]], capture_output=True, text=True, timeout=120)
+            assert done.returncode == 0, (line, done.stderr)
+    import pyarrow.parquet as pq
+
+    written = sorted(p.name for p in (tmp_path / "poses").iterdir())
+    assert written == [f"part-{k}.parquet" for k in range(4)]
+    column = [pq.read_table(tmp_path / "poses" / name).column("tool0.x").to_numpy() for name in written]
+    np.testing.assert_array_equal(np.asarray(namespace["tool_x"]), np.concatenate(column))
