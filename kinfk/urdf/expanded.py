@@ -1,0 +1,185 @@
+"""URDF text with its mesh and texture file names made absolute ``file://`` URIs, for tools that
+resolve neither ``package://`` nor paths relative to the file (pinocchio, pybullet), the rest of the
+text left byte for byte as it was (comments, formatting, line numbers).
+
+Every ``<mesh filename>`` of a ``<geometry>`` and every ``<texture filename>`` of a ``<material>``
+written as ``package://NAME/...`` or as a relative path is resolved as ``kinfk check`` and the
+viewer resolve it (:func:`kinfk.urdf.meshes.resolve`: ``--package``, ``--package-dir``, the folder
+above the file, ``ROS_PACKAGE_PATH``, ...), then held to the xacro sandbox's folders
+(:class:`kinfk.urdf.xacro_files._Confinement`: below the file's folder or its package, a
+``--package`` folder or the package folder the name resolved to; no hidden file or folder), unless
+``confine`` is False. Names already absolute (``file://...`` or ``/...``) are left as written.
+A name that cannot be resolved or is outside those folders is a :class:`MeshPathError`, or with
+``keep`` a warning, and left as written.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+from lxml import etree
+
+from ..errors import KinfkError, Location
+from .meshes import resolve
+from .packages import PACKAGE_NAME, search
+from .safexml import read_xml
+
+# why these two: the only file names kinfk's readers take (kinfk.urdf.link); a <mesh> inside a
+# <gazebo> block is another format's and is left alone
+_REWRITTEN = {"mesh": "geometry", "texture": "material"}  # element -> the parent it must have
+# Markup in document order: comments, CDATA, processing instructions and declarations are skipped
+# (a filename="..." in a comment is not an attribute); group 1 is a start tag's name, group 2 its
+# attributes. Quoted values may hold '>' and '/', never their own quote.
+_MARKUP = re.compile(
+    rb"<!--.*?-->|<!\[CDATA\[.*?\]\]>|<\?.*?\?>|<![^>]*>"
+    rb"|<([^\s/>!?]+)((?:\s+[^\s=/>]+\s*=\s*(?:\"[^\"]*\"|'[^']*'))*)\s*/?>",
+    re.S,
+)
+_ATTRIBUTE = re.compile(rb"([^\s=/>]+)\s*=\s*(\"[^\"]*\"|'[^']*')")
+
+
+class MeshPathError(KinfkError):
+    """A mesh or texture file name that cannot be made absolute: its package or file is not found,
+    or it resolves outside the folders a sandboxed file may name. ``location`` names the file (as
+    kinfk reads it: ``FILE#expanded`` for xacro), line and element."""
+
+    def __init__(self, location: Location, uri: str, reason: str, hint: str) -> None:
+        self.location, self.uri, self.reason, self.hint = location, uri, reason, hint
+        super().__init__(f"{location}: '{uri}': {reason}; {hint}")
+
+
+@dataclass(frozen=True)
+class Rewritten:
+    """What :func:`absolute_mesh_paths` did: the new text, how many names it made absolute, and the
+    problems left as written (with ``keep``), each a :class:`MeshPathError`."""
+
+    text: bytes
+    count: int
+    kept: tuple[MeshPathError, ...]
+
+
+def absolute_mesh_paths(
+    data: bytes,
+    urdf_file: str,
+    label: str,
+    packages: Mapping[str, str] | None = None,
+    *,
+    confine: bool = True,
+    keep: bool = False,
+) -> Rewritten:
+    """``data`` (URDF bytes) with every relative or ``package://`` mesh and texture name replaced
+    by the absolute ``file://`` URI of the file it resolves to, relative names resolved from
+    ``urdf_file``'s folder; ``label`` names the text in messages.
+
+    Raises:
+        URDFSyntaxError: ``data`` is not safe, well-formed XML.
+        MeshPathError: a name cannot be resolved or (``confine``) resolves outside the allowed
+            folders; with ``keep`` it is returned in ``kept`` instead, its name left as written.
+    """
+    from .xacro_eval import Refused
+    from .xacro_files import _Confinement, _home  # the sandbox's own folder rule, not a copy of it
+
+    root, _ = read_xml(data, label)
+    elements = list(root.iter(etree.Element))
+    tags = [m for m in _MARKUP.finditer(data) if m.group(1) is not None]
+    if [_local(m.group(1).decode("utf-8", "replace")) for m in tags] != [_local(str(e.tag)) for e in elements]:
+        raise MeshPathError(
+            Location(label, 0, ""), "", "its elements cannot be located in its text", "save it as UTF-8 and try again"
+        )
+    where = search(packages)
+    named = {} if packages is None else dict(packages)
+    home = _home(Path(urdf_file))
+    edits: list[tuple[int, int, bytes]] = []
+    kept: list[MeshPathError] = []
+    for element, tag in zip(elements, tags, strict=True):
+        parent = element.getparent()
+        name = _local(str(element.tag))
+        if name not in _REWRITTEN or parent is None or _local(str(parent.tag)) != _REWRITTEN[name]:
+            continue
+        uri = element.get("filename")
+        span = _value_span(tag)
+        if not uri or span is None or _absolute(uri):
+            continue
+        location = Location(label, element.sourceline or 0, _element(element))
+        try:
+            path = _resolved(uri, urdf_file, where, location)
+            if confine:
+                found = _package_root(uri, path, urdf_file, where)
+                try:
+                    _Confinement(home, named, found).check(str(path))
+                except Refused as refusal:
+                    hint = "--package NAME=PATH adds a folder; --trust-xacro lifts the limit for a file you trust"
+                    raise MeshPathError(location, uri, f"resolves to {path}: {refusal.args[0]}", hint) from None
+        except MeshPathError as err:
+            if not keep:
+                raise
+            kept.append(err)
+            continue
+        value = path.resolve().as_uri().replace("&", "&amp;").replace('"', "&quot;").replace("'", "&apos;")
+        edits.append((*span, value.encode("ascii")))  # as_uri percent-encodes: ASCII in any encoding
+    out = bytearray(data)
+    for start, end, new in reversed(edits):
+        out[start:end] = new
+    return Rewritten(bytes(out), len(edits), tuple(kept))
+
+
+def _resolved(uri: str, urdf_file: str, where: Mapping[str, str], location: Location) -> Path:
+    resolution = resolve(uri, urdf_file, where)
+    if resolution.path is not None:
+        return resolution.path
+    if resolution.package is not None and not resolution.looked:
+        reason = f"package '{resolution.package}' not found ({resolution.searched or 'the URI names no package'})"
+        return _raise(location, uri, reason, "pass --package NAME=PATH or --package-dir FOLDER (a folder holding it)")
+    return _raise(location, uri, "file not found", "looked at " + ", ".join(resolution.looked))
+
+
+def _raise(location: Location, uri: str, reason: str, hint: str) -> Path:
+    raise MeshPathError(location, uri, reason, hint)
+
+
+def _package_root(uri: str, path: Path, urdf_file: str, where: Mapping[str, str]) -> list[Path]:
+    """The package folder a ``package://`` name resolved in (the first that holds it, as
+    :func:`resolve` picks), for the sandbox's allowed folders; none for another name or a package
+    name that is not one (``.ssh``)."""
+    if not uri.startswith("package://"):
+        return []
+    name, _, rest = uri[len("package://") :].lstrip("/").partition("/")
+    if not PACKAGE_NAME.fullmatch(name):
+        return []
+    base = Path(urdf_file).resolve().parent
+    return [root.resolve() for root in search(where).roots(name, base) if root / rest == path][:1]
+
+
+def _absolute(uri: str) -> bool:
+    return uri.startswith("file://") or (not uri.startswith("package://") and os.path.isabs(uri))
+
+
+def _value_span(tag: re.Match[bytes]) -> tuple[int, int] | None:
+    """Where the value of the tag's ``filename`` attribute sits in the text (inside its quotes)."""
+    for attribute in _ATTRIBUTE.finditer(tag.group(2)):
+        if attribute.group(1) == b"filename":
+            start = tag.start(2) + attribute.start(2) + 1
+            return start, tag.start(2) + attribute.end(2) - 1
+    return None
+
+
+def _element(element: etree._Element) -> str:
+    """``link 'arm': <visual> <mesh>`` or ``material 'blue': <texture>``: the element, by its owner."""
+    owner = element.getparent()
+    while owner is not None and _local(str(owner.tag)) not in ("link", "material"):
+        owner = owner.getparent()
+    what = f"<{_local(str(element.tag))}>"
+    if owner is None:
+        return what
+    inside = next((a for a in element.iterancestors() if _local(str(a.tag)) in ("visual", "collision")), None)
+    part = f" <{_local(str(inside.tag))}>" if inside is not None and _local(str(owner.tag)) == "link" else ""
+    return f"{_local(str(owner.tag))} '{owner.get('name', '')}':{part} {what}"
+
+
+def _local(tag: str) -> str:
+    """An element's name without its namespace (lxml's ``{uri}name``) or prefix (``xacro:name``)."""
+    return tag.rpartition("}")[2].rpartition(":")[2]
