@@ -3,7 +3,7 @@
 ``T_root_child = T_root_parent @ C_i @ M_i(phi_i)`` accumulated over the tree, batched.
 
 The public API is exactly what this module re-exports (``__all__``): :func:`load`,
-:func:`load_string` and :func:`find_robot` to get a :class:`Robot`, its :class:`Poses`, the
+:func:`load_string`, :func:`from_yourdfpy` and :func:`find_robot` to get a :class:`Robot`, its :class:`Poses`, the
 frozen model values it is made of (and the ``Literal`` types of their fields), :func:`check_file` and the errors. The browser view is the
 subpackage :mod:`kinfk.view` (``kinfk.view.Viewer``), imported on first access, so ``import
 kinfk`` never loads meshcat or trimesh; :func:`check_file` is imported on first use as well (the
@@ -24,6 +24,7 @@ from .errors import OutputError as OutputError
 from .errors import Severity as Severity
 from .errors import UnknownNameError as UnknownNameError
 from .errors import URDFSyntaxError as URDFSyntaxError
+from .loading import from_yourdfpy as from_yourdfpy
 from .loading import load as load
 from .loading import load_string as load_string
 from .model import Collision as Collision
@@ -79,6 +80,7 @@ __all__ = [
     "Visual",
     "check_file",
     "find_robot",
+    "from_yourdfpy",
     "load",
     "load_string",
 ]

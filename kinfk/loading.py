@@ -1,11 +1,14 @@
-"""Loading a robot: a URDF or xacro file (:func:`load`) or URDF text (:func:`load_string`) -> :class:`~kinfk.Robot`."""
+"""Loading a robot: a URDF or xacro file (:func:`load`), URDF text (:func:`load_string`) or a
+``yourdfpy.URDF`` object (:func:`from_yourdfpy`) -> :class:`~kinfk.Robot`."""
 
 from __future__ import annotations
 
 import os
 from collections.abc import Collection, Iterable, Mapping
+from typing import Any
 
 from . import urdf
+from .errors import ArgumentError
 from .robot import Robot
 from .urdf.packages import PackageSearch
 
@@ -72,3 +75,43 @@ def load_string(text: str | bytes, file: str = "<string>", *, strict: bool = Fal
         InvalidRobotError: as for :func:`load` (:class:`~kinfk.URDFSyntaxError`: not well-formed, safe XML).
     """
     return Robot(urdf.parse(text, file, strict))
+
+
+def from_yourdfpy(urdf: Any, *, strict: bool = False) -> Robot:
+    """The robot a ``yourdfpy.URDF`` object describes, as it is now (edits made in memory count;
+    no file is read): the same model as :func:`load` of the file it was loaded from.
+
+    The object is written as URDF text (every number at full precision, origins as ``xyz`` and
+    ``rpy`` of its matrices, mesh filenames as written) and read by kinfk's reader, so every check
+    and finding of :func:`load` applies (``robot.findings``). Their line numbers count in that
+    text, named ``<yourdfpy NAME>``; the element each names locates it. yourdfpy's own writer is
+    not used: it drops ``<mimic>`` and rewrites mesh filenames. What yourdfpy dropped while
+    parsing cannot be checked: ``<robot version>`` and URDF 1.1/1.2 features (``quat_xyzw``,
+    ``<limit acceleration>``; a ``<capsule>`` yourdfpy refuses), unknown elements and attributes,
+    a second ``<origin>``, ``<transmission>``, ``<gazebo>``, comments; and what it filled in: a
+    missing ``<axis xyz>`` is 1 0 0, a missing ``<mass value>`` 0, a missing inertia entry 1
+    (diagonal) or 0.
+
+    Args:
+        urdf: a ``yourdfpy.URDF`` (yourdfpy is imported only here, and only to check the type).
+        strict: refuse the robot on any error, not only on a blocking one.
+
+    Returns:
+        the :class:`Robot`.
+
+    Raises:
+        ArgumentError: ``urdf`` is not a ``yourdfpy.URDF`` (a ``ValueError`` subclass, as every
+            kinfk argument error), or one of its origins is not a rigid (4, 4) transform.
+        InvalidRobotError: as for :func:`load`: a blocking error leaves the poses undefined.
+    """
+    try:
+        import yourdfpy  # optional: only a user who has a yourdfpy object calls this
+    except ImportError:
+        yourdfpy = None
+    if yourdfpy is None or not isinstance(urdf, yourdfpy.URDF):
+        kind = f"{type(urdf).__module__}.{type(urdf).__qualname__}"
+        raise ArgumentError(f"from_yourdfpy expects a yourdfpy.URDF, got {kind}; for a file use kinfk.load(path)")
+    from .urdf.from_yourdfpy import urdf_text
+    from .urdf.reader import parse  # the parameter's name hides the module `urdf` here
+
+    return Robot(parse(urdf_text(urdf), f"<yourdfpy {urdf.robot.name}>", strict))

@@ -120,6 +120,7 @@ def test_errors_share_one_root_and_the_cli_usage_error_stays_out() -> None:
     [
         kinfk.load,
         kinfk.load_string,
+        kinfk.from_yourdfpy,
         kinfk.find_robot,
         kinfk.check_file,
         kinfk.Robot.fk,
