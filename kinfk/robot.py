@@ -22,10 +22,12 @@ from .model import Joint, Link, RobotModel
 from .poses import Poses
 
 if TYPE_CHECKING:
+    import trimesh
     from numpy.typing import ArrayLike, NDArray
 
     Array = NDArray[np.float64]
     Configuration = ArrayLike | Mapping[str, ArrayLike]
+    Free = Mapping[str, ArrayLike] | None  # floating= and planar= values
 
 
 _ORIGIN = np.zeros(3)  # jacobian's default point: the link's origin
@@ -43,11 +45,8 @@ class Robot:
     def __init__(self, model: RobotModel) -> None:
         self.model = model
         self._program = compile_program(model)
-        self._kernel, self._dof, self._link_names = (
-            self._program.kernel,
-            len(model.joint_names),
-            self._program.link_names,
-        )  # fk's lean path
+        # fk's lean path
+        self._kernel, self._dof, self._link_names = self._program.kernel, len(model.joint_names), self._program.link_names
         self._paths: dict[frozenset[str], Program] = {}
         self._selections: dict[tuple[str, ...], tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]] = {}
         self._joint_by_name = {j.name: j for j in model.joints}
@@ -295,6 +294,12 @@ class Robot:
         """
         T_root_a, T_root_b = self._poses([frame_a, frame_b], q, floating, planar)
         return transforms.inverse(T_root_a) @ T_root_b
+
+    def scene(self, q: Configuration, collision: bool = False, *, floating: Free = None, planar: Free = None) -> trimesh.Scene:
+        """The posed visual (``collision``: collision) meshes: :func:`kinfk.view.export.posed_scene`, which documents it."""
+        from .view.export import posed_scene  # lazily, as kinfk/__init__ does: the view loads trimesh and meshcat
+
+        return posed_scene(self, q, collision, floating=floating, planar=planar)
 
     def _lean(self, q: Configuration) -> Array | None:
         """``q`` when it is one C-contiguous float64 configuration (the call kept lean), else None."""

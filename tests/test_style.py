@@ -64,7 +64,10 @@ LAYERS: dict[str, tuple[int, str]] = {
     "kinfk.cli": (5, "cli"),
     "kinfk.__main__": (6, "python -m kinfk"),
 }
-LAZY_ONLY = {"kinfk": ("kinfk.view",)}  # importer -> what it may import inside functions only
+# importer -> what it may import inside functions only (an upward import allowed only so). Robot.scene
+# builds its trimesh scene in kinfk.view.export, imported in the method as kinfk/__init__ imports the
+# view: `import kinfk` and fk still load no view, trimesh or meshcat (tests/test_api.py).
+LAZY_ONLY = {"kinfk": ("kinfk.view",), "kinfk.robot": ("kinfk.view",)}
 
 
 def layer(module: str) -> tuple[int, str] | None:
@@ -165,13 +168,18 @@ def upward_imports(sources: dict[str, str]) -> list[str]:
             where = f"kinfk/{relative}:{line}: {statement}"
             if theirs is None:
                 problems.append(f"{where}: {target} is in no layer; add it to LAYERS in tests/test_style.py")
-            elif theirs[0] > own[0]:
+            elif theirs[0] > own[0] and (at_import_time or not lazy(importer, target)):
                 problems.append(f"{where}: {own[1]} (layer {own[0]}) imports {target}, {theirs[1]} (layer {theirs[0]}): upward")
             elif theirs[0] == own[0] and theirs[1] != own[1]:
                 problems.append(f"{where}: {own[1]} imports {target}, {theirs[1]}: the two stay apart")
-            elif at_import_time and any(target == m or target.startswith(m + ".") for m in LAZY_ONLY.get(importer, ())):
+            elif at_import_time and lazy(importer, target):
                 problems.append(f"{where}: {importer} may import {target} only lazily (inside a function)")
     return problems
+
+
+def lazy(importer: str, target: str) -> bool:
+    """Whether :data:`LAZY_ONLY` lets ``importer`` import ``target`` inside functions (and only there)."""
+    return any(target == m or target.startswith(m + ".") for m in LAZY_ONLY.get(importer, ()))
 
 
 def kinfk_sources() -> dict[str, str]:
@@ -237,6 +245,13 @@ PLANTED = [
         "kinfk/catalogue.py:1: importlib.import_module('kinfk.view'): core",
     ),
     ("fk.py", "import_module('..view', __name__)\n", "kinfk/fk.py:1: import_module('..view', __name__): solver (layer 2)"),
+    (
+        "robot.py",
+        "from .view.export import posed_scene\n",
+        "kinfk/robot.py:1: from .view.export import posed_scene: solver (layer 2) imports kinfk.view.export",
+    ),
+    ("robot.py", "def scene():\n    from .view.export import posed_scene\n", ""),
+    ("fk.py", "def scene():\n    from .view.export import posed_scene\n", "kinfk/fk.py:2: from .view.export import posed_scene"),
     ("helpers.py", "", "kinfk/helpers.py: kinfk.helpers is in no layer"),
     ("_kernel.pyx", "from cython.parallel cimport prange\nfrom libc.math cimport cos\nfrom .model import Joint\n", ""),
     ("__init__.py", "if TYPE_CHECKING:\n    from . import view\nelse:\n    from .robot import Robot\n", ""),

@@ -144,6 +144,7 @@ COMMANDS = {
     "info": "kinfk.cli.info",
     "chain": "kinfk.cli.chain",
     "robots": "kinfk.cli.robots",
+    "export": "kinfk.cli.export",
     "expand": "kinfk.cli.expand",
 }
 
