@@ -39,6 +39,9 @@ def test_every_example_runs_and_prints_what_is_shown(command: str, shown: list[s
 
 
 def test_every_option_named_exists() -> None:
-    helps = " ".join(run_cli(command, "--help").stdout for command in ("pose", "jacobian", "view", "tree", "chain", "check"))
+    helps = " ".join(
+        run_cli(command, "--help").stdout
+        for command in ("pose", "jacobian", "view", "tree", "chain", "check", "export", "expand")
+    )
     named = set(re.findall(r"(?<![\w-])--[a-z][a-z-]+", DOC))
     assert named and not sorted(n for n in named if n not in helps)

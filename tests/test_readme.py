@@ -11,6 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import kinfk
+
 from conftest import REPO
 
 README = (REPO / "README.md").read_text()
@@ -101,3 +103,29 @@ def test_the_datasets_section_runs_as_written(tmp_path: Path, monkeypatch: pytes
     assert written == [f"part-{k}.parquet" for k in range(4)]
     column = [pq.read_table(tmp_path / "poses" / name).column("tool0.x").to_numpy() for name in written]
     np.testing.assert_array_equal(np.asarray(namespace["tool_x"]), np.concatenate(column))
+
+
+def test_the_interop_section_runs_as_written(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Its Python (yourdfpy in, a GLB out) and its commands (export, a trajectory, expand), as
+    printed, in a fresh folder; what they write is read back."""
+    section = README.split("## Interop", 1)[1].split("\n## ", 1)[0]
+    blocks = re.findall(r"```(python|sh)\n(.*?)```", section, re.S)
+    assert [kind for kind, _ in blocks] == ["python", "sh"]
+    for folder in ("robots", "tests"):
+        (tmp_path / folder).symlink_to(REPO / folder)
+    monkeypatch.chdir(tmp_path)
+    exec(compile(blocks[0][1], "README.md", "exec"), {})
+    for line in blocks[1][1].strip().splitlines():
+        args = shlex.split(line.split("  #")[0])
+        assert args[0] == "kinfk"
+        done = subprocess.run([sys.executable, "-m", "kinfk", *args[1:]], capture_output=True, text=True, timeout=120)
+        assert done.returncode == 0, (line, done.stderr)
+    import pinocchio as pin
+    import trimesh
+
+    assert len(trimesh.load(tmp_path / "posed.glb").geometry) > 0
+    frames = sorted(p.name for p in (tmp_path / "frames").iterdir())
+    rows = len((REPO / "robots" / "ur5_configs.csv").read_text().strip().splitlines()) - 1
+    assert frames == [f"ur5_{k:04d}.glb" for k in range(rows)]
+    model = pin.buildModelFromUrdf(str(tmp_path / "arm.urdf"))  # a plain file pinocchio reads
+    assert model.nq == len(kinfk.load(tmp_path / "arm.urdf").joint_names)
