@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .errors import ConfigurationError, UnknownNameError
+from .errors import ArgumentError, ConfigurationError, UnknownNameError
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike, NDArray
@@ -168,3 +168,17 @@ def _rigid(Ts: Array, tol: float = 1e-9) -> bool:
     orthonormal = np.abs(np.swapaxes(R, 1, 2) @ R - np.eye(3)).max(initial=0.0) < tol
     last_row = np.array_equal(Ts[:, 3], np.broadcast_to([0.0, 0.0, 0.0, 1.0], (Ts.shape[0], 4)))
     return bool(orthonormal and last_row and np.all(np.linalg.det(R) > 0))
+
+
+def jacobian_point(frame: object, point: ArrayLike | None, link: str) -> Array:
+    """:meth:`kinfk.Robot.jacobian`'s ``point`` as a C-contiguous (3,) float array (the link's
+    origin when None), after checking ``frame``; an ArgumentError naming the one at fault."""
+    if frame not in ("world", "local"):
+        raise ArgumentError(f"frame={frame!r}: expected 'world' (root axes) or 'local' (the link's axes)")
+    try:
+        offset = np.zeros(3) if point is None else np.ascontiguousarray(np.asarray(point, dtype=float).reshape(-1))
+    except (TypeError, ValueError):
+        offset = np.zeros(0)  # not numbers: refused below
+    if offset.shape != (3,) or not np.isfinite(offset).all():
+        raise ArgumentError(f"point={point!r}: expected 3 finite numbers, an offset in the frame of '{link}' (metres)")
+    return offset

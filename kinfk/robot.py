@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 
 from . import configuration, transforms
-from .errors import ArgumentError, ConfigurationError, Finding, UnknownNameError
+from .errors import ConfigurationError, Finding, UnknownNameError
 from .fk import Program, compile_program, run, run_jacobian, run_select
 from .model import Joint, Link, RobotModel
 from .poses import Poses
@@ -296,7 +296,21 @@ class Robot:
         return transforms.inverse(T_root_a) @ T_root_b
 
     def scene(self, q: Configuration, collision: bool = False, *, floating: Free = None, planar: Free = None) -> trimesh.Scene:
-        """The posed visual (``collision``: collision) meshes: :func:`kinfk.view.export.posed_scene`, which documents it."""
+        """The robot posed at ``q`` as a ``trimesh.Scene``: one node per visual (``LINK/visual/0``,
+        ...; ``collision``: per collision, ``LINK/collision/0``) at ``T_root_link @ T_link_visual``,
+        root frame, metres, with the URDF's colours (a mesh file's own vertex colours kept).
+
+        Args:
+            q: one configuration, (dof,) or a mapping, as for :meth:`fk`; ``floating`` and ``planar`` too.
+            collision: the collision geometry instead of the visual.
+
+        Returns:
+            the scene (``scene.export("posed.glb")`` writes it; see :func:`kinfk.view.export.posed_scene`).
+
+        Raises:
+            ConfigurationError, UnknownNameError: as for :meth:`fk` (a batch is refused). A mesh
+                that cannot be read is a warning naming it, the rest is in the scene.
+        """
         from .view.export import posed_scene  # lazily, as kinfk/__init__ does: the view loads trimesh and meshcat
 
         return posed_scene(self, q, collision, floating=floating, planar=planar)
@@ -348,16 +362,9 @@ class Robot:
             J = program.kernel.jacobian_lean(q, self._dof, _ORIGIN, frame == "local")  # one configuration, kept lean
             if J is not None:
                 return J
-        if frame not in ("world", "local"):
-            raise ArgumentError(f"frame={frame!r}: expected 'world' (root axes) or 'local' (the link's axes)")
-        try:
-            offset = np.zeros(3) if point is None else np.asarray(point, dtype=float).reshape(-1)
-        except (TypeError, ValueError):
-            offset = np.zeros(0)  # not numbers: refused below
-        if offset.shape != (3,) or not np.isfinite(offset).all():
-            raise ArgumentError(f"point={point!r}: expected 3 finite numbers, an offset in the frame of '{link}' (metres)")
+        offset = configuration.jacobian_point(frame, point, link)
         q_batch, free, single = self._inputs(program, q, floating, planar)
-        J = run_jacobian(program, q_batch, np.ascontiguousarray(offset), frame == "local", free)[0]
+        J = run_jacobian(program, q_batch, offset, frame == "local", free)[0]
         return J[0] if single else J
 
     def _selection(self, links: tuple[str, ...]) -> tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]:
@@ -377,23 +384,12 @@ class Robot:
             self._selections[links] = (program, wanted, positions, {link: i for i, link in enumerate(wanted)})
         return self._selections[links]
 
-    def _poses(
-        self,
-        links: list[str],
-        q: Configuration,
-        floating: Mapping[str, ArrayLike] | None,
-        planar: Mapping[str, ArrayLike] | None,
-    ) -> list[Array]:
+    def _poses(self, links: list[str], q: Configuration, floating: Free, planar: Free) -> list[Array]:
         poses = self.fk(q, links=tuple(links), floating=floating, planar=planar)
         return [poses[link] for link in links]
 
     def _inputs(
-        self,
-        program: Program,
-        q: Configuration,
-        floating: Mapping[str, ArrayLike] | None,
-        planar: Mapping[str, ArrayLike] | None,
-        out: Array | None = None,
+        self, program: Program, q: Configuration, floating: Free, planar: Free, out: Array | None = None
     ) -> tuple[Array, dict[str, Array], bool]:
         q_batch, single = configuration.batch(q, self.joint_names, self._joint_set, self.name)
         return configuration.checked(program, q_batch, single, self.joint, floating, planar, out)
