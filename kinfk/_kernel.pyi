@@ -5,8 +5,8 @@ from collections.abc import Mapping
 import numpy as np
 from numpy.typing import NDArray
 
-from ._kernel_api import Kind as Kind
-from .poses import Poses  # the .pyx switches on its numbers and re-exports it
+from ._kernel_api import Kind as Kind  # the .pyx checks its C numbers against Kind's and re-exports it
+from .poses import Poses
 
 OPENMP: bool  # whether this build threads large batches (compiled with OpenMP)
 LANES: int  # configurations a batch computes at once, one in each lane of a vector
