@@ -278,40 +278,21 @@ def pose_files(
         for source, future in zip(sources, futures, strict=True):
             if future.status == "error":
                 raise _failure(source, future.exception()) from None
-            result = future.result()  # rows, or the kinfk error _pose_one returned (rebuilt by _PortableError)
+            result = future.result()  # rows, or the kinfk error _pose_one returned
             if isinstance(result, BaseException):
                 raise _failure(source, result) from None
             rows += int(result)
         return rows
 
 
-def _pose_one(robot: Robot, source: str, target: str, threads: int, options: dict[str, Any]) -> int | _PortableError:
+def _pose_one(robot: Robot, source: str, target: str, threads: int, options: dict[str, Any]) -> int | KinfkError:
     # A kinfk error is the task's result, not its exception: a failed task would have the worker
     # log a many-line "Compute Failed" of its own, and the one-line error is the caller's to give.
     try:
         with _kernel_threads(threads):
             return int(pose_file(robot, source, target, **options))
     except KinfkError as err:
-        return _PortableError(err)
-
-
-class _PortableError(Exception):
-    """Carries a kinfk error from a worker: kinfk's errors take their fields in __init__, which
-    pickle's default (``cls(*args)``) cannot call; this rebuilds the original on the client."""
-
-    def __init__(self, error: KinfkError) -> None:
-        super().__init__(str(error))
-        self.error = error
-
-    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
-        return _rebuilt, (type(self.error), self.error.args, vars(self.error))
-
-
-def _rebuilt(cls: type[KinfkError], args: tuple[Any, ...], state: dict[str, Any]) -> KinfkError:
-    error = cls.__new__(cls)
-    error.args = args
-    vars(error).update(state)
-    return error
+        return err
 
 
 def _failure(source: Path, error: BaseException | None) -> KinfkError:

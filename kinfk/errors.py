@@ -10,13 +10,28 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 Severity = Literal["error", "warning", "info"]  # a finding's; kinfk.catalogue.SEVERITIES lists them
 
 
 class KinfkError(Exception):
-    """Root of every error kinfk raises on purpose."""
+    """Root of every error kinfk raises on purpose.
+
+    Every one pickles (to cross a process, a Dask worker's say) as its type, ``args`` and
+    attributes: the subclasses take their fields in ``__init__``, which pickle's default
+    (``cls(*args)``) would call with the message instead.
+    """
+
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
+        return _rebuilt, (type(self), self.args, dict(vars(self)))
+
+
+def _rebuilt(cls: type[KinfkError], args: tuple[Any, ...], state: dict[str, Any]) -> KinfkError:
+    error = cls.__new__(cls)
+    error.args = args
+    vars(error).update(state)
+    return error
 
 
 @dataclass(frozen=True)
