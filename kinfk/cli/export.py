@@ -106,8 +106,8 @@ def run(args: argparse.Namespace) -> int:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise OutputError(str(folder), err.strerror or str(err)) from None
-    for q, name in zip(qs, names, strict=True):
-        _write(robot, args, q, free, packages, name)
+    for frame_q, name in zip(qs, names, strict=True):
+        _write(robot, args, frame_q, free, packages, name)
     note(f"wrote {plural(len(qs), 'file')}: {names[0]} .. {names[-1]}")
     return EXIT_OK
 

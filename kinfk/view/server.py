@@ -135,7 +135,9 @@ def _bind(host: str, port: int) -> list[socket.socket]:
     sockets: list[socket.socket] = []
     try:
         found = socket.getaddrinfo(host or None, port, socket.AF_UNSPEC, socket.SOCK_STREAM, 0, socket.AI_PASSIVE)
-        for family, kind, proto, _, address in dict.fromkeys(found):
+        for family, kind, proto, _, found_address in dict.fromkeys(found):
+            # for port 0, every address takes the port the first one was given
+            address: tuple[object, ...] = tuple(found_address)
             if sockets:
                 address = (address[0], sockets[0].getsockname()[1], *address[2:])
             sock = socket.socket(family, kind, proto)
