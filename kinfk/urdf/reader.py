@@ -108,19 +108,22 @@ def read_robot_file(
     *,
     trust_xacro: bool = False,
     xacro_env: Collection[str] = (),
+    deadline: float | None = None,
 ) -> tuple[bytes, str]:
     """URDF bytes of a robot file and the name messages use for them: the path itself, or for a
     ``.xacro`` file (or any file with ``xacro=True``) ``PATH#expanded``, since line numbers then
     count in xacro's output. ``xacro=False`` reads even a ``.xacro`` file as URDF. xacro runs
     sandboxed (see :mod:`kinfk.urdf.xacro_files`) unless ``trust_xacro``; ``$(env NAME)`` reads only
-    the variables in ``xacro_env``."""
+    the variables in ``xacro_env``; ``deadline`` (absolute :func:`time.monotonic`) replaces its
+    per-file time limit."""
     name = os.fspath(path)
     if not (name.endswith(".xacro") if xacro is None else xacro):
         return read_file(name), name
     from .xacro_files import expand  # the xacro machinery (and its sandbox) loads only for xacro files
 
     read_file(name)  # the same one-line errors for a missing or unreadable file
-    return expand(name, xacro_args, packages, trust=trust_xacro, env=xacro_env), f"{name}#expanded"
+    text = expand(name, xacro_args, packages, trust=trust_xacro, env=xacro_env, deadline=deadline)
+    return text, f"{name}#expanded"
 
 
 def parse(data: bytes | str, file: str = "<string>", strict: bool = False) -> RobotModel:

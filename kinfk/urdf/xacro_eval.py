@@ -45,14 +45,26 @@ class Refused(BaseException):
 class Budget:
     """What one expansion may still spend: time, bytes of text and values, macro calls, elements."""
 
-    def __init__(self, total_bytes: int, seconds: float = DEADLINE_S) -> None:
-        self.seconds, self.total_bytes = seconds, total_bytes
-        self.deadline = time.monotonic() + seconds
+    def __init__(self, total_bytes: int, seconds: float = DEADLINE_S, deadline: float | None = None) -> None:
+        """A budget that starts now.
+
+        Args:
+            total_bytes: bytes of text and values the expansion may build.
+            seconds: how long the expansion may run, from now.
+            deadline: an absolute :func:`time.monotonic` time to stop at instead of ``seconds``
+                (a whole run's budget shared by its files: ``kinfk check DIR``).
+        """
+        self.total_bytes = total_bytes
+        self.shared = deadline is not None
+        self.deadline = time.monotonic() + seconds if deadline is None else deadline
+        self.seconds = seconds if deadline is None else max(0.0, deadline - time.monotonic())
         self.left = total_bytes
         self.macro_calls = self.elements = 0
 
     def tick(self) -> None:
         if time.monotonic() > self.deadline:
+            if self.shared:
+                raise Refused(f"the run's time budget ran out while expanding (it had {self.seconds:.3g} s left)")
             raise Refused(f"expansion took longer than {self.seconds:g} s")
 
     def spend(self, nbytes: int) -> None:

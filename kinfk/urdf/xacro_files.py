@@ -46,17 +46,20 @@ def expand(
     trust: bool = False,
     env: Collection[str] = (),
     data: bytes | None = None,
+    deadline: float | None = None,
 ) -> bytes:
     """The URDF that xacro makes of ``path`` with ``args`` (``<xacro:arg>`` values); ``env`` names the
     environment variables ``$(env)`` may read, ``trust`` lifts the sandbox. ``data`` is the file's
     content read elsewhere (stdin: ``path`` then need not exist; its includes and the sandbox's
-    folder are relative to ``path``'s folder). Raises :class:`URDFSyntaxError` (code
+    folder are relative to ``path``'s folder). ``deadline``, an absolute :func:`time.monotonic` time,
+    replaces the sandbox's per-file time limit (``DEADLINE_S``): a whole run's budget. Raises :class:`URDFSyntaxError` (code
     ``xacro-error``) naming the file when expansion fails or is refused."""
     import xacro  # only for .xacro files
 
     name = os.fspath(path)
     given = _Arguments({k: str(v) for k, v in (args or {}).items()})
-    budget = Budget(2 * MAX_FILE_BYTES)  # the files read, and the text they expand to, each up to the file limit
+    # the files read, and the text they expand to, each up to the file limit
+    budget = Budget(2 * MAX_FILE_BYTES, deadline=deadline)
     home = _home(Path(name))
     with (
         _TURNS,
