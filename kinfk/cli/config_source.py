@@ -22,7 +22,7 @@ from typing import IO
 import numpy as np
 
 from ..data.files import dataset_files
-from ..data.parquet import open_parquet
+from ..data.parquet import check_row_groups, open_parquet
 from ..data.states import layout
 from ..errors import InputFileError
 from ..robot import Robot
@@ -328,6 +328,7 @@ def parquet_jobs(
     jobs = []
     for source, relative in files:
         reader = open_parquet(source)
+        check_row_groups(reader, str(source))  # every file's row groups within the limit before any is written
         plan = layout(reader.schema_arrow.names, robot, state_column=state_column, state_order=state_order, where=str(source))
         if strict_columns and plan.copied:
             raise UsageError(f"{source}: columns that are not joints: {', '.join(plan.copied)} (--strict-columns)")

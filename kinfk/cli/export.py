@@ -34,6 +34,7 @@ Colours: the URDF material, or the mesh file's own (vertex, face or texture colo
 vertex as kinfk view draws them). .glb and .gltf (buffers embedded, one file) keep the nodes and
 colours as materials; .obj and .ply hold one colour per vertex (no .mtl file); .stl has no colours.
 A mesh file that cannot be found or read is one warning on stderr naming it; the rest is written.
+A robot with nothing to draw (no visuals, or none that can be read) is bad usage; nothing is written.
 --trajectory CONFIGS: a .csv with a header of joint names or a .npy of shape (N, dof), read as
 kinfk pose --configs reads them, written as one file per configuration: -o holds a printf field for
 the row number from 0 (frames/ur5_%04d.glb -> frames/ur5_0000.glb ...; the folder is created).
@@ -45,7 +46,7 @@ Each file is written as OUT.kinfk-partial-PID and renamed when complete: an erro
     EXIT_BAD_ROBOT,
     EXIT_USAGE,
     EXIT_OUTPUT,
-    meanings={EXIT_USAGE: "bad usage (unknown joint, bad value or extension, missing file or folder)"},
+    meanings={EXIT_USAGE: "bad usage (unknown joint, bad value or extension, missing file or folder, nothing to draw)"},
     stopped=True,
 )
 
@@ -84,10 +85,11 @@ def run(args: argparse.Namespace) -> int:
     robot = load_robot(args)
     free = free_joints(robot, args)
     packages = read_options(args)["packages"]
+    _has_geometry(robot, args.collision)  # before any note: a robot with nothing to draw is one line
     if not args.trajectory:
         q = configuration(robot, args)
-        note_unset(robot, free)
         _write(robot, args, q, free, packages, args.output)
+        note_unset(robot, free)  # after: when nothing can be drawn, the error is the only line
         return EXIT_OK
     source = read_configs(args.trajectory, robot, strict_columns=args.strict_columns, all_degrees=args.deg)
     limits = LimitCheck(robot, args.strict_limits)
@@ -110,6 +112,16 @@ def run(args: argparse.Namespace) -> int:
         _write(robot, args, frame_q, free, packages, name)
     note(f"wrote {plural(len(qs), 'file')}: {names[0]} .. {names[-1]}")
     return EXIT_OK
+
+
+def _has_geometry(robot: Robot, collision: bool) -> None:
+    """A usage error when no link of ``robot`` has a ``<visual>`` (``collision``: ``<collision>``)."""
+    kind, other = ("collision", "visual") if collision else ("visual", "collision")
+    if any(link.collisions if collision else link.visuals for link in robot.model.links):
+        return
+    has_other = any(link.visuals if collision else link.collisions for link in robot.model.links)
+    hint = f"; it has <{other}> geometry: {'drop' if collision else 'add'} --collision" if has_other else ""
+    raise UsageError(f"{robot.model.file}: nothing to export: robot '{robot.name}' has no <{kind}> geometry{hint}")
 
 
 def _format(output: str) -> str:
@@ -139,6 +151,12 @@ def _write(robot: Robot, args: argparse.Namespace, q: object, free: FreeJoints, 
     scene = posed_scene(
         robot, q, args.collision, floating=free.floating, planar=free.planar, packages=packages, warn=warn
     )  # fmt: skip
+    if not scene.geometry:  # trimesh refuses an empty scene (or writes an empty .gltf, .obj)
+        kind = "collision" if args.collision else "visual"
+        raise UsageError(
+            f"{robot.model.file}: nothing to export: no <{kind}> element of robot '{robot.name}' can be drawn"
+            f" ({warn[0] if warn else 'no geometry'}{f'; and {len(warn) - 1} more' if len(warn) > 1 else ''}); nothing written"
+        )
     for message in dict.fromkeys(warn):
         note(f"warning: {message}")
     data = scene_bytes(scene, _format(name))

@@ -29,6 +29,15 @@ if TYPE_CHECKING:
 
     from ..robot import Robot
 
+# A row group is read whole, so its size is checked from the footer before it is read: the rows,
+# and its values decoded (each column chunk's value count times its width; a list's every entry
+# counts). Compression and Parquet's own run-length and dictionary encodings let a small file
+# claim a row group of gigabytes (a 120 kB column of zeros holds 1.5e7 rows), which would
+# otherwise be allocated before anything else could be said.
+MAX_ROW_GROUP_ROWS = 1 << 22  # 4x the row group pyarrow writes by default (2^20 rows)
+MAX_ROW_GROUP_BYTES = 1 << 32  # 4 GiB of decoded values
+_WIDTH = {"BOOLEAN": 1, "INT32": 4, "FLOAT": 4, "INT64": 8, "DOUBLE": 8, "INT96": 12}  # bytes a value, decoded
+
 
 def _version() -> str:
     import importlib.metadata  # only when a file is written: the CLI imports this package at start
@@ -98,6 +107,39 @@ def _first(err: BaseException) -> str:
     return (str(err).splitlines() or [type(err).__name__])[0][:200]
 
 
+def row_group_size(reader: Any, group: int) -> tuple[int, int]:
+    """``(rows, bytes)`` of row group ``group`` of a ``ParquetFile`` as its footer states them,
+    ``bytes`` its values decoded: each column chunk's value count times its width (strings: an
+    offset each plus their encoded size, a lower bound)."""
+    meta = reader.metadata.row_group(group)
+    size = 0
+    for c in range(meta.num_columns):
+        column = meta.column(c)
+        width = _WIDTH.get(column.physical_type)
+        size += column.num_values * (width or 4) + (0 if width else column.total_uncompressed_size)
+    return int(meta.num_rows), int(size)
+
+
+def check_row_groups(reader: Any, path: str) -> None:
+    """Refuse a file one of whose row groups is over :data:`MAX_ROW_GROUP_ROWS` rows or
+    :data:`MAX_ROW_GROUP_BYTES` of decoded values, from its footer, before any is read.
+
+    Raises:
+        InputFileError: naming the file, the row group and the limit.
+    """
+    for group in range(reader.num_row_groups):
+        rows, size = row_group_size(reader, group)
+        if rows > MAX_ROW_GROUP_ROWS or size > MAX_ROW_GROUP_BYTES:
+            over = (
+                f"{rows} rows, over the limit of {MAX_ROW_GROUP_ROWS}"
+                if rows > MAX_ROW_GROUP_ROWS
+                else f"{size} bytes of values decoded, over the limit of {MAX_ROW_GROUP_BYTES}"
+            )
+            raise InputFileError(
+                f"{path}, row group {group}", f"{over} (a row group is read whole); split the file into smaller row groups"
+            )
+
+
 def pose_file(
     robot: Robot,
     source: str | os.PathLike[str],
@@ -138,6 +180,7 @@ def pose_file(
     frame = robot.root if relative_to is None else robot.link(relative_to).name
     path = os.fspath(source)
     reader = open_parquet(path)
+    check_row_groups(reader, path)
     plan = layout(reader.schema_arrow.names, robot, state_column=state_column, state_order=state_order, where=path)
     schema = output_schema(reader.schema_arrow, plan, robot, links, frame, matrix=matrix, quat=quat, where=path)
     names = [field.name for field in schema][len(plan.copied) :]
@@ -149,15 +192,18 @@ def pose_file(
         try:
             for group in range(reader.num_row_groups):
                 where = f"{path}, row group {group}"
-                table = _read(reader, group, where)
-                q = states(table, robot, plan=plan, where=where)
-                if check is not None:
-                    check(q)
-                values = pose_values(
-                    poses_in(robot, q, links, frame, floating=floating, planar=planar), links, matrix=matrix, quat=quat
-                )
-                columns = [table.column(name) for name in plan.copied] + [pa.array(values[name]) for name in names]
-                _write(writer, pa.Table.from_arrays(columns, schema=schema), target)
+                try:
+                    table = _read(reader, group, where)
+                    q = states(table, robot, plan=plan, where=where)
+                    if check is not None:
+                        check(q)
+                    values = pose_values(
+                        poses_in(robot, q, links, frame, floating=floating, planar=planar), links, matrix=matrix, quat=quat
+                    )
+                    columns = [table.column(name) for name in plan.copied] + [pa.array(values[name]) for name in names]
+                    _write(writer, pa.Table.from_arrays(columns, schema=schema), target)
+                except MemoryError:  # numpy's or Arrow's: what a row group takes is a stated limit (README)
+                    raise InputFileError(where, _no_memory(reader, group)) from None
                 rows += len(q)
                 if progress is not None:
                     progress(len(q))
@@ -166,10 +212,17 @@ def pose_file(
     return rows
 
 
+def _no_memory(reader: Any, group: int) -> str:
+    rows = reader.metadata.row_group(group).num_rows
+    return f"{rows} rows do not fit in memory (a row group is read whole); split it into smaller row groups"
+
+
 def _read(reader: Any, group: int, where: str) -> Any:
     pa = pyarrow()[0]
     try:
         return reader.read_row_group(group)
+    except MemoryError:  # Arrow's (a MemoryError and an ArrowException): the same one line as numpy's
+        raise
     except (pa.ArrowException, OSError, ValueError) as err:
         raise InputFileError(where, f"cannot be read ({_first(err)})") from None
 
