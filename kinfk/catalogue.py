@@ -10,6 +10,12 @@ poses do not depend on it (inertials, geometry, limits, materials), and ``"kinem
 about attributes and numbers, which block only where they are part of the kinematics: a joint's
 type, parent, child, origin, axis or mimic, and a link's name. Non-blocking findings stay on the
 loaded robot (``robot.findings``).
+
+What a run may leave out is the rule's too, so that a pull request's own ``kinfk.toml`` or comment
+cannot pass a file ``kinfk.load`` refuses: a rule with an ``unchecked`` reason (its finding means
+the file was not read, parsed or expanded) and every finding that blocks loading are reported
+whatever ``select``, ``ignore``, ``per-file-ignores`` and ``kinfk: ignore`` comments say
+(:func:`silenceable`); ``inline`` says why a comment cannot silence a rule ``--ignore`` can.
 """
 
 from __future__ import annotations
@@ -35,23 +41,33 @@ class Rule:
     title: str
     rationale: str
     blocks: Blocks = "no"
+    unchecked: str = ""  # why its finding means the file was not checked ("": it does not)
+    inline: str = ""  # why no kinfk: ignore comment can silence it, though --ignore can ("": one can)
 
     def __post_init__(self) -> None:
         assert self.severity in SEVERITIES and self.blocks in BLOCKS, self
         assert self.blocks == "no" or self.severity == "error", self  # only errors can stop loading
+        assert not (self.unchecked and self.inline), self  # an unchecked file's rule is never silenced at all
+
+    @property
+    def always(self) -> str:
+        """Why nothing can leave this rule out (selection, ignores, comments), "" when they can:
+        its finding means the file was not checked, or every finding of it blocks loading. (A
+        ``"kinematic"`` rule can be left out where its finding does not block, see :func:`silenceable`.)"""
+        return self.unchecked or ("it blocks loading (kinfk.load refuses the file)" if self.blocks == "yes" else "")
 
 
 # fmt: off
 _RULES = [
     # --- the document ------------------------------------------------------------------------------
-    Rule("file-unreadable", "error", "file cannot be read", "a missing file, a directory or no permission: nothing to check", "yes"),
-    Rule("file-too-large", "error", "file over the size limit", "bounds memory: no real URDF is anywhere near 256 MiB", "yes"),
-    Rule("xml-invalid", "error", "not well-formed XML", "a parser that recovers from broken XML guesses what was meant", "yes"),
-    Rule("xml-doctype", "error", "DOCTYPE present", "DTDs bring entity expansion (billion laughs, XXE) and hidden default attributes", "yes"),
-    Rule("xml-declaration", "warning", "XML declaration libxml2 refuses", "a version other than 1.0, or whitespace before <?xml: libxml2 refuses the file; urdfdom and yourdfpy read it, and so does kinfk"),
+    Rule("file-unreadable", "error", "file cannot be read", "a missing file, a directory or no permission: nothing to check", "yes", unchecked="a file that cannot be read was not checked"),
+    Rule("file-too-large", "error", "file over the size limit", "bounds memory: no real URDF is anywhere near 256 MiB", "yes", unchecked="a file over the size limit is not read, so it was not checked"),
+    Rule("xml-invalid", "error", "not well-formed XML", "a parser that recovers from broken XML guesses what was meant", "yes", unchecked="a file that is not XML is not parsed, so it was not checked"),
+    Rule("xml-doctype", "error", "DOCTYPE present", "DTDs bring entity expansion (billion laughs, XXE) and hidden default attributes", "yes", unchecked="a file with a DOCTYPE is not parsed, so it was not checked"),
+    Rule("xml-declaration", "warning", "XML declaration libxml2 refuses", "a version other than 1.0, or whitespace before <?xml: libxml2 refuses the file; urdfdom and yourdfpy read it, and so does kinfk", inline="it is about line 1, where no comment can come first"),
     Rule("xml-namespace-undeclared", "warning", "namespace prefix never declared", "libxml2 calls it a namespace error; urdfdom ignores namespaces, so kinfk reads it as an extension"),
     Rule("xml-namespace-default", "warning", "default namespace on URDF elements", "urdfdom ignores namespaces and reads <robot xmlns=...> as plain URDF; namespace-aware tools find no <robot>"),
-    Rule("xacro-error", "error", "xacro cannot expand the file", "an undefined property or argument, a bad expression, a missing include", "yes"),
+    Rule("xacro-error", "error", "xacro cannot expand the file", "an undefined property or argument, a bad expression, a missing include", "yes", unchecked="a xacro file that cannot be expanded was not checked"),
     Rule("xacro-unexpanded", "error", "unexpanded xacro", "${...}, $(...) and xacro: elements mean the file must be run through xacro first", "kinematic"),
     Rule("root-not-robot", "error", "root is not <robot>", "a URDF document is one <robot> element", "yes"),
     Rule("robot-name-missing", "error", "robot without a name", "the URDF spec requires <robot name>; urdfdom refuses the file and tools key on it"),
@@ -117,12 +133,27 @@ _RULES = [
     Rule("package-unresolved", "warning", "package:// not found", "no --package, --package-dir, folder above the URDF, ROS_PACKAGE_PATH, AMENT_PREFIX_PATH or installed package holds it (by folder or package.xml name)"),
     Rule("material-undefined", "warning", "material used but not defined", "the part is drawn in a default colour; the name refers to nothing"),
     # --- kinfk's own comments ----------------------------------------------------------------------
-    Rule("suppression-invalid", "warning", "kinfk: comment kinfk cannot read", "a misspelt directive or an unknown rule code silences nothing it was meant to"),
-    Rule("suppression-unused", "info", "kinfk: ignore that silences nothing", "the finding it was written for is gone (or was never at that line): the comment can go"),
+    Rule("suppression-invalid", "warning", "kinfk: comment kinfk cannot read", "a misspelt directive or an unknown rule code silences nothing it was meant to", inline="it is about a kinfk: comment"),
+    Rule("suppression-unused", "info", "kinfk: ignore that silences nothing", "the finding it was written for is gone (or was never at that line): the comment can go", inline="it is about a kinfk: comment"),
 ]
 # fmt: on
 
 RULES: dict[str, Rule] = {rule.code: rule for rule in _RULES}
+# The rules no kinfk: ignore comment can silence, and why (docs/rules.md's last column).
+NOT_INLINE: dict[str, str] = {rule.code: rule.always or rule.inline for rule in _RULES if rule.always or rule.inline}
+
+
+def silenceable(f: Finding) -> bool:
+    """Whether ``select``, ``ignore`` or ``per-file-ignores`` (in a config file or on the command
+    line) may leave ``f`` out: not when it means its file was not checked, nor when it blocks
+    loading (a pull request's own config could otherwise pass a file ``kinfk.load`` refuses)."""
+    return not (f.blocking or RULES[f.code].always)
+
+
+def inline_silenceable(f: Finding) -> bool:
+    """Whether a ``kinfk: ignore`` comment may silence ``f``: a :func:`silenceable` finding of a
+    rule a comment can reach (see :data:`NOT_INLINE`)."""
+    return silenceable(f) and f.code not in NOT_INLINE
 
 
 def finding(code: str, location: Location, message: str, hint: str = "", *, kinematic: bool = False) -> Finding:

@@ -8,7 +8,8 @@ import pathlib
 
 import pytest
 
-from kinfk.check.config import ConfigFinder, Settings, glob_regex, read_config
+from kinfk.check.config import ConfigFinder, Settings, read_config
+from kinfk.check.pathglob import Glob
 from kinfk.cli import main
 
 from conftest import one_line
@@ -82,13 +83,15 @@ def test_an_unreadable_file_is_reported_whatever_is_selected(run, tmp_path: path
     assert (code, found) == (2, []) and one_line(err) and "--ignore file-unreadable: a file that cannot be read" in err
     write(tmp_path / "kinfk.toml", 'ignore = ["file-unreadable"]\n')
     code, found, err = run(robot)
-    assert (code, found) == (2, []) and one_line(err) and "kinfk.toml: ignore: file-unreadable: " in err
+    assert (code, found) == (2, []) and one_line(err) and "kinfk.toml:1: ignore: file-unreadable: " in err  # and its line
 
 
 def test_an_ignored_error_does_not_fail(run, tmp_path: pathlib.Path) -> None:
-    robot = write(tmp_path / "r.urdf", ROBOT.replace('xyz="0 0 2"', 'xyz="0 0 0"'))
-    assert run(robot)[:2] == (1, ["axis-zero", "joint-floating"])
-    assert run("--ignore", "axis-zero", robot)[:2] == (0, ["joint-floating"])
+    """An error that does not block loading (a negative effort: the poses do not depend on it) can
+    be ignored; a blocking one (axis-zero) cannot, see tests/test_check_unsilenceable.py."""
+    robot = write(tmp_path / "r.urdf", ROBOT.replace('effort="1"', 'effort="-1"'))
+    assert run(robot)[:2] == (1, ["axis-not-unit", "limit-negative", "joint-floating"])
+    assert run("--ignore", "limit-negative", robot)[:2] == (0, BOTH)
 
 
 @pytest.mark.parametrize(
@@ -121,7 +124,17 @@ def test_help_names_every_new_option(capsys: pytest.CaptureFixture[str]) -> None
     with pytest.raises(SystemExit):
         main(["check", "--help"])
     out = capsys.readouterr().out
-    for option in ("--select", "--ignore", "--config", "--no-config", "--robots-only", "--show-files", "--stdin-filename"):
+    options = (
+        "--select",
+        "--ignore",
+        "--no-inline",
+        "--config",
+        "--no-config",
+        "--robots-only",
+        "--show-files",
+        "--stdin-filename",
+    )
+    for option in options:
         assert option in out, option
     assert "kinfk: ignore[CODE]" in out and "[tool.kinfk.check]" in out
 
@@ -239,9 +252,9 @@ def test_a_bad_config_file_is_one_line_naming_the_file_and_key(
     ],
 )
 def test_glob(glob: str, matches: list[str], misses: list[str]) -> None:
-    regex = glob_regex(glob)
-    assert all(regex.fullmatch(m) for m in matches), matches
-    assert not any(regex.fullmatch(m) for m in misses), misses
+    compiled = Glob(glob)
+    assert all(compiled.fullmatch(m) for m in matches), matches
+    assert not any(compiled.fullmatch(m) for m in misses), misses
 
 
 def test_a_glob_without_slash_matches_names_anywhere(tmp_path: pathlib.Path) -> None:

@@ -30,6 +30,7 @@ def check_file(
     trust_xacro: bool = False,
     xacro_env: Collection[str] = (),
     package_dirs: Iterable[str | os.PathLike[str]] = (),
+    inline: bool = True,
 ) -> list[Finding]:
     """Every finding for the robot file at ``path`` (``.xacro``, or any file with ``xacro=True``,
     expanded first), in file order; never raises for a bad file.
@@ -47,6 +48,7 @@ def check_file(
         trust_xacro: xacro's full behaviour, for a file you trust (as for :func:`kinfk.load`).
         xacro_env: the environment variables a sandboxed file may read with ``$(env NAME)``.
         package_dirs: folders to crawl for packages, as for :func:`kinfk.load`.
+        inline: False ignores the file's ``kinfk: ignore`` comments (``kinfk check --no-inline``).
 
     Returns:
         the :class:`~kinfk.Finding` values, sorted by line, without those the file's
@@ -66,7 +68,7 @@ def check_file(
         return [finding("file-unreadable", Location(name, 0, ""), err.reason)]
     except InvalidRobotError as err:
         return list(err.findings)
-    return _check_data(data, label, name, packages)
+    return _check_data(data, label, name, packages, inline)
 
 
 def load_and_check(
@@ -99,21 +101,23 @@ def load_and_check(
     return urdf.parse(data, label), _check_data(data, label, name, packages)
 
 
-def check_text(data: bytes | str, label: str = "<stdin>", packages: Mapping[str, str] | None = None) -> list[Finding]:
+def check_text(
+    data: bytes | str, label: str = "<stdin>", packages: Mapping[str, str] | None = None, *, inline: bool = True
+) -> list[Finding]:
     """Every finding for URDF text (say, read from stdin), as :func:`check_file` gives them for a
     file named ``label``: findings name it, and relative mesh paths (and packages "above the
     URDF") are resolved from its folder, for ``<stdin>`` the working directory. xacro is not
-    expanded: run xacro first (``xacro robot.xacro | kinfk check -``)."""
+    expanded: run xacro first (``xacro robot.xacro | kinfk check -``); ``inline`` as for :func:`check_file`."""
     raw = data.encode("utf-8") if isinstance(data, str) else data
-    return _check_data(raw, label, label, packages)
+    return _check_data(raw, label, label, packages, inline)
 
 
-def _check_data(data: bytes, label: str, path: str, packages: Mapping[str, str] | None) -> list[Finding]:
+def _check_data(data: bytes, label: str, path: str, packages: Mapping[str, str] | None, inline: bool = True) -> list[Finding]:
     """The findings of URDF ``data`` named ``label`` (meshes resolved from ``path``, and named by
-    it), after the file's own suppression comments."""
+    it), after the file's own suppression comments (none read when not ``inline``)."""
     analysis = urdf.analyse(data, label)
     found = list(analysis.findings) + mesh_findings(path, analysis.links, {} if packages is None else packages)
-    return suppress.apply(sorted(found, key=lambda f: f.location.line), data, label)
+    return suppress.apply(sorted(found, key=lambda f: f.location.line), data, label, inline=inline)
 
 
 def mesh_findings(urdf_file: str, links: tuple[Link, ...], packages: Mapping[str, str]) -> list[Finding]:

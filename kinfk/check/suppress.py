@@ -3,15 +3,21 @@
 A comment ``kinfk: ignore[mass-not-positive, mesh-missing]`` silences those rules' findings that
 ``kinfk check`` reports at the line of the element right after the comment (other comments and
 whitespace may come between); a bare ``kinfk: ignore`` silences every rule there, as a bare
-``# noqa`` does in ruff. The element's line is the one the reader reports: libxml2's, the line of
+``# noqa`` does in ruff, but for what no comment can silence: a finding that blocks loading, one
+that means the file was not checked, and the rules :data:`kinfk.catalogue.NOT_INLINE` lists (a
+comment in a pull request must not pass a file ``kinfk.load`` refuses). The element's line is the one the reader reports: libxml2's, the line of
 the ``>`` that ends its start tag. Text after ``]`` is free (a reason); a bare ``ignore`` stands
 alone, so that ``kinfk: ignore mass-not-positive`` (codes without brackets) is not read as "all".
 
 A ``kinfk:`` comment kinfk cannot read (a misspelt directive, an unknown code) is a
 ``suppression-invalid`` finding, and a code that silenced nothing a ``suppression-unused`` one;
-neither can be silenced by a comment. Comments are found in the bytes the reader parsed (for a
-xacro file, xacro's output: xacro drops a comment right before a xacro element such as a macro
-call, so put it inside the macro, before the element).
+neither can be silenced by a comment; so is a code that no comment can silence. Comments are found
+in the bytes the reader parsed (for a xacro file, xacro's output: xacro drops a comment right
+before a xacro element such as a macro call, so put it inside the macro, before the element).
+``apply(..., inline=False)`` (``kinfk check --no-inline``) reads no comment at all.
+
+Time is linear in the file: each stretch between a comment and the element after it is read once,
+however many comments are stacked there.
 """
 
 from __future__ import annotations
@@ -22,23 +28,11 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from ..catalogue import RULES, finding
+from ..catalogue import NOT_INLINE, RULES, finding, inline_silenceable
 from ..errors import Finding, Location
 
 MARKER = b"kinfk:"
 SHOWN = 200  # characters of a comment quoted in a finding
-# The rules a comment cannot silence, and why (docs/rules.md shows it); --ignore and config can.
-NOT_INLINE = {
-    "file-unreadable": "the file is not read",
-    "file-too-large": "the file is not read",
-    "xml-invalid": "the file is not parsed",
-    "xml-doctype": "the file is not parsed",
-    "xml-declaration": "it is about line 1, where no comment can come first",
-    "xacro-error": "the file is not expanded",
-    "suppression-invalid": "it is about a kinfk: comment",
-    "suppression-unused": "it is about a kinfk: comment",
-}
-_UNPARSED = frozenset({"file-unreadable", "file-too-large", "xml-invalid", "xml-doctype", "xacro-error"})
 # Comments, CDATA sections and processing instructions, leftmost first: a "<!--" inside CDATA is
 # CDATA (neither text nor attribute values can hold a '<', so nothing else hides one).
 _MARKUP = re.compile(rb"<!--(.*?)-->|<!\[CDATA\[.*?\]\]>|<\?.*?\?>", re.DOTALL)
@@ -59,32 +53,45 @@ class Suppression:
     text: str
 
 
-def apply(findings: Sequence[Finding], data: bytes, file: str) -> list[Finding]:
+def apply(findings: Sequence[Finding], data: bytes, file: str, *, inline: bool = True) -> list[Finding]:
     """``findings`` of the URDF text ``data`` without those its ``kinfk: ignore`` comments silence,
     plus a finding for each comment that cannot be read or silenced nothing, sorted by line.
-    A file the reader could not parse keeps its findings as they are."""
-    if MARKER not in data or any(f.code in _UNPARSED for f in findings):
+
+    Args:
+        findings: the file's findings, sorted by line.
+        data: the text the reader parsed.
+        file: the name findings carry.
+        inline: False reads no comment: ``findings`` as they are (``kinfk check --no-inline``).
+
+    Returns:
+        the findings kept; a file the reader could not parse keeps its findings as they are, and
+        no comment silences a finding :func:`kinfk.catalogue.inline_silenceable` refuses.
+    """
+    if not inline or MARKER not in data or any(RULES[f.code].unchecked for f in findings):
         return list(findings)
     suppressions, invalid = scan(data, file)
+    bare = {s.target for s in suppressions if not s.codes}
+    named = {(s.target, code) for s in suppressions for code in s.codes}
+    hit: set[tuple[int, str]] = set()  # (line, code) of the findings comments silenced
+    held: dict[int, dict[str, str]] = {}  # line -> code a comment names there but cannot silence -> why
     kept: list[Finding] = []
-    unused: list[Finding] = []
-    used: set[tuple[int, str]] = set()  # (comment line, code or "")
-    at: dict[int, list[Suppression]] = {}
-    for s in suppressions:
-        at.setdefault(s.target, []).append(s)
     for f in findings:
-        silenced = False
-        if f.code not in NOT_INLINE and f.location.line:
-            for s in at.get(f.location.line, ()):
-                if not s.codes or f.code in s.codes:
-                    used.add((s.line, f.code if s.codes else ""))
-                    silenced = True
-        if not silenced:
-            kept.append(f)
+        line = f.location.line
+        if line and (line in bare or (line, f.code) in named):
+            if inline_silenceable(f):
+                hit.add((line, f.code))
+                continue
+            held.setdefault(line, {})[f.code] = NOT_INLINE.get(f.code) or "it blocks loading (kinfk.load refuses the file)"
+        kept.append(f)
+    hit_lines = {line for line, _ in hit}
+    unused: list[Finding] = []
     for s in suppressions:
-        idle = [c for c in s.codes if (s.line, c) not in used] if s.codes else ([] if (s.line, "") in used else ["*"])
+        if s.codes:
+            idle = [c for c in s.codes if (s.target, c) not in hit]
+        else:
+            idle = [] if s.target in hit_lines else ["*"]
         if idle:
-            unused.append(_unused(s, idle, file))
+            unused.append(_unused(s, idle, file, held))
     return sorted(kept + invalid + unused, key=lambda f: f.location.line)
 
 
@@ -96,7 +103,7 @@ def scan(data: bytes, file: str) -> tuple[list[Suppression], list[Finding]]:
     def line_of(offset: int) -> int:
         return bisect.bisect_left(newlines, offset) + 1
 
-    suppressions: list[Suppression] = []
+    read: list[tuple[int, int, str, tuple[str, ...]]] = []  # (start, end, quoted text, codes)
     invalid: list[Finding] = []
     for match in _MARKUP.finditer(data):
         body = match.group(1)
@@ -106,14 +113,22 @@ def scan(data: bytes, file: str) -> tuple[list[Suppression], list[Finding]]:
         if not text.startswith("kinfk:"):
             continue
         shown = text if len(text) <= SHOWN else text[:SHOWN] + "..."
-        line = line_of(match.start())
-        where = Location(file, line, "")
         codes, problem = _read(text)
         if problem:
-            invalid.append(finding("suppression-invalid", where, f"<!-- {shown} -->: {problem}", USAGE))
+            invalid.append(
+                finding("suppression-invalid", Location(file, line_of(match.start()), ""), f"<!-- {shown} -->: {problem}", USAGE)
+            )
         if codes is not None:
-            target = _next_element(data, match.end())
-            suppressions.append(Suppression(line, line_of(target) if target is not None else 0, codes, shown))
+            read.append((match.start(), match.end(), shown, codes))
+    # Last comment first, so that the one before it stops where it starts and takes its element:
+    # a stack of N comments is read once, not N times.
+    targets: dict[int, int | None] = {}
+    for start, end, _, _ in reversed(read):
+        targets[start] = _next_element(data, end, targets)
+    suppressions = []
+    for start, _, shown, codes in read:
+        target = targets[start]
+        suppressions.append(Suppression(line_of(start), line_of(target) if target is not None else 0, codes, shown))
     return suppressions, invalid
 
 
@@ -135,11 +150,15 @@ def _read(text: str) -> tuple[tuple[str, ...] | None, str]:
     names = [c for c in re.split(r"[\s,]+", listed["codes"]) if c]
     if not names:
         return None, "no code between the brackets"
-    unknown = [c for c in names if c not in RULES]
-    known = tuple(dict.fromkeys(c for c in names if c in RULES))
-    if not unknown:
+    problems = [
+        unknown_rule(c) if c not in RULES else f"no comment silences '{c}': {NOT_INLINE[c]}"
+        for c in names
+        if c not in RULES or c in NOT_INLINE
+    ]
+    known = tuple(dict.fromkeys(c for c in names if c in RULES and c not in NOT_INLINE))
+    if not problems:
         return known, ""
-    return (known if known else None), "; ".join(unknown_rule(c) for c in unknown)
+    return (known if known else None), "; ".join(problems)
 
 
 def unknown_rule(code: str) -> str:
@@ -150,13 +169,16 @@ def unknown_rule(code: str) -> str:
     return f"unknown rule '{shown}'; {hint}"
 
 
-def _next_element(data: bytes, at: int) -> int | None:
+def _next_element(data: bytes, at: int, known: dict[int, int | None]) -> int | None:
     """Offset of the ``>`` ending the start tag of the element that follows offset ``at``
-    (past text, comments, CDATA and processing instructions); None when an end tag comes first."""
+    (past text, comments, CDATA and processing instructions); None when an end tag comes first.
+    ``known``: offsets of comments met on the way -> what this gave for them."""
     while True:
         at = data.find(b"<", at)
         if at < 0 or data.startswith(b"</", at):
             return None
+        if at in known:
+            return known[at]
         markup = _MARKUP.match(data, at)
         if markup is not None:
             at = markup.end()
@@ -165,10 +187,16 @@ def _next_element(data: bytes, at: int) -> int | None:
         return tag.end() - 1 if tag is not None else None
 
 
-def _unused(s: Suppression, codes: list[str], file: str) -> Finding:
+def _unused(s: Suppression, codes: list[str], file: str, held: dict[int, dict[str, str]]) -> Finding:
     where = Location(file, s.line, "")
     if not s.target:
         message = f"<!-- {s.text} --> silences nothing: an end tag follows it, not an element"
         return finding("suppression-unused", where, message, "put it on the line before the element a finding names")
+    there = held.get(s.target, {})
+    kept = sorted((code, why) for code, why in there.items() if codes == ["*"] or code in codes)
+    if kept:
+        said = "; ".join(f"{code}: {why}" for code, why in kept)
+        message = f"<!-- {s.text} -->: no comment silences the finding at line {s.target} ({said})"
+        return finding("suppression-unused", where, message, "fix what the finding names; it is always reported")
     what = "no finding" if codes == ["*"] else f"no {', '.join(codes)} finding"
     return finding("suppression-unused", where, f"<!-- {s.text} -->: {what} at line {s.target}", "remove what is not needed")

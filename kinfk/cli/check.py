@@ -40,8 +40,10 @@ examples:
   xacro robot.urdf.xacro | kinfk check -                    # URDF on stdin
   kinfk check --package my_description=src/my_description robot.urdf
 silencing rules: [tool.kinfk.check] in pyproject.toml (or kinfk.toml) with select, ignore,
-per-file-ignores and strict; <!-- kinfk: ignore[CODE] --> on the line before an element.
-See docs/check.md. rules: kinfk check --rules"""
+per-file-ignores and strict; <!-- kinfk: ignore[CODE] --> on the line before an element. Nothing
+silences a finding that blocks loading or means a file was not checked. A pull request from
+elsewhere: --config BASE-BRANCH-FILE (or --no-config) --no-inline. See docs/check.md.
+rules: kinfk check --rules"""
 STDIN = "-"
 STDIN_LABEL = "<stdin>"
 
@@ -85,6 +87,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         default=[],
         metavar="CODE[,CODE...]",
         help="do not report these rules (comma-separated, repeatable); added to the config file's ignore",
+    )
+    rules.add_argument(
+        "--no-inline",
+        action="store_true",
+        help="read no <!-- kinfk: ignore --> comment in the files (for files you do not trust; see docs/check.md)",
     )
     where = rules.add_mutually_exclusive_group()
     where.add_argument(
@@ -131,14 +138,14 @@ def run(args: argparse.Namespace) -> int:
     findings: list[Finding] = []
     failed = False
     for target in targets:
-        settings = configs.for_file(target.path).overridden(select, ignore, args.strict)
+        settings = configs.for_file(target.path).overridden(select, ignore, args.strict, inline=not args.no_inline)
         if target.stdin:
-            found = check_text(_read_stdin(), target.label, options["packages"])
+            found = check_text(_read_stdin(), target.label, options["packages"], inline=settings.inline)
         else:
             assert target.path is not None
-            found = check_file(target.path, **options)
+            found = check_file(target.path, **options, inline=settings.inline)
         off = settings.ignored(target.path)
-        kept = [f for f in found if settings.reports(f.code, off)]
+        kept = [f for f in found if settings.keeps(f, off)]
         failing = ("error", "warning") if settings.strict else ("error",)
         failed |= any(f.severity in failing for f in kept)
         findings += kept
