@@ -164,6 +164,7 @@ def test_a_clone_above_the_urdf_is_found_by_its_package_xml_name(src: Path) -> N
 
 
 def test_a_clone_next_to_the_urdfs_package_is_found_by_its_package_xml_name(src: Path) -> None:
+    (src.parent / ".git").mkdir()  # a workspace checkout: its packages are the robot's tree (class 2 of issue 22)
     robot = urdf(src / "my_robot_bringup" / "urdf" / "r.urdf")  # the clone is a sibling of the URDF's package
     assert resolve(f"package://{CLONE}/{MESH}", robot).path == src / CLONE_FOLDER / MESH
 
@@ -249,7 +250,8 @@ def test_not_found_says_where_it_looked(src: Path, tmp_path: Path, monkeypatch: 
     (finding,) = check_file(robot, package_dirs=[src])
     message = finding.message
     assert (
-        f"package 'kinfk_t_descriptio' not found (looked in {src} [2 packages], every folder from {robot.parent} up, " in message
+        f"package 'kinfk_t_descriptio' not found (looked in {src} [2 packages], every folder from {robot.parent} up to"
+        f" {robot.parent}, " in message  # up to the robot's tree (issue 22): no .git or package.xml, its own folder
     )
     assert f"{others[0]} [0 packages]" in message and str(others[-1]) not in message
     assert "and 4 more; AMENT_PREFIX_PATH is not set; did you mean 'kinfk_t_description'?)" in message

@@ -201,8 +201,8 @@ def test_hidden_folders_are_not_read(tmp_path: Path) -> None:
     write(tmp_path / ".keys" / "secret.yaml", f"token: {FILE_CANARY}\n")  # $(find .keys) finds it, next to the robot
     write(tmp_path / "robot" / ".env.yaml", f"token: {FILE_CANARY}\n")
     for spec, why in (
-        ("$(find .keys)/secret.yaml", "outside"),
-        ("$(find robot/../.keys)/secret.yaml", "outside"),
+        ("$(find .keys)/secret.yaml", "not found"),  # no package name (issue 22: nor above the robot's tree)
+        ("$(find robot/../.keys)/secret.yaml", "not found"),
         (".env.yaml", "hidden"),
     ):
         path = write(tmp_path / "robot" / "robot.urdf.xacro", robot(f"<link name=\"${{xacro.load_yaml('{spec}').token}}\"/>"))
@@ -216,7 +216,7 @@ def test_find_of_the_home_directory_opens_nothing(tmp_path: Path, monkeypatch: p
     write(home / "notes.yaml", f"token: {FILE_CANARY}\n")
     body = "<link name=\"${xacro.load_yaml('$(find alice)/notes.yaml').token}\"/>"  # the folder named 'alice' above the file
     message = refusal(write(home / "robots" / "robot.urdf.xacro", robot(body)))
-    assert "outside" in message and FILE_CANARY not in message
+    assert "not found" in message and FILE_CANARY not in message  # above the robot's tree (issue 22)
 
 
 def test_tokenize_separators_are_characters_not_a_regex(tmp_path: Path) -> None:

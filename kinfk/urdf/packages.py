@@ -7,13 +7,21 @@ Package NAME is looked for, in order:
 
 1. ``--package NAME=PATH`` (``packages={NAME: PATH}``);
 2. the packages a crawl of each ``--package-dir`` folder finds (``package_dirs=``);
-3. above the URDF: each folder from the URDF's up to the file system's root that is package NAME,
-   else its subfolder that is;
+3. above the URDF, within the robot's own tree (:func:`robot_tree`: the nearest folder from the
+   URDF's up that holds ``.git`` or a ``package.xml``, else the URDF's folder; never above it):
+   each folder from the URDF's up to that one that is package NAME, else its subfolder that is
+   (a symlink there counts only when its target is inside the tree too);
 4. each ``ROS_PACKAGE_PATH`` entry: ``entry/NAME`` or the entry itself when it is called NAME, then
    the packages a crawl of the entry finds;
 5. each ``AMENT_PREFIX_PATH`` prefix's ``share/NAME``;
 6. installed description packages (``cmeel.prefix/share/NAME`` in site-packages, as
-   example-robot-data ships, or an importable Python package called NAME).
+   example-robot-data ships, or an importable regular Python package called NAME: one with an
+   ``__init__.py``, not any folder on ``sys.path``).
+
+NAME must be a package name (:data:`PACKAGE_NAME`, at most :data:`MAX_NAME_BYTES` bytes): ``..``,
+``.ssh`` or ``a/b`` name no folder. Step 3 is the only one a robot file steers: so that a file
+cannot open a folder above its own checkout by naming it (``$(find work)`` from
+``/home/runner/work/repo/repo/urdf/`` is not the runner's work folder), it stops at the tree.
 
 A crawl is rospack's: it descends from the folder; a folder holding ``package.xml`` is a package
 and is not descended further; a folder holding ``CATKIN_IGNORE``, ``COLCON_IGNORE`` or
@@ -50,6 +58,8 @@ MAX_FOLDERS = 20_000  # per crawl: a $HOME handed over by mistake stays a second
 MAX_MANIFEST_BYTES = 1 << 20  # real package.xml files are a few kilobytes
 IGNORE_MARKERS = ("CATKIN_IGNORE", "COLCON_IGNORE", "AMENT_IGNORE")
 PACKAGE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")  # never '', '.ssh' or 'a/../b'
+MAX_NAME_BYTES = 255  # a folder name's limit on every common file system: a longer name is no folder
+TREE_MARKERS = (".git", "package.xml")  # a checkout's root (a folder, or a file in a submodule) or a package's
 SHOWN = 4  # places a message lists before "and N more"
 
 
@@ -107,6 +117,7 @@ class PackageSearch(Mapping[str, str]):
         self._crawls: dict[Path, Crawl] = {}
         self._held: dict[Path, tuple[Package, ...]] = {}
         self._manifests: dict[Path, str | None] = {}
+        self._trees: dict[Path, Path] = {}
 
     def __getitem__(self, name: str) -> str:
         return self._named[name]
@@ -123,19 +134,35 @@ class PackageSearch(Mapping[str, str]):
         first one does not look further (nor crawl what comes after)."""
         seen: set[Path] = set()
         for root in self._candidates(name, base):
-            if root not in seen and root.is_dir():
+            if root not in seen and os.path.isdir(root):  # isdir: a name too long or a folder kinfk may not enter is none
                 seen.add(root)
                 yield root
+
+    def tree(self, base: Path) -> Path:
+        """:func:`robot_tree` of a file in the resolved folder ``base``, once per search."""
+        if base not in self._trees:
+            self._trees[base] = _tree_of(base)
+        return self._trees[base]
+
+    def above(self, base: Path) -> list[Path]:
+        """The folders step 3 looks in for a file in the resolved folder ``base``: from ``base`` up to
+        its robot's tree, nearest first."""
+        tree = self.tree(base)
+        folders = [base, *base.parents]
+        return folders[: folders.index(tree) + 1] if tree in folders else [base]
 
     def _candidates(self, name: str, base: Path) -> Iterator[Path]:
         if name in self._named:
             yield Path(self._named[name]).expanduser()
+        if not is_package_name(name):  # '..', '.ssh', 'a/b', a 300-byte name: no folder of the search is one
+            return
         for folder in self.package_dirs:
             yield from (p.path for p in self.crawl(folder).packages if name in p.names)
-        for folder in (base, *base.parents):
+        tree = self.tree(base)
+        for folder in self.above(base):
             if folder.name == name or self.manifest_name(folder) == name:
                 yield folder
-            elif (folder / name).is_dir():
+            elif os.path.isdir(folder / name) and within(folder / name, tree):  # a symlink out of the tree is not it
                 yield folder / name
             yield from (p.path for p in self.held(folder) if p.name == name)
         for entry in ros_package_path():
@@ -152,7 +179,7 @@ class PackageSearch(Mapping[str, str]):
         AMENT_PREFIX_PATH is not set; did you mean 'D'?``."""
         places = [f"--package {name}={self._named[name]} (not a folder)"] if name in self._named else []
         places += [str(self.crawl(folder)) for folder in self.package_dirs]
-        places.append(f"every folder from {base} up")
+        places.append(f"every folder from {base} up to {self.tree(base)}")
         places += [str(self.crawl(entry)) for entry in ros_package_path()]
         places += [str(share) for share in ament_shares() + installed_shares() if share.is_dir()]
         text = f"looked in {listing(places)}{unset_paths()}"
@@ -166,10 +193,14 @@ class PackageSearch(Mapping[str, str]):
         return self._crawls[root]
 
     def held(self, folder: Path) -> tuple[Package, ...]:
-        """The subfolders of ``folder`` that hold a readable ``package.xml`` (not hidden ones), sorted."""
+        """The subfolders of ``folder`` (a folder of :meth:`above`) that hold a readable
+        ``package.xml`` (not hidden ones, nor symlinks out of its robot's tree), sorted."""
         if folder not in self._held:
             found = []
+            tree = self.tree(folder)  # the tree of every base whose walk passes through folder
             for sub in _subfolders(folder):
+                if not within(sub, tree):  # its package.xml is not read: a file outside says nothing
+                    continue
                 name = self.manifest_name(sub)
                 if name is not None:
                     found.append(Package(sub, name))
@@ -187,11 +218,55 @@ class PackageSearch(Mapping[str, str]):
         names = set(self._named)
         for found in self._crawls.values():
             names.update(n for p in found.packages for n in p.names)
-        for folder in (base, *base.parents):
+        for folder in self.above(base):
             names.update(p.name for p in self.held(folder) if p.name)
         for share in ament_shares() + installed_shares():
             names.update(p.name for p in _subfolders(share))
         return names
+
+
+def robot_tree(file: str | os.PathLike[str]) -> Path:
+    """The robot's own tree: the folder below which a robot file is at home, for the package
+    search's step 3 and the mesh files kinfk reads (:mod:`kinfk.urdf.meshes`).
+
+    It is the nearest folder from the file's (resolved: symlinks followed) up that holds ``.git``
+    (a checkout's root) or a ``package.xml`` (a ROS package's); without either, the file's own
+    folder. A marker in the home folder or above it (a dotfiles repository at ``~/.git``) does not
+    make the whole home folder the tree: the file's folder is.
+
+    Args:
+        file: the robot file (it need not exist: ``<stdin>`` stands for a file in the working
+            directory).
+
+    Returns:
+        the tree's folder, resolved.
+    """
+    return _tree_of(Path(file).resolve().parent)
+
+
+def _tree_of(folder: Path) -> Path:
+    """:func:`robot_tree` of a file in the resolved folder ``folder``."""
+    marked = next((f for f in (folder, *folder.parents) if any(os.path.lexists(f / m) for m in TREE_MARKERS)), None)
+    if marked is None or marked == folder:
+        return folder
+    try:
+        home = Path.home().resolve()
+    except (RuntimeError, KeyError, OSError):  # no HOME and no password entry: no home folder to keep out
+        return marked
+    return folder if marked == home or marked in home.parents else marked
+
+
+def within(path: Path, folder: Path) -> bool:
+    """Whether ``path``, symlinks and ``..`` resolved, is ``folder`` (resolved) or below it."""
+    try:
+        return path.resolve().is_relative_to(folder)
+    except (OSError, RuntimeError):  # RuntimeError: a symlink loop
+        return False
+
+
+def is_package_name(name: str) -> bool:
+    """Whether ``name`` can be a package's folder: :data:`PACKAGE_NAME`, at most :data:`MAX_NAME_BYTES` bytes."""
+    return len(name) <= MAX_NAME_BYTES and PACKAGE_NAME.fullmatch(name) is not None  # ASCII: one byte a character
 
 
 def search(packages: Mapping[str, str] | None) -> PackageSearch:
@@ -289,11 +364,15 @@ def installed_shares() -> list[Path]:
 
 
 def _python_package(name: str) -> list[Path]:
+    """The folder of the regular Python package ``name``: with an ``__init__``, since any folder on
+    ``sys.path`` (the working directory's, for ``python -m``) is a namespace package."""
     try:
         spec = importlib.util.find_spec(name) if name.isidentifier() else None
     except (ImportError, ValueError):  # e.g. '__main__' in a process started with -c
         spec = None
-    if spec is None or not spec.submodule_search_locations:
+    if spec is None or not spec.submodule_search_locations or spec.origin is None:
+        return []
+    if not os.path.basename(spec.origin).startswith("__init__."):
         return []
     return [Path(p) for p in spec.submodule_search_locations]
 
