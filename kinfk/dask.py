@@ -14,6 +14,7 @@ Dask already runs a task per worker thread, and OpenMP threads on top would over
 
 from __future__ import annotations
 
+import logging
 import threading
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
@@ -28,6 +29,7 @@ import pandas as pd
 
 from . import fk as solver
 from .data import layout, pose_columns, pose_file, pose_values, states
+from .data.files import remove_stale_partials
 from .errors import ArgumentError, ConfigurationError, InputFileError, KinfkError, OutputError
 from .robot import Robot
 
@@ -227,7 +229,8 @@ def pose_files(
         output_dir: the folder for the outputs (created if missing; not an input's folder).
         scheduler: a scheduler's address (``tcp://host:port``), or ``"local"`` for a
             ``distributed.LocalCluster`` of one-thread worker processes on 127.0.0.1, started
-            and closed by this call.
+            and closed by this call, its workers' logs silenced; when the call is interrupted
+            (Ctrl-C, SIGTERM), the partial files its workers were writing are removed.
         links, state_column, state_order, matrix, quat, relative_to, floating, planar: as
             :func:`kinfk.data.pose_file` takes them.
         threads: kernel threads per task.
@@ -271,18 +274,23 @@ def pose_files(
         dask.delayed(_pose_one, pure=False)(robot_key, str(source), str(target), threads, options)
         for source, target in zip(sources, outputs, strict=True)
     ]
-    with _client(scheduler) as client:
-        futures = client.compute(tasks)
-        client.gather(futures, errors="skip")  # wait for every task: none is cut off by an early error
-        rows = 0
-        for source, future in zip(sources, futures, strict=True):
-            if future.status == "error":
-                raise _failure(source, future.exception()) from None
-            result = future.result()  # rows, or the kinfk error _pose_one returned
-            if isinstance(result, BaseException):
-                raise _failure(source, result) from None
-            rows += int(result)
-        return rows
+    try:
+        with _client(scheduler) as client:
+            futures = client.compute(tasks)
+            client.gather(futures, errors="skip")  # wait for every task: none is cut off by an early error
+            rows = 0
+            for source, future in zip(sources, futures, strict=True):
+                if future.status == "error":
+                    raise _failure(source, future.exception()) from None
+                result = future.result()  # rows, or the kinfk error _pose_one returned
+                if isinstance(result, BaseException):
+                    raise _failure(source, result) from None
+                rows += int(result)
+            return rows
+    finally:
+        if scheduler == LOCAL:  # its workers are gone: a file one was writing when stopped (SIGTERM) is removed
+            for target in outputs:
+                remove_stale_partials(target)
 
 
 def _pose_one(robot: Robot, source: str, target: str, threads: int, options: dict[str, Any]) -> int | KinfkError:
@@ -314,7 +322,11 @@ def _client(scheduler: str) -> Iterator[Any]:
     from distributed import Client, LocalCluster
 
     if scheduler == LOCAL:
-        with LocalCluster(processes=True, threads_per_worker=1, host="127.0.0.1", **LOOPBACK_ONLY) as cluster:
+        # Its workers' logs silenced (the nannies' and the workers' own, as distributed does it, for
+        # the cluster's life): a failure comes back as a kinfk error, and a stopped run would
+        # otherwise print the workers' cancelled tasks and kills before kinfk's one line.
+        quiet = {"silence_logs": logging.CRITICAL}
+        with LocalCluster(processes=True, threads_per_worker=1, host="127.0.0.1", **quiet, **LOOPBACK_ONLY) as cluster:
             with Client(cluster) as client:
                 yield client
         return

@@ -9,13 +9,24 @@ need a real process, run with a timeout.
 from __future__ import annotations
 
 import os
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
 import pytest
 
 from kinfk.cli import main
+from kinfk.cli.command import EXIT_SIGNAL
+from kinfk.data.files import PARTIAL
 
-from conftest import one_line
+from conftest import REPO, ROBOTS, one_line
+
+WAIT_S = 60.0  # at most this long for a process to get under way or to end (a bound, not a timing assertion)
 
 NO_VISUAL = """<robot name="r"><link name="a"/><link name="b"/>
 <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
@@ -72,3 +83,48 @@ def test_export_of_a_robot_with_something_to_draw_still_warns_per_missing_mesh(
     assert main(["export", str(tmp_path / "r.urdf"), "-o", str(tmp_path / "out.glb")]) == 0
     err = capsys.readouterr().err
     assert "warning:" in err and "nothere.stl" in err and (tmp_path / "out.glb").stat().st_size > 0
+
+
+# --- a signal under --dask local ------------------------------------------------------------------
+DASK_NOTE = "kinfk: joint limits are not checked with --dask; 4 files on local"
+
+
+@pytest.mark.parametrize(
+    ("sig", "group", "line"),
+    [(signal.SIGTERM, False, "kinfk: stopped by SIGTERM"), (signal.SIGINT, True, "kinfk: interrupted (SIGINT)")],
+    ids=["sigterm-to-kinfk", "ctrl-c-to-the-process-group"],
+)
+def test_a_signal_under_dask_local_is_kinfk_s_one_line_and_leaves_no_partial(
+    tmp_path: Path, sig: signal.Signals, group: bool, line: str
+) -> None:
+    """The workers are the command's own processes: before, their warnings (cancelled tasks, a
+    worker killed after 4 s) came before kinfk's line, and the file a killed worker was writing
+    stayed as a partial. Ctrl-C in a terminal signals the whole process group, workers included."""
+    joints = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
+    zeros = pa.chunked_array([pa.array(np.zeros(100_000))] * 10)  # 10 row groups of 1e5 rows a file: minutes of work
+    (tmp_path / "in").mkdir()
+    for k in range(4):
+        pq.write_table(pa.table(dict.fromkeys(joints, zeros)), tmp_path / "in" / f"p{k}.parquet", row_group_size=100_000)
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "kinfk", "pose", str(ROBOTS / "ur5.urdf"), "--all", "--configs", str(tmp_path / "in")]
+    process = subprocess.Popen(
+        [*command, "-o", str(out), "--dask", "local"],
+        cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+    )  # fmt: skip
+    try:
+        deadline = time.monotonic() + WAIT_S
+        while not (out.is_dir() and any(PARTIAL in name for name in os.listdir(out))):  # a worker is writing
+            assert process.poll() is None and time.monotonic() < deadline, process.communicate()
+            time.sleep(0.05)
+        os.killpg(process.pid, sig) if group else process.send_signal(sig)
+        _, err = process.communicate(timeout=WAIT_S)
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
+    assert process.returncode == EXIT_SIGNAL + sig, err
+    assert err.splitlines() == [DASK_NOTE, line], err
+    left = sorted(os.listdir(out))
+    assert not [name for name in left if PARTIAL in name], left
+    for name in left:  # a file finished before the signal is complete
+        assert pq.read_metadata(out / name).num_rows == 1_000_000
