@@ -68,15 +68,59 @@ class Finding:
         return f"{text}; {printable(self.hint)}" if self.hint else text
 
 
-_CONTROL = re.compile(r"[\x00-\x1f\x7f\u2028\u2029]")
+# What a terminal or a CI log acts on, or hides, in a name a file chose. Listed, not taken from
+# unicodedata's categories, so the set does not move with the Python version; docs/cli.md lists it.
+_UNSAFE_CHARACTERS = (
+    "\x00-\x1f\x7f-\x9f"  # C0, DEL and C1 controls: ESC and CSI (U+009B) sequences, BEL, CR, LF, NEL
+    "\u2028\u2029"  # line and paragraph separators: a line break to some viewers
+    "\u061c\u200e\u200f\u202a-\u202e\u2066-\u2069"  # bidi marks, embeddings, overrides, isolates: reorder a line
+    "\xad\u180e\u200b-\u200d\u2060-\u2065\u206a-\u206f\ufeff\ufff9-\ufffb"  # invisible format characters
+    "\U000e0000-\U000e007f"  # tag characters: invisible text
+    "\ud800-\udfff"  # lone surrogates: a file name's bytes that are not UTF-8 (printing one would raise)
+)
+_SPACES = "[ \xa0\u1680\u2000-\u200a\u202f\u205f\u3000]*"  # what the GitHub runner trims before a command
+_UNSAFE = re.compile(
+    f"([{_UNSAFE_CHARACTERS}])"
+    f"|^({_SPACES}):(?=:)"  # `::` starting a line: a GitHub workflow command (::error, ::add-mask, ...)
+    "|(?<=#)#(?=[A-Za-z]*\\[)"  # `##[`, `##vso[`, `##teamcity[` anywhere in a line: CI log commands
+)
+_COMMAND_START = re.compile(f"{_SPACES}::")
 MAX_SHOWN = 2000  # characters of a message shown: a file's text can hold a megabyte "name"
 
 
-def printable(text: str, limit: int = MAX_SHOWN) -> str:
-    """``text`` safe on one line of a log: control characters (a newline in a name could forge a
-    finding line) written as escapes, and no more than ``limit`` characters of it."""
-    shown = _CONTROL.sub(lambda m: repr(m.group())[1:-1], text[: limit + 1])
-    return shown[:limit] + f"...({len(text) - limit} more characters)" if len(text) > limit else shown
+def _escaped(match: re.Match[str]) -> str:
+    character, spaces = match.group(1), match.group(2)
+    if character is not None:
+        return repr(character)[1:-1]  # \n, \x1b, \x9b, \u202e, \udcff, \U000e0041
+    return "\\x23" if spaces is None else spaces + "\\x3a"  # the `#` of `##[`, or the first `:` of `::`
+
+
+def printable(text: str, limit: int | None = MAX_SHOWN) -> str:
+    """``text`` safe to show, on one line, in a terminal or a CI log: the one escaping function every
+    human-readable output uses (JSON and SARIF escape their own way and keep names exact).
+
+    Control (C0, C1), bidi, line-separator, invisible-format and lone-surrogate characters are
+    written as Python escapes (``\\n``, ``\\x1b``, ``\\x9b``, ``\\u202e``): a newline in a name cannot
+    forge a line, ESC or CSI cannot drive the terminal, an override cannot reorder the line. A
+    workflow command is broken too: ``::`` that starts ``text`` (after spaces) as ``\\x3a:``, and the
+    second ``#`` of ``##[`` (``##vso[``...) as ``\\x23``. Anything else, other scripts included, is
+    kept as it is, and so is a backslash: the escapes are for reading (``printable`` of its own
+    output changes nothing), the exact text is in the JSON outputs.
+
+    Args:
+        text: a name, path or message, possibly from a hostile file.
+        limit: characters of ``text`` shown (the rest is counted), or None for all.
+
+    Returns:
+        The escaped text.
+    """
+    if limit is None or len(text) <= limit:
+        # every unsafe character is one str.isprintable refuses (a test checks it): the usual name
+        # costs that scan, not the pattern's
+        if text.isprintable() and "##" not in text and not _COMMAND_START.match(text):
+            return text
+        return _UNSAFE.sub(_escaped, text)
+    return _UNSAFE.sub(_escaped, text[: limit + 1])[:limit] + f"...({len(text) - limit} more characters)"
 
 
 class InputFileError(KinfkError, OSError):
@@ -149,7 +193,8 @@ class UnknownNameError(KinfkError, LookupError):
             shown = ", ".join(self.valid[:8]) + (", ..." if len(self.valid) > 8 else "")
             hint = f"valid names: {shown}" if self.valid else (empty or f"the robot has no {kind}s")
         where = f"robot '{robot}': " if robot else ""
-        super().__init__(f"{where}unknown {kind} '{name}'; {hint}" + (f" ({looked})" if looked else ""))
+        message = f"{where}unknown {kind} '{name}'; {hint}" + (f" ({looked})" if looked else "")
+        super().__init__(printable(message, None))  # the names are a file's: ``valid`` keeps them exact
 
     def __str__(self) -> str:  # LookupError would otherwise quote the message
         return str(self.args[0])

@@ -58,18 +58,20 @@ def summary(files: int, findings: Sequence[Finding]) -> str:
 
 
 def _github(f: Finding) -> str:
-    # Workflow commands escape %, CR and LF in the message, and also : and , in properties.
+    # Workflow commands escape %, CR and LF in the message, and also : and , in properties; before
+    # that, printable (as for the text lines) writes the control, bidi and invisible characters that
+    # GitHub's log would pass to the page (ESC colours it) as escapes.
     def escape(text: str, prop: bool = False) -> str:
-        text = text.replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
+        text = printable(text).replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
         return text.replace(":", "%3A").replace(",", "%2C") if prop else text
 
     props = f"file={escape(f.location.file, True)}"
     if f.location.line:
         props += f",line={f.location.line}"
     props += f",title={escape(f.code, True)}"
-    element = f"{f.location.element}: " if f.location.element else ""
-    hint = f"; {f.hint}" if f.hint else ""
-    return f"::{_GITHUB_LEVEL[f.severity]} {props}::{escape(element + f.message + hint)}"
+    element = f"{escape(f.location.element)}: " if f.location.element else ""
+    hint = f"; {escape(f.hint)}" if f.hint else ""
+    return f"::{_GITHUB_LEVEL[f.severity]} {props}::{element}{escape(f.message)}{hint}"
 
 
 def sarif(findings: Sequence[Finding], version: str) -> dict[str, object]:

@@ -10,7 +10,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..errors import UnknownNameError
+from ..errors import UnknownNameError, printable
 from ..robot import Robot
 from .command import UsageError
 
@@ -131,7 +131,7 @@ class LimitCheck:
 
 
 def note(message: str) -> None:
-    print(f"kinfk: {message}", file=sys.stderr)
+    print(f"kinfk: {printable(message, None)}", file=sys.stderr)  # notes name joints, columns, files
 
 
 def fmt(values: Sequence[float] | np.ndarray, width: int = 0) -> str:

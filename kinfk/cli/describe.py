@@ -8,6 +8,7 @@ from collections.abc import Iterable
 
 import numpy as np
 
+from ..errors import printable
 from ..model import Joint, Motion
 from ..robot import Robot
 from .args import fmt
@@ -89,10 +90,11 @@ WRITE_LINES = 4096  # lines joined per write: a few hundred kilobytes, whatever 
 def write_lines(lines: Iterable[str]) -> None:
     """Write ``lines`` to stdout as they are produced, a chunk of them per write: memory stays that
     of one chunk, and a long output costs few writes even when stdout is unbuffered
-    (PYTHONUNBUFFERED makes every write a system call)."""
+    (PYTHONUNBUFFERED makes every write a system call). Each line goes through :func:`printable`:
+    the names in it are a file's, and a newline or an escape sequence in one is shown, not obeyed."""
     chunk: list[str] = []
     for line in lines:
-        chunk.append(line)
+        chunk.append(printable(line, None))
         if len(chunk) == WRITE_LINES:
             sys.stdout.write("\n".join(chunk) + "\n")
             chunk.clear()

@@ -13,6 +13,7 @@ import json
 from collections import Counter
 from collections.abc import Sequence
 
+from ..errors import printable
 from ..fk import kernel_description
 from ..model import JOINT_TYPES
 from ..robot import Robot
@@ -112,5 +113,5 @@ def run(args: argparse.Namespace) -> int:
         rows.append(("findings", f"{tally} ({check})"))
     rows.append(("kernel", str(rec["kernel"])))
     width = max(len(key) for key, _ in rows)
-    print("\n".join(f"{key:<{width}}  {value}" for key, value in rows))
+    print("\n".join(f"{key:<{width}}  {printable(value, None)}" for key, value in rows))  # a file's names
     return EXIT_OK

@@ -29,6 +29,7 @@ from typing import Literal
 
 import numpy as np
 
+from ..errors import printable
 from ..robot import Robot
 from .args import LimitCheck, add_q_options, configuration, note, plural, read_number
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
@@ -183,17 +184,19 @@ def run(args: argparse.Namespace) -> int:
         }
         print(json.dumps(json_safe(document), indent=2, allow_nan=False))
         return EXIT_OK
-    at = "origin" if not any(point) else f"point {' '.join(f'{v:g}' for v in point)} (in {link})"
-    print(f"J of {link}: (v; ω) = J q̇, v of its {at}, in {frame} axes (those of {axes})")
+    shown, axes = printable(link), printable(axes)
+    at = "origin" if not any(point) else f"point {' '.join(f'{v:g}' for v in point)} (in {shown})"
+    print(f"J of {shown}: (v; ω) = J q̇, v of its {at}, in {frame} axes (those of {axes})")
     labels = [f"{row} [{unit}]" for row, unit in zip(ROWS, UNITS, strict=True)]
-    widths = [max(10, len(name)) for name in robot.joint_names]  # a column as wide as its joint's name
-    print(" " * 11 + "".join(f"  {name:>{w}}" for name, w in zip(robot.joint_names, widths, strict=True)))
+    names = [printable(name) for name in robot.joint_names]
+    widths = [max(10, len(name)) for name in names]  # a column as wide as its joint's name
+    print(" " * 11 + "".join(f"  {name:>{w}}" for name, w in zip(names, widths, strict=True)))
     for label, values in zip(labels, J, strict=True):
         numbers = (f"  {round(float(v), 6) + 0.0:>{w}.6f}" for v, w in zip(values, widths, strict=True))  # -0 as 0
         print(f"{label:<11}" + "".join(numbers))
     n = len(columns)
     form = "sqrt(det(J J^T))" if n >= 6 else "sqrt(det(J^T J))"
-    over = f"over the {plural(n, 'joint')} that {'moves' if n == 1 else 'move'} {link}"
+    over = f"over the {plural(n, 'joint')} that {'moves' if n == 1 else 'move'} {shown}"
     print(f"manipulability  {manipulability:.6f}  ({form} {over}: the product of their columns' singular values)")
     print(f"condition       {condition:.6f}  (σ_max / σ_min; inf: singular)")
     return EXIT_OK

@@ -15,7 +15,7 @@ from types import FrameType
 from typing import Any
 
 from .. import __version__
-from ..errors import InvalidRobotError, KinfkError, OutputError
+from ..errors import InvalidRobotError, KinfkError, OutputError, printable
 from ..fk import kernel_description
 from .command import EXIT_BAD_ROBOT, EXIT_CODES, EXIT_OK, EXIT_OUTPUT, EXIT_SIGNAL, EXIT_USAGE
 
@@ -70,7 +70,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _fail(err: KinfkError, code: int) -> int:
-    print(f"kinfk: {err}", file=sys.stderr)
+    print(f"kinfk: {printable(str(err), None)}", file=sys.stderr)  # a message can quote a file's names
     return code
 
 

@@ -25,7 +25,7 @@ from typing import IO, Any
 import numpy as np
 
 from ..data.files import PARTIAL, remove_stale_partials
-from ..errors import InputFileError, OutputError
+from ..errors import InputFileError, OutputError, printable
 from .command import UsageError
 from .config_source import NUMBER, ConfigSource
 from .orientation import DEFAULT_ORIENTATION, Orientation
@@ -122,17 +122,20 @@ def json_safe(value: Any) -> Any:
 
 
 def csv_text(name: str) -> str:
-    """A name for a CSV cell: one starting like a formula (= + - @) gets a leading ' so spreadsheets
-    show it as text (quotes alone do not stop Excel evaluating it; OWASP's CSV injection advice)."""
+    """A name for a CSV cell: its control, bidi and invisible characters escaped (:func:`printable`:
+    a CSV is read in terminals and CI logs too, and a cell then holds no line break), and one
+    starting like a formula (= + - @) with a leading ' so spreadsheets show it as text (quotes
+    alone do not stop Excel evaluating it; OWASP's CSV injection advice)."""
+    name = printable(name, None)
     return "'" + name if name.startswith(_FORMULA_START) else name
 
 
 def copied_csv(cell: str) -> str:
     """A copied cell (of an input column that is not a joint) for a CSV output: a number as it was
-    written, any other text made safe for spreadsheets (:func:`csv_text`)."""
-    if not cell.startswith(_FORMULA_START) or NUMBER.fullmatch(cell):  # only such a start needs the grammar
+    written, any other text escaped and made safe for spreadsheets (:func:`csv_text`)."""
+    if cell.startswith(_FORMULA_START) and NUMBER.fullmatch(cell):  # only such a start needs the grammar
         return cell
-    return "'" + cell
+    return csv_text(cell)
 
 
 def copied_json(cell: str) -> str:
@@ -148,7 +151,7 @@ def copied_json(cell: str) -> str:
 def _csv_lines(rows: list[list[str]]) -> list[str]:
     buffer = io.StringIO()
     csv.writer(buffer, lineterminator="\n").writerows(rows)
-    return buffer.getvalue().split("\n")[:-1]  # cells hold no newline: each came from one input line
+    return buffer.getvalue().split("\n")[:-1]  # cells hold no newline: copied_csv escaped any
 
 
 def write_poses(

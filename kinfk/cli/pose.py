@@ -13,6 +13,7 @@ import numpy as np
 
 from ..data.columns import poses_in
 from ..data.parquet import pose_file
+from ..errors import printable
 from ..robot import Robot
 from .args import LimitCheck, add_q_options, configuration, fmt, note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
@@ -148,7 +149,7 @@ def run(args: argparse.Namespace) -> int:
             rows.writerow([csv_text(link), *(repr(v) for v in rec["xyz"] + rec[quat] + rec[rpy])])
     else:
         for i, (link, rec) in enumerate(records.items()):
-            print(f"{'' if i == 0 else chr(10)}{link}  (in {frame})")
+            print(f"{'' if i == 0 else chr(10)}{printable(link)}  (in {printable(frame)})")
             for key in ("xyz", quat, rpy):
                 print(f"  {key:<9} {fmt(rec[key])}")
             if args.matrix:

@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from ..errors import UnknownNameError
+from ..errors import UnknownNameError, printable
 from ..urdf.names import descriptions, looked, none_installed, shortest_name
 from ..urdf.packages import PackageSearch
 from .command import EXIT_OK, EXIT_USAGE, add_command, exit_codes
@@ -47,9 +47,10 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps([{"name": name, "package": d.package, "path": str(d.path)} for name, d in rows], indent=2))
         return EXIT_OK
     if not rows:  # nothing installed: not an error, but say how to get some
-        print(f"kinfk robots: {none_installed(search)}", file=sys.stderr)
+        print(f"kinfk robots: {printable(none_installed(search), None)}", file=sys.stderr)
         return EXIT_OK
-    width = max(len(name) for name, _ in rows)
-    for name, d in rows:
-        print(f"{name:<{width}}  {d.path}")
+    shown = [(printable(name), printable(str(d.path), None)) for name, d in rows]  # folder and file names
+    width = max(len(name) for name, _ in shown)
+    for name, path in shown:
+        print(f"{name:<{width}}  {path}")
     return EXIT_OK

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Iterator
 
+from ..errors import printable
 from ..model import Joint
 from ..robot import Robot
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, add_command, exit_codes
@@ -97,9 +98,11 @@ def dot_id(text: str) -> str:
     """``text`` as a DOT quoted string no name can break out of: a quote is escaped (``\\"``, the one
     escape of DOT's quoted strings) and a backslash doubled (the lexer keeps a pair whole, so a
     name ending in a backslash cannot escape the closing quote, and a label's ``\\n`` or ``\\N`` cannot
-    be spelled by a name: Graphviz draws a pair as one backslash). Distinct names stay distinct
+    be spelled by a name: Graphviz draws a pair as one backslash). Then a control, bidi or
+    invisible character is written as its escape (:func:`printable`, with one backslash: the DOT
+    text is read in terminals too), so distinct names stay distinct
     (graphviz.org/doc/info/lang.html; lib/cgraph/scan.l)."""
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    return '"' + printable(text.replace("\\", "\\\\").replace('"', '\\"'), None) + '"'
 
 
 def dot_lines(robot: Robot) -> Iterator[str]:
@@ -122,6 +125,6 @@ def run(args: argparse.Namespace) -> int:
     if args.dot:
         write_lines(dot_lines(robot))
         return EXIT_OK
-    print(f"{robot.name}: {len(robot.link_names)} links, {robot.dof} degrees of freedom")
+    print(f"{printable(robot.name)}: {len(robot.link_names)} links, {robot.dof} degrees of freedom")
     write_lines(tree_lines(robot, args.max_indent))
     return EXIT_OK

@@ -16,16 +16,19 @@ import ipaddress
 import logging
 import socket
 import threading
+import traceback
+from types import TracebackType
 from typing import Any
 
 import tornado.httpserver
 import tornado.httputil
 import tornado.ioloop
+import tornado.log
 import tornado.web
 import zmq
 from meshcat.servers import zmqserver
 
-from ..errors import ArgumentError
+from ..errors import ArgumentError, printable
 from . import page
 
 LOOPBACK_NAMES = ("127.0.0.1", "localhost", "::1")
@@ -73,7 +76,32 @@ def _canonical(name: str) -> str:
         return name.lower()
 
 
-class _RefuseHost(tornado.web.RequestHandler):
+def _log(logger: logging.Logger, level: int, *lines: str) -> None:
+    """One record of ``lines`` on ``logger``, each through :func:`printable` (a newline in one is
+    shown as ``\\n``): a request's path and headers are any web page's choice, and the log is the
+    terminal running ``kinfk view``."""
+    logger.log(level, "%s", "\n".join(printable(line) for line in lines))
+
+
+def _summary(request: tornado.httputil.HTTPServerRequest) -> str:
+    return f"{request.method} {request.uri} ({request.remote_ip})"  # as tornado's own log lines say it
+
+
+class _EscapedLog(tornado.web.RequestHandler):
+    """A handler whose log lines (tornado's: the status, the request, the reason, which for a
+    refused static file is the decoded path) are escaped."""
+
+    def log_exception(self, typ: type[BaseException] | None, value: BaseException | None, tb: TracebackType | None) -> None:
+        if isinstance(value, tornado.web.HTTPError):
+            if value.log_message:  # only a reason is worth a line, as in tornado
+                reason = value.log_message % value.args if value.args else value.log_message
+                _log(tornado.log.gen_log, logging.WARNING, f"{value.status_code} {_summary(self.request)}: {reason}")
+        else:
+            trace = "".join(traceback.format_exception(typ, value, tb)).splitlines() if value is not None else []
+            _log(tornado.log.app_log, logging.ERROR, f"Uncaught exception {_summary(self.request)}", *trace)
+
+
+class _RefuseHost(_EscapedLog):
     """403 and a short text, for every route and method, to a request addressed to another host."""
 
     def prepare(self) -> None:
@@ -82,7 +110,7 @@ class _RefuseHost(tornado.web.RequestHandler):
         self.finish(REFUSED_HOST)
 
 
-class _Page(tornado.web.RequestHandler):
+class _Page(_EscapedLog):
     """meshcat's index.html with kinfk's joint panel (:func:`kinfk.view.page.index_html`), never cached."""
 
     def get(self) -> None:
@@ -91,7 +119,7 @@ class _Page(tornado.web.RequestHandler):
         self.finish(page.index_html())
 
 
-class _QuietWebSocket(zmqserver.WebSocketHandler):
+class _QuietWebSocket(_EscapedLog, zmqserver.WebSocketHandler):
     """meshcat's handler without its prints on every browser connection (tornado's check_origin,
     which refuses a page from another site, is kept)."""
 
@@ -101,6 +129,11 @@ class _QuietWebSocket(zmqserver.WebSocketHandler):
 
     def on_close(self) -> None:
         self.bridge.websocket_pool.discard(self)
+
+
+class _StaticFiles(_EscapedLog, zmqserver.StaticFileHandlerNoCache):
+    """meshcat's viewer files, with escaped log lines (a path outside them is refused with a 403 and
+    its decoded name)."""
 
 
 class _LoopbackApplication(tornado.web.Application):
@@ -127,6 +160,14 @@ class _LoopbackApplication(tornado.web.Application):
         if not host_allowed(request.headers.get("Host", ""), self.host, self.port, local_ip):
             return self.get_handler_delegate(request, _RefuseHost)
         return super().find_handler(request, **kwargs)
+
+    def log_request(self, handler: tornado.web.RequestHandler) -> None:
+        """The access log line, as tornado's (INFO below 400, WARNING below 500, else ERROR), escaped."""
+        status = handler.get_status()
+        level = logging.INFO if status < 400 else logging.WARNING if status < 500 else logging.ERROR
+        if tornado.log.access_log.isEnabledFor(level):
+            took_ms = 1000.0 * handler.request.request_time()
+            _log(tornado.log.access_log, level, f"{status} {_summary(handler.request)} {took_ms:.2f}ms")
 
 
 def _bind(host: str, port: int) -> list[socket.socket]:
@@ -182,7 +223,7 @@ class _Bridge(zmqserver.ZMQWebSocketBridge):
         static = {"path": zmqserver.VIEWER_ROOT, "default_filename": zmqserver.VIEWER_HTML}
         handlers = [
             (r"/static/(?:index\.html)?", _Page),
-            (r"/static/(.*)", zmqserver.StaticFileHandlerNoCache, static),
+            (r"/static/(.*)", _StaticFiles, static),
             (r"/", _QuietWebSocket, {"bridge": self}),
         ]
         return _LoopbackApplication(handlers, self.host)
