@@ -16,73 +16,30 @@ import ast
 import functools
 import operator
 import re
-import time
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from typing import Any
 
-MAX_INT_BITS = 10_000  # 3,000 decimal digits: far above any robot's arithmetic
-MAX_ITEMS = 1_000_000  # characters of a string, items of a list (counted through nesting), length of a range
-MAX_WIDTH = 1_000  # field width or precision in a format ('%8.3f', f'{x:>8}')
+from .xacro_budget import (
+    DEADLINE_S,
+    ITEM_BYTES,
+    MAX_ELEMENTS,
+    MAX_INT_BITS,
+    MAX_ITEMS,
+    MAX_MACRO_CALLS,
+    MAX_WIDTH,
+    Budget,
+    Refused,
+    size_of,
+    text_bytes,
+    text_size,
+)
+
+__all__ = [  # the budget's names are re-exported: this module is where the sandbox's bounds were defined first
+    "DEADLINE_S", "MAX_DEPTH", "MAX_ELEMENTS", "MAX_EXPRESSION_CHARS", "MAX_INT_BITS", "MAX_ITEMS", "MAX_MACRO_CALLS",
+    "MAX_WIDTH", "Budget", "Evaluator", "Namespace", "Refused", "precheck", "size_of",
+]  # fmt: skip
 MAX_DEPTH = 100  # nesting of one expression
 MAX_EXPRESSION_CHARS = 100_000
-DEADLINE_S = 10.0  # one whole expansion
-MAX_MACRO_CALLS = 10_000  # the largest of 134 real descriptions makes 145; xacro slows down quadratically
-MAX_ELEMENTS = 1_000_000
-ITEM_BYTES = 8  # what one item of a list costs against the budget, in bytes (one pointer)
-
-
-class Refused(BaseException):
-    """A construct or a bound that the sandbox refuses (``file``: where, when known better than
-    xacro's file stack). A BaseException, not an Exception, so that none of xacro's ``except
-    Exception`` handlers (which re-word and sometimes skip errors: an ``optional`` include that
-    fails) can swallow it; :func:`kinfk.urdf.xacro_files.expand` catches it."""
-
-    def __init__(self, message: str, file: str | None = None) -> None:
-        super().__init__(message)
-        self.file = file
-
-
-class Budget:
-    """What one expansion may still spend: time, bytes of text and values, macro calls, elements."""
-
-    def __init__(self, total_bytes: int, seconds: float = DEADLINE_S, deadline: float | None = None) -> None:
-        """A budget that starts now.
-
-        Args:
-            total_bytes: bytes of text and values the expansion may build.
-            seconds: how long the expansion may run, from now.
-            deadline: an absolute :func:`time.monotonic` time to stop at instead of ``seconds``
-                (a whole run's budget shared by its files: ``kinfk check DIR``).
-        """
-        self.total_bytes = total_bytes
-        self.shared = deadline is not None
-        self.deadline = time.monotonic() + seconds if deadline is None else deadline
-        self.seconds = seconds if deadline is None else max(0.0, deadline - time.monotonic())
-        self.left = total_bytes
-        self.macro_calls = self.elements = 0
-
-    def tick(self) -> None:
-        if time.monotonic() > self.deadline:
-            if self.shared:
-                raise Refused(f"the run's time budget ran out while expanding (it had {self.seconds:.3g} s left)")
-            raise Refused(f"expansion took longer than {self.seconds:g} s")
-
-    def spend(self, nbytes: int) -> None:
-        self.left -= nbytes
-        if self.left < 0:
-            raise Refused(f"expansion produced more than {self.total_bytes} bytes of text and values")
-
-    def macro_call(self) -> None:
-        self.macro_calls += 1
-        if self.macro_calls > MAX_MACRO_CALLS:
-            raise Refused(f"more than {MAX_MACRO_CALLS} macro calls")
-        self.tick()
-
-    def element(self) -> None:
-        self.elements += 1
-        if self.elements > MAX_ELEMENTS:
-            raise Refused(f"more than {MAX_ELEMENTS} elements expanded")
-        self.tick()
 
 
 class Namespace:
@@ -104,26 +61,6 @@ class Namespace:
 
     def __repr__(self) -> str:
         return f"<namespace {self.label}>"
-
-
-def size_of(value: object, limit: int = MAX_ITEMS) -> int:
-    """Items in ``value`` counted through nested containers (so ``[[0]*1000]*1000`` is a million,
-    though it holds two lists), characters of strings; stops counting past ``limit``."""
-    total, stack = 0, [value]
-    while stack and total <= limit:
-        item = stack.pop()
-        if isinstance(item, str | bytes | range):
-            total += len(item)
-        elif isinstance(item, dict):
-            total += 1 + len(item)
-            stack.extend(dict.keys(item))
-            stack.extend(dict.values(item))
-        elif isinstance(item, list | tuple | set | frozenset):
-            total += 1 + len(item)
-            stack.extend(list.__iter__(item) if isinstance(item, list) else item)
-        else:
-            total += 1
-    return total
 
 
 class Evaluator:
@@ -159,15 +96,21 @@ class Evaluator:
         return _Run(self, lookup).value(_parse(text.strip()), 0)
 
     def check(self, value: object) -> object:
-        """``value`` if within the bounds (its size spent from the budget), else :class:`Refused`."""
+        """``value`` if within the bounds (its size spent from the budget), else :class:`Refused`.
+        A container's text counts too (at most ``MAX_ITEMS`` characters), so that ``str()`` of a
+        value that passed, wherever xacro makes it, stays within the bound."""
         if isinstance(value, int) and not isinstance(value, bool):
             if value.bit_length() > MAX_INT_BITS:
                 raise Refused(f"integer of more than {MAX_INT_BITS} bits")
-        elif isinstance(value, str | bytes | list | tuple | dict | set | frozenset):
-            size = size_of(value)
-            if size > MAX_ITEMS:
+        elif isinstance(value, str):
+            if len(value) > MAX_ITEMS:
                 raise Refused(f"value of more than {MAX_ITEMS} items or characters")
-            self.budget.spend(size if isinstance(value, str | bytes) else size * ITEM_BYTES)
+            self.budget.spend(text_bytes(value))
+        elif isinstance(value, bytes | list | tuple | dict | set | frozenset):
+            size = size_of(value)
+            if size > MAX_ITEMS or text_size(value) > MAX_ITEMS:
+                raise Refused(f"value of more than {MAX_ITEMS} items or characters (as text)")
+            self.budget.spend(size if isinstance(value, bytes) else size * ITEM_BYTES)
         return value
 
     def callable(self, value: object) -> Callable[..., Any]:
@@ -322,15 +265,19 @@ class _Run:
         return self.ev.check(result)
 
     def JoinedStr(self, node: ast.JoinedStr, depth: int) -> str:
-        return self.ev.check("".join(str(self.value(part, depth)) for part in node.values))  # type: ignore[return-value]
+        parts = [str(self.value(part, depth)) for part in node.values]  # each a constant or a bounded format
+        joined_text(parts, self.ev.budget)
+        return "".join(parts)
 
     def FormattedValue(self, node: ast.FormattedValue, depth: int) -> str:
         value = self.value(node.value, depth)
-        if node.conversion != -1:
-            value = _CONVERSIONS[node.conversion](value)
         spec = "" if node.format_spec is None else self.value(node.format_spec, depth)
         if any(int(n) > MAX_WIDTH for n in _NUMBERS.findall(spec)):
             raise Refused(f"format width or precision over {MAX_WIDTH} in {_short(spec)}")
+        if text_size(value, quoted=node.conversion in (ord("r"), ord("a"))) + MAX_WIDTH > MAX_ITEMS:
+            raise Refused(f"format of more than {MAX_ITEMS} characters")
+        if node.conversion != -1:
+            value = _CONVERSIONS[node.conversion](value)
         return format(value, spec)
 
     def Call(self, node: ast.Call, depth: int) -> Any:
@@ -344,7 +291,39 @@ class _Run:
             if callable(arg):
                 self.ev.callable(arg)  # passing a function (map, sorted's key) is calling it
         self.ev.budget.tick()
+        if args and function in _TEXT_MAKERS and text_size(args[0], quoted=_TEXT_MAKERS[function]) > MAX_ITEMS:
+            raise Refused(f"{function.__name__}() of more than {MAX_ITEMS} characters")
+        if args and function in _COLLECTIONS:
+            args[0] = _collected(args[0])
         return self.ev.check(function(*args, **kwargs))
+
+
+_TEXT_MAKERS: dict[object, bool] = {str: False, repr: True, ascii: True}  # -> whether strings are quoted
+_COLLECTIONS = frozenset({list, tuple, set, frozenset, sorted, dict})
+
+
+def _collected(items: Any) -> Any:
+    """``items`` for a collection to be built of (``list(...)``, ``sorted(...)``): a container as it
+    is (its size and text were bounded when it was made), a range if its list's text is within
+    ``MAX_ITEMS`` characters, an iterator (``map``, ``zip``) drawn item by item, refused as soon
+    as the items drawn are over ``MAX_ITEMS`` characters as text."""
+    if isinstance(items, str | bytes | list | tuple | dict | set | frozenset):
+        return items
+    if isinstance(items, range):
+        digits = max(len(str(items.start)), len(str(items.stop)))
+        if len(items) * (digits + 2) > MAX_ITEMS:
+            raise Refused(f"a collection of more than {MAX_ITEMS} characters as text")
+        return items
+
+    def drawn() -> Iterator[Any]:
+        chars = 0
+        for item in items:
+            chars += text_size(item, quoted=True) + 2
+            if chars > MAX_ITEMS:
+                raise Refused(f"a collection of more than {MAX_ITEMS} characters as text")
+            yield item
+
+    return drawn()
 
 
 def _construct(node: ast.AST) -> str:
@@ -375,9 +354,18 @@ def precheck(op: type, left: Any, right: Any) -> None:
         for width, precision in fields:
             if "*" in (width, precision) or max(int(width or 0), int(precision or 0)) > MAX_WIDTH:
                 raise Refused(f"'%' format width or precision over {MAX_WIDTH} (or '*')")
-        if len(text) + len(fields) * size_of(right) > MAX_ITEMS:  # '%(k)s' * 10**5 % {'k': long_text}
+        if len(text) + len(fields) * (text_size(right, quoted=True) + MAX_WIDTH) > MAX_ITEMS:  # '%(k)s' * 10**5 % {'k': text}
             raise Refused(f"'%' format of more than {MAX_ITEMS} characters")
 
 
 def _is_int(value: object) -> bool:
     return isinstance(value, int)
+
+
+def joined_text(parts: list[str], budget: Budget) -> None:
+    """Refuse, before they are joined, ``parts`` whose text would be over ``MAX_ITEMS`` characters;
+    else charge the joined text to ``budget``."""
+    chars = sum(len(part) for part in parts)
+    if chars > MAX_ITEMS:
+        raise Refused(f"text of more than {MAX_ITEMS} characters")
+    budget.spend(chars if all(part.isascii() for part in parts) else 4 * chars)

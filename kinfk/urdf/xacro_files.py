@@ -8,18 +8,19 @@ xacro is imported only when a ``.xacro`` file is loaded.
 By default a xacro file cannot run code (issue 11): while kinfk expands it, xacro's ``eval`` (of
 ``${...}``, yaml units and ``$(eval ...)``) is replaced by :mod:`kinfk.urdf.xacro_eval`, files are read
 only below the file's folder (or its package) and the package folders, ``$(env NAME)`` reads only
-the variables named in ``env``, and the expansion is bounded in time, calls and size. ``trust=True``
-gives xacro's own behaviour. xacro keeps its state in module globals, so expansions take turns.
+the variables named in ``env``, and the expansion is bounded in time, calls, memory and output
+(:mod:`kinfk.urdf.xacro_budget`, charged before it is spent). ``trust=True`` gives xacro's own
+behaviour, except that a ``<!DOCTYPE>`` is refused in every file either way, before it is parsed,
+as in URDF (:mod:`kinfk.urdf.xacro_document`). xacro keeps its state in module globals, so
+expansions take turns.
 """
 
 from __future__ import annotations
 
-import builtins
 import contextlib
 import io
 import os
 import re
-import stat
 import threading
 from collections.abc import Callable, Collection, Iterator, Mapping
 from pathlib import Path
@@ -29,9 +30,11 @@ from ..catalogue import finding
 from ..errors import ArgumentError, Location, URDFSyntaxError
 from .packages import search
 from .safexml import MAX_FILE_BYTES
+from .xacro_budget import MAX_BYTES, MAX_ITEMS, Budget, Refused, text_size
 from .xacro_calls import REFUSED_PYTHON, bounded, math_functions, python_functions
-from .xacro_eval import Budget, Evaluator, Namespace, Refused
-from .xacro_reads import noting
+from .xacro_document import bounded_extension, document, evaluator_text, read, serialise
+from .xacro_eval import Evaluator, Namespace
+from .xacro_reads import confined, noting
 
 _TURNS = threading.Lock()
 _PACKAGE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
@@ -58,8 +61,7 @@ def expand(
 
     name = os.fspath(path)
     given = _Arguments({k: str(v) for k, v in (args or {}).items()})
-    # the files read, and the text they expand to, each up to the file limit
-    budget = Budget(2 * MAX_FILE_BYTES, deadline=deadline)
+    budget = Budget(MAX_BYTES, deadline=deadline, output_bytes=MAX_FILE_BYTES)
     home = _home(Path(name))
     with (
         _TURNS,
@@ -71,13 +73,19 @@ def expand(
             if trust
             else _sandbox(xacro, budget, _Confinement(home, {} if packages is None else packages, found), env)
         )
-        try:
-            with sandbox, _patched(xacro, **noting(xacro)):  # noting: the files read, for view --watch
-                doc = xacro.process_file(name, mappings=given) if data is None else _process_data(xacro, name, data, given)
-                text = _serialise(doc)
+        counted = None if trust else budget
+        try:  # noting: the files read, for view --watch; read: every file parsed, DOCTYPE refused
+            with sandbox, _patched(xacro, **noting(xacro)), _patched(xacro, parse=read(xacro, counted)):
+                if data is None:
+                    doc = xacro.process_file(name, mappings=given)
+                else:
+                    doc = _process_data(xacro, name, data, given, counted)
+                text = serialise(doc, counted, MAX_FILE_BYTES)
         except Refused as refusal:
+            where = Location(refusal.file or _where(xacro, name), refusal.line, "")
+            if refusal.code != "xacro-error":  # a DOCTYPE: refused as in a URDF file
+                raise URDFSyntaxError(finding(refusal.code, where, str(refusal), "remove it")) from None
             hint = "" if trust else TRUST_HINT
-            where = Location(refusal.file or _where(xacro, name), 0, "")
             raise URDFSyntaxError(finding("xacro-error", where, f"kinfk refused to expand it: {refusal}", hint)) from None
         except Exception as err:  # xacro raises XacroException, ExpatError, OSError, NameError, ...
             where = Location(_where(xacro, name), _line(err), "")
@@ -94,15 +102,13 @@ def expand(
             f"did you mean '{close[0]}'?" if close else f"the file declares: {', '.join(sorted(given.seen)) or 'no <xacro:arg>'}"
         )
         raise ArgumentError(f'{name}: --xacro-arg {unknown[0]}: the file declares no <xacro:arg name="{unknown[0]}">; {hint}')
-    return text.encode("utf-8")
+    return text
 
 
-def _process_data(xacro: Any, name: str, data: bytes, given: dict[str, str]) -> Any:
+def _process_data(xacro: Any, name: str, data: bytes, given: dict[str, str], budget: Budget | None) -> Any:
     """``xacro.process_file`` of a file whose content ``data`` was read elsewhere, as if it were ``name``."""
-    from xml.dom import minidom
-
     xacro.init_stacks(name)  # relative includes resolve from name's folder, as for a file there
-    doc = minidom.parseString(data)  # how xacro.parse reads a file's text
+    doc = document(data, name, budget)  # as xacro.parse reads a file's text
     xacro.process_doc(doc, mappings=given)
     return doc
 
@@ -214,29 +220,8 @@ def _sandbox(xacro: Any, budget: Budget, confinement: _Confinement, env: Collect
     evaluator = Evaluator(budget, namespaces=(xacro.Table,), records=(xacro.YamlDictWrapper,))
     safe = bounded(evaluator.check, budget)
 
-    def open_(file: Any, *args: Any, **kwargs: Any) -> Any:
-        filename = os.fspath(file)
-        stack = [f for f in xacro.filestack or () if f]
-        if stack and os.path.normpath(stack[-1]) == os.path.normpath(filename):
-            stack.pop()  # an include: xacro names the file before opening it; the includer asked
-        confinement.check(filename, stack[-1] if stack else None)
-        with contextlib.suppress(OSError):  # a missing file: open says so
-            info = os.stat(filename)
-            if not stat.S_ISREG(info.st_mode):  # a FIFO would block open() for ever, /dev/zero never end
-                raise Refused(f"{filename} is not a regular file")
-            budget.spend(info.st_size)
-        return builtins.open(file, *args, **kwargs)
-
-    class Glob:
-        @staticmethod
-        def glob(pattern: str) -> list[str]:
-            confinement.check(os.path.dirname(re.split(r"[*?[]", pattern)[0]) or ".")
-            import glob
-
-            return glob.glob(pattern)
-
-    def load_yaml(filename: str) -> object:
-        return evaluator.check(xacro.load_yaml(filename))  # yaml aliases can nest a billion items
+    reads = confined(xacro, budget, confinement, evaluator.check)
+    load_yaml = reads.pop("load_yaml")
 
     def tokenize(text: str, sep: str = ",; ", skip_empty: bool = True) -> list[str]:
         """xacro.tokenize, with ``sep`` taken as characters (xacro puts it into a regex unescaped:
@@ -256,7 +241,8 @@ def _sandbox(xacro: Any, budget: Budget, confinement: _Confinement, env: Collect
     python = python_functions(safe)
     maths = math_functions(safe)
     members = dict.items(xacro._global_symbols["xacro"])
-    xacro_members = {name: value for name, value in members} | {"load_yaml": load_yaml, "tokenize": tokenize}
+    xacro_members = {name: value for name, value in members}
+    xacro_members |= {"load_yaml": load_yaml, "tokenize": tokenize, "fatal": _bounded_fatal(xacro_members["fatal"])}
     spaces = {
         "python": Namespace("python", python, REFUSED_PYTHON),
         "math": Namespace("math", maths),
@@ -295,7 +281,7 @@ def _sandbox(xacro: Any, budget: Budget, confinement: _Confinement, env: Collect
         return str(evaluator.evaluate(text, lookup))
 
     original_env = subst._eval_env
-    eval_all, macro_call, eval_text = xacro.eval_all, xacro.handle_macro_call, xacro.eval_text
+    eval_all, macro_call = xacro.eval_all, xacro.handle_macro_call
 
     def counted_eval_all(node: Any, *rest: Any) -> None:
         budget.element()
@@ -306,20 +292,26 @@ def _sandbox(xacro: Any, budget: Budget, confinement: _Confinement, env: Collect
             budget.macro_call()
         return bool(macro_call(node, *rest))
 
-    def counted_eval_text(text: Any, symbols: Any) -> Any:
-        result = eval_text(text, symbols)
-        if isinstance(result, str):
-            budget.spend(len(result))
-        return result
-
     with (
         _patched(
-            xacro, safe_eval=safe_eval, open=open_, glob=Glob, eval_all=counted_eval_all,
-            handle_macro_call=counted_macro_call, eval_text=counted_eval_text,
+            xacro, **reads, safe_eval=safe_eval, eval_all=counted_eval_all, handle_macro_call=counted_macro_call,
+            eval_text=evaluator_text(xacro, budget), eval_extension=bounded_extension(xacro),
         ),
         _patched(subst, _eval=eval_, _eval_env=env_, _eval_optenv=optenv),
     ):  # fmt: skip
         yield
+
+
+def _bounded_fatal(fatal: Callable[..., object]) -> Callable[..., object]:
+    """``xacro.fatal(*args)``, which joins its arguments' text into its message: refused first if
+    that would be over ``MAX_ITEMS`` characters."""
+
+    def bounded_fatal(*args: object) -> object:
+        if sum(text_size(arg) + 1 for arg in args) > MAX_ITEMS:
+            raise Refused(f"xacro.fatal() of more than {MAX_ITEMS} characters")
+        return fatal(*args)
+
+    return bounded_fatal
 
 
 def _reader(symbols: Mapping[str, object]) -> Callable[[str], object]:
@@ -330,25 +322,6 @@ def _reader(symbols: Mapping[str, object]) -> Callable[[str], object]:
             raise NameError(f"name '{name}' is not defined") from None
 
     return lookup
-
-
-def _serialise(doc: Any) -> str:
-    """``doc.toprettyxml(indent="  ")``, refused once it grows over kinfk's file size limit."""
-    out = _Bounded()
-    doc.writexml(out, "", "  ", "\n")
-    return "".join(out.parts)
-
-
-class _Bounded:
-    def __init__(self) -> None:
-        self.parts: list[str] = []
-        self.size = 0
-
-    def write(self, text: str) -> None:
-        self.size += len(text)
-        if self.size > MAX_FILE_BYTES:
-            raise Refused(f"the expanded URDF is over {MAX_FILE_BYTES} bytes")
-        self.parts.append(text)
 
 
 class _Tail(io.TextIOBase):
@@ -374,11 +347,13 @@ def _sentence(err: BaseException) -> str:
             parts.append(inner)
     if suffix:
         parts.append(str(suffix))
-    text = _CLASS.sub("", " ".join(p for p in parts if p and p != "None"))
-    return " ".join(text.split()) or type(err).__name__
+    text = _CLASS.sub("", " ".join(p[:_MESSAGE_CHARS] for p in parts if p and p != "None"))
+    text = " ".join(text.split()) or type(err).__name__
+    return text if len(text) <= _MESSAGE_CHARS else text[: _MESSAGE_CHARS - 3] + "..."
 
 
 _CLASS = re.compile(r"<class '[\w.]+'>:?\s*")
+_MESSAGE_CHARS = 1000  # a finding is one line: a value xacro.fatal() prints is cut there
 
 
 def _where(xacro: object, default: str) -> str:
