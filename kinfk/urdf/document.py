@@ -12,8 +12,9 @@ import numpy as np
 from lxml import etree
 
 from .. import transforms
-from ..catalogue import finding, merge_repeats
+from ..catalogue import finding
 from ..errors import Finding, Location
+from .findings import Findings, Repeats
 from .safexml import NUMBERS, PLAIN_NUMBERS
 
 XACRO_MARK = re.compile(r"\$\{|\$\(")
@@ -36,12 +37,13 @@ class Reader:
 
     def __init__(self, file: str, xacro: bool = True) -> None:
         self.file = file
-        self.findings: list[Finding] = []
+        self.findings = Findings()
+        self._repeats: dict[Hashable, Repeats] = {}  # (code, kinematic, cause) -> where its repeats are counted
+        self._over: dict[tuple[str, bool], Repeats] = {}  # (code, kinematic) past the limit -> where it is counted
         self.xacro = xacro  # whether the text may hold xacro at all (else its scans are skipped)
         self.kinematic = False
         self.version = (1, 0)  # the <robot version> being read: URDF 1.1 and 1.2 add attributes
         self.features: dict[str, int] = {}
-        self._repeats: dict[int, Hashable] = {}  # index in findings -> cause shared by its repeats
         self._valid: dict[tuple[str, int], tuple[float, ...]] = {}  # number texts read without a finding
         # C of each <origin xyz rpy> text pair read: files repeat rpy="0 0 0" xyz="0 0 0" hundreds of
         # times. Keyed by text, not value (0.0 == -0.0); shared safely: the model values copy their arrays.
@@ -55,10 +57,31 @@ class Reader:
         self.report_line(code, el.sourceline or 0, element, message, hint, cause=cause)
 
     def report_line(self, code: str, line: int, element: str, message: str, hint: str = "", *, cause: Hashable = None) -> None:
-        """:meth:`report` for a finding located by its line."""
+        """:meth:`report` for a finding located by its line. A repeat of a cause already reported,
+        or a finding of a rule past :data:`~kinfk.urdf.findings.MAX_PER_RULE`, is only counted
+        (3,000,000 ``<x/>`` in one file build one finding)."""
+        key = (code, self.kinematic, cause)  # (code, kinematic) decides the finding's blocking, so its group
         if cause is not None:
-            self._repeats[len(self.findings)] = (code, cause)
-        self.findings.append(finding(code, Location(self.file, line, element), message, hint, kinematic=self.kinematic))
+            repeats = self._repeats.get(key)
+            if repeats is not None:
+                repeats.add(line)
+                return
+        over = self._over.get(key[:2])
+        if over is not None:
+            over.add(line)
+            return
+        made = finding(code, Location(self.file, line, element), message, hint, kinematic=self.kinematic)
+        counted = self.findings.add(made, cause)
+        full = self.findings.over(made)
+        if full is not None:
+            self._over[key[:2]] = full
+        elif counted is not None:
+            self._repeats[key] = counted
+
+    def wants(self, code: str) -> bool:
+        """Whether a finding of ``code`` reported now would be shown on its own, not only counted:
+        a hint that costs work (a "did you mean") is not worth it otherwise."""
+        return (code, self.kinematic) not in self._over
 
     def kinematics(self) -> contextlib.AbstractContextManager[None]:
         """Read what follows as part of the kinematics (its errors stop loading)."""
@@ -66,8 +89,7 @@ class Reader:
 
     def merged_findings(self) -> list[Finding]:
         """The findings, each group of repeats of one cause as its first, with a count and lines."""
-        keys = [self._repeats.get(i) for i in range(len(self.findings))]
-        return merge_repeats(self.findings, keys)
+        return self.findings.merged()
 
     def feature(self, name: str, el: etree._Element) -> None:
         """Note that the file uses URDF feature ``name`` (e.g. ``quat_xyzw``) at ``el``."""
@@ -330,9 +352,13 @@ def _marks_only_in_comments(data: bytes, root: etree._Element) -> bool:
         if data.find(b"?", after) >= 0 and data.find(b"<?", after) >= 0:
             return False
     at = data.find(b"$")
+    comment = (0, 0)  # the comment that held the last mark, or where to look for the next one
     while at >= 0:
-        if data[at + 1 : at + 2] in (b"{", b"(") and not _in_comment(data, at):
-            return False
+        if data[at + 1 : at + 2] in (b"{", b"(") and not comment[0] <= at < comment[1]:
+            found = _comment_at(data, at, comment[1])
+            if found is None:
+                return False
+            comment = found
         at = data.find(b"$", at + 1)
     uris = {_XML_NAMESPACE, *(v for v in root.nsmap.values() if v)}
     for match in _NAMESPACE_DECLARATION.finditer(data):  # the elements' namespaces are declared here or on the root
@@ -343,8 +369,13 @@ def _marks_only_in_comments(data: bytes, root: etree._Element) -> bool:
     return not any("xacro" in el.tag for el in root.iter(*(f"{{{uri}}}*" for uri in uris)))
 
 
-def _in_comment(data: bytes, at: int) -> bool:
-    """Whether offset ``at`` is inside a comment: after the last "<!--" before it and before that
-    comment's first "-->" (a comment holds no "--")."""
-    start = data.rfind(b"<!--", 0, at)
-    return start >= 0 and data.find(b"-->", start + 4) > at
+def _comment_at(data: bytes, at: int, after: int) -> tuple[int, int] | None:
+    """The comment holding offset ``at`` as (start, end), None if ``at`` is in none: after the last
+    "<!--" before it and before that comment's first "-->" (a comment holds no "--"). ``after`` is
+    where the last comment found ends: none starts before it, so the search stops there and the
+    scan of a file reads each byte a bounded number of times."""
+    start = data.rfind(b"<!--", after, at)
+    if start < 0:
+        return None
+    end = data.find(b"-->", start + 4)
+    return (start, end + 3) if end > at else None

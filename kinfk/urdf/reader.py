@@ -196,7 +196,7 @@ class _RobotReader(Reader):
         complete = [j for j in joints if j is not None]
         model, tree_findings = build_model(name or "", self.file, links, complete, structure=len(complete) == len(joints))
         self.findings.extend(tree_findings)
-        if any(f.blocking for f in self.findings) or model is None:
+        if self.findings.blocking or model is None:
             return None
         return dataclasses.replace(model, materials=materials)
 
@@ -228,7 +228,7 @@ class _RobotReader(Reader):
         for feature, line in self.features.items():
             needed, effect = _FEATURES[feature]
             if version < needed:
-                self.findings.append(
+                self.findings.add(
                     finding(
                         "urdf-version-feature",
                         Location(self.file, line, "<robot>"),

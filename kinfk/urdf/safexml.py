@@ -10,14 +10,13 @@ warning, and nothing else is repaired (no recover mode).
 
 from __future__ import annotations
 
-import bisect
-import math
 import re
 
 from lxml import etree
 
-from ..catalogue import finding, merge_repeats
+from ..catalogue import finding
 from ..errors import Finding, Location, URDFSyntaxError
+from .findings import Repeats
 
 MAX_FILE_BYTES = 256 * 1024 * 1024  # far above any real URDF; keeps memory bounded
 # Unambiguous on purpose: "[0-9]+\.?[0-9]*" could split a run of digits in n ways and backtrack
@@ -165,30 +164,52 @@ def _parse(data: bytes, prolog_end: int | None) -> tuple[etree._Element, dict[st
 def _separators(data: bytes, file: str) -> list[Finding]:
     """A number list of a URDF element with a TAB or line break after its first number in the raw
     text (the parser turns them into spaces, so only the bytes show them; urdfdom splits on spaces
-    and skips only leading whitespace); all of a file's are one finding."""
-    found: list[Finding] = []
-    comments: list[tuple[int, int]] | None = None
+    and skips only leading whitespace); all of a file's are one finding. Linear in ``data``: lines
+    and comments are counted as the matches move forward, and only the first match is a finding."""
+    first: Finding | None = None
+    more = Repeats()
+    line, counted = 1, 0  # the line at offset ``counted``
+    opener, scanned = -1, 0  # the last "<" before offset ``scanned``
+    comments = None  # the comments from the first match on, as an iterator moving forward
+    comment: tuple[int, int] = (-1, -1)
     for match in _WHITESPACE_VALUE.finditer(data):
         value = match.group(1) if match.group(1) is not None else match.group(3)
         if not _SEPARATOR.search(value.lstrip(b" \t\r\n")):
             continue  # leading whitespace of any kind is skipped by urdfdom too
-        name = _ATTRIBUTE_NAME.search(data, max(0, match.start() - 100), match.start())
-        tag = _ROOT_NAME.match(data, data.rfind(b"<", 0, match.start()))
+        at = match.start()
+        name = _ATTRIBUTE_NAME.search(data, max(0, at - 100), at)
+        # the element's "<": the last one before the value, looked for only since the last value
+        # (a start tag of a million values is then read once, not once per value)
+        found = data.rfind(b"<", scanned, at)
+        opener, scanned = (found if found >= 0 else opener), at
+        tag = _ROOT_NAME.match(data, opener) if opener >= 0 else None
         attr = name.group(1).decode("ascii") if name else ""
         element = tag.group()[1:].decode("ascii", "replace") if tag else ""
         if attr not in _NUMBER_LISTS.get(element, ()) or not NUMBERS.fullmatch(value.decode("ascii", "replace")):
             continue  # not a number list anyway: its own finding says so
         if comments is None:
-            comments = [(m.start(), m.end()) for m in _COMMENT.finditer(data)]
-        at = bisect.bisect(comments, (match.start(), math.inf)) - 1
-        if at >= 0 and comments[at][0] <= match.start() < comments[at][1]:
+            comments = (m.span() for m in _COMMENT.finditer(data, _comment_start(data, at)))
+        while comment[1] <= at:
+            comment = next(comments, (len(data) + 1, len(data) + 1))
+        if comment[0] <= at:
             continue  # inside a comment
+        line += data.count(b"\n", counted, at)
+        counted = at
+        if first is not None:
+            more.add(line)
+            continue
         shown = value.decode("utf-8", "replace").replace("\t", "\\t").replace("\n", "\\n").replace("\r", "\\r")
         message = f'<{element} {attr}="{shown}"> separates numbers with a TAB or line break'
         hint = "urdfdom (ROS, pinocchio) splits numbers on spaces only and refuses the file; use single spaces"
-        line = data.count(b"\n", 0, match.start()) + 1
-        found.append(finding("number-separator", Location(file, line, f"<{element}>"), message, hint))
-    return merge_repeats(found, ["separator"] * len(found))
+        first = finding("number-separator", Location(file, line, f"<{element}>"), message, hint)
+    return [] if first is None else [more.applied(first)]
+
+
+def _comment_start(data: bytes, at: int) -> int:
+    """Where to look for comments so that the one holding offset ``at`` (if any) is found: the last
+    "<!--" before it (a comment holds no "--", so no comment starts inside another)."""
+    start = data.rfind(b"<!--", 0, at)
+    return max(start, 0)
 
 
 def _drop_default_namespaces(root: etree._Element) -> dict[str, int]:

@@ -7,11 +7,17 @@ mimics) are collected as findings, never raised.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 
 from ..catalogue import finding
 from ..errors import Finding, Location
 from ..model import ONE_DOF_TYPES, Joint, Link, Mimic, RobotModel
+from .findings import Findings
+
+SUGGESTION_WORK = 10_000_000  # what one file's "did you mean" hints may cost, in _Suggestions' units (about 1 s)
+MAX_SUGGESTED = 100  # characters of a name a hint may be about, or suggest
+CUTOFF = 0.6  # difflib's ratio a suggestion needs (get_close_matches' default)
+_COMPARISON = 64  # what looking at one candidate costs before its characters (quick_ratio's dict), in characters
 
 
 def build_model(
@@ -22,10 +28,11 @@ def build_model(
     The model is None when there is an error. With ``structure`` False (a joint could not be read
     at all) roots and cycles are not checked: the missing joint would make them up.
     """
-    findings: list[Finding] = []
+    findings = Findings()
+    close = _Suggestions()
 
     def report(code: str, line: int, element: str, message: str, hint: str = "") -> None:
-        findings.append(finding(code, Location(file, line, element), message, hint))
+        findings.add(finding(code, Location(file, line, element), message, hint))
 
     link_by_name: dict[str, Link] = {}
     for link in links:
@@ -62,9 +69,8 @@ def build_model(
         joint_by_name[joint.name] = joint
         for role, ref in (("parent", joint.parent), ("child", joint.child)):
             if ref not in link_by_name:
-                report(
-                    "link-undefined", joint.line, what, f"{role} link '{ref}' is not defined", _close(ref, link_by_name, "link")
-                )
+                hint = close(ref, link_by_name, "link") if findings.wanted("link-undefined", True) else ""
+                report("link-undefined", joint.line, what, f"{role} link '{ref}' is not defined", hint)
         if joint.parent == joint.child:
             report(
                 "joint-self",
@@ -90,7 +96,7 @@ def build_model(
         children.setdefault(joint.parent, []).append(joint)
     roots = [link for link in link_by_name.values() if link.name not in parent_joint]
     order = _depth_first(roots[0].name, children) if roots else []
-    if structure and not any(f.blocking for f in findings):  # after a naming error, roots and cycles would be made up
+    if structure and not findings.blocking:  # after a naming error, roots and cycles would be made up
         if len(roots) > 1:
             names = ", ".join(f"'{r.name}'" for r in roots[:6]) + (", ..." if len(roots) > 6 else "")
             report(
@@ -112,12 +118,17 @@ def build_model(
                 "a kinematic tree has no loops",
             )
 
-    mimic_of = _resolve_mimics(joint_by_name, report)
-    if not roots or any(f.blocking for f in findings):
-        return None, findings
+    mimic_of = _resolve_mimics(
+        joint_by_name,
+        report,
+        lambda name: close(name, joint_by_name, "joint") if findings.wanted("mimic-undefined", True) else "",
+    )
+    if not roots or findings.blocking:
+        return None, findings.merged()
     _pinocchio_mimics(roots[0].name, children, mimic_of, report)
     independent = tuple(j.name for j in joints if j.type in ONE_DOF_TYPES and j.name not in mimic_of)
-    return RobotModel(name, file, roots[0].name, tuple(link_by_name.values()), tuple(order), independent, mimic_of), findings
+    model = RobotModel(name, file, roots[0].name, tuple(link_by_name.values()), tuple(order), independent, mimic_of)
+    return model, findings.merged()
 
 
 def _implicit_root(link_by_name: dict[str, Link], joints: Sequence[Joint]) -> str | None:
@@ -131,11 +142,42 @@ def _implicit_root(link_by_name: dict[str, Link], joints: Sequence[Joint]) -> st
     return undefined.pop()
 
 
-def _close(name: str, valid: Iterable[str], kind: str) -> str:
-    import difflib  # only when a name is wrong
+class _Suggestions:
+    """The "did you mean" hints for the misspelt names of one file, within a bounded amount of work:
+    difflib's ratio of two names costs up to the product of their lengths, so a file of thousands of
+    wrong names among thousands of similar ones would take hours. Each comparison is charged its
+    worst case; once :data:`SUGGESTION_WORK` is spent, or for a name too long to be a typo of
+    another, the hint names only what was expected. The hints a real file needs cost a tiny part
+    of it."""
 
-    close = difflib.get_close_matches(name, list(valid), n=1, cutoff=0.6)
-    return f"did you mean '{close[0]}'?" if close else f"expected the name of a <{kind}>"
+    def __init__(self) -> None:
+        self.left = SUGGESTION_WORK
+
+    def __call__(self, name: str, valid: Collection[str], kind: str) -> str:
+        import difflib  # only when a name is wrong
+
+        fallback = f"expected the name of a <{kind}>"
+        if len(name) > MAX_SUGGESTED or not valid:
+            return fallback
+        matcher = difflib.SequenceMatcher()
+        matcher.set_seq2(name)
+        best: tuple[float, str] | None = None
+        for candidate in valid:
+            self.left -= _COMPARISON + len(candidate) + len(name)  # real_quick_ratio and quick_ratio: linear
+            if self.left < 0:
+                return fallback
+            if len(candidate) > MAX_SUGGESTED:
+                continue
+            matcher.set_seq1(candidate)
+            if matcher.real_quick_ratio() < CUTOFF or matcher.quick_ratio() < CUTOFF:
+                continue
+            self.left -= len(candidate) * len(name)  # ratio: up to the product
+            if self.left < 0:
+                return fallback
+            score = matcher.ratio()
+            if score >= CUTOFF and (best is None or (score, candidate) > best):
+                best = (score, candidate)
+        return f"did you mean '{best[1]}'?" if best else fallback
 
 
 def _depth_first(root: str, children: dict[str, list[Joint]]) -> list[Joint]:
@@ -203,13 +245,16 @@ def _pinocchio_mimics(
         stack.extend(sorted(children.get(joint.child, []), key=lambda j: j.name, reverse=True))
 
 
-def _resolve_mimics(joints: dict[str, Joint], report: Callable[..., None]) -> dict[str, Mimic]:
-    """Fold mimic chains: follower -> ``Mimic(independent leader, multiplier, offset)``. Iterative, cycle-safe.
+def _resolve_mimics(joints: dict[str, Joint], report: Callable[..., None], close: Callable[[str], str]) -> dict[str, Mimic]:
+    """Fold mimic chains: follower -> ``Mimic(independent leader, multiplier, offset)``. Iterative,
+    cycle-safe and linear: each joint's fold is worked out once (:func:`_fold`) and reused by every
+    follower of it, so a chain of n mimics costs n steps, not n².
 
     A mimic on a fixed joint has nothing to move (reduced models keep them after fixing a
     gripper): it is ignored with a warning. Each broken link of a chain is reported once, on the
-    joint whose own ``<mimic>`` is broken.
+    joint whose own ``<mimic>`` is broken; ``close`` gives the hint for an undefined leader.
     """
+    folds = _fold(joints)
     resolved: dict[str, Mimic] = {}
     for joint in joints.values():
         if joint.mimic is None:
@@ -229,48 +274,93 @@ def _resolve_mimics(joints: dict[str, Joint], report: Callable[..., None]) -> di
                 "mimic applies to revolute, continuous and prismatic joints",
             )
             continue
-        multiplier, offset, seen, current = 1.0, 0.0, [joint.name], joint
-        while current.mimic is not None:
-            leader = joints.get(current.mimic.joint)
-            direct = current is joint
-            if leader is None:
-                if direct:
-                    report(
-                        "mimic-undefined",
-                        line,
-                        what,
-                        f"mimics joint '{current.mimic.joint}', which is not defined",
-                        _close(current.mimic.joint, joints, "joint"),
-                    )
-                break
-            if leader.name in seen:
-                if leader.name == joint.name:  # the loop closes here: report it on this joint
-                    kind = "itself" if len(seen) == 1 else "a cycle: " + " -> ".join([*seen, leader.name])
-                    report("mimic-cycle", line, what, f"mimics {kind}", "a mimic chain must end at an independent joint")
-                break
-            if leader.type not in ONE_DOF_TYPES:
-                if direct:
-                    report(
-                        "mimic-leader-type",
-                        line,
-                        what,
-                        f"mimics the {leader.type} joint '{leader.name}'",
-                        "expected a revolute, continuous or prismatic leader",
-                    )
-                break
-            if direct and (leader.type == "prismatic") != (joint.type == "prismatic"):
-                report(
-                    "mimic-type-mismatch",
-                    line,
-                    what,
-                    f"a {joint.type} joint mimics the {leader.type} joint '{leader.name}'",
-                    "radians and metres are mixed; check the multiplier",
-                )
-            # value(current) = m * value(leader) + o, and value(joint) = M * value(current) + O
-            offset += multiplier * current.mimic.offset
-            multiplier *= current.mimic.multiplier
-            seen.append(leader.name)
-            current = leader
-        else:
-            resolved[joint.name] = Mimic(current.name, multiplier, offset, joint.mimic.line)
+        leader = joints.get(joint.mimic.joint)
+        if leader is None:
+            report(
+                "mimic-undefined",
+                line,
+                what,
+                f"mimics joint '{joint.mimic.joint}', which is not defined",
+                close(joint.mimic.joint),
+            )
+        elif leader.name != joint.name and leader.type not in ONE_DOF_TYPES:
+            report(
+                "mimic-leader-type",
+                line,
+                what,
+                f"mimics the {leader.type} joint '{leader.name}'",
+                "expected a revolute, continuous or prismatic leader",
+            )
+        elif leader.name != joint.name and (leader.type == "prismatic") != (joint.type == "prismatic"):
+            report(
+                "mimic-type-mismatch",
+                line,
+                what,
+                f"a {joint.type} joint mimics the {leader.type} joint '{leader.name}'",
+                "radians and metres are mixed; check the multiplier",
+            )
+        fold = folds.get(joint.name)
+        if isinstance(fold, Mimic):
+            resolved[joint.name] = Mimic(fold.joint, fold.multiplier, fold.offset, joint.mimic.line)
+        elif isinstance(fold, tuple):  # on a cycle: the loop closes at this joint, so it is reported here
+            kind = "itself" if fold[0] == 1 else "a cycle: " + " -> ".join(fold[1])
+            report("mimic-cycle", line, what, f"mimics {kind}", "a mimic chain must end at an independent joint")
     return resolved
+
+
+_Fold = Mimic | tuple[int, tuple[str, ...]] | None  # folded; on a cycle (its length, the names shown); broken
+
+
+def _fold(joints: dict[str, Joint]) -> dict[str, _Fold]:
+    """Each 1-DoF joint with a ``<mimic>`` -> its fold: ``Mimic(leader, m, o)`` when its chain ends at
+    an independent joint (value = m * value(leader) + o); for a joint on a mimic cycle, the cycle's
+    length and the names to show, from the joint round to it again; None when the chain breaks (an
+    undefined leader, one that does not move, or a cycle further down). One walk per chain: a
+    joint met again is looked up, and a joint met again in the same walk closes a cycle."""
+    folds: dict[str, _Fold] = {}
+    for start in joints.values():
+        path: list[tuple[Joint, Mimic]] = []  # the joints walked, each with its own <mimic>
+        on_path: dict[str, int] = {}
+        joint: Joint | None = start
+        end: _Fold = None
+        while joint is not None and joint.mimic is not None and joint.type in ONE_DOF_TYPES:
+            if joint.name in folds:
+                end = folds[joint.name]
+                break
+            if joint.name in on_path:  # a cycle: the joints from here on are on it, the ones before lead to it
+                cycle = [j for j, _ in path[on_path[joint.name] :]]
+                for k, member in enumerate(cycle):
+                    folds[member.name] = (len(cycle), _cycle_names(cycle, k))
+                del path[on_path[joint.name] :]
+                break
+            on_path[joint.name] = len(path)
+            path.append((joint, joint.mimic))
+            joint = joints.get(joint.mimic.joint)  # None: undefined, the chain breaks
+        else:
+            if joint is not None and joint.type in ONE_DOF_TYPES:  # an independent joint ends the chain
+                end = Mimic(joint.name)
+        for follower, mimic in reversed(path):  # value(follower) = m * value(leader) + o, value(leader) = M * value(end) + O
+            if isinstance(end, Mimic):
+                m = mimic.multiplier
+                end = Mimic(end.joint, m * end.multiplier, m * end.offset + mimic.offset)
+            else:
+                end = None  # leads into a broken chain or a cycle: reported where it breaks
+            folds[follower.name] = end
+    return folds
+
+
+SHOWN_CYCLE = 12  # joints of a mimic cycle a finding names; a longer one is named by its ends
+
+
+def _cycle_names(cycle: list[Joint], k: int) -> tuple[str, ...]:
+    """The names of ``cycle`` from its ``k``-th joint round to it again, as a finding shows them: all
+    of them, or for a long cycle the first and last few around a "..." (one finding per joint of a
+    cycle of n joints, so naming all of them would be n² in the file's length)."""
+    n = len(cycle)
+    ring = [cycle[(k + i) % n].name for i in range(min(n, SHOWN_CYCLE))] if n <= SHOWN_CYCLE else None
+    if ring is not None:
+        return (*ring, cycle[k].name)
+    half = SHOWN_CYCLE // 2
+    head = [cycle[(k + i) % n].name for i in range(half)]
+    tail = [cycle[(k + i) % n].name for i in range(n - half + 1, n)]
+    return (*head, f"... ({n - SHOWN_CYCLE + 1} more joints)", *tail, cycle[k].name)

@@ -90,12 +90,15 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
                     continue
                 if known is None:
                     if not geometry and tag not in EXTENSIONS.get(parent, ()):  # an unknown shape is geometry-unknown
+                        hint = hints.get((parent, f"<{tag}>"))  # a repeated element: its hint is known
+                        if hint is None and reader.wants("element-unknown"):  # else it is only counted
+                            hint = hints[(parent, f"<{tag}>")] = _suggest(tag, children, "element")
                         reader.report(
                             "element-unknown",
                             sub,
                             owner,
                             f"<{parent}> has a child <{tag}> that URDF does not define; it is ignored",
-                            _suggest(tag, children, "element"),
+                            hint or "",
                             cause=(parent, tag),
                         )
                     continue
@@ -136,14 +139,14 @@ def _check_attributes(reader: Reader, el: etree._Element, owner: str, hints: dic
     if unknown:
         names = ", ".join(f"'{a}'" for a in unknown)
         hint = hints.get((tag, unknown[0]))
-        if hint is None:
+        if hint is None and reader.wants("attribute-unknown"):  # else it is only counted
             hint = hints[(tag, unknown[0])] = _suggest(unknown[0], attributes, "attribute")
         reader.report(
             "attribute-unknown",
             el,
             owner,
             f"<{tag}> has {'attributes' if len(unknown) > 1 else 'an attribute'} {names} that URDF does not define; ignored",
-            hint,
+            hint or "",
             cause=(tag, tuple(unknown)),
         )
 
