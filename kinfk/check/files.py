@@ -15,17 +15,18 @@ It skips hidden files and folders (``.git``, ``.venv``, an editor's ``.#robot.ur
 environments (a folder holding ``pyvenv.cfg`` or ``conda-meta``), ``node_modules``,
 ``__pycache__``, folders marked ``COLCON_IGNORE``, ``CATKIN_IGNORE`` or ``AMENT_IGNORE`` (colcon's
 ``build/``, ``install/`` and ``log/`` are, so a workspace's copies of a robot are not checked
-twice), and, inside a git work tree, what git ignores (``git ls-files --others --ignored
---exclude-standard``, once per repository met; skipped when git is missing). Symbolic links are
-followed, each folder and file is visited once (a link loop ends there), and the walk is bounded:
-:data:`MAX_DEPTH` folders down, :data:`MAX_ENTRIES` names read.
+twice), and, inside a git work tree, what its ``.gitignore`` files and ``.git/info/exclude`` ignore
+(read by :mod:`kinfk.check.gitignore`, which runs no git: a checked folder could configure git to
+run a command). Symbolic links are followed, each folder and file is visited once (a link loop ends
+there), and the walk is bounded: :data:`MAX_DEPTH` folders down, :data:`MAX_ENTRIES` names and
+ignore patterns read, :data:`MAX_RULE_WORK` spent on ignore patterns (a hostile ``.gitignore``
+holds many costly patterns).
 """
 
 from __future__ import annotations
 
 import os
 import stat
-import subprocess
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -33,10 +34,11 @@ from lxml import etree
 
 from ..errors import ArgumentError
 from ..urdf.safexml import MAX_FILE_BYTES
+from .gitignore import Rules, folder_rules, start_rules
 
 MAX_DEPTH = 32
 MAX_ENTRIES = 1_000_000
-GIT_TIMEOUT_S = 30.0
+MAX_RULE_WORK = 100_000_000  # steps reading and matching ignore patterns (a step: ~a microsecond)
 SKIPPED_FOLDERS = frozenset({"node_modules", "__pycache__"})
 FOLDER_MARKERS = ("pyvenv.cfg", "conda-meta", "COLCON_IGNORE", "CATKIN_IGNORE", "AMENT_IGNORE")
 XACRO_NAMESPACES = ("http://www.ros.org/wiki/xacro", "http://ros.org/wiki/xacro")
@@ -58,15 +60,30 @@ def robot_files(folder: str) -> Walk:
     """The robot files below ``folder`` (see the module's docstring), sorted.
 
     Raises:
-        ArgumentError: the folder holds more than :data:`MAX_ENTRIES` names or goes deeper than
-            :data:`MAX_DEPTH` folders (name a smaller folder).
+        ArgumentError: the folder holds more than :data:`MAX_ENTRIES` names and ignore patterns,
+            goes deeper than :data:`MAX_DEPTH` folders, or its ignore rules cost more than
+            :data:`MAX_RULE_WORK` (name a smaller folder).
     """
     files: list[str] = []
     macros: list[str] = []
     seen: set[tuple[int, int]] = set()
-    entries = 0
+    entries = work = 0
 
-    def walk(path: str, depth: int, ignored: frozenset[str]) -> None:
+    def spend(units: int) -> None:
+        nonlocal work
+        work += units
+        if work > MAX_RULE_WORK:
+            raise ArgumentError(
+                f"{folder}: its ignore patterns take more than {MAX_RULE_WORK} steps to read and match; name the folder that holds the robots"
+            )
+
+    def ignored(rules: Rules | None, name: str, is_dir: bool) -> bool:
+        if rules is None:
+            return False
+        spend(rules.match_work)
+        return rules.ignored(name, is_dir)
+
+    def walk(path: str, depth: int, parent: Rules | None) -> None:
         nonlocal entries
         if depth > MAX_DEPTH:
             raise ArgumentError(f"{folder}: more than {MAX_DEPTH} folders deep at {path}; name the folder that holds the robots")
@@ -74,36 +91,46 @@ def robot_files(folder: str) -> Walk:
             names = sorted(os.listdir(path))
         except OSError:
             return  # an unreadable folder holds nothing to check (a named FILE would say why)
+        # the folder given, and each repository met, start their rules; others add to them
+        rules = start_rules(path) if depth == 0 else folder_rules(parent, path, names)
+        level = rules
+        while level is not None:  # what was read: here, or at the top the chain above too
+            entries += len(level.patterns)
+            spend(level.read_work)
+            level = level.parent if depth == 0 else None
         entries += len(names)
         if entries > MAX_ENTRIES:
-            raise ArgumentError(f"{folder}: more than {MAX_ENTRIES} files and folders; name the folder that holds the robots")
-        if depth == 0 or ".git" in names:  # the folder given, and each repository met
-            ignored = ignored | git_ignored(path)
+            raise ArgumentError(
+                f"{folder}: more than {MAX_ENTRIES} files, folders and ignore patterns; name the folder that holds the robots"
+            )
         for name in names:
             if name.startswith("."):
                 continue
             child = os.path.join(path, name)
-            if child in ignored:
-                continue
             try:
                 info = os.stat(child)
             except OSError:
                 continue  # a dangling link
             if (info.st_dev, info.st_ino) in seen:
                 continue
+            is_dir = stat.S_ISDIR(info.st_mode)
+            robot = stat.S_ISREG(info.st_mode) and name.endswith((".urdf", ".xacro"))
+            # git takes a link for a file, even one to a folder
+            if (is_dir or robot) and ignored(rules, name, is_dir and not os.path.islink(child)):
+                continue
             seen.add((info.st_dev, info.st_ino))
-            if stat.S_ISDIR(info.st_mode):
+            if is_dir:
                 if name not in SKIPPED_FOLDERS and not any(os.path.lexists(os.path.join(child, m)) for m in FOLDER_MARKERS):
-                    walk(child, depth + 1, ignored)
-            elif stat.S_ISREG(info.st_mode):
+                    walk(child, depth + 1, rules)
+            elif robot:
                 if name.endswith(".urdf"):
                     files.append(child)
-                elif name.endswith(".xacro"):
+                else:
                     (macros if macro_file(child) else files).append(child)
 
     top = os.stat(folder)
     seen.add((top.st_dev, top.st_ino))
-    walk(folder, 0, frozenset())
+    walk(folder, 0, None)
     shown = [_shown(folder, path) for path in files]
     return Walk(tuple(shown), tuple(_shown(folder, path) for path in macros))
 
@@ -111,25 +138,6 @@ def robot_files(folder: str) -> Walk:
 def _shown(folder: str, path: str) -> str:
     """``path`` as a user would write it: ``./robots/a.urdf`` is ``robots/a.urdf``."""
     return path[2:] if folder in (".", "./") and path.startswith("./") else path
-
-
-def git_ignored(folder: str) -> frozenset[str]:
-    """The files and folders below ``folder`` that git ignores (paths joined to ``folder``; a
-    folder ignored as a whole is listed alone), empty outside a work tree or without git."""
-    try:
-        result = subprocess.run(
-            ["git", "ls-files", "--others", "--ignored", "--exclude-standard", "--directory", "-z"],
-            cwd=folder,
-            capture_output=True,
-            timeout=GIT_TIMEOUT_S,
-            check=False,
-        )
-    except (OSError, subprocess.SubprocessError):
-        return frozenset()
-    if result.returncode != 0:
-        return frozenset()
-    listed = (os.fsdecode(p).rstrip("/") for p in result.stdout.split(b"\0") if p)
-    return frozenset(os.path.join(folder, *p.split("/")) for p in listed if p and not p.startswith("../"))
 
 
 def macro_file(path: str) -> bool:
