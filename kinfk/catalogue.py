@@ -130,6 +130,7 @@ _RULES = [
     Rule("mesh-missing", "warning", "mesh file not found", "the robot poses, but nothing can draw or collide with that part"),
     Rule("mesh-unreadable", "warning", "mesh file unreadable", "the file exists but cannot be opened or is empty"),
     Rule("mesh-format", "warning", "mesh format not loadable", "trimesh, the viewer's loader, cannot read this format or content"),
+    Rule("mesh-outside", "warning", "mesh outside the robot's folders", "a robot file may name only files of its own tree, its packages and the folders you name (--mesh-dir; --trust-meshes reads any): kinfk does not look whether it exists"),
     Rule("package-unresolved", "warning", "package:// not found", "no --package, --package-dir, folder above the URDF, ROS_PACKAGE_PATH, AMENT_PREFIX_PATH or installed package holds it (by folder or package.xml name)"),
     Rule("material-undefined", "warning", "material used but not defined", "the part is drawn in a default colour; the name refers to nothing"),
     # --- kinfk's own comments ----------------------------------------------------------------------

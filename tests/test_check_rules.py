@@ -60,7 +60,7 @@ ELEMENT = {
     **dict.fromkeys(["inertia-missing", "mass-missing", "mass-not-positive", "inertia-not-positive-definite"], B),
     **dict.fromkeys(["mass-negative", "inertia-negative", "geometry-zero"], B),
     **dict.fromkeys(["inertia-triangle", "geometry-missing", "geometry-unknown", "geometry-size", "mesh-missing"], B),
-    **dict.fromkeys(["mesh-format", "package-unresolved", "material-undefined"], B),
+    **dict.fromkeys(["mesh-format", "mesh-outside", "package-unresolved", "material-undefined"], B),
     **dict.fromkeys(["suppression-invalid", "suppression-unused"], ""),  # about a comment, not an element
 }
 INLINE = ("file-unreadable", "file-too-large", "mesh-unreadable", "xacro-error")  # need a file system set up: see make_case
@@ -173,7 +173,7 @@ def test_billion_laughs_is_refused_at_its_doctype(tmp_path: pathlib.Path) -> Non
 def test_an_unsupported_mesh_extension_is_a_format_finding(tmp_path: pathlib.Path) -> None:
     path = tmp_path / "robot.urdf"
     path.write_text((CASES / "mesh-format.urdf").read_text().replace("meshes/not_a_mesh.stl", str(MESHES / "model.fbx")))
-    (found,) = check_file(path)
+    (found,) = check_file(path, mesh_dirs=[MESHES])  # outside the robot's tree: a folder the user names
     assert (found.code, found.location.element) == ("mesh-format", B)
     assert "'.fbx' is not a mesh format" in found.message
 
@@ -181,7 +181,7 @@ def test_an_unsupported_mesh_extension_is_a_format_finding(tmp_path: pathlib.Pat
 def test_a_mesh_that_loads_is_not_reported(tmp_path: pathlib.Path) -> None:
     path = tmp_path / "robot.urdf"
     path.write_text((CASES / "mesh-format.urdf").read_text().replace("meshes/not_a_mesh.stl", str(MESHES / "tri.stl")))
-    assert check_file(path) == []
+    assert check_file(path, mesh_dirs=[MESHES]) == []
 
 
 def test_an_empty_mesh_is_unreadable(tmp_path: pathlib.Path) -> None:
@@ -219,7 +219,7 @@ def assert_one_truth(path: pathlib.Path) -> list[kinfk.Finding]:
     blocking = [f for f in errors if f.blocking]
     if not blocking:
         robot = kinfk.load(path)
-        check_only = ("mesh-missing", "mesh-unreadable", "mesh-format", "package-unresolved", *SUPPRESSION_CODES)
+        check_only = ("mesh-missing", "mesh-unreadable", "mesh-format", "mesh-outside", "package-unresolved", *SUPPRESSION_CODES)
         assert list(robot.findings) == [f for f in findings if f.code not in check_only]
         if errors:
             with pytest.raises(kinfk.InvalidRobotError) as strict:

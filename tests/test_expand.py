@@ -159,10 +159,15 @@ def test_absolute_paths_change_only_the_names(tmp_path: Path) -> None:
     assert len(changed) == 1 and "package://" in before[changed[0]] and TOOL_STL.resolve().as_uri() in after[changed[0]]
     robot, reference = kinfk.load(out), kinfk.load(ARM)
     assert same(robot.model.joints, reference.model.joints)
+    # OUT's meshes are outside OUT's own tree: read with the folder they are in named (issue 22)
+    access = meshes.mesh_access([TOOL_STL.parent])
     for mine, theirs in zip(robot.model.links, reference.model.links, strict=True):
         for a, b in zip([*mine.visuals, *mine.collisions], [*theirs.visuals, *theirs.collisions], strict=True):
             if b.geometry.filename is not None:
-                assert meshes.resolve(a.geometry.filename, out).path == meshes.resolve(b.geometry.filename, label).path
+                assert (
+                    meshes.resolve(a.geometry.filename, out, access=access).path
+                    == meshes.resolve(b.geometry.filename, label).path
+                )
 
 
 SMALL = """<?xml version="1.0"?>
@@ -241,9 +246,9 @@ def test_a_name_outside_the_folders_is_refused_and_trust_lifts_it(tmp_path: Path
     out = tmp_path / "out.urdf"
     assert expand(path, "--absolute-mesh-paths", "-o", out) == 1
     err = capsys.readouterr().err
-    assert one_line(err) and f"{path}:13: link 'a': <collision> <mesh>: '../outside.stl': resolves to" in err
-    assert "outside" in err and "--trust-xacro" in err and not out.exists()
-    assert expand(path, "--absolute-mesh-paths", "--trust-xacro", "-o", out) == 0
+    assert one_line(err) and f"{path}:13: link 'a': <collision> <mesh>: '../outside.stl': outside the folders" in err
+    assert "--trust-meshes" in err and not out.exists()  # the mesh rule of check and view (issue 22), not xacro's
+    assert expand(path, "--absolute-mesh-paths", "--trust-meshes", "-o", out) == 0
     assert (tmp_path / "outside.stl").resolve().as_uri() in out.read_text()
 
 

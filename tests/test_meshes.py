@@ -69,12 +69,14 @@ def test_package_option(tmp_path: pathlib.Path) -> None:
 
 def test_folder_named_like_the_package_above_the_urdf(tmp_path: pathlib.Path) -> None:
     pkg = package(tmp_path / PKG)
+    put(pkg / "package.xml", b"<package/>")  # the robot's tree (issue 22): the search goes no higher
     robot = urdf_at(tmp_path / PKG / "urdf" / "r.urdf")
     found(resolve(URI, robot), pkg / MESH)
 
 
 def test_folder_holding_the_package_above_the_urdf(tmp_path: pathlib.Path) -> None:
     pkg = package(tmp_path / "ws" / "src" / PKG)
+    (tmp_path / "ws" / ".git").mkdir()  # a workspace checkout: the robot's tree (issue 22)
     robot = urdf_at(tmp_path / "ws" / "src" / "other_description" / "urdf" / "r.urdf")
     found(resolve(URI, robot), pkg / MESH)
 
@@ -129,6 +131,7 @@ def test_package_option_wins_over_ros_package_path(tmp_path: pathlib.Path, monke
 
 def test_folder_above_the_urdf_wins_over_ros_package_path(tmp_path: pathlib.Path, monkeypatch: pytest.MonkeyPatch) -> None:
     above = package(tmp_path / "ws" / PKG)
+    put(above / "package.xml", b"<package/>")  # the robot's tree (issue 22)
     ros = package(tmp_path / "ros" / PKG)
     monkeypatch.setenv("ROS_PACKAGE_PATH", str(ros.parent))
     robot = urdf_at(above / "urdf" / "r.urdf")
@@ -162,6 +165,7 @@ def test_an_extra_slash_names_the_next_segment_and_an_empty_name_matches_nothing
     # example-robot-data's talos_full_v2_box writes package:///example-robot-data/...; pinocchio
     # reads the first segment after the slashes as the package, and so does kinfk.
     mesh = put(tmp_path / PKG / MESH)
+    (tmp_path / ".git").mkdir()  # PKG is in the robot's tree (issue 22)
     robot = urdf_at(tmp_path / "urdf" / "r.urdf")
     assert resolve(f"package:///{PKG}/{MESH}", robot).path == mesh == resolve(f"package://{PKG}/{MESH}", robot).path
     assert resolve("package:///", robot).path is None
@@ -178,6 +182,7 @@ def test_package_named_like_a_module_without_spec_does_not_crash(tmp_path: pathl
 # --- file:// URIs, absolute and relative paths --------------------------------------------------
 def test_file_uri_with_escaped_spaces(tmp_path: pathlib.Path) -> None:
     mesh = put(tmp_path / "my meshes" / "arm link.stl")
+    (tmp_path / ".git").mkdir()  # inside the robot's tree; outside it is refused (test_mesh_confinement.py)
     uri = mesh.as_uri()
     assert "%20" in uri and uri.startswith("file:///")
     resolution = resolve(uri, urdf_at(tmp_path / "robot" / "r.urdf"))
@@ -187,6 +192,7 @@ def test_file_uri_with_escaped_spaces(tmp_path: pathlib.Path) -> None:
 
 def test_absolute_path(tmp_path: pathlib.Path) -> None:
     mesh = put(tmp_path / "my meshes" / "m.stl")
+    (tmp_path / ".git").mkdir()  # inside the robot's tree; outside it is refused (test_mesh_confinement.py)
     assert resolve(str(mesh), urdf_at(tmp_path / "robot" / "r.urdf")).path == mesh
 
 
@@ -195,6 +201,7 @@ def test_relative_path_is_relative_to_the_urdf_not_the_working_directory(
     tmp_path: pathlib.Path, monkeypatch: pytest.MonkeyPatch, relative: str
 ) -> None:
     robot = urdf_at(tmp_path / "robot" / "urdf" / "r.urdf")
+    (tmp_path / "robot" / ".git").mkdir()  # ../meshes is in the robot's tree (issue 22)
     mesh = put(robot.parent / relative)
     cwd = tmp_path / "decoy" / "urdf"
     decoy = put(cwd / relative)  # the same relative name from the working directory

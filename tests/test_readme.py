@@ -119,7 +119,7 @@ def test_the_interop_section_runs_as_written(tmp_path: Path, monkeypatch: pytest
         args = shlex.split(line.split("  #")[0])
         assert args[0] == "kinfk"
         done = subprocess.run([sys.executable, "-m", "kinfk", *args[1:]], capture_output=True, text=True, timeout=120)
-        assert done.returncode == 0, (line, done.stderr)
+        assert done.returncode == 0 and "warning" not in done.stderr, (line, done.stderr)  # every mesh drawn
     import pinocchio as pin
     import trimesh
 

@@ -203,6 +203,8 @@ def test_every_example_robot_data_robot_draws(urdf: Path) -> None:
             drawn += len(parts)
             for part in parts:
                 assert np.isfinite(part.corners_link).all()
-    assert all(" not found (looked at " in line and "\n" not in line for line in warn), warn
+    # romeo_laas_small's file:///usr/Romeo/... is outside the robot's folders (issue 22): refused unread
+    said = (" not found (looked at ", " is outside the folders ")
+    assert all(any(words in line for words in said) and "\n" not in line for line in warn), warn
     meshes = sum(v.geometry.kind == "mesh" for link in robot.model.links for v in (*link.visuals, *link.collisions))
     assert drawn >= meshes - len(warn)

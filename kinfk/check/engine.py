@@ -2,7 +2,8 @@
 
 The rules that need only the file run in :mod:`kinfk.urdf` (the same ones ``kinfk.load`` applies,
 so load and check are one truth); this module adds what needs the file system around it: mesh
-files resolved by :mod:`kinfk.urdf.meshes` must exist, be readable and be of a format trimesh loads.
+files resolved by :mod:`kinfk.urdf.meshes` must be in the robot's folders (``mesh-outside``, said
+without looking whether the file exists), exist, be readable and be of a format trimesh loads.
 Then the file's own ``kinfk: ignore`` comments (:mod:`.suppress`) silence what they name.
 """
 
@@ -31,6 +32,8 @@ def check_file(
     xacro_env: Collection[str] = (),
     package_dirs: Iterable[str | os.PathLike[str]] = (),
     inline: bool = True,
+    mesh_dirs: Iterable[str | os.PathLike[str]] = (),
+    trust_meshes: bool = False,
 ) -> list[Finding]:
     """Every finding for the robot file at ``path`` (``.xacro``, or any file with ``xacro=True``,
     expanded first), in file order; never raises for a bad file.
@@ -49,6 +52,9 @@ def check_file(
         xacro_env: the environment variables a sandboxed file may read with ``$(env NAME)``.
         package_dirs: folders to crawl for packages, as for :func:`kinfk.load`.
         inline: False ignores the file's ``kinfk: ignore`` comments (``kinfk check --no-inline``).
+        mesh_dirs: folders mesh files may also be read from (``--mesh-dir``): by default only
+            the robot's own tree and its packages' folders are (:mod:`kinfk.urdf.meshes`).
+        trust_meshes: read a mesh file wherever it is (``--trust-meshes``), for a file you trust.
 
     Returns:
         the :class:`~kinfk.Finding` values, sorted by line, without those the file's
@@ -58,9 +64,10 @@ def check_file(
 
     Raises:
         ArgumentError: ``xacro_args`` names an argument the file does not declare (a mistake in
-            the call, not in the file), or a ``package_dirs`` entry is not a folder.
+            the call, not in the file), or a ``package_dirs`` or ``mesh_dirs`` entry is not a folder.
     """
     packages = PackageSearch(packages, package_dirs)  # one crawl for the file's $(find)s and meshes
+    access = meshes.mesh_access(mesh_dirs, trust_meshes)
     name = os.fspath(path)
     try:
         data, label = urdf.read_robot_file(name, xacro_args, packages, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env)
@@ -68,7 +75,7 @@ def check_file(
         return [finding("file-unreadable", Location(name, 0, ""), err.reason)]
     except InvalidRobotError as err:
         return list(err.findings)
-    return _check_data(data, label, name, packages, inline)
+    return _check_data(data, label, name, packages, inline, access)
 
 
 def load_and_check(
@@ -80,13 +87,16 @@ def load_and_check(
     trust_xacro: bool = False,
     xacro_env: Collection[str] = (),
     package_dirs: Iterable[str | os.PathLike[str]] = (),
+    mesh_dirs: Iterable[str | os.PathLike[str]] = (),
+    trust_meshes: bool = False,
 ) -> tuple[RobotModel, list[Finding]]:
     """The robot file's model as :func:`kinfk.load` reads it and its findings as :func:`check_file`
     gives them, from one read (and one xacro expansion) of the file: what ``kinfk view --watch``
     needs after every save.
 
     Args:
-        path, packages, xacro_args, xacro, trust_xacro, xacro_env, package_dirs: as for :func:`check_file`.
+        path, packages, xacro_args, xacro, trust_xacro, xacro_env, package_dirs, mesh_dirs,
+            trust_meshes: as for :func:`check_file`.
 
     Returns:
         ``(model, findings)``: the model (``kinfk.Robot(model)`` is the robot ``kinfk.load`` gives)
@@ -96,34 +106,52 @@ def load_and_check(
         InputFileError, InvalidRobotError, ArgumentError: as :func:`kinfk.load`.
     """
     packages = PackageSearch(packages, package_dirs)
+    access = meshes.mesh_access(mesh_dirs, trust_meshes)
     name = os.fspath(path)
     data, label = urdf.read_robot_file(name, xacro_args, packages, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env)
-    return urdf.parse(data, label), _check_data(data, label, name, packages)
+    return urdf.parse(data, label), _check_data(data, label, name, packages, access=access)
 
 
 def check_text(
-    data: bytes | str, label: str = "<stdin>", packages: Mapping[str, str] | None = None, *, inline: bool = True
+    data: bytes | str,
+    label: str = "<stdin>",
+    packages: Mapping[str, str] | None = None,
+    *,
+    inline: bool = True,
+    mesh_dirs: Iterable[str | os.PathLike[str]] = (),
+    trust_meshes: bool = False,
 ) -> list[Finding]:
     """Every finding for URDF text (say, read from stdin), as :func:`check_file` gives them for a
     file named ``label``: findings name it, and relative mesh paths (and packages "above the
     URDF") are resolved from its folder, for ``<stdin>`` the working directory. xacro is not
-    expanded: run xacro first (``xacro robot.xacro | kinfk check -``); ``inline`` as for :func:`check_file`."""
+    expanded: run xacro first (``xacro robot.xacro | kinfk check -``); ``inline``, ``mesh_dirs`` and
+    ``trust_meshes`` as for :func:`check_file`."""
     raw = data.encode("utf-8") if isinstance(data, str) else data
-    return _check_data(raw, label, label, packages, inline)
+    return _check_data(raw, label, label, packages, inline, meshes.mesh_access(mesh_dirs, trust_meshes))
 
 
-def _check_data(data: bytes, label: str, path: str, packages: Mapping[str, str] | None, inline: bool = True) -> list[Finding]:
+def _check_data(
+    data: bytes,
+    label: str,
+    path: str,
+    packages: Mapping[str, str] | None,
+    inline: bool = True,
+    access: meshes.MeshAccess | None = None,
+) -> list[Finding]:
     """The findings of URDF ``data`` named ``label`` (meshes resolved from ``path``, and named by
     it), after the file's own suppression comments (none read when not ``inline``)."""
     analysis = urdf.analyse(data, label)
-    found = list(analysis.findings) + mesh_findings(path, analysis.links, {} if packages is None else packages)
+    found = list(analysis.findings) + mesh_findings(path, analysis.links, {} if packages is None else packages, access)
     return suppress.apply(sorted(found, key=lambda f: f.location.line), data, label, inline=inline)
 
 
-def mesh_findings(urdf_file: str, links: tuple[Link, ...], packages: Mapping[str, str]) -> list[Finding]:
-    """Findings for every mesh a link's visuals or collisions name (each file checked once). The
-    meshes of one package that cannot be found, or of one folder that does not exist, are one
-    finding with a count: they have one cause."""
+def mesh_findings(
+    urdf_file: str, links: tuple[Link, ...], packages: Mapping[str, str], access: meshes.MeshAccess | None = None
+) -> list[Finding]:
+    """Findings for every mesh a link's visuals or collisions name (each file checked once), read
+    only in the folders ``access`` allows (:func:`kinfk.urdf.meshes.folders`). The meshes of one
+    package that cannot be found, or of one folder that does not exist, are one finding with a
+    count: they have one cause."""
     found: list[Finding] = []
     causes: list[object] = []
     verdicts: dict[str, tuple[str, str, str, object] | None] = {}
@@ -132,7 +160,7 @@ def mesh_findings(urdf_file: str, links: tuple[Link, ...], packages: Mapping[str
             if geometry.kind != "mesh" or geometry.filename is None:
                 continue
             if geometry.filename not in verdicts:
-                verdicts[geometry.filename] = _verdict(geometry, urdf_file, packages)
+                verdicts[geometry.filename] = _verdict(geometry, urdf_file, packages, access)
             verdict = verdicts[geometry.filename]
             if verdict is not None:
                 code, message, hint, cause = verdict
@@ -141,11 +169,28 @@ def mesh_findings(urdf_file: str, links: tuple[Link, ...], packages: Mapping[str
     return merge_repeats(found, causes)
 
 
-def _verdict(geometry: Geometry, urdf_file: str, packages: Mapping[str, str]) -> tuple[str, str, str, object] | None:
+def _verdict(
+    geometry: Geometry, urdf_file: str, packages: Mapping[str, str], access: meshes.MeshAccess | None
+) -> tuple[str, str, str, object] | None:
     """``(code, message, hint, cause)`` for a mesh that is not fine; ``cause`` is shared by the
     meshes that fail for one reason (None: a reason of its own)."""
     uri = geometry.filename or ""
-    resolution = meshes.resolve(uri, urdf_file, packages)
+    resolution = meshes.resolve(uri, urdf_file, packages, access)
+    if resolution.refused:  # the same words whether or not the file exists: nothing looked
+        where = f"they are read below {resolution.folders} and the package folders package:// names resolve to"
+        return (
+            "mesh-outside",
+            f"mesh '{uri}' is outside the folders kinfk reads meshes from",
+            f"{where}; {meshes.TRUST_HINT}",
+            None,
+        )
+    if resolution.error:
+        return (
+            "mesh-unreadable",
+            f"mesh '{uri}' cannot be looked for: {resolution.error}",
+            "check the path and its folders' permissions",
+            None,
+        )
     if resolution.path is None:
         if resolution.package is not None and not resolution.looked:
             hint = (
@@ -163,9 +208,18 @@ def _verdict(geometry: Geometry, urdf_file: str, packages: Mapping[str, str]) ->
         where = f" (no folder {', '.join(missing)})" if cause else ""
         return "mesh-missing", f"mesh '{uri}' not found{where}", "looked at " + ", ".join(resolution.looked), cause
     path = resolution.path
-    if not path.is_file() or not os.access(path, os.R_OK):
-        return "mesh-unreadable", f"mesh '{uri}' at {path} is not a readable file", "check the path and its permissions", None
-    if path.stat().st_size == 0:
+    try:
+        with meshes.open_regular(path) as handle:  # a FIFO or a device is refused, not waited on
+            size = os.fstat(handle.fileno()).st_size
+    except (OSError, ValueError) as err:
+        why = getattr(err, "strerror", None) or str(err)
+        return (
+            "mesh-unreadable",
+            f"mesh '{uri}' at {path} is not a readable file ({why})",
+            "check the path and its permissions",
+            None,
+        )
+    if size == 0:
         return "mesh-unreadable", f"mesh '{uri}' at {path} is empty", "export the mesh again", None
     reason = meshes.sniff(path)
     if reason is not None:

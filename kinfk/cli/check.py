@@ -17,7 +17,7 @@ from ..errors import Finding, KinfkError, printable
 from ..urdf.safexml import MAX_FILE_BYTES
 from .args import note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
-from .robot_file import add_robot_arguments, read_options, robot_file
+from .robot_file import add_mesh_arguments, add_robot_arguments, mesh_options, read_options, robot_file
 
 EXITS = exit_codes(
     EXIT_OK,
@@ -115,6 +115,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         help="the name findings of - (stdin) carry; its config file, per-file-ignores and relative meshes follow PATH",
     )
     add_robot_arguments(parser, several=True)
+    add_mesh_arguments(parser)
     parser.add_argument("--rules", action="store_true", help="list the rule catalogue and exit")
 
 
@@ -140,10 +141,10 @@ def run(args: argparse.Namespace) -> int:
     for target in targets:
         settings = configs.for_file(target.path).overridden(select, ignore, args.strict, inline=not args.no_inline)
         if target.stdin:
-            found = check_text(_read_stdin(), target.label, options["packages"], inline=settings.inline)
+            found = check_text(_read_stdin(), target.label, options["packages"], inline=settings.inline, **mesh_options(args))
         else:
             assert target.path is not None
-            found = check_file(target.path, **options, inline=settings.inline)
+            found = check_file(target.path, **options, inline=settings.inline, **mesh_options(args))
         off = settings.ignored(target.path)
         kept = [f for f in found if settings.keeps(f, off)]
         failing = ("error", "warning") if settings.strict else ("error",)

@@ -12,11 +12,12 @@ from __future__ import annotations
 import argparse
 
 from ..urdf.expanded import MeshPathError, absolute_mesh_paths
+from ..urdf.meshes import mesh_access
 from ..urdf.reader import read_robot_file
 from .args import note
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
 from .output import atomic_output
-from .robot_file import STDIN, STDIN_LABEL, add_robot_arguments, read_options, read_stdin, robot_file
+from .robot_file import STDIN, STDIN_LABEL, add_mesh_arguments, add_robot_arguments, read_options, read_stdin, robot_file
 
 EPILOG = f"""\
 What is written: a .xacro FILE (or any FILE with --xacro) expanded exactly as every kinfk command
@@ -32,9 +33,12 @@ or as a relative path becomes the file:///... URI of the file kinfk check and th
 to (--package, --package-dir, the folder above FILE, ROS_PACKAGE_PATH, AMENT_PREFIX_PATH,
 installed packages), for tools that resolve no package:// (pinocchio without package_dirs,
 pybullet). Names already absolute are left as written. Refused, naming the line and element
-(FILE#expanded:LINE for xacro): a package found nowhere, a file that does not exist, and a file
-outside the folders a xacro file may read (FILE's folder or package, a --package folder, the
-package folder the name resolved to; no hidden file or folder; --trust-xacro lifts this limit).
+(FILE#expanded:LINE for xacro): a name outside the folders kinfk reads meshes from (FILE's own
+tree, up to its .git or package.xml; the package folder the name resolved to; a --package,
+--package-dir or --mesh-dir folder; no hidden file or folder; said before the file is looked for,
+and --trust-meshes lifts it), a package found nowhere and a file that does not exist. View or
+export OUT elsewhere with --mesh-dir (the folder of FILE's meshes) or --trust-meshes: its meshes
+are outside OUT's own tree.
 --keep-unresolved makes each of these a warning on stderr and leaves the name as written.
 Output: -o OUT writes OUT whole or not at all (a failure leaves no partial file); no -o, or -o -,
 writes to stdout.
@@ -58,6 +62,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         epilog=EPILOG,
     )
     add_robot_arguments(parser)
+    add_mesh_arguments(parser)
     parser.add_argument("-o", "--output", metavar="OUT", help="the URDF file to write ('-', or no -o: stdout)")
     parser.add_argument(
         "--absolute-mesh-paths",
@@ -76,6 +81,7 @@ def run(args: argparse.Namespace) -> int:
     if args.keep_unresolved and not args.absolute_mesh_paths:
         raise UsageError("--keep-unresolved: only with --absolute-mesh-paths")
     options = read_options(args)
+    access = mesh_access(args.mesh_dir, args.trust_meshes)  # a --mesh-dir that is no folder: before any work
     stdin = args.file == STDIN
     file = STDIN_LABEL if stdin else robot_file(args.file, args.package_dir)
     xacro = bool(args.xacro) if stdin or args.xacro is not None else file.endswith(".xacro")
@@ -99,9 +105,7 @@ def run(args: argparse.Namespace) -> int:
         )  # fmt: skip
     if args.absolute_mesh_paths:
         try:
-            rewritten = absolute_mesh_paths(
-                data, file, label, options["packages"], confine=not options["trust_xacro"], keep=args.keep_unresolved
-            )
+            rewritten = absolute_mesh_paths(data, file, label, options["packages"], access=access, keep=args.keep_unresolved)
         except MeshPathError as err:
             note(str(err))
             return EXIT_BAD_ROBOT

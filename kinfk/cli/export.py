@@ -16,7 +16,7 @@ from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageErro
 from .config_source import add_strict_columns_option, is_parquet, read_configs
 from .free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
 from .output import atomic_output
-from .robot_file import add_robot_arguments, load_robot, read_options
+from .robot_file import add_mesh_arguments, add_robot_arguments, load_robot, mesh_options, read_options
 
 FORMATS = (".glb", ".gltf", ".obj", ".stl", ".ply")  # kinfk.view.export.FORMATS, without importing trimesh for --help
 
@@ -34,6 +34,9 @@ Colours: the URDF material, or the mesh file's own (vertex, face or texture colo
 vertex as kinfk view draws them). .glb and .gltf (buffers embedded, one file) keep the nodes and
 colours as materials; .obj and .ply hold one colour per vertex (no .mtl file); .stl has no colours.
 A mesh file that cannot be found or read is one warning on stderr naming it; the rest is written.
+Mesh files (and what they name: buffers, .mtl files, textures) are read only below the robot's own
+tree (up to its .git or package.xml), its packages' folders and the --package, --package-dir and
+--mesh-dir folders; one outside is a warning, not read (--trust-meshes reads any path).
 A robot with nothing to draw (no visuals, or none that can be read) is bad usage; nothing is written.
 --trajectory CONFIGS: a .csv with a header of joint names or a .npy of shape (N, dof), read as
 kinfk pose --configs reads them, written as one file per configuration: -o holds a printf field for
@@ -63,6 +66,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_q_options(parser)
     add_free_joint_options(parser)
     add_robot_arguments(parser)
+    add_mesh_arguments(parser)
     parser.add_argument(
         "-o", "--output", required=True, metavar="OUT",
         help="the file to write: .glb, .gltf, .obj, .stl or .ply; with --trajectory a pattern with a printf"
@@ -149,7 +153,8 @@ def _write(robot: Robot, args: argparse.Namespace, q: object, free: FreeJoints, 
 
     warn: list[str] = []
     scene = posed_scene(
-        robot, q, args.collision, floating=free.floating, planar=free.planar, packages=packages, warn=warn
+        robot, q, args.collision, floating=free.floating, planar=free.planar, packages=packages, warn=warn,
+        **mesh_options(args),
     )  # fmt: skip
     if not scene.geometry:  # trimesh refuses an empty scene (or writes an empty .gltf, .obj)
         kind = "collision" if args.collision else "visual"

@@ -1,5 +1,6 @@
 """The robot FILE argument of the subcommands, the options that say how to read it (--xacro-arg,
---package, --package-dir, --xacro, --xacro-env, --trust-xacro), and the robot they load.
+--package, --package-dir, --xacro, --xacro-env, --trust-xacro), where its mesh files may be read
+from (--mesh-dir, --trust-meshes: the subcommands that read meshes), and the robot they load.
 
 FILE ``-`` is standard input (``xacro robot.urdf.xacro | kinfk pose -``), read as a file is (at
 most the reader's size limit) and named ``<stdin>`` in messages; it is URDF unless ``--xacro``
@@ -29,6 +30,14 @@ XACRO_ARG = re.compile(r"[A-Za-z_][A-Za-z0-9_]*:=.*", re.DOTALL)
 FILE_HELP = "'-' reads it from stdin (URDF; xacro with --xacro); NAME:=VALUE arguments after it set <xacro:arg> values"
 FILES_HELP = "NAME:=VALUE arguments among them set <xacro:arg> values, as with xacro itself"
 STDIN, STDIN_LABEL = "-", "<stdin>"
+
+
+class MeshOptions(TypedDict):
+    """The keyword arguments of :func:`kinfk.check.check_file`, ``posed_scene`` and ``Viewer`` that
+    say where mesh files may be read from (:mod:`kinfk.urdf.meshes`)."""
+
+    mesh_dirs: tuple[str, ...]
+    trust_meshes: bool
 
 
 class ReadOptions(TypedDict):
@@ -97,6 +106,28 @@ def add_robot_arguments(parser: argparse.ArgumentParser, several: bool = False) 
         action="store_true",
         help="run xacro with its full behaviour (Python expressions, any file, any environment variable): only for files you trust",
     )
+
+
+def add_mesh_arguments(parser: argparse.ArgumentParser) -> None:
+    """--mesh-dir and --trust-meshes, for every subcommand that reads (or resolves) mesh files."""
+    parser.add_argument(
+        "--mesh-dir",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="a folder mesh files may also be read from (repeatable); by default only the robot's own tree (up to its"
+        " .git or package.xml), its packages' folders and --package/--package-dir folders are",
+    )
+    parser.add_argument(
+        "--trust-meshes",
+        action="store_true",
+        help="read mesh files (and the files they name) wherever they are: only for robot files you trust",
+    )
+
+
+def mesh_options(args: argparse.Namespace) -> MeshOptions:
+    """The options of :func:`add_mesh_arguments` as keyword arguments."""
+    return {"mesh_dirs": tuple(args.mesh_dir), "trust_meshes": args.trust_meshes}
 
 
 class _FilesAndXacroArgs(argparse.Action):

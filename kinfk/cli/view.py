@@ -24,7 +24,16 @@ from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_comman
 from .config_source import add_strict_columns_option, read_configs
 from .free_joints import add_free_joint_options, free_joints, note_unset
 from .output import atomic_output
-from .robot_file import STDIN, add_robot_arguments, load_robot, parse_packages, read_options, robot_file
+from .robot_file import (
+    STDIN,
+    add_mesh_arguments,
+    add_robot_arguments,
+    load_robot,
+    mesh_options,
+    parse_packages,
+    read_options,
+    robot_file,
+)
 
 if TYPE_CHECKING:
     from ..view.viewer import Viewer
@@ -72,6 +81,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         " good robot stays (not with --html or --trajectory)",
     )
     add_robot_arguments(parser)
+    add_mesh_arguments(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -100,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
 
     viewer = Viewer(
         robot, host=args.host, port=args.port, collision=args.collision, frames=args.frames,
-        packages=packages, package_dirs=args.package_dir,
+        packages=packages, package_dirs=args.package_dir, **mesh_options(args),
     )  # fmt: skip
     try:
         started = time.perf_counter()
@@ -154,12 +164,13 @@ def _follow(viewer: Viewer, args: argparse.Namespace, watch: Watch, stop: thread
     from ..view.watch import robot_files
 
     file, options = robot_file(args.file, args.package_dir), read_options(args)
-    viewer.show_findings([line(f) for f in check_file(file, **options)])
+    meshes = mesh_options(args)
+    viewer.show_findings([line(f) for f in check_file(file, **options, **meshes)])
     files = watch.paths
     while watch.wait(stop):
         with recording() as read:
             try:
-                model, found = load_and_check(file, **options)  # one read (and xacro expansion) for both
+                model, found = load_and_check(file, **options, **meshes)  # one read (and xacro expansion) for both
             except KinfkError as err:
                 note(str(err))
                 viewer.show_error(str(err))

@@ -5,12 +5,12 @@ text left byte for byte as it was (comments, formatting, line numbers).
 Every ``<mesh filename>`` of a ``<geometry>`` and every ``<texture filename>`` of a ``<material>``
 written as ``package://NAME/...`` or as a relative path is resolved as ``kinfk check`` and the
 viewer resolve it (:func:`kinfk.urdf.meshes.resolve`: ``--package``, ``--package-dir``, the folder
-above the file, ``ROS_PACKAGE_PATH``, ...), then held to the xacro sandbox's folders
-(:class:`kinfk.urdf.xacro_files._Confinement`: below the file's folder or its package, a
-``--package`` folder or the package folder the name resolved to; no hidden file or folder), unless
-``confine`` is False. Names already absolute (``file://...`` or ``/...``) are left as written.
-A name that cannot be resolved or is outside those folders is a :class:`MeshPathError`, or with
-``keep`` a warning, and left as written.
+above the file, ``ROS_PACKAGE_PATH``, ...) and held to the same folders (below the robot's own
+tree, the package folder the name resolved to, a ``--package``, ``--package-dir`` or
+``--mesh-dir`` folder; no hidden file or folder; refused before it is looked for), unless
+``access`` trusts every path. Names already absolute (``file://...`` or ``/...``) are left as
+written. A name that cannot be resolved or is outside those folders is a :class:`MeshPathError`,
+or with ``keep`` a warning, and left as written.
 """
 
 from __future__ import annotations
@@ -24,8 +24,8 @@ from pathlib import Path
 from lxml import etree
 
 from ..errors import KinfkError, Location
-from .meshes import resolve
-from .packages import PACKAGE_NAME, search
+from .meshes import TRUST_HINT, MeshAccess, resolve
+from .packages import search
 from .safexml import read_xml
 
 # why these two: the only file names kinfk's readers take (kinfk.urdf.link); a <mesh> inside a
@@ -68,21 +68,19 @@ def absolute_mesh_paths(
     label: str,
     packages: Mapping[str, str] | None = None,
     *,
-    confine: bool = True,
+    access: MeshAccess | None = None,
     keep: bool = False,
 ) -> Rewritten:
     """``data`` (URDF bytes) with every relative or ``package://`` mesh and texture name replaced
     by the absolute ``file://`` URI of the file it resolves to, relative names resolved from
-    ``urdf_file``'s folder; ``label`` names the text in messages.
+    ``urdf_file``'s folder; ``label`` names the text in messages. ``access``: the folders allowed
+    besides the robot's (:class:`~kinfk.urdf.meshes.MeshAccess`; None: the robot's only).
 
     Raises:
         URDFSyntaxError: ``data`` is not safe, well-formed XML.
-        MeshPathError: a name cannot be resolved or (``confine``) resolves outside the allowed
-            folders; with ``keep`` it is returned in ``kept`` instead, its name left as written.
+        MeshPathError: a name cannot be resolved or is outside the allowed folders; with ``keep``
+            it is returned in ``kept`` instead, its name left as written.
     """
-    from .xacro_eval import Refused
-    from .xacro_files import _Confinement, _home  # the sandbox's own folder rule, not a copy of it
-
     root, _ = read_xml(data, label)
     elements = list(root.iter(etree.Element))
     tags = [m for m in _MARKUP.finditer(data) if m.group(1) is not None]
@@ -91,8 +89,6 @@ def absolute_mesh_paths(
             Location(label, 0, ""), "", "its elements cannot be located in its text", "save it as UTF-8 and try again"
         )
     where = search(packages)
-    named = {} if packages is None else dict(packages)
-    home = _home(Path(urdf_file))
     edits: list[tuple[int, int, bytes]] = []
     kept: list[MeshPathError] = []
     for element, tag in zip(elements, tags, strict=True):
@@ -106,14 +102,7 @@ def absolute_mesh_paths(
             continue
         location = Location(label, element.sourceline or 0, _element(element))
         try:
-            path = _resolved(uri, urdf_file, where, location)
-            if confine:
-                found = _package_root(uri, path, urdf_file, where)
-                try:
-                    _Confinement(home, named, found).check(str(path))
-                except Refused as refusal:
-                    hint = "--package NAME=PATH adds a folder; --trust-xacro lifts the limit for a file you trust"
-                    raise MeshPathError(location, uri, f"resolves to {path}: {refusal.args[0]}", hint) from None
+            path = _resolved(uri, urdf_file, where, access, location)
         except MeshPathError as err:
             if not keep:
                 raise
@@ -127,8 +116,13 @@ def absolute_mesh_paths(
     return Rewritten(bytes(out), len(edits), tuple(kept))
 
 
-def _resolved(uri: str, urdf_file: str, where: Mapping[str, str], location: Location) -> Path:
-    resolution = resolve(uri, urdf_file, where)
+def _resolved(uri: str, urdf_file: str, where: Mapping[str, str], access: MeshAccess | None, location: Location) -> Path:
+    resolution = resolve(uri, urdf_file, where, access)
+    if resolution.refused:  # said before anything is looked for: the same whether or not it exists
+        reason = f"outside the folders kinfk reads meshes from ({resolution.folders}; no hidden file or folder)"
+        return _raise(location, uri, reason, TRUST_HINT)
+    if resolution.error:
+        return _raise(location, uri, f"cannot be looked for: {resolution.error}", "check the path and its folders' permissions")
     if resolution.path is not None:
         return resolution.path
     if resolution.package is not None and not resolution.looked:
@@ -139,19 +133,6 @@ def _resolved(uri: str, urdf_file: str, where: Mapping[str, str], location: Loca
 
 def _raise(location: Location, uri: str, reason: str, hint: str) -> Path:
     raise MeshPathError(location, uri, reason, hint)
-
-
-def _package_root(uri: str, path: Path, urdf_file: str, where: Mapping[str, str]) -> list[Path]:
-    """The package folder a ``package://`` name resolved in (the first that holds it, as
-    :func:`resolve` picks), for the sandbox's allowed folders; none for another name or a package
-    name that is not one (``.ssh``)."""
-    if not uri.startswith("package://"):
-        return []
-    name, _, rest = uri[len("package://") :].lstrip("/").partition("/")
-    if not PACKAGE_NAME.fullmatch(name):
-        return []
-    base = Path(urdf_file).resolve().parent
-    return [root.resolve() for root in search(where).roots(name, base) if root / rest == path][:1]
 
 
 def _absolute(uri: str) -> bool:

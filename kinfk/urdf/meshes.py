@@ -1,6 +1,7 @@
-"""Mesh file names in a URDF -> files on disk, and a cheap check that a file can be loaded.
+"""Mesh file names in a URDF -> files on disk, the folders they may be read from, and a cheap
+check that a file can be loaded.
 
-Resolution, shared by ``kinfk check`` and the viewer:
+Resolution, shared by ``kinfk check``, the viewer, ``kinfk export`` and ``kinfk expand``:
 
 - ``package://NAME/rest`` (also ``package:///NAME/rest``): ``rest`` under the first folder of
   package NAME that holds it, in the order of :mod:`kinfk.urdf.packages` (by folder name or
@@ -8,31 +9,121 @@ Resolution, shared by ``kinfk check`` and the viewer:
 - ``file://`` URIs and plain paths: absolute as written, relative to the URDF's folder (never
   to the working directory).
 
+A robot file may be someone else's (a pull request's), so a mesh is read only from the folders
+that are the robot's (:class:`Folders`): below the robot's own tree
+(:func:`kinfk.urdf.packages.robot_tree`), below the package folder its ``package://`` name
+resolved to, and below the folders the user named (``--package``, ``--package-dir``,
+``--mesh-dir``: :class:`MeshAccess`), ``..`` and symlinks resolved, with no hidden file or folder
+below that folder. Any other name is *refused* before anything looks at it, so a refusal reads
+the same whether the file exists or not (a pull request cannot probe the runner's disk through
+check's findings) and no output copies it; ``--trust-meshes`` reads any path. The files a mesh
+names in turn (glTF buffers, OBJ materials, textures) are held to the same folders by the viewer
+(:mod:`kinfk.view.mesh_files`), and only regular files are opened (:func:`open_regular`).
+
 Nothing here imports trimesh: :func:`sniff` checks extension and content against the formats
 trimesh loads, so ``kinfk check`` stays quick.
 """
 
 from __future__ import annotations
 
+import errno
 import os
+import stat
 import urllib.parse
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import BinaryIO
 
-from .packages import search
+from ..errors import ArgumentError
+from .packages import PackageSearch, search
 
 # Formats trimesh loads (a subset of trimesh.available_formats(); tests hold it to that).
 MESH_FORMATS = ("stl", "dae", "obj", "ply", "off", "glb", "gltf", "3mf")
+NOT_REGULAR = "not a regular file"  # open_regular's refusal (a FIFO, a device, a folder)
+TRUST_HINT = "--mesh-dir DIR adds a folder; --trust-meshes reads any path, for a robot file you trust"
+
+
+@dataclass(frozen=True)
+class MeshAccess:
+    """What the user allows besides the robot's tree and its packages: the folders ``dirs``
+    (``--mesh-dir``, ``mesh_dirs=``; resolved) and, with ``trust`` (``--trust-meshes``,
+    ``trust_meshes=True``), any path at all. Made by :func:`mesh_access`."""
+
+    dirs: tuple[Path, ...] = ()
+    trust: bool = False
+
+
+def mesh_access(mesh_dirs: Iterable[str | os.PathLike[str]] = (), trust_meshes: bool = False) -> MeshAccess:
+    """The :class:`MeshAccess` of ``mesh_dirs=`` and ``trust_meshes=``.
+
+    Raises:
+        ArgumentError: an entry of ``mesh_dirs`` is not a folder, or ``mesh_dirs`` is one string.
+    """
+    if isinstance(mesh_dirs, (str, bytes, os.PathLike)):
+        raise ArgumentError(f"mesh_dirs={os.fsdecode(mesh_dirs)!r}: expected a list of folders, e.g. [{mesh_dirs!r}]")
+    dirs = []
+    for folder in mesh_dirs:
+        path = Path(os.fspath(folder)).expanduser()
+        if not os.path.isdir(path):
+            raise ArgumentError(f"--mesh-dir {path}: not a folder (mesh_dirs= takes folders mesh files may be read from)")
+        dirs.append(path.resolve())
+    return MeshAccess(tuple(dict.fromkeys(dirs)), bool(trust_meshes))
+
+
+@dataclass(frozen=True)
+class Folders:
+    """Where a mesh file and the files it names may be read from: below one of ``roots``
+    (resolved folders) with no hidden file or folder below it, or, with ``anywhere``
+    (``--trust-meshes``), any path."""
+
+    roots: tuple[Path, ...]
+    anywhere: bool = False
+
+    def admits(self, path: Path) -> bool:
+        """Whether the absolute ``path`` may be read, decided from its name and the symlinks on
+        its way (resolved), never from whether it exists."""
+        if self.anywhere:
+            return True
+        try:
+            real = Path(os.path.realpath(path))  # not Path.resolve: it also stats the file, which is looking
+        except (OSError, ValueError):  # ValueError: a NUL (file:///a%00)
+            return False
+        return any(real.is_relative_to(root) and not _hidden(real.relative_to(root)) for root in self.roots)
+
+    def adding(self, folder: Path) -> Folders:
+        """These folders and ``folder`` (a package's, for the meshes its name resolved in)."""
+        real = _real(folder)
+        return self if self.anywhere or real is None else Folders(tuple(dict.fromkeys((*self.roots, real))))
+
+    def __str__(self) -> str:
+        return "any folder (--trust-meshes)" if self.anywhere else ", ".join(map(str, self.roots))
+
+
+def folders(urdf_file: str | os.PathLike[str], packages: Mapping[str, str] | None, access: MeshAccess | None) -> Folders:
+    """The :class:`Folders` of every mesh of the robot file ``urdf_file``: its tree, the ``--package``
+    and ``--package-dir`` folders of ``packages``, and ``access``'s folders (a ``package://`` mesh
+    adds its package's folder)."""
+    access = access or MeshAccess()
+    if access.trust:
+        return Folders((), anywhere=True)
+    where = search(packages)
+    named = [Path(p).expanduser() for p in where.values()]
+    found = [_real(p) for p in (where.tree(Path(urdf_file).resolve().parent), *named, *where.package_dirs)]
+    return Folders(tuple(dict.fromkeys([*(p for p in found if p is not None), *access.dirs])))
 
 
 @dataclass(frozen=True)
 class Resolution:
-    """Where a mesh file name points: ``path`` (None when not found) and every place looked at.
+    """Where a mesh file name points: ``path`` (None when not found or refused) and every place
+    looked at.
 
     ``looked`` holds the files tried; for a package found nowhere it is empty and ``searched``
     says where the package was looked for (``looked in ...``, see
-    :meth:`kinfk.urdf.packages.PackageSearch.looked`).
+    :meth:`kinfk.urdf.packages.PackageSearch.looked`). ``refused``: the name is outside
+    ``folders`` (nothing was looked at); ``error``: looking for the file failed (``Permission
+    denied``, ``File name too long``). ``folders``: where the file and the files it names may be
+    read from (for a refused name: the folders it is not in).
     """
 
     uri: str
@@ -40,31 +131,101 @@ class Resolution:
     looked: tuple[str, ...]
     package: str | None = None
     searched: str = ""
+    refused: bool = False
+    error: str = ""
+    folders: Folders | None = None
 
 
-def resolve(uri: str, urdf_file: str | os.PathLike[str], packages: Mapping[str, str] | None = None) -> Resolution:
+def resolve(
+    uri: str,
+    urdf_file: str | os.PathLike[str],
+    packages: Mapping[str, str] | None = None,
+    access: MeshAccess | None = None,
+) -> Resolution:
     """Resolve a URDF ``filename`` against the URDF at ``urdf_file``; ``packages`` is name -> folder
-    or a :class:`~kinfk.urdf.packages.PackageSearch` (which also crawls its ``package_dirs``)."""
+    or a :class:`~kinfk.urdf.packages.PackageSearch` (which also crawls its ``package_dirs``);
+    ``access`` adds folders or lifts the limit (None: the robot's folders only)."""
     base = Path(urdf_file).resolve().parent
+    where = search(packages)
+    allowed = folders(urdf_file, where, access)
     if uri.startswith("package://"):
         # 'package:///NAME/rest' (an extra slash, as some exporters write) means NAME, as pinocchio reads it
         name, _, rest = uri[len("package://") :].lstrip("/").partition("/")
-        if not name:
-            return Resolution(uri, None, (), "")
-        looked = []
-        where = search(packages)
-        for root in where.roots(name, base):
-            candidate = root / rest
-            looked.append(str(candidate))
-            if candidate.exists():
-                return Resolution(uri, candidate, tuple(looked), name)
-        return Resolution(uri, None, tuple(looked), name, "" if looked else where.looked(name, base))
+        return _in_package(uri, name, rest, base, where, allowed) if name else Resolution(uri, None, (), "")
     if uri.startswith("file://"):
         path = Path(urllib.parse.unquote(urllib.parse.urlparse(uri).path))
     else:
         path = Path(uri)
     candidate = path if path.is_absolute() else base / path
-    return Resolution(uri, candidate if candidate.exists() else None, (str(candidate),))
+    if not allowed.admits(candidate):
+        return Resolution(uri, None, (), refused=True, folders=allowed)
+    found = _look(candidate)
+    if isinstance(found, str):
+        return Resolution(uri, None, (str(candidate),), error=found)
+    return Resolution(uri, candidate if found else None, (str(candidate),), folders=allowed)
+
+
+def _in_package(uri: str, name: str, rest: str, base: Path, where: PackageSearch, allowed: Folders) -> Resolution:
+    """:func:`resolve` of ``package://name/rest``: the first package folder holding ``rest``, the
+    file staying below that folder (or another allowed one)."""
+    looked: list[str] = []
+    refused = False
+    for root in where.roots(name, base):
+        candidate, own = root / rest, allowed.adding(root)
+        if not own.admits(candidate):
+            refused = True
+            continue
+        looked.append(str(candidate))
+        found = _look(candidate)
+        if isinstance(found, str):
+            return Resolution(uri, None, tuple(looked), name, error=found)
+        if found:
+            return Resolution(uri, candidate, tuple(looked), name, folders=own)
+    if refused:
+        return Resolution(uri, None, (), name, refused=True, folders=allowed)
+    return Resolution(uri, None, tuple(looked), name, "" if looked else where.looked(name, base))
+
+
+def _look(path: Path) -> bool | str:
+    """Whether ``path`` exists, or why that cannot be told (``Permission denied``, ``File name too long``)."""
+    try:
+        os.stat(path)
+    except (FileNotFoundError, NotADirectoryError):
+        return False
+    except OSError as err:
+        return err.strerror or str(err)
+    except ValueError as err:  # a NUL in the name (file:///a%00b)
+        return str(err)
+    return True
+
+
+def _hidden(relative: Path) -> bool:
+    return any(part.startswith(".") for part in relative.parts)
+
+
+def _real(folder: Path) -> Path | None:
+    try:
+        return folder.resolve()
+    except (OSError, RuntimeError):
+        return None
+
+
+def open_regular(path: Path) -> BinaryIO:
+    """``path`` open for reading, when it is a regular file.
+
+    Raises:
+        OSError: it cannot be opened, or it is a FIFO, a device or a folder (``strerror``
+            :data:`NOT_REGULAR`); opened without blocking, so a FIFO nobody writes to is refused,
+            not waited on.
+    """
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise OSError(errno.EINVAL, NOT_REGULAR, str(path))
+        return os.fdopen(fd, "rb")
+    except BaseException:
+        os.close(fd)
+        raise
 
 
 def sniff(path: Path) -> str | None:
@@ -77,8 +238,8 @@ def sniff(path: Path) -> str | None:
     if ext not in MESH_FORMATS:
         return f"'.{ext}' is not a mesh format trimesh loads (expected one of {', '.join(MESH_FORMATS)})"
     try:
-        size = path.stat().st_size
-        with path.open("rb") as handle:
+        with open_regular(path) as handle:
+            size = os.fstat(handle.fileno()).st_size
             head = handle.read(4096)
     except OSError as err:
         return f"cannot be opened: {err.strerror or err}"
@@ -103,5 +264,5 @@ def sniff(path: Path) -> str | None:
 
 def _found(path: Path, needle: bytes, limit: int = 1 << 20) -> bool:
     """Whether ``needle`` (lower case) occurs in the first ``limit`` bytes (a long comment may come first)."""
-    with path.open("rb") as handle:
+    with open_regular(path) as handle:
         return needle in handle.read(limit).lower()

@@ -259,8 +259,8 @@ def _tree_of(folder: Path) -> Path:
 def within(path: Path, folder: Path) -> bool:
     """Whether ``path``, symlinks and ``..`` resolved, is ``folder`` (resolved) or below it."""
     try:
-        return path.resolve().is_relative_to(folder)
-    except (OSError, RuntimeError):  # RuntimeError: a symlink loop
+        return Path(os.path.realpath(path)).is_relative_to(folder)  # not Path.resolve: it stats the target too
+    except (OSError, ValueError):
         return False
 
 

@@ -11,7 +11,6 @@ its triangles draw, in the colours of the materials that did load.
 from __future__ import annotations
 
 import io
-from pathlib import Path
 from typing import Any
 
 import trimesh
@@ -26,9 +25,9 @@ def lost_geometry(data: bytes, placed: int) -> bool:
     return placed < data.count(b"<instance_geometry")
 
 
-def reload_without_broken_materials(path: Path, data: bytes) -> Any | None:
-    """trimesh's scene of the COLLADA ``data`` (read from ``path``, whose folder holds its
-    textures) with the bindings to unloadable materials removed; None when there are none."""
+def reload_without_broken_materials(data: bytes, resolver: Any) -> Any | None:
+    """trimesh's scene of the COLLADA ``data`` with the bindings to unloadable materials removed,
+    its textures read through ``resolver`` (a trimesh resolver); None when there are none."""
     import collada  # pycollada: trimesh's own COLLADA dependency
 
     errors = (collada.common.DaeError,)  # every pycollada error derives from it
@@ -44,5 +43,4 @@ def reload_without_broken_materials(path: Path, data: bytes) -> Any | None:
             removed += 1
     if not removed:
         return None
-    resolver = trimesh.resolvers.FilePathResolver(str(path))
     return trimesh.load(io.BytesIO(etree.tostring(root)), file_type="dae", resolver=resolver, process=False)

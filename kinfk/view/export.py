@@ -13,8 +13,9 @@ one file per configuration (``kinfk export --trajectory``).
 
 from __future__ import annotations
 
+import os
 import warnings
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from typing import TYPE_CHECKING, Any
 
 import meshcat.geometry as mg
@@ -23,6 +24,7 @@ import trimesh
 
 from .. import transforms
 from ..errors import ConfigurationError
+from ..urdf.meshes import mesh_access
 from ..urdf.packages import PackageSearch
 from .mesh_geometry import MeshGeometry
 from .scene import Part, link_parts
@@ -48,6 +50,8 @@ def posed_scene(
     planar: Mapping[str, ArrayLike] | None = None,
     packages: Mapping[str, str] | None = None,
     warn: list[str] | None = None,
+    mesh_dirs: Iterable[str | os.PathLike[str]] = (),
+    trust_meshes: bool = False,
 ) -> trimesh.Scene:
     """The robot's visual (``collision``: collision) geometry at one configuration, with colours.
 
@@ -60,6 +64,10 @@ def posed_scene(
             usual search (above the URDF, ``ROS_PACKAGE_PATH``, installed descriptions) follows.
         warn: where a mesh that cannot be read or found goes, one line each naming the file; None:
             a ``UserWarning`` each. The rest of the robot is in the scene either way.
+        mesh_dirs: folders mesh files may also be read from (``--mesh-dir``): by default a mesh is
+            read only below the robot's own tree and its packages' folders (:mod:`kinfk.urdf.meshes`),
+            one outside them is a warning and left out.
+        trust_meshes: read a mesh file wherever it is (``--trust-meshes``), for a robot you trust.
 
     Returns:
         a ``trimesh.Scene`` in the root frame (metres): one node ``LINK/visual/i`` per visual (i its
@@ -68,7 +76,9 @@ def posed_scene(
     Raises:
         ConfigurationError: ``q`` is a batch, or as for :meth:`kinfk.Robot.fk`.
         UnknownNameError: as for :meth:`kinfk.Robot.fk`.
+        ArgumentError: a ``mesh_dirs`` entry is not a folder.
     """
+    access = mesh_access(mesh_dirs, trust_meshes)
     poses = robot.fk(q, floating=floating, planar=planar)
     if poses.array.ndim != 3:
         raise ConfigurationError(f"a scene is one configuration, shape ({robot.dof},); got a batch of {len(poses.array)}")
@@ -78,7 +88,7 @@ def posed_scene(
     kind = "collision" if collision else "visual"
     for link in robot.model.links:
         T_root_link = poses[link.name]
-        for part in link_parts(robot.model, link, collision, search, said):
+        for part in link_parts(robot.model, link, collision, search, said, access):
             mesh, T_part_mesh = _trimesh(part)
             index = part.name.rsplit("_", 1)[1]  # link_parts names them visual_i, i the element's place
             name = f"{link.name}/{kind}/{index}"

@@ -15,10 +15,15 @@ a texture's mean colour when there are no UVs, or the material's main colour (MT
 ``baseColorFactor``). A file with one colour throughout hands it over as ``MeshArrays.color`` and
 sends no per-vertex colours at all. Textures themselves are not sent: a page carries colours per
 vertex, which keeps it small (a robot's textures are mostly colour swatches).
+
+A mesh file is opened only when it is a regular file (never waited on: a FIFO is refused), and
+the files it names in turn are read through :class:`kinfk.view.mesh_resolver.ConfinedResolver`,
+from the folders the mesh itself may be read from (:class:`kinfk.urdf.meshes.Folders`).
 """
 
 from __future__ import annotations
 
+import io
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,7 +32,9 @@ from typing import Any
 import numpy as np
 import trimesh
 
+from ..urdf.meshes import NOT_REGULAR, Folders, open_regular
 from . import dae_repair
+from .mesh_resolver import ConfinedResolver
 
 DEFAULT_RGB8 = (179, 179, 184)  # a part without colours in a file whose other parts have them (scene.DEFAULT_RGBA)
 FLAT_DOT = 0.999  # a corner whose normal is within ~2.5 degrees of its face's is flat-shaded
@@ -56,25 +63,33 @@ class MeshArrays:
     flat: bool
 
 
-def load_mesh(path: Path, scale: tuple[float, float, float]) -> MeshArrays | str:
+def load_mesh(path: Path, scale: tuple[float, float, float], folders: Folders | None = None) -> MeshArrays | str:
     """The triangles of the mesh file at ``path`` times ``scale`` (3,), or a one-line reason it
-    cannot be drawn (never an exception: one bad mesh must not stop a robot from drawing)."""
-    if not path.is_file():  # a FIFO would block trimesh's open for ever, a device never end
-        return "not a regular file"
+    cannot be drawn (never an exception: one bad mesh must not stop a robot from drawing).
+    ``folders``: where the files it names (buffers, materials, textures) may be read from (None:
+    below its own folder, as trimesh reads them)."""
+    try:
+        with open_regular(path) as handle:  # a FIFO would block trimesh's open for ever, a device never end
+            data = handle.read()
+    except (OSError, ValueError) as err:
+        missing = isinstance(err, FileNotFoundError) or getattr(err, "strerror", "") == NOT_REGULAR
+        return NOT_REGULAR if missing else f"cannot be read ({one_line(err)})"
+    resolver = ConfinedResolver(path.parent, folders or Folders((path.parent.resolve(),)))
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             # process=False: trimesh's merging keeps vertices apart by UV, which a page without
             # textures does not need; merging is done here. (trimesh 5 still merges the meshes
             # of a scene, a DAE or GLB, keeping their normals: flat still tells from smooth.)
-            loaded = trimesh.load(str(path), process=False)
+            kind = path.suffix.lower().lstrip(".")
+            loaded = trimesh.load(io.BytesIO(data), file_type=kind, resolver=resolver, process=False)
     except Exception as err:  # trimesh raises many types for bad files
         return f"trimesh cannot load it ({one_line(err)})"
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            if path.suffix.lower() == ".dae":
-                loaded = _whole_dae(path, loaded)
+            if kind == "dae":
+                loaded = _whole_dae(data, loaded, resolver)
             return _arrays(loaded, np.asarray(scale, dtype=float))
     except Exception as err:  # same: one mesh trimesh trips over is one warning, the rest of the robot still draws
         return f"cannot be drawn: trimesh fails on its geometry or colours ({one_line(err)})"
@@ -133,13 +148,12 @@ def _arrays(loaded: Any, scale: np.ndarray) -> MeshArrays | str:
     return MeshArrays(np.ascontiguousarray(vertices), np.ascontiguousarray(faces), vertex_colors, single, flat)
 
 
-def _whole_dae(path: Path, loaded: Any) -> Any:
-    """``loaded``, or the file read again without the broken materials that made pycollada drop
-    some of its geometry (:mod:`kinfk.view.dae_repair`)."""
-    data = path.read_bytes()
+def _whole_dae(data: bytes, loaded: Any, resolver: ConfinedResolver) -> Any:
+    """``loaded``, or the file (``data``) read again without the broken materials that made
+    pycollada drop some of its geometry (:mod:`kinfk.view.dae_repair`)."""
     if not dae_repair.lost_geometry(data, len(_placed(loaded))):
         return loaded
-    repaired = dae_repair.reload_without_broken_materials(path, data)
+    repaired = dae_repair.reload_without_broken_materials(data, resolver)
     return repaired if repaired is not None and len(_placed(repaired)) > len(_placed(loaded)) else loaded
 
 

@@ -3,7 +3,8 @@
 Pure conversion, no kinematics and no server: each link's visuals (or collisions) become
 :class:`Part` objects placed by their own ``origin`` in the link frame. Mesh files are read by
 :mod:`kinfk.view.mesh_files` (through trimesh) and packed by :mod:`kinfk.view.mesh_geometry`,
-once per file and scale however many visuals name them. A mesh that cannot be drawn is one line
+once per file and scale however many visuals name them, only from the robot's folders (a mesh
+outside them is refused unread: :mod:`kinfk.urdf.meshes`). A mesh that cannot be drawn is one line
 in ``warn``; the rest of the robot draws. Only :mod:`kinfk.view.viewer` imports this module.
 """
 
@@ -86,13 +87,21 @@ def _extent(geometry: mg.Geometry, urdf: Geometry | None) -> tuple[np.ndarray, n
     raise TypeError(f"no extent known for {type(geometry).__name__}; pass corners_link")
 
 
-def link_parts(model: RobotModel, link: Link, collision: bool, packages: Mapping[str, str], warn: list[str]) -> list[Part]:
-    """Drawables of ``link``'s visuals (or collisions); problems go to ``warn`` as one-line messages."""
+def link_parts(
+    model: RobotModel,
+    link: Link,
+    collision: bool,
+    packages: Mapping[str, str],
+    warn: list[str],
+    access: meshes.MeshAccess | None = None,
+) -> list[Part]:
+    """Drawables of ``link``'s visuals (or collisions); problems go to ``warn`` as one-line messages.
+    ``access``: the folders mesh files may be read from besides the robot's (None: only the robot's)."""
     items: Sequence[Visual | Collision] = link.collisions if collision else link.visuals
     parts = []
     for i, item in enumerate(items):
         rgba = _rgba(model, item.material) if isinstance(item, Visual) else (0.85, 0.45, 0.1, 0.6)
-        made = _geometry(model.file, link.name, item.geometry, rgba, packages, warn)
+        made = _geometry(model.file, link.name, item.geometry, rgba, packages, access, warn)
         if made is not None:
             geometry, material, T_offset = made
             T_link_part = item.origin @ T_offset
@@ -125,6 +134,7 @@ def _geometry(
     geometry: Geometry,
     rgba: tuple[float, float, float, float],
     packages: Mapping[str, str],
+    access: meshes.MeshAccess | None,
     warn: list[str],
 ) -> tuple[mg.Geometry, mg.Material, np.ndarray] | None:
     eye = np.eye(4)
@@ -140,14 +150,21 @@ def _geometry(
         capsule = trimesh.creation.capsule(height=length, radius=radius)
         return mg.TriangularMeshGeometry(capsule.vertices, capsule.faces), lambert(rgba), eye
     assert geometry.kind == "mesh" and geometry.filename is not None
-    resolution = meshes.resolve(geometry.filename, urdf_file, packages)
+    resolution = meshes.resolve(geometry.filename, urdf_file, packages, access)
+    where = f"{urdf_file}:{geometry.line}: link '{link}': mesh '{geometry.filename}'"
+    if resolution.refused:  # as check says it: the same whether or not the file exists
+        warn.append(f"{where} is outside the folders kinfk reads meshes from ({meshes.TRUST_HINT}); not drawn")
+        return None
+    if resolution.error:
+        warn.append(f"{where} cannot be looked for ({resolution.error}); not drawn")
+        return None
     if resolution.path is None:
         looked = ", ".join(resolution.looked) or f"no folder of package '{resolution.package}'; {resolution.searched}"
         warn.append(
             f"{urdf_file}:{geometry.line}: link '{link}': mesh '{geometry.filename}' not found (looked at {looked}); not drawn"
         )
         return None
-    made = mesh_geometry(resolution.path, geometry.scale)
+    made = mesh_geometry(resolution.path, geometry.scale, resolution.folders)
     if isinstance(made, str):
         warn.append(f"{urdf_file}:{geometry.line}: link '{link}': mesh {resolution.path}: {made}; not drawn")
         return None
@@ -170,22 +187,27 @@ def _mesh_material(rgba: tuple[float, ...], flat: bool, vertex_colors: bool = Fa
     )
 
 
-def mesh_geometry(path: Path, scale: tuple[float, float, float]) -> tuple[MeshGeometry, MeshArrays] | str:
+def mesh_geometry(
+    path: Path, scale: tuple[float, float, float], folders: meshes.Folders | None = None
+) -> tuple[MeshGeometry, MeshArrays] | str:
     """The geometry of the mesh file ``path`` at ``scale``, one object for every visual naming the
     same file at the same scale (read once; read again when the file changes on disk), or a
-    one-line reason it cannot be drawn."""
+    one-line reason it cannot be drawn. ``folders``: where the files it names may be read from,
+    as for :func:`kinfk.view.mesh_files.load_mesh`."""
     try:
         stat, resolved = path.stat(), path.resolve()
-    except (OSError, RuntimeError) as err:  # RuntimeError: a symlink loop
+    except (OSError, RuntimeError, ValueError) as err:  # RuntimeError: a symlink loop
         return f"cannot be read ({one_line(err)})"
     key = (str(resolved), stat.st_mtime_ns, stat.st_size, stat.st_ino, tuple(float(c) for c in scale))
-    return _cached_geometry(key)
+    return _cached_geometry(key, folders)  # the folders too: what the file names may be read or not
 
 
 @functools.lru_cache(maxsize=64)
-def _cached_geometry(key: tuple[str, int, int, int, tuple[float, ...]]) -> tuple[MeshGeometry, MeshArrays] | str:
+def _cached_geometry(
+    key: tuple[str, int, int, int, tuple[float, ...]], folders: meshes.Folders | None
+) -> tuple[MeshGeometry, MeshArrays] | str:
     path, scale = Path(key[0]), key[4]
-    arrays = load_mesh(path, (scale[0], scale[1], scale[2]))
+    arrays = load_mesh(path, (scale[0], scale[1], scale[2]), folders)
     if isinstance(arrays, str):
         return arrays
     return MeshGeometry(arrays.vertices, arrays.faces, arrays.colors), arrays

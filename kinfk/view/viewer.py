@@ -30,6 +30,7 @@ import numpy as np
 from .. import transforms
 from ..errors import ConfigurationError
 from ..robot import Robot
+from ..urdf.meshes import mesh_access
 from ..urdf.packages import PackageSearch
 from . import page
 from .mesh_geometry import MeshGeometry
@@ -66,6 +67,9 @@ class Viewer:
         frames: draw an axis triad at every link frame and each joint's axis as an arrow.
         packages: ``package://`` name -> folder, as for ``kinfk check --package``.
         package_dirs: folders to crawl for packages, as for :func:`kinfk.load` (``--package-dir``).
+        mesh_dirs: folders mesh files may also be read from (``--mesh-dir``; by default only the
+            robot's own tree and its packages' folders are: :mod:`kinfk.urdf.meshes`).
+        trust_meshes: read a mesh file wherever it is (``--trust-meshes``), for a robot you trust.
     """
 
     def __init__(
@@ -78,8 +82,11 @@ class Viewer:
         frames: bool = False,
         packages: Mapping[str, str] | None = None,
         package_dirs: Iterable[str | os.PathLike[str]] = (),
+        mesh_dirs: Iterable[str | os.PathLike[str]] = (),
+        trust_meshes: bool = False,
     ) -> None:
         packages = PackageSearch(packages, package_dirs)  # refuses a package_dirs entry before a server starts
+        access = mesh_access(mesh_dirs, trust_meshes)  # and a mesh_dirs one
         self.robot = robot
         self.warnings: list[str] = []
         self._server = Server(host, port)
@@ -90,7 +97,7 @@ class Viewer:
             self._server.close()
             raise
         self._vis = meshcat.Visualizer(window=window)
-        self._options = (collision, frames, packages)
+        self._options = (collision, frames, packages, access)
         self._drawn = False
         self._sent: dict[tuple[str, str], object] = {}  # (link, part) scene path -> what is drawn there
         self._generation = 0  # counts the robots drawn; the page matches q to its chain by it
@@ -113,14 +120,14 @@ class Viewer:
         without sending its meshes again."""
         if self._drawn:
             return
-        collision, frames, packages = self._options
+        collision, frames, packages, access = self._options
         search = PackageSearch(packages)  # crawled afresh for each drawing: the files may have changed
         if not self._sent:
             self._vis[ROOT].delete()
         wanted: dict[tuple[str, str], tuple[Part | None, object]] = {}
         corners: dict[str, list[np.ndarray]] = {}
         for link in self.robot.model.links:
-            for part in link_parts(self.robot.model, link, collision, search, self.warnings):
+            for part in link_parts(self.robot.model, link, collision, search, self.warnings, access):
                 wanted[(link.name, part.name)] = (part, _key(part))
                 corners.setdefault(link.name, []).append(part.corners_link)
             if frames:
