@@ -179,6 +179,23 @@ class _Element(minidom.Element):
         super().setAttributeNS(namespaceURI, qualifiedName, value)
 
 
+def replacer(budget: Budget) -> Callable[..., None]:
+    """xacro's ``replace_node(node, by, content_only)`` (``by``'s nodes, or their children, put in
+    ``node``'s place), keeping to the deadline: minidom finds the place of each node it inserts by
+    a scan of its new siblings, so moving many (an included file of 50,000 elements took 25 s)
+    takes time quadratic in their number, where no other step of the expansion looks at the clock."""
+
+    def replace_node(node: Any, by: Any, content_only: bool = False) -> None:
+        parent = node.parentNode
+        for item in [] if by is None else by if isinstance(by, list) else [by]:
+            for child in list(item.childNodes) if content_only else [item]:
+                budget.tick()
+                parent.insertBefore(child, node)
+        parent.removeChild(node)
+
+    return replace_node
+
+
 def evaluator_text(xacro: Any, budget: Budget) -> Callable[[Any, Any], Any]:
     """xacro's ``eval_text(text, symbols)``: the text with its ``${...}`` and ``$(...)`` evaluated,
     a single one's value as it is (typed), several joined as text. Here the joined text is refused

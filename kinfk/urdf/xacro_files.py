@@ -32,7 +32,7 @@ from .packages import search
 from .safexml import MAX_FILE_BYTES
 from .xacro_budget import MAX_BYTES, MAX_ITEMS, Budget, Refused, text_size
 from .xacro_calls import REFUSED_PYTHON, bounded, math_functions, python_functions
-from .xacro_document import bounded_extension, document, evaluator_text, read, serialise
+from .xacro_document import bounded_extension, document, evaluator_text, read, replacer, serialise
 from .xacro_eval import Evaluator, Namespace
 from .xacro_reads import confined, noting
 
@@ -295,7 +295,7 @@ def _sandbox(xacro: Any, budget: Budget, confinement: _Confinement, env: Collect
     with (
         _patched(
             xacro, **reads, safe_eval=safe_eval, eval_all=counted_eval_all, handle_macro_call=counted_macro_call,
-            eval_text=evaluator_text(xacro, budget), eval_extension=bounded_extension(xacro),
+            eval_text=evaluator_text(xacro, budget), eval_extension=bounded_extension(xacro), replace_node=replacer(budget),
         ),
         _patched(subst, _eval=eval_, _eval_env=env_, _eval_optenv=optenv),
     ):  # fmt: skip
