@@ -134,11 +134,19 @@ def test_check_says_the_same_whether_the_outside_file_exists(layout: Path, kind:
 
 
 def test_an_absolute_system_file_reads_like_a_missing_one(layout: Path) -> None:
-    robot = urdf(layout / "checkout" / "urdf" / "robot.urdf", "/etc/passwd", "/etc/kinfk-no-such-file")
-    passwd, nowhere = check_file(robot)
+    (passwd,) = check_file(urdf(layout / "checkout" / "urdf" / "a.urdf", "/etc/passwd"))
+    (nowhere,) = check_file(urdf(layout / "checkout" / "urdf" / "b.urdf", "/etc/kinfk-no-such-file"))
     assert passwd.code == nowhere.code == "mesh-outside"
     assert passwd.message.replace("/etc/passwd", "X") == nowhere.message.replace("/etc/kinfk-no-such-file", "X")
     assert passwd.hint == nowhere.hint
+
+
+def test_the_outside_meshes_of_one_folder_are_one_finding(layout: Path) -> None:
+    """romeo_laas_small names 20 meshes in /usr/Romeo/...: one finding that counts them, as for missing ones."""
+    names = [f"/usr/kinfk-robot/meshes/part{k}.stl" for k in range(20)] + ["/opt/other.stl"]
+    first, other = check_file(urdf(layout / "checkout" / "urdf" / "robot.urdf", *names))
+    assert (first.code, other.code) == ("mesh-outside", "mesh-outside")
+    assert first.message.startswith(f"mesh '{names[0]}' is outside") and "(and 19 more like it" in first.message
 
 
 @pytest.mark.parametrize("kind", KINDS)

@@ -182,7 +182,7 @@ def _verdict(
             "mesh-outside",
             f"mesh '{uri}' is outside the folders kinfk reads meshes from",
             f"{where}; {meshes.TRUST_HINT}",
-            None,
+            ("outside", os.path.dirname(uri)),  # the meshes of one folder are one finding, as missing ones are
         )
     if resolution.error:
         return (

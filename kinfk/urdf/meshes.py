@@ -91,10 +91,9 @@ class Folders:
             return False
         return any(real.is_relative_to(root) and not _hidden(real.relative_to(root)) for root in self.roots)
 
-    def adding(self, folder: Path) -> Folders:
-        """These folders and ``folder`` (a package's, for the meshes its name resolved in)."""
-        real = _real(folder)
-        return self if self.anywhere or real is None else Folders(tuple(dict.fromkeys((*self.roots, real))))
+    def adding(self, folder: Path | None) -> Folders:
+        """These folders and the resolved ``folder`` (a package's, for the meshes its name resolved in)."""
+        return self if self.anywhere or folder is None else Folders(tuple(dict.fromkeys((*self.roots, folder))))
 
     def __str__(self) -> str:
         return "any folder (--trust-meshes)" if self.anywhere else ", ".join(map(str, self.roots))
@@ -109,7 +108,7 @@ def folders(urdf_file: str | os.PathLike[str], packages: Mapping[str, str] | Non
         return Folders((), anywhere=True)
     where = search(packages)
     named = [Path(p).expanduser() for p in where.values()]
-    found = [_real(p) for p in (where.tree(Path(urdf_file).resolve().parent), *named, *where.package_dirs)]
+    found = [where.real(p) for p in (where.tree(Path(urdf_file).resolve().parent), *named, *where.package_dirs)]
     return Folders(tuple(dict.fromkeys([*(p for p in found if p is not None), *access.dirs])))
 
 
@@ -171,7 +170,7 @@ def _in_package(uri: str, name: str, rest: str, base: Path, where: PackageSearch
     looked: list[str] = []
     refused = False
     for root in where.roots(name, base):
-        candidate, own = root / rest, allowed.adding(root)
+        candidate, own = root / rest, allowed.adding(where.real(root))
         if not own.admits(candidate):
             refused = True
             continue
@@ -201,13 +200,6 @@ def _look(path: Path) -> bool | str:
 
 def _hidden(relative: Path) -> bool:
     return any(part.startswith(".") for part in relative.parts)
-
-
-def _real(folder: Path) -> Path | None:
-    try:
-        return folder.resolve()
-    except (OSError, RuntimeError):
-        return None
 
 
 def open_regular(path: Path) -> BinaryIO:

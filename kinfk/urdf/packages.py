@@ -7,10 +7,8 @@ Package NAME is looked for, in order:
 
 1. ``--package NAME=PATH`` (``packages={NAME: PATH}``);
 2. the packages a crawl of each ``--package-dir`` folder finds (``package_dirs=``);
-3. above the URDF, within the robot's own tree (:func:`robot_tree`: the nearest folder from the
-   URDF's up that holds ``.git`` or a ``package.xml``, else the URDF's folder; never above it):
-   each folder from the URDF's up to that one that is package NAME, else its subfolder that is
-   (a symlink there counts only when its target is inside the tree too);
+3. above the URDF up to the robot's own tree (:func:`robot_tree`), never higher: each folder
+   from the URDF's up that is package NAME, else its subfolder that is (not a symlink out of it);
 4. each ``ROS_PACKAGE_PATH`` entry: ``entry/NAME`` or the entry itself when it is called NAME, then
    the packages a crawl of the entry finds;
 5. each ``AMENT_PREFIX_PATH`` prefix's ``share/NAME``;
@@ -18,10 +16,9 @@ Package NAME is looked for, in order:
    example-robot-data ships, or an importable regular Python package called NAME: one with an
    ``__init__.py``, not any folder on ``sys.path``).
 
-NAME must be a package name (:data:`PACKAGE_NAME`, at most :data:`MAX_NAME_BYTES` bytes): ``..``,
-``.ssh`` or ``a/b`` name no folder. Step 3 is the only one a robot file steers: so that a file
-cannot open a folder above its own checkout by naming it (``$(find work)`` from
-``/home/runner/work/repo/repo/urdf/`` is not the runner's work folder), it stops at the tree.
+NAME must be a package name (:func:`is_package_name`: not ``..``, ``.ssh`` or ``a/b``). Step 3 is
+the one a robot file steers, so it stops at the tree: ``$(find work)`` from
+``/home/runner/work/repo/repo/urdf/`` is not the runner's work folder.
 
 A crawl is rospack's: it descends from the folder; a folder holding ``package.xml`` is a package
 and is not descended further; a folder holding ``CATKIN_IGNORE``, ``COLCON_IGNORE`` or
@@ -39,18 +36,20 @@ A :class:`PackageSearch` keeps what it crawled and read; one is made per call (`
 from __future__ import annotations
 
 import difflib
-import importlib.util
 import os
 import re
-import site
 import stat
-import sys
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ArgumentError, URDFSyntaxError
+from .package_paths import ament_shares as ament_shares
+from .package_paths import installed_shares as installed_shares
+from .package_paths import python_package
+from .package_paths import ros_package_path as ros_package_path
+from .package_paths import unset_paths as unset_paths
 from .safexml import read_xml
 
 MAX_DEPTH = 8  # a workspace's src/ keeps packages a few folders down (src/repo/group/pkg)
@@ -118,6 +117,7 @@ class PackageSearch(Mapping[str, str]):
         self._held: dict[Path, tuple[Package, ...]] = {}
         self._manifests: dict[Path, str | None] = {}
         self._trees: dict[Path, Path] = {}
+        self._real: dict[Path, Path | None] = {}
 
     def __getitem__(self, name: str) -> str:
         return self._named[name]
@@ -144,6 +144,12 @@ class PackageSearch(Mapping[str, str]):
             self._trees[base] = _tree_of(base)
         return self._trees[base]
 
+    def real(self, folder: Path) -> Path | None:
+        """``folder`` with ``..`` and symlinks resolved (None: it cannot be), once per search."""
+        if folder not in self._real:
+            self._real[folder] = _realpath(folder)
+        return self._real[folder]
+
     def above(self, base: Path) -> list[Path]:
         """The folders step 3 looks in for a file in the resolved folder ``base``: from ``base`` up to
         its robot's tree, nearest first."""
@@ -162,7 +168,7 @@ class PackageSearch(Mapping[str, str]):
         for folder in self.above(base):
             if folder.name == name or self.manifest_name(folder) == name:
                 yield folder
-            elif os.path.isdir(folder / name) and within(folder / name, tree):  # a symlink out of the tree is not it
+            elif os.path.isdir(folder / name) and _kept(folder / name, tree):
                 yield folder / name
             yield from (p.path for p in self.held(folder) if p.name == name)
         for entry in ros_package_path():
@@ -170,7 +176,7 @@ class PackageSearch(Mapping[str, str]):
             yield from (p.path for p in self.crawl(entry).packages if name in p.names)
         for share in ament_shares() + installed_shares():
             yield share / name
-        yield from _python_package(name)
+        yield from python_package(name)
 
     def looked(self, name: str, base: Path) -> str:
         """Where :meth:`roots` looked for ``name`` (the first :data:`SHOWN` places and a count),
@@ -199,7 +205,7 @@ class PackageSearch(Mapping[str, str]):
             found = []
             tree = self.tree(folder)  # the tree of every base whose walk passes through folder
             for sub in _subfolders(folder):
-                if not within(sub, tree):  # its package.xml is not read: a file outside says nothing
+                if not _kept(sub, tree):  # its package.xml is not read: a file outside says nothing
                     continue
                 name = self.manifest_name(sub)
                 if name is not None:
@@ -226,17 +232,13 @@ class PackageSearch(Mapping[str, str]):
 
 
 def robot_tree(file: str | os.PathLike[str]) -> Path:
-    """The robot's own tree: the folder below which a robot file is at home, for the package
-    search's step 3 and the mesh files kinfk reads (:mod:`kinfk.urdf.meshes`).
-
-    It is the nearest folder from the file's (resolved: symlinks followed) up that holds ``.git``
-    (a checkout's root) or a ``package.xml`` (a ROS package's); without either, the file's own
-    folder. A marker in the home folder or above it (a dotfiles repository at ``~/.git``) does not
-    make the whole home folder the tree: the file's folder is.
+    """The robot's own tree, for the package search's step 3 and the mesh files kinfk reads
+    (:mod:`kinfk.urdf.meshes`): the nearest folder from the file's (resolved) up that holds
+    ``.git`` or a ``package.xml``, else the file's folder, which is also the tree when the marker
+    is the home folder or above it (a dotfiles repository at ``~/.git``).
 
     Args:
-        file: the robot file (it need not exist: ``<stdin>`` stands for a file in the working
-            directory).
+        file: the robot file (it need not exist: ``<stdin>`` stands for one in the working directory).
 
     Returns:
         the tree's folder, resolved.
@@ -258,10 +260,20 @@ def _tree_of(folder: Path) -> Path:
 
 def within(path: Path, folder: Path) -> bool:
     """Whether ``path``, symlinks and ``..`` resolved, is ``folder`` (resolved) or below it."""
+    real = _realpath(path)
+    return real is not None and real.is_relative_to(folder)
+
+
+def _realpath(path: Path) -> Path | None:
     try:
-        return Path(os.path.realpath(path)).is_relative_to(folder)  # not Path.resolve: it stats the target too
-    except (OSError, ValueError):
-        return False
+        return Path(os.path.realpath(path))  # not Path.resolve: it stats the target too, which is looking at it
+    except (OSError, ValueError):  # ValueError: a NUL in the name
+        return None
+
+
+def _kept(entry: Path, tree: Path) -> bool:
+    """Whether ``entry``, named in a resolved folder inside ``tree``, stays inside it: only a symlink can leave."""
+    return not os.path.islink(entry) or within(entry, tree)
 
 
 def is_package_name(name: str) -> bool:
@@ -334,47 +346,6 @@ def listing(items: list[str], shown: int = SHOWN) -> str:
     if len(items) > shown:
         return f"{', '.join(head)} and {len(items) - shown} more"
     return head[0] if len(head) == 1 else f"{', '.join(head[:-1])} and {head[-1]}"
-
-
-def unset_paths() -> str:
-    """``; ROS_PACKAGE_PATH is not set`` (or both, or ``''``): what a "looked in" list lacks."""
-    unset = [var for var in ("ROS_PACKAGE_PATH", "AMENT_PREFIX_PATH") if not os.environ.get(var)]
-    return f"; {' and '.join(unset)} {'is' if len(unset) == 1 else 'are'} not set" if unset else ""
-
-
-def ros_package_path() -> list[Path]:
-    """The folders of ``ROS_PACKAGE_PATH``, in order."""
-    return [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
-
-
-def ament_shares() -> list[Path]:
-    """``PREFIX/share`` of every ``AMENT_PREFIX_PATH`` prefix, in order."""
-    return [Path(p) / "share" for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
-
-
-def installed_shares() -> list[Path]:
-    """``cmeel.prefix/share`` of every site-packages folder: where wheels such as
-    example-robot-data install their ``share/NAME`` trees."""
-    dirs = [Path(p) for p in sys.path if p.endswith("site-packages")]
-    try:
-        dirs += [Path(p) for p in site.getsitepackages()]
-    except AttributeError:  # some virtualenv builds lack it
-        pass
-    return [d / "cmeel.prefix" / "share" for d in dict.fromkeys(dirs)]
-
-
-def _python_package(name: str) -> list[Path]:
-    """The folder of the regular Python package ``name``: with an ``__init__``, since any folder on
-    ``sys.path`` (the working directory's, for ``python -m``) is a namespace package."""
-    try:
-        spec = importlib.util.find_spec(name) if name.isidentifier() else None
-    except (ImportError, ValueError):  # e.g. '__main__' in a process started with -c
-        spec = None
-    if spec is None or not spec.submodule_search_locations or spec.origin is None:
-        return []
-    if not os.path.basename(spec.origin).startswith("__init__."):
-        return []
-    return [Path(p) for p in spec.submodule_search_locations]
 
 
 def _subfolders(folder: Path) -> list[Path]:
