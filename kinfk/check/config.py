@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import difflib
 import os
+import stat
 import sys
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -130,7 +131,10 @@ def read_config(path: str) -> Settings | None:
     ``[tool.kinfk.check]`` table. Raises :class:`ConfigFileError`."""
     shown = _shown(path)
     try:
-        with open(path, "rb") as handle:
+        # Opened without blocking and checked on the descriptor: a FIFO named kinfk.toml would wait for a writer
+        with open(os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0)), "rb") as handle:
+            if not stat.S_ISREG(os.fstat(handle.fileno()).st_mode):
+                raise ConfigFileError(shown, "", "is not a regular file; expected a TOML file")
             data = handle.read(MAX_CONFIG_BYTES + 1)
         if len(data) > MAX_CONFIG_BYTES:
             raise ConfigFileError(shown, "", f"over {MAX_CONFIG_BYTES >> 20} MiB; a config file is a few lines")
@@ -142,6 +146,8 @@ def read_config(path: str) -> Settings | None:
         raise ConfigFileError(shown, "", f"not valid TOML: {err}") from None
     except UnicodeDecodeError as err:
         raise ConfigFileError(shown, "", f"not valid TOML: not UTF-8 ({err.reason})") from None
+    except RecursionError:  # tomllib recurses once per level of [[[...]]] or {a = {b = ...}}
+        raise ConfigFileError(shown, "", "not valid TOML: nested too deeply; a config file is a few lines") from None
     source = _Source(shown, path, text)
     if os.path.basename(path) == PYPROJECT:
         tool = doc.get("tool", {})

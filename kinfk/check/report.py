@@ -113,4 +113,4 @@ def _uri(path: str) -> str:
     """A percent-encoded URI; a relative path stays relative (code scanning resolves it against the checkout)."""
     if os.path.isabs(path):
         return Path(path).as_uri()
-    return urllib.parse.quote(path.replace(os.sep, "/"))
+    return urllib.parse.quote(os.fsencode(path.replace(os.sep, "/")))  # a non-UTF-8 name: its bytes, %-encoded

@@ -59,7 +59,12 @@ def read_header(
         text = body.decode("utf-8")
     except UnicodeDecodeError as err:
         raise UsageError(f"{path}:1: not UTF-8 (byte 0x{body[err.start]:02x}, Latin-1?); expected a UTF-8 CSV") from None
-    row = next(csv.reader([text.rstrip("\r\n")], skipinitialspace=True), [])  # RFC 4180: "a,b" is one name
+    try:
+        row = next(csv.reader([text.rstrip("\r\n")], skipinitialspace=True), [])  # RFC 4180: "a,b" is one name
+    except csv.Error as err:  # a name over the csv module's field limit, a bare CR (old Mac line endings)
+        raise UsageError(
+            f"{path}:1: the header is not CSV ({err}); expected RFC 4180 CSV (lines ending in LF or CRLF, cells under {csv.field_size_limit()} characters)"
+        ) from None
     columns = [c.strip() for c in row]
     expected = f"expected a header of joint names, e.g. {','.join(joint_names[:3])}"
     if not text.strip() or (strict and any(not c for c in columns)):

@@ -86,7 +86,10 @@ class ConfigSource:
             self.rows: int | None = self._npy[0]
             return
         with self._open() as handle:
-            line = handle.readline()
+            try:
+                line = handle.readline()
+            except MemoryError:  # a header line of gigabytes
+                raise UsageError(f"{path}:1: the header line does not fit in memory; expected a line of joint names") from None
         self._header = read_header(path, line, self.joint_names, robot_name, not_in_q or {}, strict_columns)
         self._columns = list(self._header.joints)
         given = set(self._columns)
@@ -170,8 +173,17 @@ class ConfigSource:
         with self._open() as handle:
             next(handle)
             numbered = ((n, line) for n, line in enumerate(handle, start=2) if line.strip())  # blank lines skipped
-            while lines := list(itertools.islice(numbered, self.chunk_rows)):
-                yield self._parse(lines)
+            while True:
+                try:  # a line of gigabytes: one line naming the file, not numpy's MemoryError
+                    lines = list(itertools.islice(numbered, self.chunk_rows))
+                    parsed = self._parse(lines) if lines else None
+                except MemoryError:
+                    raise UsageError(
+                        f"{self.path}: a chunk of {self.chunk_rows} rows does not fit in memory (a line too long?)"
+                    ) from None
+                if parsed is None:
+                    return
+                yield parsed
 
     def _parse(self, rows: list[tuple[int, bytes]]) -> tuple[np.ndarray, list[list[str]]]:
         """Rows of (line number, bytes) -> (n, dof) joint values and the other columns' cells; every
@@ -260,7 +272,12 @@ def _split_quoted(path: str, line_no: int, line: bytes) -> list[bytes]:
         text = line.decode("utf-8")
     except UnicodeDecodeError:
         raise UsageError(f"{path}:{line_no}: not UTF-8; expected a UTF-8 CSV") from None
-    return [cell.encode("utf-8") for cell in next(csv.reader([text.rstrip("\r\n")]), [])]
+    try:
+        return [cell.encode("utf-8") for cell in next(csv.reader([text.rstrip("\r\n")]), [])]
+    except csv.Error as err:  # a cell over the csv module's field limit, a bare CR
+        raise UsageError(
+            f"{path}:{line_no}: not CSV ({err}); expected RFC 4180 CSV (lines ending in LF or CRLF, cells under {csv.field_size_limit()} characters)"
+        ) from None
 
 
 def _cell(path: str, line_no: int, cell: bytes) -> str:

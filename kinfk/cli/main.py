@@ -59,6 +59,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # `kinfk pose ... | head`
         _discard_stdout(stdout)
         return EXIT_OK
+    # The last resorts: each is a KinfkError where it is known to happen; one nobody foresaw is
+    # still one line naming what it can, not a traceback.
+    except OSError as err:  # a path the system refused (a name too long, a loop of links, ...)
+        where = f"{os.fsdecode(err.filename)}: " if err.filename is not None else ""
+        print(f"kinfk: {printable(where + (err.strerror or str(err)), None)}", file=sys.stderr)
+        return EXIT_USAGE
+    except MemoryError:  # an input whose size is a documented limit (README, Limitations)
+        print("kinfk: out of memory: the input is too large for the memory this process may use", file=sys.stderr)
+        return EXIT_USAGE
     except KeyboardInterrupt:
         print("kinfk: interrupted (SIGINT)", file=sys.stderr)
         return EXIT_SIGNAL + signal.SIGINT

@@ -72,13 +72,13 @@ def atomic_output(path: str | None, binary: bool) -> Iterator[Any]:
         yield sys.stdout.buffer if binary else sys.stdout
         return
     target = Path(path)
-    if target.is_dir():
+    if os.path.isdir(target):  # os.path's: Path.is_dir raises for a name over 255 bytes
         raise UsageError(f"{path}: is a folder; expected an output file name")
-    if not target.parent.is_dir():
+    if not os.path.isdir(target.parent):
         raise InputFileError(str(target.parent), "no such folder for the output")
     options: dict[str, Any] = {"mode": "wb"} if binary else {"mode": "w", "newline": "", "encoding": "utf-8"}
     tmp = None
-    if not target.exists() or target.is_file():
+    if not os.path.exists(target) or os.path.isfile(target):
         remove_stale_partials(target)
         tmp = target.with_name(f"{target.name}{PARTIAL}{os.getpid()}")
     try:
@@ -104,7 +104,7 @@ def atomic_output(path: str | None, binary: bool) -> Iterator[Any]:
                 handle.close()  # after an error: the buffered data goes nowhere, the descriptor is freed
     except BaseException:
         if tmp is not None:
-            with suppress(FileNotFoundError):
+            with suppress(OSError):  # never created (a name too long, say): the error that got here is the one to say
                 os.unlink(tmp)
         raise
 

@@ -58,7 +58,7 @@ def partial_file(target: str | os.PathLike[str]) -> Iterator[Path]:
         OutputError: the folder cannot be made, or the rename fails.
     """
     final = Path(target)
-    if final.is_dir():
+    if os.path.isdir(final):  # os.path's: Path.is_dir raises for a name over 255 bytes
         raise OutputError(str(final), "is a folder; expected an output file name")
     try:
         final.parent.mkdir(parents=True, exist_ok=True)
@@ -73,7 +73,7 @@ def partial_file(target: str | os.PathLike[str]) -> Iterator[Path]:
         except OSError as err:
             raise OutputError(str(final), err.strerror or str(err)) from None
     except BaseException:
-        with suppress(FileNotFoundError):
+        with suppress(OSError):  # never created (a name too long, say): the error that got here is the one to say
             os.unlink(tmp)
         raise
 
@@ -99,9 +99,9 @@ def dataset_files(spec: str) -> list[tuple[Path, PurePosixPath]]:
             raise InputFileError(spec, "no file matches the pattern")
         return [(p, PurePosixPath(p.relative_to(base).as_posix())) for p in sorted(found)]
     path = Path(spec)
-    if path.is_file():
+    if os.path.isfile(path):  # os.path's: Path.is_file raises for a name over 255 bytes
         return [(path, PurePosixPath(path.name))]
-    if not path.is_dir():
+    if not os.path.isdir(path):
         raise InputFileError(spec, "no such file or folder")
     found = [
         p

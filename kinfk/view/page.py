@@ -29,6 +29,7 @@ import meshcat.path
 import numpy as np
 from meshcat.servers import zmqserver
 
+from ..errors import printable
 from ..robot import Robot
 
 PAGE_ROOT = "kinfk-page"  # scene path of the messages to the page's script (never drawn)
@@ -101,7 +102,7 @@ def chain(
     return {
         "generation": generation,
         "robot": robot.name,
-        "file": model.file,
+        "file": printable(model.file),  # shown on the page; msgpack refuses a non-UTF-8 name's surrogates
         "root": robot.root,
         "links": links,
         "joints": [_slider(robot, name) for name in robot.joint_names],
