@@ -68,15 +68,28 @@ INCLUDE = '<xacro:include filename="$(find outer)/secret.xacro"/><link name="a"/
 
 
 # --- the robot's own tree -------------------------------------------------------------------------
-def test_the_tree_is_the_nearest_folder_holding_git_or_package_xml(tmp_path: Path) -> None:
+def test_the_tree_is_the_checkout_else_the_package_else_the_folder(tmp_path: Path) -> None:
     file = write(tmp_path / "repo" / "pkg" / "urdf" / "r.urdf", "")
     assert robot_tree(file) == file.parent.resolve()  # neither: the file's own folder
-    (tmp_path / "repo" / ".git").mkdir()
-    assert robot_tree(file) == (tmp_path / "repo").resolve()
     write(tmp_path / "repo" / "pkg" / "package.xml", "<package/>")
-    assert robot_tree(file) == (tmp_path / "repo" / "pkg").resolve()  # the nearer one
+    assert robot_tree(file) == (tmp_path / "repo" / "pkg").resolve()  # no checkout: the package
+    (tmp_path / "repo" / ".git").mkdir()
+    assert robot_tree(file) == (tmp_path / "repo").resolve()  # the checkout, above the package
     write(file.parent / ".git", "gitdir: ../../.git/modules/urdf\n")  # a submodule's .git is a file
     assert robot_tree(file) == file.parent.resolve()
+
+
+def test_a_sibling_package_of_the_checkout_is_found_and_nothing_above_it(tmp_path: Path) -> None:
+    (tmp_path / "outer" / "checkout" / ".git").mkdir(parents=True)
+    write(tmp_path / "outer" / "checkout" / "urdf" / "package.xml", "<package><name>arm</name></package>")
+    write(tmp_path / "outer" / "checkout" / "gripper" / "package.xml", "<package><name>gripper</name></package>")
+    write(tmp_path / "outer" / "checkout" / "gripper" / "g.xacro", xacro('<link name="finger"/><joint name="j" type="fixed"><parent link="a"/><child link="finger"/></joint>'))
+    write(tmp_path / "outer" / "secret.xacro", xacro('<link name="SECRET"/>'))
+    robot = kinfk.load(robot_in(tmp_path / "outer", '<xacro:include filename="$(find gripper)/g.xacro"/><link name="a"/>'))
+    assert "finger" in robot.link_names
+    with pytest.raises(kinfk.KinfkError) as err:
+        kinfk.load(robot_in(tmp_path / "outer", INCLUDE))
+    assert "SECRET" not in str(err.value)
 
 
 def test_a_git_folder_in_the_home_folder_does_not_make_home_the_tree(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

@@ -233,9 +233,12 @@ class PackageSearch(Mapping[str, str]):
 
 def robot_tree(file: str | os.PathLike[str]) -> Path:
     """The robot's own tree, for the package search's step 3 and the mesh files kinfk reads
-    (:mod:`kinfk.urdf.meshes`): the nearest folder from the file's (resolved) up that holds
-    ``.git`` or a ``package.xml``, else the file's folder, which is also the tree when the marker
-    is the home folder or above it (a dotfiles repository at ``~/.git``).
+    (:mod:`kinfk.urdf.meshes`): the checkout holding the file (the nearest folder from the file's
+    (resolved) up that holds ``.git``), else its ROS package (the nearest that holds a
+    ``package.xml``), else the file's folder. A marker in the home folder or above it (a dotfiles
+    repository at ``~/.git``) is not taken. The checkout comes first so that the sibling packages
+    of a repository (``bringup/`` beside ``description/``) find each other, as in a workspace;
+    it is also the boundary a pull request cannot cross.
 
     Args:
         file: the robot file (it need not exist: ``<stdin>`` stands for one in the working directory).
@@ -248,14 +251,15 @@ def robot_tree(file: str | os.PathLike[str]) -> Path:
 
 def _tree_of(folder: Path) -> Path:
     """:func:`robot_tree` of a file in the resolved folder ``folder``."""
-    marked = next((f for f in (folder, *folder.parents) if any(os.path.lexists(f / m) for m in TREE_MARKERS)), None)
-    if marked is None or marked == folder:
-        return folder
     try:
-        home = Path.home().resolve()
+        home: Path | None = Path.home().resolve()
     except (RuntimeError, KeyError, OSError):  # no HOME and no password entry: no home folder to keep out
-        return marked
-    return folder if marked == home or marked in home.parents else marked
+        home = None
+    for marker in TREE_MARKERS:  # the checkout, then the package
+        marked = next((f for f in (folder, *folder.parents) if os.path.lexists(f / marker)), None)
+        if marked is not None and (marked == folder or home is None or not (marked == home or marked in home.parents)):
+            return marked
+    return folder
 
 
 def within(path: Path, folder: Path) -> bool:
