@@ -156,7 +156,7 @@ def test_attack_is_refused_in_one_line_with_little_memory(name: str, tmp_path: P
     run = run_capped(["tree", str(path)], tmp_path)
     assert run.returncode == 1, (run.returncode, run.stderr[-500:])
     assert one_line(run.stderr) and run.stdout == "", run.stderr[-500:]
-    assert "refused" in run.stderr or "<!DOCTYPE> is not allowed" in run.stderr, run.stderr
+    assert "kinfk refused to expand it: " in run.stderr or "<!DOCTYPE> is not allowed" in run.stderr, run.stderr
     assert run.peak_mb < PEAK_MB, f"{name}: peak {run.peak_mb:.0f} MB"
 
 
@@ -196,11 +196,17 @@ def test_text_is_bounded_before_it_is_made(value: str, why: str, tmp_path: Path)
     assert "\n" not in message and len(message) < 2000
 
 
-def test_a_real_robot_still_expands_to_the_same_urdf() -> None:
-    """The accounting changes no output: the test robot's expansion equals the hand-written URDF."""
-    arm = REPO / "tests" / "xacro" / "kinfk_arm_description" / "urdf" / "arm.urdf.xacro"
-    by_hand = kinfk.load(REPO / "tests" / "xacro" / "arm_expanded_by_hand.urdf")
-    assert kinfk.load(arm).link_names == by_hand.link_names
+def test_a_real_robot_expands_as_xacro_expands_it(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The accounting changes no output: the test robot's sandboxed expansion is byte for byte what
+    xacro itself makes of it (its own parse, eval_text and replace_node, no kinfk in the way)."""
+    import xacro
+    from xacro import substitution_args
+
+    package = REPO / "tests" / "xacro" / "kinfk_arm_description"
+    arm = package / "urdf" / "arm.urdf.xacro"
+    monkeypatch.setattr(substitution_args, "_eval_find", lambda name: str(package))
+    expected = xacro.process_file(str(arm)).toprettyxml(indent="  ")
+    assert expand(arm, packages={"kinfk_arm_description": str(package)}).decode("utf-8") == expected
 
 
 def test_non_ascii_text_expands_as_utf8(tmp_path: Path) -> None:
