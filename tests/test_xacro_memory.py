@@ -238,8 +238,9 @@ def test_doctype_is_refused_by_load(where: str, doctype_files: dict[str, Path]) 
 
 @pytest.mark.parametrize("where", ["top", "included"])
 def test_doctype_is_refused_even_for_a_trusted_file(where: str, doctype_files: dict[str, Path]) -> None:
-    with pytest.raises(kinfk.URDFSyntaxError, match="DOCTYPE"):
+    with pytest.raises(kinfk.URDFSyntaxError, match="not allowed in a xacro file") as info:
         kinfk.load(doctype_files[where], trust_xacro=True)
+    assert info.value.findings[0].location.line == 3
 
 
 @pytest.mark.parametrize("where", ["top", "included"])
@@ -267,19 +268,22 @@ def test_doctype_expand_writes_nothing(where: str, doctype_files: dict[str, Path
 
 
 @pytest.mark.parametrize(
-    "prolog",
+    ("prolog", "line"),
     [
-        "<!DOCTYPE robot>\n",
-        "\ufeff<!DOCTYPE robot>\n",
-        '<?xml version="1.0"?><?pi x="y"?>\n\n<!DOCTYPE robot>',
-        "<!-- <robot/> -->\n<!DOCTYPE robot [<!ENTITY e SYSTEM 'file:///etc/passwd'>]>",
+        ("<!DOCTYPE robot>\n", 1),
+        ("\ufeff<!DOCTYPE robot>\n", 1),
+        ('<?xml version="1.0"?><?pi x="y"?>\n\n<!DOCTYPE robot>', 3),
+        ("<!-- <robot/> -->\n<!DOCTYPE robot [<!ENTITY e SYSTEM 'file:///etc/passwd'>]>", 2),
     ],
 )
-def test_doctype_after_any_prolog_is_refused(prolog: str, tmp_path: Path) -> None:
+def test_doctype_after_any_prolog_is_refused_in_the_xacro_file(prolog: str, line: int, tmp_path: Path) -> None:
+    """Refused where it is written, before expansion (not later, in the expanded URDF)."""
     path = plant(tmp_path, {"robot.urdf.xacro": prolog + robot('<link name="a"/>')})
-    with pytest.raises(kinfk.URDFSyntaxError) as info:
-        kinfk.load(path)
-    assert info.value.findings[0].code == "xml-doctype"
+    for trust in (False, True):
+        with pytest.raises(kinfk.URDFSyntaxError) as info:
+            kinfk.load(path, trust_xacro=trust)
+        (found,) = info.value.findings
+        assert (found.code, found.location.file, found.location.line) == ("xml-doctype", str(path), line)
 
 
 def test_doctype_in_an_encoding_the_scan_cannot_read_is_refused_by_the_parser(tmp_path: Path) -> None:
