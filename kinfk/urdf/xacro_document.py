@@ -164,18 +164,18 @@ class _Element(minidom.Element):
 
     __slots__ = ()
 
-    def _charge(self, name: str, value: str) -> None:
+    def _charge(self, name: str) -> None:
         if not self.hasAttribute(name):
             budget = cast(_Document, self.ownerDocument).budget  # made by one: see createElementNS
             budget.spend(ATTRIBUTE_BYTES)
             budget.output(len(name) + 4)
 
     def setAttribute(self, attname: str, value: str) -> None:
-        self._charge(attname, value)
+        self._charge(attname)
         super().setAttribute(attname, value)
 
     def setAttributeNS(self, namespaceURI: str | None, qualifiedName: str, value: str) -> None:
-        self._charge(qualifiedName, value)
+        self._charge(qualifiedName)
         super().setAttributeNS(namespaceURI, qualifiedName, value)
 
 
