@@ -117,6 +117,26 @@ def test_a_urdf_is_copied_byte_for_byte(tmp_path: Path) -> None:
     assert out.read_bytes() == source.read_bytes()
 
 
+@pytest.mark.parametrize("absolute", [False, True], ids=["copy", "absolute-mesh-paths"])
+@pytest.mark.parametrize(
+    "text",
+    [
+        b'<?xml version="1.0"?>\n<!DOCTYPE robot SYSTEM "file:///etc/passwd">\n<robot name="r"><link name="a"/></robot>\n',
+        b'<robot name="r"><link name="a"/>\n',
+    ],
+    ids=["doctype", "not-xml"],
+)
+def test_a_urdf_kinfk_cannot_read_is_refused_not_copied(
+    text: bytes, absolute: bool, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    source, out = tmp_path / "r.urdf", tmp_path / "out.urdf"
+    source.write_bytes(text)
+    assert expand(source, "-o", out, *(["--absolute-mesh-paths"] if absolute else [])) == 1
+    err = capsys.readouterr().err
+    assert one_line(err) and f"{source}:" in err
+    assert not out.exists() and list(tmp_path.iterdir()) == [source]  # nothing written, no partial file
+
+
 @pytest.mark.parametrize("to", [[], ["-o", "-"]], ids=["no-o", "dash"])
 def test_stdout(to: list[str], capsysbinary: pytest.CaptureFixture[bytes]) -> None:
     assert expand(ARM, *to) == 0

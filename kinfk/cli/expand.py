@@ -14,6 +14,7 @@ import argparse
 from ..urdf.expanded import MeshPathError, absolute_mesh_paths
 from ..urdf.meshes import mesh_access
 from ..urdf.reader import read_robot_file
+from ..urdf.safexml import read_xml
 from .args import note
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
 from .output import atomic_output
@@ -103,7 +104,9 @@ def run(args: argparse.Namespace) -> int:
             file, options["xacro_args"], options["packages"], args.xacro,
             trust_xacro=options["trust_xacro"], xacro_env=options["xacro_env"],
         )  # fmt: skip
-    if args.absolute_mesh_paths:
+    if not args.absolute_mesh_paths:  # (which reads it itself) what kinfk cannot read is refused, not copied
+        read_xml(data, label)  # URDFSyntaxError: not XML, or a <!DOCTYPE> (a SYSTEM file:///etc/passwd)
+    else:
         try:
             rewritten = absolute_mesh_paths(data, file, label, options["packages"], access=access, keep=args.keep_unresolved)
         except MeshPathError as err:
