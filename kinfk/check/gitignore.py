@@ -31,10 +31,10 @@ from .gitpattern import Pattern, parse
 MAX_RULE_FILE_BYTES = 1 << 20  # real .gitignore files are a few kB
 
 
-def read_rules(path: str, base: tuple[bytes, ...]) -> tuple[Pattern, ...]:
+def read_rules(path: str, base: tuple[str, ...]) -> tuple[Pattern, ...]:
     """The patterns of the rule file at ``path``, whose folder is ``base`` below the work tree's
-    top; none when it is missing, not a regular file, a symbolic link, over
-    :data:`MAX_RULE_FILE_BYTES`, or unreadable."""
+    top (names as :func:`segment` has them); none when it is missing, not a regular file, a
+    symbolic link, over :data:`MAX_RULE_FILE_BYTES`, or unreadable."""
     try:
         if not stat.S_ISREG(os.lstat(path).st_mode):
             return ()
@@ -60,11 +60,12 @@ def read_rules(path: str, base: tuple[bytes, ...]) -> tuple[Pattern, ...]:
 @dataclass(frozen=True)
 class Rules:
     """The rules in effect for the entries of one folder: its own rule files' ``patterns`` (lowest
-    precedence first) and ``parent``'s; ``rel`` is the folder below the work tree's top."""
+    precedence first) and ``parent``'s; ``rel`` is the folder below the work tree's top, as
+    :func:`segment` has its names."""
 
     parent: Rules | None
     patterns: tuple[Pattern, ...]
-    rel: tuple[bytes, ...]
+    rel: tuple[str, ...]
     _fixed_work: int = field(init=False, repr=False)  # patterns' work, here and above
     _spanning_work: int = field(init=False, repr=False)  # that of patterns with '**', per name
 
@@ -88,7 +89,7 @@ class Rules:
     def ignored(self, name: str, is_dir: bool) -> bool:
         """Whether git ignores the entry ``name`` of this folder (``is_dir``: a folder, not a link
         to one): the last pattern matching it, deepest rule file first, unless that one is ``!``."""
-        path = (*self.rel, os.fsencode(name))
+        path = (*self.rel, segment(name))
         rules: Rules | None = self
         while rules is not None:
             for pattern in reversed(rules.patterns):
@@ -110,7 +111,7 @@ def folder_rules(parent: Rules | None, folder: str, names: Collection[str]) -> R
         return Rules(None, own + (read_rules(ignore, ()) if ".gitignore" in names else ()), ())
     if parent is None:
         return None
-    rel = (*parent.rel, os.fsencode(os.path.basename(os.path.normpath(folder))))
+    rel = (*parent.rel, segment(os.path.basename(os.path.normpath(folder))))
     return Rules(parent, read_rules(ignore, rel) if ".gitignore" in names else (), rel)
 
 
@@ -128,6 +129,11 @@ def start_rules(folder: str) -> Rules | None:
     for i, path in enumerate(reversed(chain)):
         rules = folder_rules(rules, path, (".git", ".gitignore") if i == 0 else (".gitignore",))
     return rules
+
+
+def segment(name: str) -> str:
+    """``name`` as git compares it: its bytes on disk, one latin-1 character a byte."""
+    return os.fsencode(name).decode("latin-1")
 
 
 def _is_folder(path: str) -> bool:
