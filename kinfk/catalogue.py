@@ -61,7 +61,8 @@ class Rule:
 _RULES = [
     # --- the document ------------------------------------------------------------------------------
     Rule("file-unreadable", "error", "file cannot be read", "a missing file, a directory or no permission: nothing to check", "yes", unchecked="a file that cannot be read was not checked"),
-    Rule("file-too-large", "error", "file over the size limit", "bounds memory: no real URDF is anywhere near 256 MiB", "yes", unchecked="a file over the size limit is not read, so it was not checked"),
+    Rule("file-too-large", "error", "file over the size limit", "bounds memory (about 50 bytes per byte of file): no real URDF is anywhere near 64 MiB", "yes", unchecked="a file over the size limit is not read, so it was not checked"),
+    Rule("check-budget", "error", "file left out by the run's time budget", "a run's time is bounded by its input (10 s and 100 s per MB of robot files, --time-budget to change it): N slow xacro files cannot take N times 10 s, and a file left out is reported, never passed", unchecked="the run's time budget ran out before the file was checked"),
     Rule("xml-invalid", "error", "not well-formed XML", "a parser that recovers from broken XML guesses what was meant", "yes", unchecked="a file that is not XML is not parsed, so it was not checked"),
     Rule("xml-doctype", "error", "DOCTYPE present", "DTDs bring entity expansion (billion laughs, XXE) and hidden default attributes", "yes", unchecked="a file with a DOCTYPE is not parsed, so it was not checked"),
     Rule("xml-declaration", "warning", "XML declaration libxml2 refuses", "a version other than 1.0, or whitespace before <?xml: libxml2 refuses the file; urdfdom and yourdfpy read it, and so does kinfk", inline="it is about line 1, where no comment can come first"),

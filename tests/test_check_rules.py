@@ -63,7 +63,9 @@ ELEMENT = {
     **dict.fromkeys(["mesh-format", "mesh-outside", "package-unresolved", "material-undefined"], B),
     **dict.fromkeys(["suppression-invalid", "suppression-unused"], ""),  # about a comment, not an element
 }
-INLINE = ("file-unreadable", "file-too-large", "mesh-unreadable", "xacro-error")  # need a file system set up: see make_case
+# need a file system set up (check-budget: a run's time budget): see make_case
+INLINE = ("file-unreadable", "file-too-large", "check-budget", "mesh-unreadable", "xacro-error")
+OPTIONS = {"check-budget": {"deadline": 0.0}}  # a run whose time budget ran out long ago (time.monotonic() > 0)
 SUPPRESSION_CODES = ("suppression-invalid", "suppression-unused")
 # mimic-joint-type needs a floating joint to exist
 INFO_ALLOWED = ("joint-floating", "joint-planar", "mimic-joint-type", "suppression-unused")
@@ -98,6 +100,10 @@ def make_case(code: str, tmp_path: pathlib.Path, monkeypatch: pytest.MonkeyPatch
         for module in (kinfk.urdf.safexml, kinfk.urdf.reader):  # urdf.read_file checks the size before reading
             monkeypatch.setattr(module, "MAX_FILE_BYTES", 64)
         return path, 0, ""
+    if code == "check-budget":
+        path = tmp_path / "robot.urdf"
+        path.write_bytes((VALID / "unusual.urdf").read_bytes())
+        return path, 0, ""
     if code == "mesh-unreadable":
         path = tmp_path / "robot.urdf"
         text = (CASES / "mesh-missing.urdf").read_text().replace("meshes/nowhere.stl", "x.stl")
@@ -122,7 +128,7 @@ def test_each_rule_is_reported_at_its_line_and_element(
     code: str, tmp_path: pathlib.Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     path, line, element = make_case(code, tmp_path, monkeypatch)
-    findings = check_file(path)
+    findings = check_file(path, **OPTIONS.get(code, {}))
     (found,) = [f for f in findings if f.code == code]
     assert (found.severity, found.location) == (RULES[code].severity, kinfk.Location(str(path), line, element))
     where = f"{path}:{line}" if line else str(path)

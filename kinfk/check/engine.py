@@ -10,16 +10,24 @@ Then the file's own ``kinfk: ignore`` comments (:mod:`.suppress`) silence what t
 from __future__ import annotations
 
 import os
+import time
 from collections.abc import Collection, Iterable, Mapping
 from pathlib import Path
 
 from .. import urdf
-from ..catalogue import finding, merge_repeats
+from ..catalogue import finding
 from ..errors import Finding, InputFileError, InvalidRobotError, Location
 from ..model import Geometry, Link, RobotModel
 from ..urdf import meshes
+from ..urdf.findings import Findings
 from ..urdf.packages import PackageSearch
+from ..urdf.xacro_budget import DEADLINE_S
 from . import suppress
+
+# A run's time budget (kinfk check DIR): a base and a rate for each byte of its robot files, so that
+# N small xacro files that each run up to their expansion's time limit cannot take N times it.
+BUDGET_BASE_S = 10.0
+BUDGET_S_PER_MB = 100.0
 
 
 def check_file(
@@ -34,6 +42,7 @@ def check_file(
     inline: bool = True,
     mesh_dirs: Iterable[str | os.PathLike[str]] = (),
     trust_meshes: bool = False,
+    deadline: float | None = None,
 ) -> list[Finding]:
     """Every finding for the robot file at ``path`` (``.xacro``, or any file with ``xacro=True``,
     expanded first), in file order; never raises for a bad file.
@@ -55,12 +64,15 @@ def check_file(
         mesh_dirs: folders mesh files may also be read from (``--mesh-dir``): by default only
             the robot's own tree and its packages' folders are (:mod:`kinfk.urdf.meshes`).
         trust_meshes: read a mesh file wherever it is (``--trust-meshes``), for a file you trust.
+        deadline: a whole run's :func:`time.monotonic` deadline (:func:`run_deadline`): past it the
+            file is not checked, and a sandboxed xacro expansion stops at it if it comes before
+            the expansion's own time limit. Either way the file is one ``check-budget`` finding.
 
     Returns:
         the :class:`~kinfk.Finding` values, sorted by line, without those the file's
         ``<!-- kinfk: ignore[CODE] -->`` comments silence (see :mod:`kinfk.check.suppress`); a file
-        that cannot be read (or expanded) is one finding saying why (``file-unreadable``,
-        ``xacro-error``, ...).
+        that cannot be read (or expanded, or was not for the run's budget) is one finding saying
+        why (``file-unreadable``, ``xacro-error``, ``check-budget``, ...).
 
     Raises:
         ArgumentError: ``xacro_args`` names an argument the file does not declare (a mistake in
@@ -69,13 +81,40 @@ def check_file(
     packages = PackageSearch(packages, package_dirs)  # one crawl for the file's $(find)s and meshes
     access = meshes.mesh_access(mesh_dirs, trust_meshes)
     name = os.fspath(path)
+    if deadline is not None and time.monotonic() >= deadline:
+        return [_over_budget(name, "the run's time budget ran out before it")]
+    # The run's deadline stops an expansion only when it comes before the expansion's own limit.
+    shared = deadline if deadline is not None and deadline < time.monotonic() + DEADLINE_S else None
     try:
-        data, label = urdf.read_robot_file(name, xacro_args, packages, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env)
+        data, label = urdf.read_robot_file(
+            name, xacro_args, packages, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env, deadline=shared
+        )
     except InputFileError as err:
         return [finding("file-unreadable", Location(name, 0, ""), err.reason)]
     except InvalidRobotError as err:
+        if shared is not None and time.monotonic() >= shared and [f.code for f in err.findings] == ["xacro-error"]:
+            return [_over_budget(name, "the run's time budget ran out while xacro expanded it")]
         return list(err.findings)
     return _check_data(data, label, name, packages, inline, access)
+
+
+def run_deadline(total_bytes: int, seconds: float | None = None) -> float:
+    """The :func:`time.monotonic` time a run that checks ``total_bytes`` of robot files (those
+    named, those below the folders named, macro files included) must end by: from now,
+    :data:`BUDGET_BASE_S` plus :data:`BUDGET_S_PER_MB` for each 10^6 bytes, or ``seconds``
+    when given (``kinfk check --time-budget``)."""
+    budget = BUDGET_BASE_S + BUDGET_S_PER_MB * total_bytes / 1e6 if seconds is None else seconds
+    return time.monotonic() + budget
+
+
+def _over_budget(name: str, why: str) -> Finding:
+    return finding(
+        "check-budget",
+        Location(name, 0, ""),
+        f"not checked: {why}",
+        f"a run has {BUDGET_BASE_S:g} s plus {BUDGET_S_PER_MB:g} s per MB of its robot files unless --time-budget"
+        " SECONDS says otherwise; check fewer files at a time, or give the run more time",
+    )
 
 
 def load_and_check(
@@ -120,12 +159,15 @@ def check_text(
     inline: bool = True,
     mesh_dirs: Iterable[str | os.PathLike[str]] = (),
     trust_meshes: bool = False,
+    deadline: float | None = None,
 ) -> list[Finding]:
     """Every finding for URDF text (say, read from stdin), as :func:`check_file` gives them for a
     file named ``label``: findings name it, and relative mesh paths (and packages "above the
     URDF") are resolved from its folder, for ``<stdin>`` the working directory. xacro is not
-    expanded: run xacro first (``xacro robot.xacro | kinfk check -``); ``inline``, ``mesh_dirs`` and
-    ``trust_meshes`` as for :func:`check_file`."""
+    expanded: run xacro first (``xacro robot.xacro | kinfk check -``); ``inline``, ``mesh_dirs``,
+    ``trust_meshes`` and ``deadline`` as for :func:`check_file`."""
+    if deadline is not None and time.monotonic() >= deadline:
+        return [_over_budget(label, "the run's time budget ran out before it")]
     raw = data.encode("utf-8") if isinstance(data, str) else data
     return _check_data(raw, label, label, packages, inline, meshes.mesh_access(mesh_dirs, trust_meshes))
 
@@ -151,9 +193,9 @@ def mesh_findings(
     """Findings for every mesh a link's visuals or collisions name (each file checked once), read
     only in the folders ``access`` allows (:func:`kinfk.urdf.meshes.folders`). The meshes of one
     package that cannot be found, or of one folder that does not exist, are one finding with a
-    count: they have one cause."""
-    found: list[Finding] = []
-    causes: list[object] = []
+    count: they have one cause (and, as every finding of a file, at most MAX_PER_RULE of a rule are
+    reported one by one: :class:`kinfk.urdf.findings.Findings`)."""
+    found = Findings()
     verdicts: dict[str, tuple[str, str, str, object] | None] = {}
     for link in links:
         for geometry in [v.geometry for v in link.visuals] + [c.geometry for c in link.collisions]:
@@ -164,9 +206,8 @@ def mesh_findings(
             verdict = verdicts[geometry.filename]
             if verdict is not None:
                 code, message, hint, cause = verdict
-                found.append(finding(code, Location(urdf_file, geometry.line, f"link '{link.name}'"), message, hint))
-                causes.append(cause)
-    return merge_repeats(found, causes)
+                found.add(finding(code, Location(urdf_file, geometry.line, f"link '{link.name}'"), message, hint), cause)
+    return found.merged()
 
 
 def _verdict(

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
+import math
 import os
 import sys
 from dataclasses import dataclass
@@ -10,7 +12,7 @@ from dataclasses import dataclass
 from .. import __version__
 from ..catalogue import RULES
 from ..check.config import ConfigFinder, parse_codes
-from ..check.engine import check_file, check_text
+from ..check.engine import check_file, check_text, run_deadline
 from ..check.files import macro_file, robot_files
 from ..check.report import FORMATS, render, summary
 from ..errors import Finding, KinfkError, printable
@@ -74,6 +76,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--format", choices=FORMATS, default="text", help="output format (default: text)")
     parser.add_argument("--json", action="store_const", const="json", dest="format", help="same as --format json")
     parser.add_argument("--strict", action="store_true", help="fail (exit 1) on warnings too (those reported, not ignored)")
+    parser.add_argument(
+        "--time-budget",
+        type=_seconds,
+        metavar="SECONDS",
+        help="the whole run's time (default: 10 s plus 100 s per MB of the robot files checked); a file left"
+        " out for it is a check-budget error",
+    )
     rules = parser.add_argument_group("choosing rules")
     rules.add_argument(
         "--select",
@@ -130,21 +139,25 @@ def run(args: argparse.Namespace) -> int:
     select = parse_codes(args.select, "--select") if args.select is not None else None
     ignore = parse_codes(args.ignore, "--ignore", ignoring=True)
     configs = ConfigFinder(args.config, isolated=args.no_config)
-    targets = _targets(args)
+    targets, macro_files = _targets(args)
     if args.show_files:
         for target in targets:
             print(printable(target.label, None))  # a file name is the pull request's choice
         return EXIT_OK
     options = read_options(args)
+    stdin = _read_stdin() if any(t.stdin for t in targets) else b""
+    deadline = run_deadline(_input_bytes(targets, macro_files) + len(stdin), args.time_budget)
     findings: list[Finding] = []
     failed = False
     for target in targets:
         settings = configs.for_file(target.path).overridden(select, ignore, args.strict, inline=not args.no_inline)
         if target.stdin:
-            found = check_text(_read_stdin(), target.label, options["packages"], inline=settings.inline, **mesh_options(args))
+            found = check_text(
+                stdin, target.label, options["packages"], inline=settings.inline, **mesh_options(args), deadline=deadline
+            )
         else:
             assert target.path is not None
-            found = check_file(target.path, **options, inline=settings.inline, **mesh_options(args))
+            found = check_file(target.path, **options, inline=settings.inline, **mesh_options(args), deadline=deadline)
         off = settings.ignored(target.path)
         kept = [f for f in found if settings.keeps(f, off)]
         failing = ("error", "warning") if settings.strict else ("error",)
@@ -157,8 +170,9 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_BAD_ROBOT if failed else EXIT_OK
 
 
-def _targets(args: argparse.Namespace) -> list[Target]:
-    """What the FILE arguments name, in order: files as given, a folder's robot files, stdin."""
+def _targets(args: argparse.Namespace) -> tuple[list[Target], list[str]]:
+    """What the FILE arguments name, in order: files as given, a folder's robot files, stdin; and
+    the macro files below the folders (not checked, but counted in the run's time budget)."""
     if args.files.count(STDIN) > 1:
         raise UsageError("check: - (stdin) is given twice; it can be read once")
     if STDIN in args.files and args.xacro:
@@ -166,6 +180,7 @@ def _targets(args: argparse.Namespace) -> list[Target]:
     if args.stdin_filename is not None and STDIN not in args.files:
         raise UsageError("check: --stdin-filename names what - (stdin) reads, and no - is given")
     targets: list[Target] = []
+    macro_files: list[str] = []
     for file in args.files:
         if file == STDIN:
             targets.append(Target(args.stdin_filename or STDIN_LABEL, args.stdin_filename, stdin=True))
@@ -175,12 +190,36 @@ def _targets(args: argparse.Namespace) -> list[Target]:
                 skipped = f" ({plural(len(walk.macro_files), '.xacro file')} of macros only)" if walk.macro_files else ""
                 note(f"check: no robot files in {file}{skipped}; it looks for *.urdf and *.xacro files that describe a robot")
             targets += [Target(path, path) for path in walk.files]
+            macro_files += walk.macro_files
         elif args.robots_only and macro_file(file):
             continue
         else:
             path = _robot_file_or_path(file, args.package_dir)
             targets.append(Target(path, path))
-    return targets
+    return targets, macro_files
+
+
+def _input_bytes(targets: list[Target], macro_files: list[str]) -> int:
+    """The bytes of the robot files a run checks, for its time budget: each file given and every
+    .urdf and .xacro file below each folder given, the macro files a folder's robot files include
+    among them (a file that cannot be sized counts nothing; it is reported as it is checked)."""
+    paths = {t.path for t in targets if t.path is not None and not t.stdin} | set(macro_files)
+    total = 0
+    for path in paths:
+        with contextlib.suppress(OSError):
+            total += os.stat(path).st_size
+    return total
+
+
+def _seconds(text: str) -> float:
+    """``--time-budget``: a positive, finite number of seconds."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"'{text}' is not a time budget; expected a number of seconds > 0, e.g. 60")
+    return value
 
 
 def _read_stdin() -> bytes:

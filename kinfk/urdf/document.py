@@ -329,6 +329,7 @@ _DECLARATION = re.compile(rb"[ \t\r\n]*<\?xml[ \t\r\n][^>]*>")
 _PLAIN_ENCODING = re.compile(rb"""encoding[ \t\r\n]*=[ \t\r\n]*(["'])(?:utf-8|us-ascii|ascii)\1""", re.IGNORECASE)
 _NAMESPACE_DECLARATION = re.compile(rb"""xmlns(?::[^ \t\r\n=]*)?[ \t\r\n]*=[ \t\r\n]*(?:"([^"]*)"|'([^']*)')""")
 _XML_NAMESPACE = "http://www.w3.org/XML/1998/namespace"
+_MARK = re.compile(rb"\$[{(]")
 
 
 def _marks_only_in_comments(data: bytes, root: etree._Element) -> bool:
@@ -351,15 +352,14 @@ def _marks_only_in_comments(data: bytes, root: etree._Element) -> bool:
             after = declaration.end()
         if data.find(b"?", after) >= 0 and data.find(b"<?", after) >= 0:
             return False
-    at = data.find(b"$")
     comment = (0, 0)  # the comment that held the last mark, or where to look for the next one
-    while at >= 0:
-        if data[at + 1 : at + 2] in (b"{", b"(") and not comment[0] <= at < comment[1]:
+    for mark in _MARK.finditer(data):  # a regex: a file of a million '$' is searched at C speed
+        at = mark.start()
+        if not comment[0] <= at < comment[1]:
             found = _comment_at(data, at, comment[1])
             if found is None:
                 return False
             comment = found
-        at = data.find(b"$", at + 1)
     uris = {_XML_NAMESPACE, *(v for v in root.nsmap.values() if v)}
     for match in _NAMESPACE_DECLARATION.finditer(data):  # the elements' namespaces are declared here or on the root
         uri = match.group(1) if match.group(1) is not None else match.group(2)

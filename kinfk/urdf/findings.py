@@ -1,10 +1,10 @@
 """A file's findings, gathered in memory that does not grow with how many there are.
 
 A hostile file can hold millions of findings of one kind (3,000,000 unknown ``<x/>`` elements in
-18 MB). Repeats of one cause are merged into their first finding as they are reported (the
-"(and N more like it, lines ...)" that :func:`kinfk.catalogue.merge_repeats` writes), and a file
-reports at most :data:`MAX_PER_RULE` findings of one rule one by one; the rest are one finding
-that counts them. Either way only a count and the first few lines are kept of what is merged.
+18 MB). Repeats of one cause are merged into their first finding as they are reported ("(and N
+more like it, lines ...)"), and a file reports at most :data:`MAX_PER_RULE` findings of one rule
+one by one; the rest are one finding that counts them. Either way only a count and the first few
+lines are kept of what is merged.
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ class Repeats:
         self.lines: list[int] = []  # distinct, sorted, non-zero
 
     def add(self, line: int) -> None:
+        """Count one more finding, at ``line`` (0: none)."""
         self.count += 1
         lines = self.lines
         if not line or line in lines or (len(lines) > self.SHOWN and line > lines[-1]):
@@ -34,16 +35,16 @@ class Repeats:
         bisect.insort(lines, line)
         del lines[self.SHOWN + 1 :]
 
-    def applied(self, f: Finding, like: str = "like it") -> Finding:
+    def applied(self, f: Finding) -> Finding:
         """``f`` whose message counts the others and names their first lines (``f`` itself when
-        none was added), worded as :func:`kinfk.catalogue.merge_repeats` words it."""
+        none was added)."""
         if not self.count:
             return f
         lines = self.lines
         shown = (
             ", lines " + ", ".join(map(str, lines[: self.SHOWN])) + (", ..." if len(lines) > self.SHOWN else "") if lines else ""
         )
-        return dataclasses.replace(f, message=f"{f.message} (and {self.count} more {like}{shown})")
+        return dataclasses.replace(f, message=f"{f.message} (and {self.count} more like it{shown})")
 
 
 MAX_PER_RULE = 1000  # findings of one rule a file reports one by one (its blocking ones and the rest apart)
@@ -98,9 +99,14 @@ class Findings:
         over = self._over.get((f.code, f.blocking))
         return None if over is None else over[1]
 
-    def extend(self, findings: Iterable[Finding]) -> None:
+    def adopt(self, findings: Iterable[Finding]) -> None:
+        """Keep ``findings`` as they are: another collector's :meth:`merged` findings, already
+        merged and limited (its line-0 count of a rule's rest is not counted again)."""
         for f in findings:
-            self.add(f)
+            self.blocking |= f.blocking
+            rule = (f.code, f.blocking)
+            self._counts[rule] = self._counts.get(rule, 0) + 1
+            self._kept.append(f)
 
     def wanted(self, code: str, blocking: bool) -> bool:
         """Whether a finding of ``code`` would be reported on its own (not only counted): an

@@ -56,7 +56,7 @@ def read_file(path: str | os.PathLike[str]) -> bytes:
             raise InputFileError(name, f"is not a regular file (a {_file_kind(info.st_mode)}); expected a URDF file")
         if info.st_size <= MAX_FILE_BYTES:
             with open(fd, "rb", closefd=False) as file:
-                # The size first: read(MAX_FILE_BYTES + 1) alone allocates 256 MiB each time (Talos's
+                # The size first: read(MAX_FILE_BYTES + 1) alone allocates the whole limit each time (Talos's
                 # 110 kB took 0.1-0.4 ms to read, now 0.01). Bounded even if the file grows meanwhile.
                 data = file.read(info.st_size + 1)
                 if len(data) > info.st_size:
@@ -195,7 +195,7 @@ class _RobotReader(Reader):
         self.version_features(root, version)
         complete = [j for j in joints if j is not None]
         model, tree_findings = build_model(name or "", self.file, links, complete, structure=len(complete) == len(joints))
-        self.findings.extend(tree_findings)
+        self.findings.adopt(tree_findings)  # merged and limited by the tree's own collector
         if self.findings.blocking or model is None:
             return None
         return dataclasses.replace(model, materials=materials)

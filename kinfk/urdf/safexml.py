@@ -18,7 +18,11 @@ from ..catalogue import finding
 from ..errors import Finding, Location, URDFSyntaxError
 from .findings import Repeats
 
-MAX_FILE_BYTES = 256 * 1024 * 1024  # far above any real URDF; keeps memory bounded
+# Far above any real URDF (the largest of example-robot-data is 210 kB; tests/test_big_trees.py reads a
+# 35 MB tree of 200,000 links). Reading a file peaks at about 50 bytes of memory per byte of it, almost
+# all of it libxml2's tree (an element and a text node for each "<x/> "; tests/test_linear_time.py holds
+# it under 64), so one file stays under 4 GiB.
+MAX_FILE_BYTES = 64 * 1024 * 1024
 # Unambiguous on purpose: "[0-9]+\.?[0-9]*" could split a run of digits in n ways and backtrack
 # quadratically on "111...1x" (30,000 digits took 32 s); each digit here has one place to go.
 _NUMBER = r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|[+-]?(?:inf|infinity|nan)"
@@ -45,8 +49,11 @@ _ROOT_NAME = re.compile(rb"<[^ \t\r\n/>]+")
 _WHITESPACE_VALUE = re.compile(
     rb"""=[ \t\r\n]*(?:"((?=([^"<\t\r\n]*))\2[\t\r\n][^"<]*)"|'((?=([^'<\t\r\n]*))\4[\t\r\n][^'<]*)')"""
 )
-_ATTRIBUTE_NAME = re.compile(rb"([A-Za-z_][\w.:-]*)[ \t\r\n]*$")
+_NAME_START = frozenset(b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz_")  # of an attribute name
+_NAME_BYTES = _NAME_START | frozenset(b"0123456789.:-")
+_SPACE_BYTES = frozenset(b" \t\r\n")
 _SEPARATOR = re.compile(rb"[\t\r\n]")
+_SPACE = re.compile(rb"[ \t\r\n]*")  # a regex, not a loop over bytes: a file may start with megabytes of spaces
 _DEFAULT_NAMESPACE = re.compile(rb"xmlns ?=")  # a regex: 'b"xmlns=" in data' took 0.08 ms of 110 kB ('=' is everywhere)
 _COMMENT = re.compile(rb"<!--.*?-->", re.DOTALL)
 _NUMBER_LISTS = {
@@ -177,15 +184,15 @@ def _separators(data: bytes, file: str) -> list[Finding]:
         if not _SEPARATOR.search(value.lstrip(b" \t\r\n")):
             continue  # leading whitespace of any kind is skipped by urdfdom too
         at = match.start()
-        name = _ATTRIBUTE_NAME.search(data, max(0, at - 100), at)
         # the element's "<": the last one before the value, looked for only since the last value
         # (a start tag of a million values is then read once, not once per value)
         found = data.rfind(b"<", scanned, at)
         opener, scanned = (found if found >= 0 else opener), at
         tag = _ROOT_NAME.match(data, opener) if opener >= 0 else None
-        attr = name.group(1).decode("ascii") if name else ""
         element = tag.group()[1:].decode("ascii", "replace") if tag else ""
-        if attr not in _NUMBER_LISTS.get(element, ()) or not NUMBERS.fullmatch(value.decode("ascii", "replace")):
+        lists = _NUMBER_LISTS.get(element)
+        attr = _attribute_before(data, at) if lists else ""
+        if attr not in (lists or ()) or not NUMBERS.fullmatch(value.decode("ascii", "replace")):
             continue  # not a number list anyway: its own finding says so
         if comments is None:
             comments = (m.span() for m in _COMMENT.finditer(data, _comment_start(data, at)))
@@ -203,6 +210,22 @@ def _separators(data: bytes, file: str) -> list[Finding]:
         hint = "urdfdom (ROS, pinocchio) splits numbers on spaces only and refuses the file; use single spaces"
         first = finding("number-separator", Location(file, line, f"<{element}>"), message, hint)
     return [] if first is None else [more.applied(first)]
+
+
+def _attribute_before(data: bytes, at: int) -> str:
+    """The attribute name that ends (maybe followed by whitespace) at offset ``at``, the ``=`` of
+    its value ("" if none), looked for at most 100 bytes back: a name starts with a letter or
+    '_' and goes on with letters, digits and ``_.:-``. Read backwards byte by byte: a regex
+    searched in the window tried every position of it."""
+    low, end = max(0, at - 100), at
+    while end > low and data[end - 1] in _SPACE_BYTES:
+        end -= 1
+    start = end
+    while start > low and data[start - 1] in _NAME_BYTES:
+        start -= 1
+    while start < end and data[start] not in _NAME_START:
+        start += 1
+    return data[start:end].decode("ascii")
 
 
 def _comment_start(data: bytes, at: int) -> int:
@@ -261,8 +284,7 @@ def _prolog_end(data: bytes) -> int | None:
     prolog is unterminated (the parser reports it)."""
     at = 3 if data.startswith(b"\xef\xbb\xbf") else 0
     while True:
-        while at < len(data) and data[at : at + 1] in (b" ", b"\t", b"\r", b"\n"):
-            at += 1
+        at = _SPACE.match(data, at).end()  # type: ignore[union-attr]  # matches the empty string too
         for opener, closer in ((b"<?", b"?>"), (b"<!--", b"-->")):
             if data.startswith(opener, at):
                 end = data.find(closer, at + len(opener))
