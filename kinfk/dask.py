@@ -15,8 +15,9 @@ Dask already runs a task per worker thread, and OpenMP threads on top would over
 from __future__ import annotations
 
 import logging
+import signal
 import threading
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -316,6 +317,29 @@ def _failure(source: Path, error: BaseException | None) -> KinfkError:
     return InputFileError(str(source), f"{type(error).__name__}: {error}")
 
 
+def _block_sigint() -> Callable[[], None]:
+    """Block SIGINT in this thread while a LocalCluster starts; returns what unblocks it.
+
+    A terminal's Ctrl-C goes to the whole process group, and a worker process that receives it
+    prints its KeyboardInterrupt traceback. The cluster's event-loop thread, started now, keeps
+    this thread's signal mask, and so does every worker process spawned from it: they never
+    receive SIGINT, and this process, once unblocked, gets it (a Ctrl-C during the start is held,
+    not lost) and closes the cluster. Only the main thread takes signals: elsewhere, nothing."""
+    if threading.current_thread() is not threading.main_thread() or not hasattr(signal, "pthread_sigmask"):
+        return lambda: None
+    from multiprocessing import resource_tracker
+
+    # multiprocessing starts its resource tracker with the first spawned process and then unblocks
+    # SIGINT in the thread that started it; started here first, it leaves the mask alone later.
+    resource_tracker.ensure_running()
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+
+    def unblock() -> None:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+    return unblock
+
+
 @contextmanager
 def _client(scheduler: str) -> Iterator[Any]:
     """A ``distributed.Client`` of ``scheduler`` (an address, or ``local``), closed on leaving."""
@@ -326,7 +350,14 @@ def _client(scheduler: str) -> Iterator[Any]:
         # the cluster's life): a failure comes back as a kinfk error, and a stopped run would
         # otherwise print the workers' cancelled tasks and kills before kinfk's one line.
         quiet = {"silence_logs": logging.CRITICAL}
-        with LocalCluster(processes=True, threads_per_worker=1, host="127.0.0.1", **quiet, **LOOPBACK_ONLY) as cluster:
+        unblock = _block_sigint()
+        try:
+            cluster = LocalCluster(processes=True, threads_per_worker=1, host="127.0.0.1", **quiet, **LOOPBACK_ONLY)
+        except BaseException:
+            unblock()
+            raise
+        with cluster:
+            unblock()  # a Ctrl-C held while the cluster started arrives here, and the cluster is closed
             with Client(cluster) as client:
                 yield client
         return

@@ -90,17 +90,26 @@ def test_export_of_a_robot_with_something_to_draw_still_warns_per_missing_mesh(
 DASK_NOTE = "kinfk: joint limits are not checked with --dask; 4 files on local"
 
 
+STARTING_S = 1.0  # after the note, the cluster is starting its worker processes (a few seconds here)
+
+
 @pytest.mark.parametrize(
-    ("sig", "group", "line"),
-    [(signal.SIGTERM, False, "kinfk: stopped by SIGTERM"), (signal.SIGINT, True, "kinfk: interrupted (SIGINT)")],
-    ids=["sigterm-to-kinfk", "ctrl-c-to-the-process-group"],
+    ("sig", "group", "when", "line"),
+    [
+        (signal.SIGTERM, False, "writing", "kinfk: stopped by SIGTERM"),
+        (signal.SIGINT, True, "writing", "kinfk: interrupted (SIGINT)"),
+        (signal.SIGINT, True, "starting", "kinfk: interrupted (SIGINT)"),
+    ],
+    ids=["sigterm-to-kinfk", "ctrl-c-to-the-process-group", "ctrl-c-while-the-cluster-starts"],
 )
 def test_a_signal_under_dask_local_is_kinfk_s_one_line_and_leaves_no_partial(
-    tmp_path: Path, sig: signal.Signals, group: bool, line: str
+    tmp_path: Path, sig: signal.Signals, group: bool, when: str, line: str
 ) -> None:
     """The workers are the command's own processes: before, their warnings (cancelled tasks, a
     worker killed after 4 s) came before kinfk's line, and the file a killed worker was writing
-    stayed as a partial. Ctrl-C in a terminal signals the whole process group, workers included."""
+    stayed as a partial. Ctrl-C in a terminal signals the whole process group, workers included:
+    a worker that got it printed its KeyboardInterrupt traceback (1 run in 6 once writing, most
+    runs while starting)."""
     joints = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
     zeros = pa.chunked_array([pa.array(np.zeros(100_000))] * 10)  # 10 row groups of 1e5 rows a file: minutes of work
     (tmp_path / "in").mkdir()
@@ -114,18 +123,23 @@ def test_a_signal_under_dask_local_is_kinfk_s_one_line_and_leaves_no_partial(
     )  # fmt: skip
     try:
         deadline = time.monotonic() + WAIT_S
-        while not (out.is_dir() and any(PARTIAL in name for name in os.listdir(out))):  # a worker is writing
+        first = ""
+        if when == "starting":
+            assert process.stderr is not None
+            first = process.stderr.readline()  # said just before the cluster starts
+            time.sleep(STARTING_S)
+        while when == "writing" and not (out.is_dir() and any(PARTIAL in name for name in os.listdir(out))):
             assert process.poll() is None and time.monotonic() < deadline, process.communicate()
             time.sleep(0.05)
         os.killpg(process.pid, sig) if group else process.send_signal(sig)
-        _, err = process.communicate(timeout=WAIT_S)
+        err = first + process.communicate(timeout=WAIT_S)[1]
     finally:
         if process.poll() is None:
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
     assert process.returncode == EXIT_SIGNAL + sig, err
     assert err.splitlines() == [DASK_NOTE, line], err
-    left = sorted(os.listdir(out))
+    left = sorted(os.listdir(out)) if out.exists() else []
     assert not [name for name in left if PARTIAL in name], left
     for name in left:  # a file finished before the signal is complete
         assert pq.read_metadata(out / name).num_rows == 1_000_000
