@@ -178,8 +178,6 @@ ROBOT_FILES = {  # FILE -> the exit code: 1 a robot file that is not one, 2 a pa
     "loop.urdf": 2,  # a symbolic link to itself: ELOOP
     f"{NOT_UTF8}.urdf": 2,  # a non-UTF-8 name that does not exist
 }
-# `expand` copies a URDF FILE byte for byte, unread (docs/cli.md): its bad content is not its error.
-COPIED = {"latin-1.urdf", "binary.urdf", "empty.urdf", "nul.urdf", "deep.urdf", "huge-attribute.urdf"}
 
 
 def case_id(name: str) -> str:
@@ -261,8 +259,6 @@ def assert_one_line(code: int, out: str, err: str, expected: int | set[int], com
 def test_a_hostile_robot_file_is_one_line(
     hostile: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], command: str, file: str
 ) -> None:
-    if command == "expand" and file in COPIED:
-        pytest.skip("expand copies a URDF file unread")
     if command == "check" and file == "folder.urdf":
         pytest.skip("check of a folder checks the folder")
     monkeypatch.chdir(hostile)
