@@ -20,8 +20,6 @@ whatever ``select``, ``ignore``, ``per-file-ignores`` and ``kinfk: ignore`` comm
 
 from __future__ import annotations
 
-import dataclasses
-from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
 from typing import Literal, get_args
 
@@ -164,23 +162,3 @@ def finding(code: str, location: Location, message: str, hint: str = "", *, kine
     rule = RULES[code]
     blocking = rule.blocks == "yes" or (rule.blocks == "kinematic" and kinematic)
     return Finding(code, rule.severity, location, message, hint, blocking)
-
-
-def merge_repeats(findings: Sequence[Finding], causes: Sequence[Hashable]) -> list[Finding]:
-    """``findings`` with each group that shares a cause (not None) merged into its first finding,
-    whose message then counts the others and names their first lines."""
-    groups: dict[Hashable, list[int]] = {}
-    for i, cause in enumerate(causes):
-        if cause is not None:
-            groups.setdefault(cause, []).append(i)
-    merged: list[Finding] = []
-    for i, f in enumerate(findings):
-        group = groups.get(causes[i]) if causes[i] is not None else None
-        if group is None or len(group) == 1:
-            merged.append(f)
-        elif group[0] == i:
-            lines = sorted({findings[k].location.line for k in group[1:]} - {0})
-            shown = ", lines " + ", ".join(map(str, lines[:5])) + (", ..." if len(lines) > 5 else "") if lines else ""
-            text = f"{f.message} (and {len(group) - 1} more like it{shown})"
-            merged.append(dataclasses.replace(f, message=text))
-    return merged

@@ -83,7 +83,10 @@ def test_a_sibling_package_of_the_checkout_is_found_and_nothing_above_it(tmp_pat
     (tmp_path / "outer" / "checkout" / ".git").mkdir(parents=True)
     write(tmp_path / "outer" / "checkout" / "urdf" / "package.xml", "<package><name>arm</name></package>")
     write(tmp_path / "outer" / "checkout" / "gripper" / "package.xml", "<package><name>gripper</name></package>")
-    write(tmp_path / "outer" / "checkout" / "gripper" / "g.xacro", xacro('<link name="finger"/><joint name="j" type="fixed"><parent link="a"/><child link="finger"/></joint>'))
+    write(
+        tmp_path / "outer" / "checkout" / "gripper" / "g.xacro",
+        xacro('<link name="finger"/><joint name="j" type="fixed"><parent link="a"/><child link="finger"/></joint>'),
+    )
     write(tmp_path / "outer" / "secret.xacro", xacro('<link name="SECRET"/>'))
     robot = kinfk.load(robot_in(tmp_path / "outer", '<xacro:include filename="$(find gripper)/g.xacro"/><link name="a"/>'))
     assert "finger" in robot.link_names
