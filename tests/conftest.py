@@ -35,6 +35,46 @@ ZERO_AXIS_URDF = """<robot name="r">
 """
 
 
+# A child's peak resident memory, read inside it: ru_maxrss (os.wait4, getrusage) starts from the
+# parent's resident set at the fork (Linux keeps the high-water mark of the memory the child
+# dropped at exec), so from a 600 MB pytest process every child "peaks" at 600 MB. VmHWM in
+# /proc/self/status is the high-water mark of the program's own memory, after exec.
+PEAK_LAUNCHER = """
+import atexit, resource, runpy, sys
+report, cap = sys.argv[1], int(sys.argv[2])
+if cap:
+    resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
+def write_peak():
+    with open("/proc/self/status") as status:
+        kb = next(line for line in status if line.startswith("VmHWM:")).split()[1]
+    with open(report, "w") as out:
+        out.write(kb)
+atexit.register(write_peak)
+sys.argv = ["kinfk", *sys.argv[3:]]
+runpy.run_module("kinfk", run_name="__main__", alter_sys=True)
+"""
+
+
+def kinfk_with_peak(args: list[str], report: pathlib.Path, cap_bytes: int = 0) -> list[str]:
+    """The command line of ``python -m kinfk ARGS`` (address space capped at ``cap_bytes``, 0: not
+    capped) that writes its peak resident memory in kB to ``report`` as it exits (:func:`peak_mb`)."""
+    return [sys.executable, "-c", PEAK_LAUNCHER, str(report), str(cap_bytes), *args]
+
+
+def peak_mb(report: pathlib.Path) -> float:
+    """What :func:`kinfk_with_peak` wrote, in MB; infinite when the process died before writing it."""
+    try:
+        return int(report.read_text()) / 1024
+    except (OSError, ValueError):
+        return float("inf")
+
+
+def vm_hwm_bytes() -> int:
+    """This process's peak resident memory since its exec (not since its fork: see PEAK_LAUNCHER)."""
+    with open("/proc/self/status") as status:
+        return int(next(line for line in status if line.startswith("VmHWM:")).split()[1]) * 1024
+
+
 def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
     """``python -m kinfk ARGS`` as a real process, from the repository root."""
     return subprocess.run([sys.executable, "-m", "kinfk", *args], capture_output=True, text=True, cwd=REPO, timeout=120)

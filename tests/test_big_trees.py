@@ -3,7 +3,7 @@
 The robots are generated here (see :func:`write_chain`, :func:`write_wide`), so every expected
 line, count and pose is written out from what the generator puts in the file, not produced by
 kinfk. Memory is asserted only loosely, as each process's own peak resident set under a generous
-ceiling (``os.wait4`` reports it per child); time is never asserted (scripts/big_trees.py measures it).
+ceiling (read inside each child: ``VmHWM``); time is never asserted (scripts/big_trees.py measures it).
 """
 
 from __future__ import annotations
@@ -13,7 +13,6 @@ import json
 import math
 import os
 import subprocess
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,7 +24,7 @@ from kinfk.cli import main
 from kinfk.cli.info import NAMES_SHOWN
 from kinfk.cli.tree import MAX_INDENT
 
-from conftest import REPO, ROBOTS
+from conftest import REPO, ROBOTS, kinfk_with_peak, peak_mb
 
 CHAIN_LINKS = 20_000  # joints after the root of the chain
 WIDE_CHILDREN = 200_000  # children of the wide tree's root
@@ -72,7 +71,8 @@ class Run:
 
 
 def run_all(commands: dict[str, list[str]], folder: Path) -> dict[str, Run]:
-    """``python -m kinfk ARGS`` for each command, two at a time, each one's peak memory from ``os.wait4``."""
+    """``python -m kinfk ARGS`` for each command, two at a time, each one's peak memory read inside it
+    (conftest.PEAK_LAUNCHER: os.wait4's starts from this pytest process's resident set)."""
     results: dict[str, Run] = {}
     pending = list(commands.items())
     running: dict[int, tuple[str, subprocess.Popen[bytes]]] = {}
@@ -80,15 +80,15 @@ def run_all(commands: dict[str, list[str]], folder: Path) -> dict[str, Run]:
         while pending and len(running) < 2:
             label, args = pending.pop(0)
             with open(folder / f"{label}.out", "wb") as out, open(folder / f"{label}.err", "wb") as err:
-                proc = subprocess.Popen([sys.executable, "-m", "kinfk", *args], stdout=out, stderr=err, cwd=REPO)
+                proc = subprocess.Popen(kinfk_with_peak(args, folder / f"{label}.peak"), stdout=out, stderr=err, cwd=REPO)
             running[proc.pid] = (label, proc)
-        pid, status, usage = os.wait4(-1, 0)
+        pid, status = os.waitpid(-1, 0)
         if pid not in running:  # a child of something else in this process
             continue
         label, proc = running.pop(pid)
         proc.returncode = os.waitstatus_to_exitcode(status)  # reaped here, so Popen does not wait again
         stdout, stderr = ((folder / f"{label}{ext}").read_text(encoding="utf-8") for ext in (".out", ".err"))
-        results[label] = Run(proc.returncode, stdout, stderr, usage.ru_maxrss / 1024)  # Linux: kilobytes
+        results[label] = Run(proc.returncode, stdout, stderr, peak_mb(folder / f"{label}.peak"))
     return results
 
 

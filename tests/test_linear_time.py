@@ -5,7 +5,7 @@ timeout the old code ran far past (measured on the code before this file, kinfk 
 chained mimics took 249 s, 1,000 in a cycle 7.8 s (growing with the cube), 2,000 undefined links
 8.5 s (with the square), 8,000 TAB-separated origins 3.8 s; 3,000,000 unknown elements (18 MB) took
 83 s and 3.7 GB, about 210 bytes of memory per byte of input; N xacro files that each ran to their
-10 s limit took N x 10 s. Peak memory is read in the process itself (``ru_maxrss`` after the
+10 s limit took N x 10 s. Peak memory is read in the process itself (``VmHWM`` after the
 imports, then after the check), per byte of the file checked.
 """
 
@@ -37,16 +37,20 @@ LIMIT = '<limit lower="-1" upper="1" effort="1" velocity="1"/>'
 
 # Runs check_file in the child and writes what it measured: seconds, peak memory over the imports,
 # and the findings.
+# VmHWM, not ru_maxrss: ru_maxrss starts from the parent's resident set at the fork (conftest.PEAK_LAUNCHER).
 CHILD = """
-import json, resource, sys, time
+import json, sys, time
 from kinfk.check import check_file
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+def peak():
+    with open("/proc/self/status") as status:
+        return int(next(line for line in status if line.startswith("VmHWM:")).split()[1]) * 1024
+before = peak()
 start = time.monotonic()
 found = check_file(sys.argv[1])
 seconds = time.monotonic() - start
-after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+after = peak()
 rows = [[f.code, f.location.line, f.message, f.blocking] for f in found]
-json.dump({"seconds": seconds, "grew_bytes": (after - before) * 1024, "findings": rows}, open(sys.argv[2], "w"))
+json.dump({"seconds": seconds, "grew_bytes": after - before, "findings": rows}, open(sys.argv[2], "w"))
 """
 
 

@@ -4,14 +4,12 @@ is parsed; a glob include cannot name a file outside the robot's tree; the expan
 deadline for a whole run.
 
 Each attack runs in a real process capped at ``CAP_BYTES`` of address space and ``BOMB_TIMEOUT_S``,
-its peak resident memory read from ``os.wait4``. Against the code before this file (kinfk 88f0528^),
+its peak resident memory read inside it (``VmHWM``). Against the code before this file (kinfk 88f0528^),
 every attack below either peaked at 0.4-3 GB, was killed by the cap, or ran until the timeout.
 """
 
 from __future__ import annotations
 
-import os
-import resource
 import subprocess
 import sys
 import time
@@ -24,7 +22,7 @@ import kinfk
 from kinfk.cli import main
 from kinfk.urdf.xacro_files import expand
 
-from conftest import REPO, one_line
+from conftest import REPO, kinfk_with_peak, one_line, peak_mb
 
 NS = 'xmlns:xacro="http://www.ros.org/wiki/xacro"'
 CAP_BYTES = 1536 * 1024 * 1024  # address space of the attacked process: the old code ran into it
@@ -120,27 +118,18 @@ class Run:
 
 
 def run_capped(args: list[str], folder: Path) -> Run:
-    """``python -m kinfk ARGS`` with its address space capped, its peak resident memory measured."""
-
-    def cap() -> None:
-        resource.setrlimit(resource.RLIMIT_AS, (CAP_BYTES, CAP_BYTES))
-
-    out, err = folder / "stdout", folder / "stderr"
+    """``python -m kinfk ARGS`` with its address space capped, its peak resident memory measured
+    inside it (conftest.PEAK_LAUNCHER: os.wait4's would start from this pytest process's)."""
+    out, err, report = folder / "stdout", folder / "stderr", folder / "peak_kb"
     with out.open("wb") as stdout, err.open("wb") as stderr:
-        proc = subprocess.Popen([sys.executable, "-m", "kinfk", *args], stdout=stdout, stderr=stderr, cwd=REPO, preexec_fn=cap)
-    deadline, code = time.monotonic() + BOMB_TIMEOUT_S, None
-    while True:
-        pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-        if pid:
-            code = os.waitstatus_to_exitcode(status)
-            break
-        if time.monotonic() > deadline:
-            proc.kill()
-            _, _, usage = os.wait4(proc.pid, 0)
-            break
-        time.sleep(0.05)
-    proc.returncode = -9 if code is None else code  # reaped here: Popen must not wait again
-    return Run(code, out.read_text(errors="replace"), err.read_text(errors="replace"), usage.ru_maxrss / 1024)
+        proc = subprocess.Popen(kinfk_with_peak(args, report, CAP_BYTES), stdout=stdout, stderr=stderr, cwd=REPO)
+    try:
+        code: int | None = proc.wait(timeout=BOMB_TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+        code = None
+    return Run(code, out.read_text(errors="replace"), err.read_text(errors="replace"), peak_mb(report))
 
 
 def plant(folder: Path, files: dict[str, str]) -> Path:
