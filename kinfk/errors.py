@@ -123,6 +123,52 @@ def printable(text: str, limit: int | None = MAX_SHOWN) -> str:
     return _UNSAFE.sub(_escaped, text[: limit + 1])[:limit] + f"...({len(text) - limit} more characters)"
 
 
+SUGGESTION_WORK = 10_000_000  # what one file's (or one error's) "did you mean" may cost, in characters compared (about 1 s)
+MAX_SUGGESTED = 100  # characters of a name a suggestion may be about, or suggest
+_COMPARISON = 64  # what looking at one candidate costs before its characters (quick_ratio's dict), in characters
+
+
+class CloseMatches:
+    """ "Did you mean" within a bounded amount of work, as ``difflib.get_close_matches`` ranks them.
+
+    difflib's ratio of two names costs up to the product of their lengths, so a file of thousands
+    of long, similar names would make one misspelt name take minutes (20,000 names of 200
+    characters: 100 s). Each comparison is charged its worst case against ``work``; once it is
+    spent, or for a name over :data:`MAX_SUGGESTED` characters, nothing more is suggested. One
+    object may serve a whole file, so that its many misspellings share one budget.
+    """
+
+    def __init__(self, work: int = SUGGESTION_WORK) -> None:
+        self.left = work
+
+    def __call__(self, name: str, valid: Iterable[str], n: int = 1, cutoff: float = 0.6) -> list[str]:
+        """At most ``n`` names of ``valid`` whose ratio to ``name`` is at least ``cutoff``, best first."""
+        import difflib  # only when a name is wrong
+        import heapq
+
+        if len(name) > MAX_SUGGESTED:
+            return []
+        matcher = difflib.SequenceMatcher()
+        matcher.set_seq2(name)
+        scored: list[tuple[float, str]] = []
+        for candidate in valid:
+            self.left -= _COMPARISON + len(candidate) + len(name)  # real_quick_ratio and quick_ratio: linear
+            if self.left < 0:
+                break
+            if len(candidate) > MAX_SUGGESTED:
+                continue
+            matcher.set_seq1(candidate)
+            if matcher.real_quick_ratio() < cutoff or matcher.quick_ratio() < cutoff:
+                continue
+            self.left -= len(candidate) * len(name)  # ratio: up to the product
+            if self.left < 0:
+                break
+            score = matcher.ratio()
+            if score >= cutoff:
+                scored.append((score, candidate))
+        return [candidate for _, candidate in heapq.nlargest(n, scored)]
+
+
 class InputFileError(KinfkError, OSError):
     """A robot file that cannot be read at all (missing, a directory, no permission)."""
 
@@ -184,9 +230,7 @@ class UnknownNameError(KinfkError, LookupError):
         self.name = name = str(name)
         self.valid = tuple(valid)
         self.looked = looked
-        import difflib  # only when a name is wrong
-
-        close = difflib.get_close_matches(name, self.valid, n=3, cutoff=0.5)
+        close = CloseMatches()(name, self.valid, n=3, cutoff=0.5)
         if close:
             hint = "did you mean " + " or ".join(repr(c) for c in close) + "?"
         else:

@@ -11,6 +11,7 @@ imports, then after the check), per byte of the file checked.
 
 from __future__ import annotations
 
+import difflib
 import itertools
 import json
 import resource
@@ -25,11 +26,13 @@ import kinfk.check.engine
 from kinfk.check import check_file
 from kinfk.check.engine import run_deadline
 from kinfk.cli import main
+from kinfk.errors import CloseMatches
 from kinfk.urdf.findings import MAX_PER_RULE
 
-from conftest import REPO
+from conftest import REPO, one_line
 
 CAP_BYTES = 2 * 1024**3  # address space of the checking process
+SEARCH_TIMEOUT_S = 30  # a misspelt name among 40,000 long similar ones: 7 s now, 54 s with the old search
 TIMEOUT_S = 60  # generous: each file below is checked in a few seconds; the old code took minutes
 BYTES_PER_BYTE = 64  # peak memory over the file's size: libxml2's tree takes about 50 (an element and a text node)
 NS = 'xmlns:xacro="http://www.ros.org/wiki/xacro"'
@@ -137,6 +140,29 @@ def test_a_misspelt_name_still_gets_its_suggestion(tmp_path: Path) -> None:
     path = write(tmp_path, links(3) + '<joint name="j" type="fixed"><parent link="l0"/><child link="l_1"/></joint>\n')
     (found,) = [f for f in check_file(path) if f.code == "link-undefined"]
     assert found.hint == "did you mean 'l1'?"
+
+
+def test_a_misspelt_joint_among_40000_long_similar_names_is_one_line_in_seconds(tmp_path: Path) -> None:
+    stem = "j" * 90
+    joints = "".join(
+        f'<joint name="{stem}{i:06d}" type="revolute"><parent link="l{i - 1}"/><child link="l{i}"/>{LIMIT}</joint>\n'
+        for i in range(1, 40_000)
+    )
+    path = write(tmp_path, links(40_000) + joints)
+    typo = f"{stem}zzzzzz"  # the old difflib search over every name: 48 s here
+    run = subprocess.run(
+        [sys.executable, "-m", "kinfk", "pose", str(path), "-q", f"{typo}=1"],
+        cwd=REPO, capture_output=True, text=True, timeout=SEARCH_TIMEOUT_S,
+    )  # fmt: skip
+    assert run.returncode == 2 and one_line(run.stderr), run.stderr[-300:]
+    assert f"unknown joint '{typo}'" in run.stderr
+
+
+def test_a_close_match_is_the_one_difflib_ranks_first() -> None:
+    valid = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint"]
+    for name in ("shoulder_lift", "elbo_joint", "wrist_joint", "nothing_like_it"):
+        assert CloseMatches()(name, valid, n=3, cutoff=0.5) == difflib.get_close_matches(name, valid, n=3, cutoff=0.5)
+    assert CloseMatches(work=10)("elbo_joint", valid) == []  # out of budget: no suggestion, not a wrong one
 
 
 # --- scans of the raw text ------------------------------------------------------------------------

@@ -10,15 +10,12 @@ from __future__ import annotations
 from collections.abc import Collection, Sequence
 
 from ..catalogue import finding
-from ..errors import Finding, Location
+from ..errors import CloseMatches, Finding, Location
 from ..model import ONE_DOF_TYPES, Joint, Link, RobotModel
 from .findings import Findings
 from .mimics import pinocchio_mimics, resolve_mimics
 
-SUGGESTION_WORK = 10_000_000  # what one file's "did you mean" hints may cost, in _Suggestions' units (about 1 s)
-MAX_SUGGESTED = 100  # characters of a name a hint may be about, or suggest
 CUTOFF = 0.6  # difflib's ratio a suggestion needs (get_close_matches' default)
-_COMPARISON = 64  # what looking at one candidate costs before its characters (quick_ratio's dict), in characters
 
 
 def build_model(
@@ -144,41 +141,16 @@ def _implicit_root(link_by_name: dict[str, Link], joints: Sequence[Joint]) -> st
 
 
 class _Suggestions:
-    """The "did you mean" hints for the misspelt names of one file, within a bounded amount of work:
-    difflib's ratio of two names costs up to the product of their lengths, so a file of thousands of
-    wrong names among thousands of similar ones would take hours. Each comparison is charged its
-    worst case; once :data:`SUGGESTION_WORK` is spent, or for a name too long to be a typo of
-    another, the hint names only what was expected. The hints a real file needs cost a tiny part
-    of it."""
+    """The "did you mean" hints for the misspelt names of one file, sharing one bounded budget of
+    work (:class:`kinfk.errors.CloseMatches`): thousands of wrong names among thousands of similar
+    ones would take hours; once it is spent the hint names only what was expected."""
 
     def __init__(self) -> None:
-        self.left = SUGGESTION_WORK
+        self.close = CloseMatches()
 
     def __call__(self, name: str, valid: Collection[str], kind: str) -> str:
-        import difflib  # only when a name is wrong
-
-        fallback = f"expected the name of a <{kind}>"
-        if len(name) > MAX_SUGGESTED or not valid:
-            return fallback
-        matcher = difflib.SequenceMatcher()
-        matcher.set_seq2(name)
-        best: tuple[float, str] | None = None
-        for candidate in valid:
-            self.left -= _COMPARISON + len(candidate) + len(name)  # real_quick_ratio and quick_ratio: linear
-            if self.left < 0:
-                return fallback
-            if len(candidate) > MAX_SUGGESTED:
-                continue
-            matcher.set_seq1(candidate)
-            if matcher.real_quick_ratio() < CUTOFF or matcher.quick_ratio() < CUTOFF:
-                continue
-            self.left -= len(candidate) * len(name)  # ratio: up to the product
-            if self.left < 0:
-                return fallback
-            score = matcher.ratio()
-            if score >= CUTOFF and (best is None or (score, candidate) > best):
-                best = (score, candidate)
-        return f"did you mean '{best[1]}'?" if best else fallback
+        best = self.close(name, valid, n=1, cutoff=CUTOFF)
+        return f"did you mean '{best[0]}'?" if best else f"expected the name of a <{kind}>"
 
 
 def _depth_first(root: str, children: dict[str, list[Joint]]) -> list[Joint]:
