@@ -24,7 +24,7 @@ import numpy as np
 from ..data.files import dataset_files
 from ..data.parquet import check_row_groups, open_parquet
 from ..data.states import layout
-from ..errors import InputFileError
+from ..errors import InputFileError, printable
 from ..robot import Robot
 from .args import note, why_not_in_q
 from .command import UsageError
@@ -262,8 +262,8 @@ class ConfigSource:
 
 
 def _shown(text: bytes) -> str:
-    """A cell as a message shows it: at most 60 characters, control characters escaped."""
-    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text.strip()[:60].decode("utf-8", "backslashreplace"))
+    """A cell as a message shows it: at most 60 characters, escaped as every output is (printable)."""
+    return printable(text.strip()[:60].decode("utf-8", "backslashreplace"), None)
 
 
 def _split_quoted(path: str, line_no: int, line: bytes) -> list[bytes]:
