@@ -92,6 +92,7 @@ def test_paths_start_as_the_folder_was_given(tmp_path: pathlib.Path, monkeypatch
 
 
 def test_links_are_followed_once_and_loops_end(tmp_path: pathlib.Path) -> None:
+    (tmp_path / ".git").mkdir()  # one checkout holds both: links out of it are not followed (test_check_files_links.py)
     write(tmp_path / "outside" / "o.urdf")
     write(tmp_path / "root" / "a" / "r.urdf")
     os.symlink(tmp_path / "root", tmp_path / "root" / "a" / "loop")  # a -> root -> a -> ...

@@ -17,7 +17,10 @@ environments (a folder holding ``pyvenv.cfg`` or ``conda-meta``), ``node_modules
 ``build/``, ``install/`` and ``log/`` are, so a workspace's copies of a robot are not checked
 twice), and, inside a git work tree, what its ``.gitignore`` files and ``.git/info/exclude`` ignore
 (read by :mod:`kinfk.check.gitignore`, which runs no git: a checked folder could configure git to
-run a command). Symbolic links are followed, each folder and file is visited once (a link loop ends
+run a command). Symbolic links are followed within the folder's tree (the checkout holding it, as
+:func:`kinfk.urdf.packages.robot_tree` says); a link out of it is not followed, nor is its target
+looked at (a pull request's ``urdf/x.urdf -> ~/.ssh/id_rsa`` reads nothing), and is listed in
+:attr:`Walk.outside`. Each folder and file is visited once (a link loop ends
 there), and the walk is bounded: :data:`MAX_DEPTH` folders down, :data:`MAX_ENTRIES` names and
 ignore patterns read, :data:`MAX_RULE_WORK` spent on ignore patterns (a hostile ``.gitignore``
 holds many costly patterns).
@@ -29,10 +32,12 @@ import os
 import stat
 from collections.abc import Iterator
 from dataclasses import dataclass
+from pathlib import Path
 
 from lxml import etree
 
 from ..errors import ArgumentError
+from ..urdf.packages import tree_of
 from ..urdf.safexml import MAX_FILE_BYTES
 from .gitignore import Rules, folder_rules, start_rules
 
@@ -49,11 +54,13 @@ _SAFE = dict(resolve_entities=False, no_network=True, load_dtd=False, huge_tree=
 
 @dataclass(frozen=True)
 class Walk:
-    """What a folder holds: the robot files (paths starting with the folder as given) and the
-    ``.xacro`` files left out (:func:`macro_file`)."""
+    """What a folder holds: the robot files (paths starting with the folder as given), the
+    ``.xacro`` files left out (:func:`macro_file`) and the symbolic links out of the folder's tree,
+    not followed."""
 
     files: tuple[str, ...]
     macro_files: tuple[str, ...]
+    outside: tuple[str, ...] = ()
 
 
 def robot_files(folder: str) -> Walk:
@@ -66,6 +73,8 @@ def robot_files(folder: str) -> Walk:
     """
     files: list[str] = []
     macros: list[str] = []
+    outside: list[str] = []
+    tree = tree_of(Path(os.path.realpath(folder)))
     seen: set[tuple[int, int]] = set()
     entries = work = 0
 
@@ -107,6 +116,9 @@ def robot_files(folder: str) -> Walk:
             if name.startswith("."):
                 continue
             child = os.path.join(path, name)
+            if os.path.islink(child) and not Path(os.path.realpath(child)).is_relative_to(tree):
+                outside.append(child)  # not stat'ed: whether its target exists is not the file's to learn
+                continue
             try:
                 info = os.stat(child)
             except OSError:
@@ -132,7 +144,7 @@ def robot_files(folder: str) -> Walk:
     seen.add((top.st_dev, top.st_ino))
     walk(folder, 0, None)
     shown = [_shown(folder, path) for path in files]
-    return Walk(tuple(shown), tuple(_shown(folder, path) for path in macros))
+    return Walk(tuple(shown), tuple(_shown(folder, path) for path in macros), tuple(_shown(folder, path) for path in outside))
 
 
 def _shown(folder: str, path: str) -> str:

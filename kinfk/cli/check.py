@@ -191,6 +191,8 @@ def _targets(args: argparse.Namespace) -> tuple[list[Target], list[str]]:
                 note(f"check: no robot files in {file}{skipped}; it looks for *.urdf and *.xacro files that describe a robot")
             targets += [Target(path, path) for path in walk.files]
             macro_files += walk.macro_files
+            for link in walk.outside:  # the pull request's link to a file of the runner's: never read
+                note(f"check: {link}: a symbolic link out of the folder's tree; not followed (name its target to check it)")
         elif args.robots_only and macro_file(file):
             continue
         else:

@@ -141,7 +141,7 @@ class PackageSearch(Mapping[str, str]):
     def tree(self, base: Path) -> Path:
         """:func:`robot_tree` of a file in the resolved folder ``base``, once per search."""
         if base not in self._trees:
-            self._trees[base] = _tree_of(base)
+            self._trees[base] = tree_of(base)
         return self._trees[base]
 
     def real(self, folder: Path) -> Path | None:
@@ -246,11 +246,11 @@ def robot_tree(file: str | os.PathLike[str]) -> Path:
     Returns:
         the tree's folder, resolved.
     """
-    return _tree_of(Path(file).resolve().parent)
+    return tree_of(Path(file).resolve().parent)
 
 
-def _tree_of(folder: Path) -> Path:
-    """:func:`robot_tree` of a file in the resolved folder ``folder``."""
+def tree_of(folder: Path) -> Path:
+    """:func:`robot_tree` of a file in the resolved folder ``folder`` (also the tree of ``kinfk check FOLDER``)."""
     try:
         home: Path | None = Path.home().resolve()
     except (RuntimeError, KeyError, OSError):  # no HOME and no password entry: no home folder to keep out
