@@ -10,11 +10,13 @@ every attack below either peaked at 0.4-3 GB, was killed by the cap, or ran unti
 
 from __future__ import annotations
 
+import random
 import subprocess
 import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from xml.dom import minidom
 
 import pytest
 
@@ -22,7 +24,7 @@ import kinfk
 from kinfk.cli import main
 from kinfk.urdf.xacro_files import expand
 
-from conftest import REPO, kinfk_with_peak, one_line, peak_mb
+from conftest import REPO, SEED, kinfk_with_peak, one_line, peak_mb
 
 NS = 'xmlns:xacro="http://www.ros.org/wiki/xacro"'
 CAP_BYTES = 1536 * 1024 * 1024  # address space of the attacked process: the old code ran into it
@@ -343,11 +345,77 @@ def test_a_deadline_replaces_the_per_file_limit(tmp_path: Path) -> None:
 
 
 def test_a_long_expansion_stops_at_the_given_deadline(tmp_path: Path) -> None:
-    """An include of 50,000 sibling elements takes minidom time quadratic in their number; the
-    deadline still ends it."""
-    (tmp_path / "many.xacro").write_text(robot("<c/>" * 50_000))
+    """An include of 200,000 sibling elements takes seconds; a deadline a fraction of a second
+    away ends it."""
+    (tmp_path / "many.xacro").write_text(robot("<c/>" * 200_000))
     path = plant(tmp_path, {"robot.urdf.xacro": robot('<xacro:include filename="many.xacro"/>')})
     start = time.monotonic()
     with pytest.raises(kinfk.URDFSyntaxError, match="time budget ran out"):
-        expand(path, deadline=start + 0.5)
+        expand(path, deadline=start + 0.2)
     assert time.monotonic() - start < BOMB_TIMEOUT_S
+
+
+def test_an_include_of_200000_siblings_is_linear(tmp_path: Path) -> None:
+    """xacro moves an included file's nodes one insertBefore at a time, each a scan of the
+    siblings: 50,000 took 25 s, 200,000 over 90 s. The sandbox splices them in one slice."""
+    (tmp_path / "many.xacro").write_text(robot('<link name="x"/>' + "<c/>" * 200_000))
+    path = plant(tmp_path, {"robot.urdf.xacro": robot('<xacro:include filename="many.xacro"/>')})
+    run = run_capped(["tree", str(path)], tmp_path)  # killed at BOMB_TIMEOUT_S
+    assert run.returncode == 0 and run.stdout.startswith("r: 1 link"), run.stderr[-300:]
+
+
+def _random_tree(rng: random.Random, doc: minidom.Document, depth: int = 0) -> minidom.Element:
+    element = doc.createElement(f"e{depth}")
+    for _ in range(rng.randrange(4)):
+        kind = rng.randrange(4)
+        if kind == 0 and depth < 3:
+            element.appendChild(_random_tree(rng, doc, depth + 1))
+        elif kind == 1:
+            element.appendChild(doc.createTextNode(rng.choice(["a", " ", "b\n"])))
+        elif kind == 2:
+            element.appendChild(doc.createComment("c"))
+        else:
+            element.appendChild(doc.createElement("leaf"))
+    return element
+
+
+def _links(node: minidom.Node) -> list[tuple[str, str, str, str]]:
+    """Every node's parent and siblings, by their place in the document, to compare two trees."""
+    order: dict[int, str] = {}
+    nodes = [node]
+    for n in nodes:
+        order[id(n)] = str(len(order))
+        nodes += n.childNodes
+    name = lambda n: "-" if n is None else order.get(id(n), "?")  # noqa: E731
+    return [(name(n), name(n.parentNode), name(n.previousSibling), name(n.nextSibling)) for n in nodes[1:]]
+
+
+@pytest.mark.parametrize("content_only", [True, False])
+def test_the_splice_leaves_what_minidom_insert_before_leaves(content_only: bool) -> None:
+    from kinfk.urdf.xacro_budget import Budget
+    from kinfk.urdf.xacro_document import replacer
+
+    rng = random.Random(SEED)
+    for _ in range(300):
+        state = rng.getstate()
+        results = []
+        for way in ("minidom", "splice"):  # the same random document twice
+            rng.setstate(state)
+            doc = minidom.Document()
+            root = _random_tree(rng, doc)
+            doc.appendChild(root)
+            target = doc.createElement("target")
+            if root.firstChild is not None and rng.random() < 0.5:
+                root.insertBefore(target, root.firstChild)
+            else:
+                root.appendChild(target)
+            by = [_random_tree(rng, doc) for _ in range(rng.randrange(3))]
+            if way == "minidom":  # what xacro's replace_node does
+                for item in by:
+                    for child in list(item.childNodes) if content_only else [item]:
+                        root.insertBefore(child, target)
+                root.removeChild(target)
+            else:
+                replacer(Budget(1 << 30))(target, by, content_only)
+            results.append((root.toxml(), _links(root), [item.toxml() for item in by], [_links(item) for item in by]))
+        assert results[0] == results[1]

@@ -15,6 +15,7 @@ substitutions. Here (see :mod:`kinfk.urdf.xacro_files`, which installs these in 
 from __future__ import annotations
 
 import io
+import itertools
 import re
 from collections.abc import Callable
 from typing import Any, cast
@@ -179,21 +180,69 @@ class _Element(minidom.Element):
         super().setAttributeNS(namespaceURI, qualifiedName, value)
 
 
+# Nodes an element may hold (minidom.Element's _child_node_types): what the splice moves without a check.
+_CHILD_TYPES = frozenset(
+    (
+        minidom.Node.ELEMENT_NODE,
+        minidom.Node.PROCESSING_INSTRUCTION_NODE,
+        minidom.Node.COMMENT_NODE,
+        minidom.Node.TEXT_NODE,
+        minidom.Node.CDATA_SECTION_NODE,
+        minidom.Node.ENTITY_REFERENCE_NODE,
+    )
+)
+
+
 def replacer(budget: Budget) -> Callable[..., None]:
     """xacro's ``replace_node(node, by, content_only)`` (``by``'s nodes, or their children, put in
-    ``node``'s place), keeping to the deadline: minidom finds the place of each node it inserts by
-    a scan of its new siblings, so moving many (an included file of 50,000 elements took 25 s)
-    takes time quadratic in their number, where no other step of the expansion looks at the clock."""
+    ``node``'s place) in time linear in the nodes moved. xacro inserts them one by one, and
+    minidom's ``insertBefore`` scans the new siblings for its place and the old ones to take the
+    node out, so an included file of N elements took time quadratic in N (50,000 took 25 s). Here
+    they leave their old parent at once and go into one slice of the new parent's children, with
+    the same sibling links ``insertBefore`` would leave. What the splice does not expect (a
+    parent that is not an element, a node type an element cannot hold, a node that still has a
+    parent) goes through minidom as xacro does it, keeping to the deadline."""
 
     def replace_node(node: Any, by: Any, content_only: bool = False) -> None:
         parent = node.parentNode
-        for item in [] if by is None else by if isinstance(by, list) else [by]:
-            for child in list(item.childNodes) if content_only else [item]:
-                budget.tick()
-                parent.insertBefore(child, node)
-        parent.removeChild(node)
+        items = [] if by is None else by if isinstance(by, list) else [by]
+        if not _splice(parent, node, items, content_only, budget):
+            for item in items:
+                for child in list(item.childNodes) if content_only else [item]:
+                    budget.tick()
+                    parent.insertBefore(child, node)
+            parent.removeChild(node)
 
     return replace_node
+
+
+def _splice(parent: Any, node: Any, items: list[Any], content_only: bool, budget: Budget) -> bool:
+    """``node`` replaced by ``items`` (or their children) in ``parent``; False, with nothing
+    changed, when the case is one to leave to minidom."""
+    if parent is None or parent.nodeType != minidom.Node.ELEMENT_NODE:
+        return False
+    if not content_only and any(item.parentNode is not None for item in items):
+        return False
+    moved = [child for item in items for child in item.childNodes] if content_only else list(items)
+    if any(child.nodeType not in _CHILD_TYPES for child in moved):
+        return False
+    if content_only:
+        for item in items:  # their children leave them at once
+            del item.childNodes[:]
+    kids = parent.childNodes
+    at = kids.index(node)
+    chain = [kids[at - 1] if at else None, *moved, kids[at + 1] if at + 1 < len(kids) else None]
+    for child in moved:
+        budget.tick()
+        child.parentNode = parent
+    for before, after in itertools.pairwise(chain):
+        if before is not None:
+            before.nextSibling = after
+        if after is not None:
+            after.previousSibling = before
+    kids[at : at + 1] = moved
+    node.parentNode = node.previousSibling = node.nextSibling = None
+    return True
 
 
 def evaluator_text(xacro: Any, budget: Budget) -> Callable[[Any, Any], Any]:
