@@ -284,3 +284,15 @@ def test_xacro_arg_the_file_does_not_declare_is_refused(capsys: pytest.CaptureFi
     assert main(["pose", str(ARM), "--xacro-arg", "prefx:=left_"]) == 2
     captured = capsys.readouterr()
     assert one_line(captured.err) and "'prefix'" in captured.err and captured.out == ""
+
+
+def test_a_xacro_file_not_in_utf8_names_the_byte(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "latin1.urdf.xacro"
+    path.write_bytes(
+        '<robot name="bras_é" xmlns:xacro="http://www.ros.org/wiki/xacro"><link name="a"/></robot>'.encode("latin-1")
+    )
+    assert main(["check", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert (
+        "the text is not UTF-8: byte 0xe9 at offset 17 (invalid continuation byte)" in out
+    )  # was: "xacro cannot expand it: utf-8"

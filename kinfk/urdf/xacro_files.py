@@ -339,6 +339,8 @@ def _sentence(err: BaseException) -> str:
     """One clean sentence for an error xacro raises: a XacroException prints its message, the
     exception it wraps and a suffix, which often repeat one another ("No such file or directory: F
     [Errno 2] No such file or directory: 'F'") or show a class ("<class 'OSError'>: ...")."""
+    if isinstance(err, UnicodeDecodeError):  # its args[0] is only the codec's name ("utf-8")
+        return f"the text is not {err.encoding.upper()}: byte 0x{err.object[err.start]:02x} at offset {err.start} ({err.reason})"
     parts = [str(err.args[0])] if err.args and err.args[0] is not None else []
     wrapped, suffix = getattr(err, "exc", None), getattr(err, "suffix", None)
     if isinstance(wrapped, BaseException):
