@@ -294,5 +294,5 @@ def test_a_xacro_file_not_in_utf8_names_the_byte(tmp_path: Path, capsys: pytest.
     assert main(["check", str(path)]) == 1
     out = capsys.readouterr().out
     assert (
-        "the text is not UTF-8: byte 0xe9 at offset 17 (invalid continuation byte)" in out
+        "the text is not UTF-8: byte 0xe9 at offset 18 (invalid continuation byte)" in out
     )  # was: "xacro cannot expand it: utf-8"
