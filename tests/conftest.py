@@ -75,6 +75,20 @@ def vm_hwm_bytes() -> int:
         return int(next(line for line in status if line.startswith("VmHWM:")).split()[1]) * 1024
 
 
+@pytest.fixture
+def no_ros_paths(monkeypatch: pytest.MonkeyPatch) -> None:
+    """No ROS_PACKAGE_PATH or AMENT_PREFIX_PATH: a package search sees only what a test made."""
+    monkeypatch.delenv("ROS_PACKAGE_PATH", raising=False)
+    monkeypatch.delenv("AMENT_PREFIX_PATH", raising=False)
+
+
+def write(path: pathlib.Path, data: str | bytes) -> pathlib.Path:
+    """``data`` written to ``path``, its folders made."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(data.encode() if isinstance(data, str) else data)
+    return path
+
+
 def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
     """``python -m kinfk ARGS`` as a real process, from the repository root."""
     return subprocess.run([sys.executable, "-m", "kinfk", *args], capture_output=True, text=True, cwd=REPO, timeout=120)

@@ -26,22 +26,14 @@ from kinfk.urdf import packages
 from kinfk.urdf.meshes import resolve
 from kinfk.urdf.packages import PackageSearch, robot_tree
 
+from conftest import write
+
 NS = 'xmlns:xacro="http://www.ros.org/wiki/xacro"'
 CANARY = "FIND-CANARY-5d21e0"  # the planted secret's content
 TIMEOUT_S = 120  # only so that a regression cannot hang the suite
 STL = b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n"
 
-
-@pytest.fixture(autouse=True)
-def _no_ros_paths(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("ROS_PACKAGE_PATH", raising=False)
-    monkeypatch.delenv("AMENT_PREFIX_PATH", raising=False)
-
-
-def write(path: Path, data: str | bytes) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_bytes(data.encode() if isinstance(data, str) else data)
-    return path
+pytestmark = pytest.mark.usefixtures("no_ros_paths")  # the search sees only the folders a test makes
 
 
 def xacro(body: str) -> str:

@@ -38,10 +38,7 @@ SECRET_RGB = (0.123, 0.456, 0.789)  # the secret .mtl's Kd
 TIMEOUT_S = 120  # a bound on a subprocess that would otherwise wait for ever on a FIFO
 
 
-@pytest.fixture(autouse=True)
-def _no_ros_paths(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("ROS_PACKAGE_PATH", raising=False)
-    monkeypatch.delenv("AMENT_PREFIX_PATH", raising=False)
+pytestmark = pytest.mark.usefixtures("no_ros_paths")  # the search sees only the folders a test makes
 
 
 def secret_triangles() -> np.ndarray:

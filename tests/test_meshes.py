@@ -31,10 +31,7 @@ MIN_ERD_MESHES = 300  # example-robot-data's URDFs name several hundred distinct
 ASCII_STL = b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n"
 
 
-@pytest.fixture(autouse=True)
-def _no_ros_paths(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("ROS_PACKAGE_PATH", raising=False)
-    monkeypatch.delenv("AMENT_PREFIX_PATH", raising=False)
+pytestmark = pytest.mark.usefixtures("no_ros_paths")  # the search sees only the folders a test makes
 
 
 def put(path: pathlib.Path, data: bytes = ASCII_STL) -> pathlib.Path:

@@ -23,7 +23,7 @@ from kinfk.urdf import packages
 from kinfk.urdf.meshes import resolve
 from kinfk.urdf.packages import MAX_DEPTH, PackageSearch, crawl, manifest_name
 
-from conftest import REPO, ROBOTS, one_line
+from conftest import REPO, ROBOTS, one_line, write
 
 MESH = "meshes/m.stl"
 STL = b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n"
@@ -33,16 +33,7 @@ NESTED = "kinfk_t_nested"  # src/group/NESTED: below a folder that is no package
 XACRO_PART = '<robot xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:property name="base" value="base"/></robot>\n'
 
 
-@pytest.fixture(autouse=True)
-def _no_ros_paths(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("ROS_PACKAGE_PATH", raising=False)
-    monkeypatch.delenv("AMENT_PREFIX_PATH", raising=False)
-
-
-def write(path: Path, data: bytes | str) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_bytes(data.encode() if isinstance(data, str) else data)
-    return path
+pytestmark = pytest.mark.usefixtures("no_ros_paths")  # the search sees only the folders a test makes
 
 
 def manifest(name: str) -> str:
