@@ -109,6 +109,17 @@ def text_bytes(text: str) -> int:
     return len(text) if text.isascii() else 4 * len(text)
 
 
+def joined_text(parts: list[str], budget: Budget) -> int:
+    """Refuse, before they are joined, ``parts`` whose text would be over ``MAX_ITEMS`` characters;
+    else charge the joined text to ``budget``'s memory. Returns the bytes charged."""
+    chars = sum(len(part) for part in parts)
+    if chars > MAX_ITEMS:
+        raise Refused(f"text of more than {MAX_ITEMS} characters")
+    size = chars if all(part.isascii() for part in parts) else 4 * chars
+    budget.spend(size)
+    return size
+
+
 def escaped_bytes(text: str) -> int:
     """An upper bound on the bytes ``text`` takes in XML output (``&`` becomes ``&amp;``, ...)."""
     return text_bytes(text) + 5 * sum(text.count(c) for c in '&<>"')

@@ -21,7 +21,17 @@ from collections.abc import Callable
 from typing import Any, cast
 from xml.dom import expatbuilder, minidom
 
-from .xacro_budget import ATTRIBUTE_BYTES, MAX_ITEMS, NODE_BYTES, Budget, Refused, escaped_bytes, text_bytes, text_size
+from .xacro_budget import (
+    ATTRIBUTE_BYTES,
+    MAX_ITEMS,
+    NODE_BYTES,
+    Budget,
+    Refused,
+    escaped_bytes,
+    joined_text,
+    text_bytes,
+    text_size,
+)
 
 DOCTYPE_MESSAGE = "<!DOCTYPE> is not allowed in a xacro file (DTDs and entities are refused)"
 # xacro's lexer (xacro.LEXER), without its '^' anchors so that it matches at a position: xacro's
@@ -273,12 +283,7 @@ def evaluator_text(xacro: Any, budget: Budget) -> Callable[[Any, Any], Any]:
             budget.output(size)
             return value
         parts = [value if isinstance(value, str) else _text(value) for value in results]
-        chars = sum(len(part) for part in parts)
-        if chars > MAX_ITEMS:
-            raise Refused(f"text of more than {MAX_ITEMS} characters")
-        size = chars if all(part.isascii() for part in parts) else 4 * chars
-        budget.spend(size)
-        budget.output(size)
+        budget.output(joined_text(parts, budget))
         return "".join(parts)
 
     return eval_text

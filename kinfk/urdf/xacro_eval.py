@@ -29,6 +29,7 @@ from .xacro_budget import (
     MAX_WIDTH,
     Budget,
     Refused,
+    joined_text,
     size_of,
     text_bytes,
     text_size,
@@ -360,12 +361,3 @@ def precheck(op: type, left: Any, right: Any) -> None:
 
 def _is_int(value: object) -> bool:
     return isinstance(value, int)
-
-
-def joined_text(parts: list[str], budget: Budget) -> None:
-    """Refuse, before they are joined, ``parts`` whose text would be over ``MAX_ITEMS`` characters;
-    else charge the joined text to ``budget``."""
-    chars = sum(len(part) for part in parts)
-    if chars > MAX_ITEMS:
-        raise Refused(f"text of more than {MAX_ITEMS} characters")
-    budget.spend(chars if all(part.isascii() for part in parts) else 4 * chars)
