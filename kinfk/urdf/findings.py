@@ -40,11 +40,13 @@ class Repeats:
         none was added)."""
         if not self.count:
             return f
-        lines = self.lines
-        shown = (
-            ", lines " + ", ".join(map(str, lines[: self.SHOWN])) + (", ..." if len(lines) > self.SHOWN else "") if lines else ""
-        )
+        shown = f", lines {self.shown()}" if self.lines else ""
         return dataclasses.replace(f, message=f"{f.message} (and {self.count} more like it{shown})")
+
+    def shown(self) -> str:
+        """The first lines as a message names them: ``"3, 7, 9, ..."`` ("..." when there are more)."""
+        lines = self.lines
+        return ", ".join(map(str, lines[: self.SHOWN])) + (", ..." if len(lines) > self.SHOWN else "")
 
 
 MAX_PER_RULE = 1000  # findings of one rule a file reports one by one (its blocking ones and the rest apart)
@@ -119,9 +121,7 @@ class Findings:
         merged = [self._repeats[i].applied(f) if i in self._repeats else f for i, f in enumerate(self._kept)]
         for (code, _), (first, rest) in self._over.items():
             rest.add(first.location.line)
-            lines = rest.lines
-            shown = ", ".join(map(str, lines[: Repeats.SHOWN])) + (", ..." if len(lines) > Repeats.SHOWN else "")
-            where = f" (lines {shown})" if lines else ""
+            where = f" (lines {rest.shown()})" if rest.lines else ""
             message = f"{rest.count} more {code} findings past the first {MAX_PER_RULE}{where}; the first: {first.message}"
             hint = f"a file's first {MAX_PER_RULE} findings of one rule are reported one by one, the rest counted here"
             merged.append(dataclasses.replace(first, location=Location(first.location.file, 0, ""), message=message, hint=hint))

@@ -159,9 +159,8 @@ def _cycle_names(cycle: list[Joint], k: int) -> tuple[str, ...]:
     of them, or for a long cycle the first and last few around a "..." (one finding per joint of a
     cycle of n joints, so naming all of them would be n² in the file's length)."""
     n = len(cycle)
-    ring = [cycle[(k + i) % n].name for i in range(min(n, SHOWN_CYCLE))] if n <= SHOWN_CYCLE else None
-    if ring is not None:
-        return (*ring, cycle[k].name)
+    if n <= SHOWN_CYCLE:
+        return (*(cycle[(k + i) % n].name for i in range(n)), cycle[k].name)
     half = SHOWN_CYCLE // 2
     head = [cycle[(k + i) % n].name for i in range(half)]
     tail = [cycle[(k + i) % n].name for i in range(n - half + 1, n)]
