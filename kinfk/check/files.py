@@ -116,7 +116,8 @@ def robot_files(folder: str) -> Walk:
             if name.startswith("."):
                 continue
             child = os.path.join(path, name)
-            if os.path.islink(child) and not Path(os.path.realpath(child)).is_relative_to(tree):
+            link = os.path.islink(child)
+            if link and not Path(os.path.realpath(child)).is_relative_to(tree):
                 outside.append(child)  # not stat'ed: whether its target exists is not the file's to learn
                 continue
             try:
@@ -128,7 +129,7 @@ def robot_files(folder: str) -> Walk:
             is_dir = stat.S_ISDIR(info.st_mode)
             robot = stat.S_ISREG(info.st_mode) and name.endswith((".urdf", ".xacro"))
             # git takes a link for a file, even one to a folder
-            if (is_dir or robot) and ignored(rules, name, is_dir and not os.path.islink(child)):
+            if (is_dir or robot) and ignored(rules, name, is_dir and not link):
                 continue
             seen.add((info.st_dev, info.st_ino))
             if is_dir:
