@@ -45,11 +45,10 @@ class Matcher:
         below: also match every path below one it matches (``a`` matches ``a/b/c``).
     """
 
-    __slots__ = ("_automaton", "_fixed", "_head", "_middle", "_tail", "below")
+    __slots__ = ("_automaton", "_fixed", "_head", "_middle", "_tail")
 
     def __init__(self, tokens: Iterable[Token], below: bool = False) -> None:
         row = _folded(tokens)
-        self.below = below
         head = _fixed_run(row)
         tail = 0 if below else _fixed_run(row[head:][::-1])
         self._head, self._tail = _Fixed(row[:head]), _Fixed(row[len(row) - tail :])
