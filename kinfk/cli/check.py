@@ -145,6 +145,7 @@ def run(args: argparse.Namespace) -> int:
             print(printable(target.label, None))  # a file name is the pull request's choice
         return EXIT_OK
     options = read_options(args)
+    mesh = mesh_options(args)
     stdin = _read_stdin() if any(t.stdin for t in targets) else b""
     deadline = run_deadline(_input_bytes(targets, macro_files) + len(stdin), args.time_budget)
     findings: list[Finding] = []
@@ -152,12 +153,10 @@ def run(args: argparse.Namespace) -> int:
     for target in targets:
         settings = configs.for_file(target.path).overridden(select, ignore, args.strict, inline=not args.no_inline)
         if target.stdin:
-            found = check_text(
-                stdin, target.label, options["packages"], inline=settings.inline, **mesh_options(args), deadline=deadline
-            )
+            found = check_text(stdin, target.label, options["packages"], inline=settings.inline, **mesh, deadline=deadline)
         else:
             assert target.path is not None
-            found = check_file(target.path, **options, inline=settings.inline, **mesh_options(args), deadline=deadline)
+            found = check_file(target.path, **options, inline=settings.inline, **mesh, deadline=deadline)
         off = settings.ignored(target.path)
         kept = [f for f in found if settings.keeps(f, off)]
         failing = ("error", "warning") if settings.strict else ("error",)
