@@ -99,16 +99,16 @@ class Folders:
         return "any folder (--trust-meshes)" if self.anywhere else ", ".join(map(str, self.roots))
 
 
-def folders(urdf_file: str | os.PathLike[str], packages: Mapping[str, str] | None, access: MeshAccess | None) -> Folders:
-    """The :class:`Folders` of every mesh of the robot file ``urdf_file``: its tree, the ``--package``
-    and ``--package-dir`` folders of ``packages``, and ``access``'s folders (a ``package://`` mesh
-    adds its package's folder)."""
+def folders(base: Path, packages: Mapping[str, str] | None, access: MeshAccess | None) -> Folders:
+    """The :class:`Folders` of every mesh of a robot file in the resolved folder ``base``: its tree,
+    the ``--package`` and ``--package-dir`` folders of ``packages``, and ``access``'s folders (a
+    ``package://`` mesh adds its package's folder)."""
     access = access or MeshAccess()
     if access.trust:
         return Folders((), anywhere=True)
     where = search(packages)
     named = [Path(p).expanduser() for p in where.values()]
-    found = [where.real(p) for p in (where.tree(Path(urdf_file).resolve().parent), *named, *where.package_dirs)]
+    found = [where.real(p) for p in (where.tree(base), *named, *where.package_dirs)]
     return Folders(tuple(dict.fromkeys([*(p for p in found if p is not None), *access.dirs])))
 
 
@@ -146,7 +146,7 @@ def resolve(
     ``access`` adds folders or lifts the limit (None: the robot's folders only)."""
     base = Path(urdf_file).resolve().parent
     where = search(packages)
-    allowed = folders(urdf_file, where, access)
+    allowed = folders(base, where, access)  # base: the file resolved once per mesh, not twice
     if uri.startswith("package://"):
         # 'package:///NAME/rest' (an extra slash, as some exporters write) means NAME, as pinocchio reads it
         name, _, rest = uri[len("package://") :].lstrip("/").partition("/")
