@@ -39,6 +39,11 @@ class Header:
         return tuple(name for _, name in self.extra)
 
 
+def expected_csv() -> str:
+    """What a csv.Error's message says was expected (the header's and the rows' alike)."""
+    return f"expected RFC 4180 CSV (lines ending in LF or CRLF, cells under {csv.field_size_limit()} characters)"
+
+
 def read_header(
     path: str,
     line: bytes,
@@ -62,9 +67,7 @@ def read_header(
     try:
         row = next(csv.reader([text.rstrip("\r\n")], skipinitialspace=True), [])  # RFC 4180: "a,b" is one name
     except csv.Error as err:  # a name over the csv module's field limit, a bare CR (old Mac line endings)
-        raise UsageError(
-            f"{path}:1: the header is not CSV ({err}); expected RFC 4180 CSV (lines ending in LF or CRLF, cells under {csv.field_size_limit()} characters)"
-        ) from None
+        raise UsageError(f"{path}:1: the header is not CSV ({err}); {expected_csv()}") from None
     columns = [c.strip() for c in row]
     expected = f"expected a header of joint names, e.g. {','.join(joint_names[:3])}"
     if not text.strip() or (strict and any(not c for c in columns)):

@@ -28,7 +28,7 @@ from ..errors import InputFileError, printable
 from ..robot import Robot
 from .args import note, why_not_in_q
 from .command import UsageError
-from .config_header import read_header
+from .config_header import expected_csv, read_header
 
 CHUNK_ROWS = 16_384
 CONFIG_FORMATS = (".csv", ".npy")
@@ -275,9 +275,7 @@ def _split_quoted(path: str, line_no: int, line: bytes) -> list[bytes]:
     try:
         return [cell.encode("utf-8") for cell in next(csv.reader([text.rstrip("\r\n")]), [])]
     except csv.Error as err:  # a cell over the csv module's field limit, a bare CR
-        raise UsageError(
-            f"{path}:{line_no}: not CSV ({err}); expected RFC 4180 CSV (lines ending in LF or CRLF, cells under {csv.field_size_limit()} characters)"
-        ) from None
+        raise UsageError(f"{path}:{line_no}: not CSV ({err}); {expected_csv()}") from None
 
 
 def _cell(path: str, line_no: int, cell: bytes) -> str:
