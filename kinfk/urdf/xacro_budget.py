@@ -103,7 +103,7 @@ class Budget:
         self.tick()
 
 
-def text_bytes(text: str) -> int:
+def text_bytes(text: str | bytes) -> int:
     """What ``text`` costs: a byte a character if ASCII (``str.isascii`` is O(1) in CPython), else
     four, the most a character takes in memory or in UTF-8."""
     return len(text) if text.isascii() else 4 * len(text)

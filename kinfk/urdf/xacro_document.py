@@ -77,10 +77,10 @@ def document(text: str | bytes, file: str, budget: Budget | None) -> minidom.Doc
         # each element, comment or instruction starts with a '<' that is no end tag's '</', and
         # has at most one text node after it; each attribute has its '='
         if isinstance(text, str):
-            size, nodes, attributes = text_bytes(text), text.count("<") - text.count("</"), text.count("=")
+            nodes, attributes = text.count("<") - text.count("</"), text.count("=")
         else:
-            size = len(text) if text.isascii() else 4 * len(text)
             nodes, attributes = text.count(b"<") - text.count(b"</"), text.count(b"=")
+        size = text_bytes(text)
         budget.spend(size + 2 * NODE_BYTES * (nodes + 1) + ATTRIBUTE_BYTES * attributes)
     return _Builder(budget, file).parseString(text)
 
