@@ -30,6 +30,9 @@ SEVERITIES: tuple[Severity, ...] = get_args(Severity)
 BLOCKS: tuple[Blocks, ...] = get_args(Blocks)
 
 
+BLOCKS_LOADING = "it blocks loading (kinfk.load refuses the file)"  # why a blocking finding cannot be left out
+
+
 @dataclass(frozen=True)
 class Rule:
     """One entry of the catalogue; ``blocks`` says whether its finding stops loading (see above)."""
@@ -52,7 +55,7 @@ class Rule:
         """Why nothing can leave this rule out (selection, ignores, comments), "" when they can:
         its finding means the file was not checked, or every finding of it blocks loading. (A
         ``"kinematic"`` rule can be left out where its finding does not block, see :func:`silenceable`.)"""
-        return self.unchecked or ("it blocks loading (kinfk.load refuses the file)" if self.blocks == "yes" else "")
+        return self.unchecked or (BLOCKS_LOADING if self.blocks == "yes" else "")
 
 
 # fmt: off

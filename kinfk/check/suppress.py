@@ -28,7 +28,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from ..catalogue import NOT_INLINE, RULES, finding, inline_silenceable
+from ..catalogue import BLOCKS_LOADING, NOT_INLINE, RULES, finding, inline_silenceable
 from ..errors import Finding, Location
 
 MARKER = b"kinfk:"
@@ -81,7 +81,7 @@ def apply(findings: Sequence[Finding], data: bytes, file: str, *, inline: bool =
             if inline_silenceable(f):
                 hit.add((line, f.code))
                 continue
-            held.setdefault(line, {})[f.code] = NOT_INLINE.get(f.code) or "it blocks loading (kinfk.load refuses the file)"
+            held.setdefault(line, {})[f.code] = NOT_INLINE.get(f.code) or BLOCKS_LOADING
         kept.append(f)
     hit_lines = {line for line, _ in hit}
     unused: list[Finding] = []
