@@ -36,7 +36,7 @@ from pathlib import Path
 from typing import BinaryIO
 
 from ..errors import ArgumentError
-from .packages import PackageSearch, search
+from .packages import PackageSearch, real_path, search
 
 # Formats trimesh loads (a subset of trimesh.available_formats(); tests hold it to that).
 MESH_FORMATS = ("stl", "dae", "obj", "ply", "off", "glb", "gltf", "3mf")
@@ -85,11 +85,8 @@ class Folders:
         its way (resolved), never from whether it exists."""
         if self.anywhere:
             return True
-        try:
-            real = Path(os.path.realpath(path))  # not Path.resolve: it also stats the file, which is looking
-        except (OSError, ValueError):  # ValueError: a NUL (file:///a%00)
-            return False
-        return any(real.is_relative_to(root) and not _hidden(real.relative_to(root)) for root in self.roots)
+        real = real_path(path)
+        return real is not None and any(real.is_relative_to(root) and not _hidden(real.relative_to(root)) for root in self.roots)
 
     def adding(self, folder: Path | None) -> Folders:
         """These folders and the resolved ``folder`` (a package's, for the meshes its name resolved in)."""

@@ -147,7 +147,7 @@ class PackageSearch(Mapping[str, str]):
     def real(self, folder: Path) -> Path | None:
         """``folder`` with ``..`` and symlinks resolved (None: it cannot be), once per search."""
         if folder not in self._real:
-            self._real[folder] = _realpath(folder)
+            self._real[folder] = real_path(folder)
         return self._real[folder]
 
     def above(self, base: Path) -> list[Path]:
@@ -264,11 +264,12 @@ def tree_of(folder: Path) -> Path:
 
 def within(path: Path, folder: Path) -> bool:
     """Whether ``path``, symlinks and ``..`` resolved, is ``folder`` (resolved) or below it."""
-    real = _realpath(path)
+    real = real_path(path)
     return real is not None and real.is_relative_to(folder)
 
 
-def _realpath(path: Path) -> Path | None:
+def real_path(path: Path) -> Path | None:
+    """``path`` with ``..`` and symlinks resolved, None when it cannot be (a NUL in the name)."""
     try:
         return Path(os.path.realpath(path))  # not Path.resolve: it stats the target too, which is looking at it
     except (OSError, ValueError):  # ValueError: a NUL in the name
