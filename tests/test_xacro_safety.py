@@ -20,8 +20,9 @@ import pytest
 import kinfk
 from kinfk.cli import main
 from kinfk.urdf.safexml import MAX_FILE_BYTES
+from kinfk.urdf.xacro_budget import Budget, Refused
 from kinfk.urdf.xacro_calls import bounded, math_functions, python_functions
-from kinfk.urdf.xacro_eval import Budget, Evaluator, Namespace, Refused
+from kinfk.urdf.xacro_eval import Evaluator, Namespace
 
 from conftest import REPO
 

@@ -20,12 +20,9 @@ from collections.abc import Callable, Iterable, Iterator, Mapping
 from typing import Any
 
 from .xacro_budget import (
-    DEADLINE_S,
     ITEM_BYTES,
-    MAX_ELEMENTS,
     MAX_INT_BITS,
     MAX_ITEMS,
-    MAX_MACRO_CALLS,
     MAX_WIDTH,
     Budget,
     Refused,
@@ -35,10 +32,6 @@ from .xacro_budget import (
     text_size,
 )
 
-__all__ = [  # the budget's names are re-exported: this module is where the sandbox's bounds were defined first
-    "DEADLINE_S", "MAX_DEPTH", "MAX_ELEMENTS", "MAX_EXPRESSION_CHARS", "MAX_INT_BITS", "MAX_ITEMS", "MAX_MACRO_CALLS",
-    "MAX_WIDTH", "Budget", "Evaluator", "Namespace", "Refused", "precheck", "size_of",
-]  # fmt: skip
 MAX_DEPTH = 100  # nesting of one expression
 MAX_EXPRESSION_CHARS = 100_000
 
