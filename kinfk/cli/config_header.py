@@ -14,11 +14,10 @@ are always refused, since ignoring them would pose a configuration the file did 
 from __future__ import annotations
 
 import csv
-import difflib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from ..errors import UnknownNameError
+from ..errors import CloseMatches, UnknownNameError
 from .command import UsageError
 
 TYPO_RATIO = 0.8  # 'elbw' ~ 'elbow' (0.89) and 'shoulder_pan' ~ 'shoulder_pan_joint' (0.8); 'index' ~ 'index_joint' (0.63) is not
@@ -99,8 +98,9 @@ def read_header(
 def _refuse_typos(path: str, extra: list[tuple[int, str]], absent: list[str], robot_name: str) -> None:
     """A column whose name is close to a joint the header lacks is a usage error naming both."""
     lowered = {name.lower(): name for name in absent}
+    close_matches = CloseMatches()  # one budget for every column
     for _, column in extra:
-        close = difflib.get_close_matches(column.lower(), list(lowered), n=1, cutoff=TYPO_RATIO)
+        close = close_matches(column.lower(), lowered, n=1, cutoff=TYPO_RATIO)
         if close and column:
             raise UsageError(
                 f"{path}:1: header: column '{column}' is not a joint of robot '{robot_name}'; did you mean"

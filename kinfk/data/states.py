@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..errors import ConfigurationError, UnknownNameError
+from ..errors import CloseMatches, ConfigurationError, UnknownNameError
 from .arrow import pyarrow
 
 if TYPE_CHECKING:
@@ -90,12 +90,11 @@ def layout(
             f"{at}no column is a joint of robot '{robot.name}' (columns: {_shown(names)}); expected columns named like"
             f" its joints ({_shown(robot.joint_names)}) or a state column (--state-column)"
         )
-    import difflib  # only for a table of named columns
-
+    close_matches = CloseMatches()  # one budget for every column: a table of many against a robot of many
     given = {n for n, _ in joints}
     lowered = {n.lower(): n for n in robot.joint_names if n not in given}
     for name in names:
-        close = difflib.get_close_matches(name.lower(), list(lowered), n=1, cutoff=TYPO_RATIO) if name not in given else []
+        close = close_matches(name.lower(), lowered, n=1, cutoff=TYPO_RATIO) if name not in given else []
         if close:
             raise ConfigurationError(
                 f"{at}column '{name}' is not a joint of robot '{robot.name}'; did you mean '{lowered[close[0]]}'? (a column"
@@ -110,9 +109,7 @@ def _shown(names: Sequence[str], limit: int = 8) -> str:
 
 
 def _close(name: str, names: Sequence[str]) -> str:
-    import difflib  # only when a column is missing
-
-    close = difflib.get_close_matches(name, list(names), n=1, cutoff=0.6)
+    close = CloseMatches()(name, names, n=1, cutoff=0.6)
     return f" (did you mean '{close[0]}'?)" if close else f" (columns: {_shown(names)})"
 
 

@@ -35,7 +35,6 @@ A :class:`PackageSearch` keeps what it crawled and read; one is made per call (`
 
 from __future__ import annotations
 
-import difflib
 import os
 import re
 import stat
@@ -44,7 +43,7 @@ from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import ArgumentError, URDFSyntaxError
+from ..errors import ArgumentError, CloseMatches, URDFSyntaxError
 from .package_paths import ament_shares as ament_shares
 from .package_paths import installed_shares as installed_shares
 from .package_paths import python_package
@@ -189,7 +188,7 @@ class PackageSearch(Mapping[str, str]):
         places += [str(self.crawl(entry)) for entry in ros_package_path()]
         places += [str(share) for share in ament_shares() + installed_shares() if share.is_dir()]
         text = f"looked in {listing(places)}{unset_paths()}"
-        close = difflib.get_close_matches(name, sorted(self._seen(base)), n=1, cutoff=0.75)
+        close = CloseMatches()(name, sorted(self._seen(base)), n=1, cutoff=0.75)
         return text + (f"; did you mean '{close[0]}'?" if close else "")
 
     def crawl(self, root: Path) -> Crawl:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from lxml import etree
 
+from ..errors import CloseMatches
 from .document import Reader
 
 # element -> (its attributes, its child elements, the children it may have once)
@@ -160,9 +161,7 @@ def _owner(el: etree._Element, outer: str) -> str:
 
 
 def _suggest(name: str, valid: frozenset[str], kind: str) -> str:
-    import difflib  # only when a name is unknown
-
-    close = difflib.get_close_matches(name, sorted(valid), n=1, cutoff=0.6)
+    close = CloseMatches()(name, sorted(valid), n=1, cutoff=0.6)
     if close:
         return f"did you mean '{close[0]}'?"
     if not valid:
