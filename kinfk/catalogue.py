@@ -105,6 +105,7 @@ _RULES = [
     Rule("limit-bounds-missing", "warning", "<limit> without lower or upper", "a missing bound is 0 (urdfdom's default): the joint is locked in several simulators"),
     Rule("limit-inverted", "warning", "lower limit above upper", "one simulator writes it for no limit, others refuse it; kinfk reads it as no limit"),
     Rule("limit-negative", "error", "negative effort or velocity", "effort and velocity limits are magnitudes"),
+    Rule("dynamics-empty", "error", "<dynamics> without damping or friction", "urdfdom refuses the joint, so ROS and pinocchio refuse the file; the poses do not depend on it"),
     Rule("axis-zero", "error", "zero axis", "a zero axis gives NaN poses in one library and a non-rotation in another", "yes"),
     Rule("axis-not-unit", "warning", "axis not of unit length", "it is normalised here, but some tools scale the motion by its length"),
     Rule("mimic-undefined", "error", "mimic of an undefined joint", "the follower has no leader to follow", "yes"),

@@ -51,6 +51,7 @@ ELEMENT = {
         ["link-implicit-root", "joint-self", "link-two-parents", "joint-type-missing", "joint-type-unknown", "joint-floating"], J
     ),
     **dict.fromkeys(["limit-missing", "limit-inverted", "limit-negative", "axis-zero", "axis-not-unit", "joint-planar"], J),
+    "dynamics-empty": J,
     **dict.fromkeys(["mimic-undefined", "mimic-cycle", "mimic-leader-type", "mimic-joint-type"], J),
     "number-separator": "<origin>",
     "number-too-long": J,

@@ -34,6 +34,7 @@ def read_joint(reader: Reader, el: etree._Element) -> Joint | None:
         mimic = _mimic(reader, parts.get("mimic"), what)
     _free_joint(reader, el, what, jtype, axis)
     limit = _limit(reader, parts.get("limit"), what, jtype)
+    _dynamics(reader, parts, what)
     if jtype in ("revolute", "prismatic") and "limit" not in parts:
         reader.report(
             "limit-missing",
@@ -162,6 +163,35 @@ def _limit(reader: Reader, el: etree._Element | None, what: str, jtype: str | No
         )
         lower = upper = None
     return Limit(lower, upper, effort or 0.0, velocity or 0.0, **rates)
+
+
+# element -> (its numbers urdfdom reads, the one it requires); kinfk reads them only to check them
+_JOINT_NUMBERS = {
+    "calibration": (("rising", "falling"), ""),
+    "dynamics": (("damping", "friction"), ""),
+    "safety_controller": (("soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"), "k_velocity"),
+}
+
+
+def _dynamics(reader: Reader, parts: dict[str, etree._Element], what: str) -> None:
+    """The numbers of ``<calibration>``, ``<dynamics>`` and ``<safety_controller>``: the poses do not
+    depend on them, but urdfdom refuses the joint (so ROS and pinocchio refuse the file) when one
+    is not a number, when ``k_velocity`` is missing, or when ``<dynamics>`` has neither damping nor
+    friction (measured with urdfdom 6, pinocchio 4.1)."""
+    for tag, (attrs, required) in _JOINT_NUMBERS.items():
+        el = parts.get(tag)
+        if el is None:
+            continue
+        for attr in attrs:
+            reader.number(el, what, attr, required=attr == required)
+        if tag == "dynamics" and el.get("damping") is None and el.get("friction") is None:
+            reader.report(
+                "dynamics-empty",
+                el,
+                what,
+                "<dynamics> has neither damping nor friction; urdfdom refuses the joint",
+                'write <dynamics damping="..." friction="..."/> (either one will do), or remove it',
+            )
 
 
 def _mimic(reader: Reader, el: etree._Element | None, what: str) -> Mimic | None:

@@ -1,0 +1,9 @@
+<robot name="r">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j" type="continuous">
+    <parent link="a"/>
+    <child link="b"/>
+    <dynamics/> <!-- HERE -->
+  </joint>
+</robot>
