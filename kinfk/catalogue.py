@@ -121,9 +121,10 @@ _RULES = [
     Rule("inertia-missing", "error", "<inertial> without <inertia>", "urdfdom complains and pinocchio goes on; other parsers invent a zero inertia"),
     Rule("mass-missing", "error", "<inertial> without <mass>", "urdfdom rejects it; other parsers invent a mass"),
     Rule("mass-negative", "error", "negative mass", "no body has a negative mass; simulators reject or explode on it"),
-    Rule("mass-not-positive", "warning", "zero mass on a link with geometry", "a massless frame link is a common idiom, a massless body with a shape is usually a mistake"),
-    Rule("inertia-negative", "error", "negative principal moment of inertia", "no rigid body has one"),
-    Rule("inertia-not-positive-definite", "warning", "inertia with a zero principal moment", "a point mass or an all-zero placeholder; physics engines need a positive definite inertia"),
+    Rule("mass-not-positive", "warning", "zero mass on a link with a collision", "a massless frame link is a common idiom, a massless body that collides is usually a mistake"),
+    Rule("mass-zero-visual", "info", "zero mass on a link shown but not colliding", "a marker, sensor point or skin: urdfdom and pinocchio load it as a massless body, which is fine on a fixed joint; a simulator needs a mass on a moving one"),
+    Rule("inertia-negative", "error", "negative principal moment of inertia", "no rigid body has one; negative beyond what rounding or truncating each entry to its written digits explains (a -1.3e-20 is an exporter's zero)"),
+    Rule("inertia-not-positive-definite", "warning", "inertia with a zero principal moment", "a point mass or an all-zero placeholder; physics engines need a positive definite inertia (a link without geometry and with a mass <= 1e-6 kg is a massless frame: not reported)"),
     Rule("inertia-triangle", "warning", "inertia breaks the triangle inequality", "principal moments of a real body satisfy I1 + I2 >= I3"),
     # --- geometry, meshes, materials ---------------------------------------------------------------
     Rule("geometry-missing", "error", "visual or collision without geometry", "the URDF spec requires exactly one <geometry> shape"),
