@@ -73,6 +73,7 @@ _RULES = [
     Rule("xacro-unexpanded", "error", "unexpanded xacro", "${...}, $(...) and xacro: elements mean the file must be run through xacro first", "kinematic"),
     Rule("root-not-robot", "error", "root is not <robot>", "a URDF document is one <robot> element", "yes"),
     Rule("robot-name-missing", "error", "robot without a name", "the URDF spec requires <robot name>; urdfdom refuses the file and tools key on it"),
+    Rule("robot-name-empty", "warning", "robot with an empty name", "urdfdom 3 and 6 (so pinocchio and ROS) read an empty <robot name> as the name '' (a missing one they refuse); the spec wants a name, and tools that key on it get none"),
     Rule("robot-version", "error", "unsupported URDF version", "urdfdom reads versions 1.0 to 1.2 and refuses the rest; a later version may mean something else", "yes"),
     Rule("no-links", "error", "robot without links", "there is nothing to pose", "yes"),
     Rule("attribute-missing", "error", "required attribute missing", "the URDF spec requires it; a default would be a guess", "kinematic"),
@@ -135,6 +136,7 @@ _RULES = [
     Rule("mesh-unreadable", "warning", "mesh file unreadable", "the file exists but cannot be opened or is empty"),
     Rule("mesh-format", "warning", "mesh format not loadable", "trimesh, the viewer's loader, cannot read this format or content"),
     Rule("mesh-outside", "warning", "mesh outside the robot's folders", "a robot file may name only files of its own tree, its packages and the folders you name (--mesh-dir; --trust-meshes reads any): kinfk does not look whether it exists"),
+    Rule("mesh-uri-malformed", "warning", "file:// URI with a host where a path was meant", "file://meshes/x.stl names the host 'meshes': kinfk and yourdfpy read it as meshes/x.stl beside the URDF, pinocchio from the working directory, a strict URI reader not at all"),
     Rule("package-unresolved", "warning", "package:// not found", "no --package, --package-dir, folder above the URDF, ROS_PACKAGE_PATH, AMENT_PREFIX_PATH or installed package holds it (by folder or package.xml name)"),
     Rule("material-undefined", "warning", "material used but not defined", "the part is drawn in a default colour; the name refers to nothing"),
     # --- kinfk's own comments ----------------------------------------------------------------------

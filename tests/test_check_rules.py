@@ -37,6 +37,7 @@ ELEMENT = {
     "xacro-unexpanded": "<origin>",
     "root-not-robot": "<sdf>",
     "robot-name-missing": "<robot>",
+    "robot-name-empty": "<robot>",
     "robot-version": "<robot>",
     "urdf-version-feature": "<robot>",
     "no-links": "robot 'r'",
@@ -61,7 +62,7 @@ ELEMENT = {
     **dict.fromkeys(["inertia-missing", "mass-missing", "mass-not-positive", "inertia-not-positive-definite"], B),
     **dict.fromkeys(["mass-negative", "inertia-negative", "geometry-zero"], B),
     **dict.fromkeys(["inertia-triangle", "geometry-missing", "geometry-unknown", "geometry-size", "mesh-missing"], B),
-    **dict.fromkeys(["mesh-format", "mesh-outside", "package-unresolved", "material-undefined"], B),
+    **dict.fromkeys(["mesh-format", "mesh-outside", "mesh-uri-malformed", "package-unresolved", "material-undefined"], B),
     **dict.fromkeys(["suppression-invalid", "suppression-unused"], ""),  # about a comment, not an element
 }
 # need a file system set up (check-budget: a run's time budget): see make_case

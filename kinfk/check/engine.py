@@ -264,5 +264,7 @@ def _verdict(
         return "mesh-unreadable", f"mesh '{uri}' at {path} is empty", "export the mesh again", None
     reason = meshes.sniff(path)
     if reason is not None:
-        return "mesh-format", f"mesh '{uri}' at {path}: {reason}", "convert it to STL, DAE or OBJ", None
+        lfs = reason == meshes.LFS_REASON
+        hint = "git lfs pull fetches the files LFS tracks (git lfs install first)" if lfs else "convert it to STL, DAE or OBJ"
+        return "mesh-format", f"mesh '{uri}' at {path}: {reason}", hint, ("format", reason)  # one reason, one finding
     return None

@@ -8,8 +8,9 @@ viewer resolve it (:func:`kinfk.urdf.meshes.resolve`: ``--package``, ``--package
 above the file, ``ROS_PACKAGE_PATH``, ...) and held to the same folders (below the robot's own
 tree, the package folder the name resolved to, a ``--package``, ``--package-dir`` or
 ``--mesh-dir`` folder; no hidden file or folder; refused before it is looked for), unless
-``access`` trusts every path. Names already absolute (``file://...`` or ``/...``) are left as
-written. A name that cannot be resolved or is outside those folders is a :class:`MeshPathError`,
+``access`` trusts every path. Names already absolute (``file:///...`` or ``/...``) are left as
+written; ``file://meshes/x.stl`` is a relative path written as a URI, and rewritten as one. A
+name that cannot be resolved or is outside those folders is a :class:`MeshPathError`,
 or with ``keep`` a warning, and left as written.
 """
 
@@ -24,7 +25,7 @@ from pathlib import Path
 from lxml import etree
 
 from ..errors import KinfkError, Location
-from .meshes import TRUST_HINT, MeshAccess, resolve
+from .meshes import TRUST_HINT, MeshAccess, file_uri_host, resolve
 from .packages import search
 from .safexml import read_xml
 
@@ -136,7 +137,11 @@ def _raise(location: Location, uri: str, reason: str, hint: str) -> Path:
 
 
 def _absolute(uri: str) -> bool:
-    return uri.startswith("file://") or (not uri.startswith("package://") and os.path.isabs(uri))
+    """Whether ``uri`` already names its file wherever the text goes: a well-formed ``file://``
+    URI or an absolute path (``file://meshes/x.stl`` is a relative path: :func:`file_uri_host`)."""
+    if uri.startswith("file://"):
+        return file_uri_host(uri) is None
+    return not uri.startswith("package://") and os.path.isabs(uri)
 
 
 def _value_span(tag: re.Match[bytes]) -> tuple[int, int] | None:

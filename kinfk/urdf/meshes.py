@@ -7,7 +7,10 @@ Resolution, shared by ``kinfk check``, the viewer, ``kinfk export`` and ``kinfk 
   package NAME that holds it, in the order of :mod:`kinfk.urdf.packages` (by folder name or
   package.xml name; ``--package``, ``--package-dir``, above the URDF, ``ROS_PACKAGE_PATH``, ...).
 - ``file://`` URIs and plain paths: absolute as written, relative to the URDF's folder (never
-  to the working directory).
+  to the working directory). A ``file://`` URI whose host is not empty or ``localhost``
+  (``file://meshes/link.stl``: a relative path written as a URI, so ``meshes`` parses as a host)
+  is read as the relative path it was meant to be, ``meshes/link.stl``, as yourdfpy reads it
+  (:func:`file_uri_host` tells the reader to warn that it is not well-formed).
 
 A robot file may be someone else's (a pull request's), so a mesh is read only from the folders
 that are the robot's (:class:`Folders`): below the robot's own tree
@@ -42,6 +45,9 @@ from .packages import PackageSearch, real_path, search
 MESH_FORMATS = ("stl", "dae", "obj", "ply", "off", "glb", "gltf", "3mf")
 NOT_REGULAR = "not a regular file"  # open_regular's refusal (a FIFO, a device, a folder)
 TRUST_HINT = "--mesh-dir DIR adds a folder; --trust-meshes reads any path, for a robot file you trust"
+# What git leaves in place of a file tracked by Git LFS when the clone did not fetch it (git-lfs's spec).
+LFS_POINTER = b"version https://git-lfs.github.com/spec/v1"
+LFS_REASON = "a Git LFS pointer, not the mesh: run `git lfs pull`"
 
 
 @dataclass(frozen=True)
@@ -148,10 +154,7 @@ def resolve(
         # 'package:///NAME/rest' (an extra slash, as some exporters write) means NAME, as pinocchio reads it
         name, _, rest = uri[len("package://") :].lstrip("/").partition("/")
         return _in_package(uri, name, rest, base, where, allowed) if name else Resolution(uri, None, (), "")
-    if uri.startswith("file://"):
-        path = Path(urllib.parse.unquote(urllib.parse.urlparse(uri).path))
-    else:
-        path = Path(uri)
+    path = Path(file_uri_path(uri) if uri.startswith("file://") else uri)
     candidate = path if path.is_absolute() else base / path
     if not allowed.admits(candidate):
         return Resolution(uri, None, (), refused=True, folders=allowed)
@@ -159,6 +162,33 @@ def resolve(
     if isinstance(found, str):
         return Resolution(uri, None, (str(candidate),), error=found)
     return Resolution(uri, candidate if found else None, (str(candidate),), folders=allowed)
+
+
+def file_uri_host(uri: str) -> str | None:
+    """The host a ``file://`` URI names where it means a path (``meshes`` of
+    ``file://meshes/link.stl``), None for any other name: not a ``file://`` URI, or a well-formed
+    one (``file:///abs/x.stl``, ``file://localhost/abs/x.stl``). Decided from the text alone."""
+    host = _file_uri_parts(uri)[0] if uri.startswith("file://") else ""
+    return host if host and host.lower() != "localhost" else None
+
+
+def file_uri_path(uri: str) -> str:
+    """The path a ``file://`` URI names, percent-decoded: the path of a well-formed one, and for
+    one with a host (:func:`file_uri_host`) the host and path as one relative path, as yourdfpy
+    reads it (``file://meshes/link.stl`` is ``meshes/link.stl``, ``file://..%2fx.stl`` is
+    ``../x.stl``: :class:`Folders` then judges it like any relative name)."""
+    host, path = _file_uri_parts(uri)
+    return urllib.parse.unquote(host + path if file_uri_host(uri) else path)
+
+
+def _file_uri_parts(uri: str) -> tuple[str, str]:
+    """``(host, path)`` of ``file://host/path?query#fragment`` as written, split where urllib splits
+    them (not urllib itself: it raises on a ``[`` in the host, which a name from a file may hold)."""
+    rest = uri[len("file://") :]
+    for mark in "?#":
+        rest = rest.partition(mark)[0]
+    host, slash, path = rest.partition("/")
+    return host, slash + path
 
 
 def _in_package(uri: str, name: str, rest: str, base: Path, where: PackageSearch, allowed: Folders) -> Resolution:
@@ -221,17 +251,20 @@ def sniff(path: Path) -> str | None:
     """Why trimesh could not load ``path`` (a short reason), or None when it looks loadable.
 
     Checks the extension and the first bytes (and, for binary STL, the size the header promises);
-    it does not parse the whole mesh.
+    it does not parse the whole mesh. A Git LFS pointer is said to be one whatever its extension:
+    fetching the file is the fix either way.
     """
     ext = path.suffix.lower().lstrip(".")
-    if ext not in MESH_FORMATS:
-        return f"'.{ext}' is not a mesh format trimesh loads (expected one of {', '.join(MESH_FORMATS)})"
     try:
         with open_regular(path) as handle:
             size = os.fstat(handle.fileno()).st_size
             head = handle.read(4096)
     except OSError as err:
         return f"cannot be opened: {err.strerror or err}"
+    if is_lfs_pointer(head):
+        return LFS_REASON
+    if ext not in MESH_FORMATS:
+        return f"'.{ext}' is not a mesh format trimesh loads (expected one of {', '.join(MESH_FORMATS)})"
     if size == 0:
         return "file is empty"
     text = head.lstrip(b"\xef\xbb\xbf \t\r\n").lower()
@@ -249,6 +282,11 @@ def sniff(path: Path) -> str | None:
         "3mf": head.startswith(b"PK"),  # a zip archive
     }
     return None if looks_right[ext] else f"content is not {ext.upper()}"
+
+
+def is_lfs_pointer(head: bytes) -> bool:
+    """Whether a file that starts with ``head`` is a Git LFS pointer (:data:`LFS_POINTER`)."""
+    return head.startswith(LFS_POINTER)
 
 
 def _found(path: Path, needle: bytes, limit: int = 1 << 20) -> bool:

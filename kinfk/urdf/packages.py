@@ -7,8 +7,11 @@ Package NAME is looked for, in order:
 
 1. ``--package NAME=PATH`` (``packages={NAME: PATH}``);
 2. the packages a crawl of each ``--package-dir`` folder finds (``package_dirs=``);
-3. above the URDF up to the robot's own tree (:func:`robot_tree`), never higher: each folder
-   from the URDF's up that is package NAME, else its subfolder that is (not a symlink out of it);
+3. above the URDF up to the robot's own tree (:func:`robot_tree`), never higher: for each folder
+   from the URDF's up, the folder itself when it is package NAME and its subfolders that are (not
+   a symlink out of the tree), both: a clone ``acme_arm/`` may hold the package in
+   ``acme_arm/acme_arm/``. At one folder, those whose ``package.xml`` says NAME come first (that
+   is the package rospack and ament find), then the folder before its subfolder ``NAME/``;
 4. each ``ROS_PACKAGE_PATH`` entry: ``entry/NAME`` or the entry itself when it is called NAME, then
    the packages a crawl of the entry finds;
 5. each ``AMENT_PREFIX_PATH`` prefix's ``share/NAME``;
@@ -163,19 +166,25 @@ class PackageSearch(Mapping[str, str]):
             return
         for folder in self.package_dirs:
             yield from (p.path for p in self.crawl(folder).packages if name in p.names)
-        tree = self.tree(base)
         for folder in self.above(base):
-            if folder.name == name or self.manifest_name(folder) == name:
-                yield folder
-            elif os.path.isdir(folder / name) and _kept(folder / name, tree):
-                yield folder / name
-            yield from (p.path for p in self.held(folder) if p.name == name)
+            yield from self._at(folder, name)
         for entry in ros_package_path():
             yield entry if entry.name == name else entry / name
             yield from (p.path for p in self.crawl(entry).packages if name in p.names)
         for share in ament_shares() + installed_shares():
             yield share / name
         yield from python_package(name)
+
+    def _at(self, folder: Path, name: str) -> list[Path]:
+        """Step 3 at one folder of :meth:`above`: ``folder`` and its subfolders that are package
+        ``name`` (``folder/name``, not a symlink out of the tree, and those whose package.xml says
+        ``name``), those whose package.xml says ``name`` first, else in that order."""
+        found = [folder] if folder.name == name or self.manifest_name(folder) == name else []
+        inner = folder / name
+        if os.path.isdir(inner) and _kept(inner, self.tree(folder)):
+            found.append(inner)
+        found += [p.path for p in self.held(folder) if p.name == name]
+        return sorted(found, key=lambda f: self.manifest_name(f) != name)  # stable: the order above among equals
 
     def looked(self, name: str, base: Path) -> str:
         """Where :meth:`roots` looked for ``name`` (the first :data:`SHOWN` places and a count),

@@ -22,6 +22,7 @@ from ..model import Link, Material, RobotModel
 from .document import Reader, may_hold_xacro
 from .joint import read_joint
 from .link import read_link, read_material
+from .meshes import file_uri_host, file_uri_path
 from .safexml import MAX_FILE_BYTES, read_xml
 from .tree import build_model
 from .vocabulary import check_vocabulary
@@ -182,8 +183,12 @@ class _RobotReader(Reader):
         self.scan_xacro(root)
         check_vocabulary(self, root)
         name = root.get("name")
-        if not name:
+        if name is None:
             self.report("robot-name-missing", root, "<robot>", "robot has no name attribute", 'expected <robot name="...">')
+        elif not name.strip():  # urdfdom 3 and 6 read it, with that name: not the refusal above
+            said = " (white space only)" if name else ""
+            hint = 'urdfdom reads it as it is; expected <robot name="..."> with a name tools can key on'
+            self.report("robot-name-empty", root, "<robot>", f"robot name is empty{said}", hint)
         version = self.read_version(root)
         self.version = version or (1, 0)
         materials = self.materials(root)
@@ -192,6 +197,7 @@ class _RobotReader(Reader):
         if not links:
             self.report("no-links", root, f"robot '{name or ''}'", "robot has no <link> elements", "expected at least one")
         self.material_references(links, materials)
+        self.file_uris(links)
         self.version_features(root, version)
         complete = [j for j in joints if j is not None]
         model, tree_findings = build_model(name or "", self.file, links, complete, structure=len(complete) == len(joints))
@@ -259,6 +265,27 @@ class _RobotReader(Reader):
             else:
                 materials[material.name] = material
         return materials
+
+    def file_uris(self, links: list[Link]) -> None:
+        """A mesh named by a ``file://`` URI with a host (``file://meshes/link.stl``): read as the
+        relative path it means (:func:`kinfk.urdf.meshes.file_uri_host`), and said, one finding
+        per host."""
+        for link in links:
+            for geometry in [v.geometry for v in link.visuals] + [c.geometry for c in link.collisions]:
+                uri = geometry.filename or ""
+                host = file_uri_host(uri) if geometry.kind == "mesh" else None
+                if host is None:
+                    continue
+                meant = file_uri_path(uri)
+                beside = "" if os.path.isabs(meant) else " beside the URDF"
+                self.report_line(
+                    "mesh-uri-malformed",
+                    geometry.line,
+                    f"link '{link.name}'",
+                    f"mesh '{uri}' is not a well-formed file URI: '{host}' is its host name, not a folder",
+                    f'kinfk and yourdfpy read it as {meant}{beside}, pinocchio from the working directory; write filename="{meant}"',
+                    cause=host,
+                )
 
     def material_references(self, links: list[Link], materials: dict[str, Material]) -> None:
         """A visual's material without colour or texture must name a defined material."""

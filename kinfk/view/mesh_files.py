@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 import trimesh
 
-from ..urdf.meshes import NOT_REGULAR, Folders, open_regular
+from ..urdf.meshes import LFS_REASON, NOT_REGULAR, Folders, is_lfs_pointer, open_regular
 from . import dae_repair
 from .mesh_resolver import ConfinedResolver
 
@@ -74,6 +74,8 @@ def load_mesh(path: Path, scale: tuple[float, float, float], folders: Folders | 
     except (OSError, ValueError) as err:
         missing = isinstance(err, FileNotFoundError) or getattr(err, "strerror", "") == NOT_REGULAR
         return NOT_REGULAR if missing else f"cannot be read ({one_line(err)})"
+    if is_lfs_pointer(data):  # trimesh would say something about the format, or read a text pointer as no triangles
+        return LFS_REASON
     resolver = ConfinedResolver(path.parent, folders or Folders((path.parent.resolve(),)))
     try:
         with warnings.catch_warnings():

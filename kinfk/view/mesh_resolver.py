@@ -6,9 +6,10 @@ trimesh asks its ``resolver`` for each such name. Its own ``FilePathResolver`` r
 below the mesh's folder with a plain ``open``: a FIFO there blocks ``kinfk view`` and ``kinfk
 export`` for ever, and a texture next to a mesh the user allowed with ``--mesh-dir`` is refused
 when it sits one folder up. :class:`ConfinedResolver` tries the same spellings of a name as
-trimesh's does (as written, without a leading ``/``, the bare file name), each only when the
-folders admit it, decided before anything looks at the file: a name outside them reads the same,
-``FileNotFoundError``, whether or not the file exists, so no output can tell.
+trimesh's does (as written, without a leading ``/``, the bare file name; a ``file://`` URI as the
+path it names), each only when the folders admit it, decided before anything looks at the file: a
+name outside them reads the same, ``FileNotFoundError``, whether or not the file exists, so no
+output can tell.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from pathlib import Path
 
 import trimesh
 
-from ..urdf.meshes import Folders, open_regular
+from ..urdf.meshes import Folders, file_uri_path, open_regular
 
 
 class ConfinedResolver(trimesh.resolvers.Resolver):
@@ -42,7 +43,10 @@ class ConfinedResolver(trimesh.resolvers.Resolver):
                 then goes on without the material, as for a missing one).
         """
         clean = str(name).strip()
-        for spelling in dict.fromkeys((clean, clean.lstrip("/"), os.path.basename(clean))):
+        # a file:// URI (an exporter's 'file://textures/a.png') is the path it names, decoded as
+        # for a URDF's mesh (kinfk.urdf.meshes.file_uri_path); each spelling is still admitted first
+        path_name = file_uri_path(clean) if clean.startswith("file://") else clean
+        for spelling in dict.fromkeys((path_name, path_name.lstrip("/"), os.path.basename(path_name))):
             path = self.folder / spelling if spelling else None
             if path is None or not self.folders.admits(path):
                 continue
