@@ -22,7 +22,7 @@ ROBOT = """\
       <mass value="0"/>
       <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
     </inertial>
-    <visual><geometry><sphere radius="0.1"/></geometry></visual>
+    <collision><geometry><sphere radius="0.1"/></geometry></collision>
   </link>
   <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
     {axis_comment}<axis xyz="0 0 2"/>
@@ -172,7 +172,7 @@ XACRO = """\
         <mass value="0"/>
         <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
       </inertial>
-      <visual><geometry><sphere radius="0.1"/></geometry></visual>
+      <collision><geometry><sphere radius="0.1"/></geometry></collision>
     </link>
   </xacro:macro>
   <xacro:part n="a"/>

@@ -11,6 +11,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..errors import UnknownNameError, printable
+from ..numbers import read_number  # one number grammar for -q, --floating, --planar, --point and --configs
 from ..robot import Robot
 from .command import UsageError
 
@@ -58,19 +59,6 @@ def parse_joint_values(robot: Robot, items: Sequence[str], all_degrees: bool) ->
         degrees = suffixed or (all_degrees and not prismatic)  # --deg is for angles; metres stay metres
         values[name] = math.radians(value) if degrees else value
     return values
-
-
-def read_number(text: str) -> tuple[float, bool] | None:
-    """``'30deg'`` -> ``(30.0, True)``, ``' 0.5 '`` -> ``(0.5, False)``; None when ``text`` is not a
-    number of the URDF reader's grammar (plain ASCII decimal; inf and nan pass, for the caller to refuse)."""
-    from .config_source import NUMBER  # one number grammar for -q, --floating and --configs
-
-    stripped = text.strip()
-    suffixed = stripped.endswith("deg")
-    number = stripped.removesuffix("deg").strip()
-    if not NUMBER.fullmatch(number):  # float() would also take '1_0' and non-ASCII digits
-        return None
-    return float(number), suffixed
 
 
 def why_not_in_q(robot: Robot, name: str) -> str:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import math
 import os
 import sys
 from dataclasses import dataclass
@@ -16,6 +15,7 @@ from ..check.engine import check_file, check_text, run_deadline
 from ..check.files import macro_file, robot_files
 from ..check.report import FORMATS, render, summary
 from ..errors import Finding, KinfkError, printable
+from ..numbers import positive
 from ..urdf.safexml import MAX_FILE_BYTES
 from .args import note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
@@ -213,12 +213,9 @@ def _input_bytes(targets: list[Target], macro_files: list[str]) -> int:
 
 
 def _seconds(text: str) -> float:
-    """``--time-budget``: a positive, finite number of seconds."""
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0):
+    """``--time-budget``: a positive, finite number of seconds, in the one number grammar (no ``1_0``)."""
+    value = positive(text)
+    if value is None:
         raise argparse.ArgumentTypeError(f"'{text}' is not a time budget; expected a number of seconds > 0, e.g. 60")
     return value
 

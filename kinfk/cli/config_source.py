@@ -4,7 +4,7 @@ for ``pose``, Parquet files too (:func:`parquet_jobs`; :mod:`kinfk.data` reads a
 Memory stays that of one chunk whatever the number of rows: CSV is read a chunk of lines at a
 time, .npy is read a chunk of rows at a time after its header is checked against the file's
 length (the outputs, :mod:`kinfk.cli.output`, are appended per chunk too). Numbers in a CSV
-follow the URDF reader's grammar (ASCII decimal, no ``1_0``), as ``-q`` values do.
+follow the URDF reader's grammar (:mod:`kinfk.numbers`: ASCII decimal, no ``1_0``), as ``-q`` values do.
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ from ..data.files import dataset_files
 from ..data.parquet import check_row_groups, open_parquet
 from ..data.states import layout
 from ..errors import InputFileError, printable
+from ..numbers import CELL, NUMBER_TEXT
 from ..robot import Robot
 from .args import note, why_not_in_q
 from .command import UsageError
@@ -33,14 +34,10 @@ from .config_header import expected_csv, read_header
 CHUNK_ROWS = 16_384
 CONFIG_FORMATS = (".csv", ".npy")
 
-# The URDF reader's number grammar (kinfk.urdf.safexml): plain ASCII decimal, where float() would also
-# take '1_0' as 10 and Arabic-Indic or fullwidth digits; inf and nan parse, to be refused as such.
-_NUMBER = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|[+-]?(?:inf|infinity|nan)"
-NUMBER = re.compile(_NUMBER, re.IGNORECASE)
-_DEG = r"(?:[ \t]*(?-i:deg))?"  # degrees, as -q takes them: 90deg, 90 deg
-_FIELD = re.compile(
-    rb"[ \t\r\n]*(?:" + _NUMBER.encode() + rb")" + _DEG.encode() + rb"[ \t\r\n]*", re.IGNORECASE
-)  # blanks as in XML
+# One number, and a cell: the number grammar of kinfk.numbers (the URDF reader's and -q's), blanks as
+# in XML around it, maybe a deg suffix. Unambiguous, so a 1 MB cell is refused in linear time.
+NUMBER = NUMBER_TEXT  # (copied cells are judged with it too, kinfk.cli.output)
+_FIELD = CELL
 _PLAIN = b"0123456789.eE+-, \t\r\n"  # a chunk of only these bytes needs no per-field check (see _parse)
 _BLANKS = b" \t\r\n"  # around a cell, as around a number
 

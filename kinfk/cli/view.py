@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import KinfkError, printable
+from ..numbers import positive
 from ..robot import Robot
 from ..urdf.packages import PackageSearch
 from ..urdf.xacro_reads import recording
@@ -71,7 +72,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--trajectory", metavar="FILE", help="animate configurations from a .csv or .npy file (as pose --configs)"
     )
     add_strict_columns_option(parser, "not used")
-    parser.add_argument("--fps", type=float, default=30.0, help="frames per second of the animation (default 30)")
+    parser.add_argument("--fps", type=_fps, default=30.0, help="frames per second of the animation (default 30)")
     parser.add_argument("--html", metavar="OUT", help="write a self-contained page to OUT.html instead of serving")
     parser.add_argument(
         "--watch",
@@ -82,6 +83,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     )
     add_robot_arguments(parser)
     add_mesh_arguments(parser)
+
+
+def _fps(text: str) -> float:
+    """``--fps``: a positive, finite number (``nan`` and ``inf`` were taken, and ``1_0`` as 10)."""
+    value = positive(text)
+    if value is None:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a frame rate; expected a number of frames per second > 0, e.g. 30")
+    return value
 
 
 def run(args: argparse.Namespace) -> int:
@@ -96,8 +105,6 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--watch re-reads FILE when it changes on disk; stdin (-) is read once")
     robot, watch = _load(args)
     packages = parse_packages(args.package)
-    if args.fps <= 0:
-        raise UsageError(f"--fps {args.fps}: expected a positive number")
     if args.trajectory and args.q:
         raise UsageError("--trajectory and -q cannot be combined")
     free = free_joints(robot, args)  # a trajectory's every frame has them there

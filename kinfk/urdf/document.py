@@ -6,7 +6,7 @@ from __future__ import annotations
 import contextlib
 import math
 import re
-from collections.abc import Hashable, Iterable
+from collections.abc import Hashable
 
 import numpy as np
 from lxml import etree
@@ -14,15 +14,15 @@ from lxml import etree
 from .. import transforms
 from ..catalogue import finding
 from ..errors import Finding, Location
+from ..numbers import NUMBERS, PLAIN_NUMBERS, not_unit
 from .findings import Findings, Repeats
-from .safexml import NUMBERS, PLAIN_NUMBERS
 
 XACRO_MARK = re.compile(r"\$\{|\$\(")
 _XACRO_EXPRESSION = re.compile(r"\$\{[^}]*\}|\$\([^)]*\)")
 KINEMATIC_PARTS = ("origin", "axis", "parent", "child", "mimic")  # a joint's children that decide the poses
-_UNIT_TOL = 1e-9  # float noise of exporters that print 17 digits
 MAX_NUMBER_TEXT = 1000  # characters of a number attribute: four 17-digit numbers take 100
 _PLAIN_ONE = PLAIN_NUMBERS[1]
+_SEPARATOR_REFERENCE = re.compile(r"[\t\r\n]")  # in a parsed value: written as &#9; &#10; &#13;
 _IDENTITY = np.eye(4)  # an absent <origin>; read-only, as origins are shared (see Reader._origins)
 _IDENTITY.setflags(write=False)
 
@@ -171,6 +171,15 @@ class Reader:
                 "urdfdom (ROS, pinocchio) refuses a number followed by spaces; remove them",
                 cause="separator",
             )
+        elif count > 1 and _SEPARATOR_REFERENCE.search(text.lstrip(" \t\r\n")):  # raw TABs became spaces: a &#9; did not
+            self.report(
+                "number-separator",
+                el,
+                what,
+                f'<{el.tag} {attr}="{text.encode("unicode_escape").decode()}"> separates numbers with a TAB or line break',
+                "urdfdom (ROS, pinocchio) splits numbers on spaces only and refuses the file; use single spaces",
+                cause="separator",
+            )
         else:
             self._valid[(text, count)] = values
         return values
@@ -262,30 +271,6 @@ class _Kinematics(contextlib.AbstractContextManager[None]):
 
     def __exit__(self, *exc: object) -> None:
         self.reader.kinematic = self.before
-
-
-def rounding(texts: Iterable[str]) -> float:
-    """How far the numbers written as ``texts`` may be from what their author computed: the
-    Euclidean norm of half a unit in the last written digit of each (an integer is exact)."""
-    return math.hypot(*(_half_unit(word) for text in texts for word in text.split()))  # hypot: no overflow
-
-
-def _half_unit(word: str) -> float:
-    mantissa, _, exponent = word.lower().partition("e")
-    if "." not in mantissa:
-        return 0.0
-    try:
-        return 0.5 * 10.0 ** (int(exponent or 0) - len(mantissa.partition(".")[2]))
-    except OverflowError:  # "1.5e999" is refused as not finite elsewhere; here it is just huge
-        return math.inf
-
-
-def not_unit(norm: float, text: str) -> bool:
-    """Whether a vector written as ``text`` has a length ``norm`` further from 1 than rounding each
-    number to the digits it is written with explains (``0.707107 0.707107 0`` is unit, and so is
-    ``0 0 1.0000000000000002``; ``0 0 2`` is not). The length moves by at most the vector's own
-    rounding (triangle inequality)."""
-    return norm != 1.0 and abs(norm - 1.0) > rounding([text]) + _UNIT_TOL  # (rounding is never negative)
 
 
 def length_text(norm: float) -> str:

@@ -11,7 +11,8 @@ import numpy as np
 from lxml import etree
 
 from ..model import GEOMETRY_KINDS, Collision, Geometry, GeometryKind, Inertial, Link, Material, Visual
-from .document import Reader, children_by_tag, rounding
+from ..numbers import written_range
+from .document import Reader, children_by_tag
 
 SHAPES: dict[GeometryKind, tuple[str, ...]] = {
     "box": ("size",),
@@ -24,6 +25,7 @@ assert SHAPES.keys() == set(GEOMETRY_KINDS)
 INERTIA_ATTRS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 _TRIANGLE_TOL = 1e-9  # relative: exporters round principal moments of thin bodies
 _NEGLIGIBLE_MOMENT = 1e-15  # kg m^2, below any real part's principal moment
+NEGLIGIBLE_MASS = 1e-6  # kg: a frame link's placeholder mass (1 mg), not a body
 
 
 def read_material(reader: Reader, el: etree._Element, what: str) -> Material:
@@ -47,13 +49,13 @@ def read_link(reader: Reader, el: etree._Element) -> Link:
     inertial_el = None
     visuals: list[Visual] = []
     collisions: list[Collision] = []
-    frame = True  # no visual or collision: a massless frame link is an idiom
+    shown = colliding = False  # whether it has a visual, a collision (neither: a frame link)
     for sub in el:
         tag = sub.tag
         if tag == "inertial" and inertial_el is None:
             inertial_el = sub
         elif tag == "visual" or tag == "collision":
-            frame = False
+            shown, colliding = shown or tag == "visual", colliding or tag == "collision"
             parts = children_by_tag(sub)
             origin = reader.origin(parts.get("origin"), what)
             geometry = _geometry(reader, sub, parts.get("geometry"), what)
@@ -65,7 +67,7 @@ def read_link(reader: Reader, el: etree._Element) -> Link:
                 visuals.append(Visual(origin, geometry, material, sub.get("name"), sub.sourceline or 0))
             else:
                 collisions.append(Collision(origin, geometry, sub.get("name"), sub.sourceline or 0))
-    inertial = _inertial(reader, inertial_el, what, frame) if inertial_el is not None else None
+    inertial = _inertial(reader, inertial_el, what, shown, colliding) if inertial_el is not None else None
     return Link(name or "", el.sourceline or 0, inertial, tuple(visuals), tuple(collisions))
 
 
@@ -136,9 +138,11 @@ def _geometry(reader: Reader, el: etree._Element, geometry: etree._Element | Non
     return Geometry(kind, tuple(size), None, (1.0, 1.0, 1.0), line)
 
 
-def _inertial(reader: Reader, el: etree._Element, what: str, frame: bool) -> Inertial | None:
-    """An ``<inertial>``; ``frame`` says the link has no visual or collision, where a zero mass
-    is the usual way to write a massless frame."""
+def _inertial(reader: Reader, el: etree._Element, what: str, shown: bool, colliding: bool) -> Inertial | None:
+    """An ``<inertial>`` of a link with a visual (``shown``) or a collision (``colliding``) or
+    neither: a frame link, where a zero or negligible mass is the usual way to write a massless
+    frame, and a link shown but never in contact (a sensor point, a skin), where a zero mass is
+    an idiom too (``mass-zero-visual``, an info)."""
     parts = children_by_tag(el)
     origin = reader.origin(parts.get("origin"), what)
     mass = None
@@ -148,8 +152,16 @@ def _inertial(reader: Reader, el: etree._Element, what: str, frame: bool) -> Ine
         mass = reader.number(parts["mass"], what, "value", required=True)
         if mass is not None and mass < 0.0:
             reader.report("mass-negative", parts["mass"], what, f"mass {mass} is negative", "expected a mass >= 0 kg")
-        elif mass == 0.0 and not frame:
-            reader.report("mass-not-positive", parts["mass"], what, "mass 0 on a link with geometry", "expected a mass > 0 kg")
+        elif mass == 0.0 and colliding:
+            reader.report("mass-not-positive", parts["mass"], what, "mass 0 on a link with a collision", "expected a mass > 0 kg")
+        elif mass == 0.0 and shown:
+            reader.report(
+                "mass-zero-visual",
+                parts["mass"],
+                what,
+                "mass 0 on a link with a visual and no collision",
+                "fine for a marker or sensor point on a fixed joint; a moving body needs a mass > 0 kg in a simulator",
+            )
     if "inertia" not in parts:
         reader.report("inertia-missing", el, what, "<inertial> has no <inertia>", 'expected <inertia ixx="..." ixy="..." .../>')
         return None
@@ -160,27 +172,28 @@ def _inertial(reader: Reader, el: etree._Element, what: str, frame: bool) -> Ine
         return None
     ixx, ixy, ixz, iyy, iyz, izz = read
     inertia = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]
-    if mass > 0.0 or any(read):  # a massless frame's all-zero inertia is moot
-        _check_inertia(reader, inertia_el, what, inertia)
+    # A massless frame's all-zero inertia is moot, and so is a frame link's placeholder inertia
+    # under a negligible mass (only a negative principal moment is still reported there).
+    frame = not (shown or colliding) and mass <= NEGLIGIBLE_MASS
+    if mass > 0.0 or any(read):
+        _check_inertia(reader, inertia_el, what, inertia, frame)
     return Inertial(mass, origin, np.array(inertia), el.sourceline or 0)
 
 
-def _check_inertia(reader: Reader, el: etree._Element, what: str, inertia: list[list[float]]) -> None:
+def _check_inertia(reader: Reader, el: etree._Element, what: str, inertia: list[list[float]], frame: bool) -> None:
     """Positive definite (Sylvester: leading minors > 0), and principal moments I1 + I2 >= I3, which
     holds exactly when S = tr(I)/2 E - I, the body's second moment of mass, is positive semidefinite
     (all principal minors >= 0). Plain floats: eigenvalues are computed only to report a problem.
-    A negative principal moment is impossible (an error); a zero one degenerate (a warning)."""
+    A negative principal moment is impossible (an error, :func:`_surely_negative` says when the
+    written digits prove one); a zero one degenerate (a warning, left out on a ``frame`` link:
+    no geometry and a negligible mass, the massless-frame idiom)."""
     (a, d, e), (_, b, f), (_, _, c) = inertia  # ixx ixy ixz / iyy iyz / izz
     det = a * (b * c - f * f) - d * (d * c - f * e) + e * (d * f - b * e)
     if not (a > 0.0 and a * b - d * d > 0.0 and det > 0.0):
-        moments = np.linalg.eigvalsh(inertia)
-        # Negative beyond what rounding the written entries explains (an eigenvalue moves by at most
-        # the perturbation's norm, Weyl), beyond float noise, and beyond any real part's moment
-        # (1e-15 kg m^2: a 1 mg speck of 1 mm): exporters write "-1.3e-20" for a zero.
-        noise = 2.0 * rounding(el.get(attr, "") for attr in INERTIA_ATTRS) + _TRIANGLE_TOL * float(np.abs(moments).max())
-        if moments.min() < -(noise + _NEGLIGIBLE_MOMENT):
+        moments, vectors = np.linalg.eigh(inertia)
+        if _surely_negative(el, np.array(inertia), moments, vectors):
             reader.report("inertia-negative", el, what, f"inertia has principal moments {_list(moments)}", "expected all > 0")
-        else:
+        elif not frame:
             reader.report(
                 "inertia-not-positive-definite",
                 el,
@@ -203,6 +216,40 @@ def _check_inertia(reader: Reader, el: etree._Element, what: str, inertia: list[
             f"principal moments {_list(moments)} break I1 + I2 >= I3",
             "no rigid body has this inertia",
         )
+
+
+def _surely_negative(el: etree._Element, inertia: np.ndarray, moments: np.ndarray, vectors: np.ndarray) -> bool:
+    """Whether every inertia the written entries of ``el`` allow has a principal moment below
+    -1e-15 kg m^2 (the floor that reads exporters' "-1.3e-20" as the zero it stands for).
+
+    Each entry lies in its :func:`~kinfk.numbers.written_range` (rounded or truncated to the
+    digits written; an integer is exact), so the inertia meant is W + D with W as written and
+    each D_ij in [low_ij - W_ij, high_ij - W_ij]. For any unit vector x the smallest principal
+    moment of W + D is at most x'(W + D)x (Rayleigh), whose largest value over the allowed D is
+    x'Wx + sum_ij |x_i x_j| (up_ij where x_i x_j >= 0, down_ij elsewhere): each entry pushed to
+    its end that raises it. When that is still below the floor for some x, no allowed inertia is
+    positive semidefinite: the digits prove a negative moment. The x tried are the eigenvectors of
+    W's negative moments and the three axes (a negative diagonal entry alone, ixx="-0.1", proves
+    one: ixx = sum m (y^2 + z^2) >= 0). A relative 1e-9 of the largest moment covers the float
+    error of the eigenvectors. The test is sufficient, not necessary: in doubt it says False, and
+    the inertia is reported as not positive definite (a warning) instead.
+
+    The allowance the rule had before, twice the root-sum-square of every entry's half unit
+    (Weyl's bound), held "-0.1" with "1" and "1" to be rounding: it was as large as the entry.
+    """
+    up, down = np.zeros((3, 3)), np.zeros((3, 3))
+    for attr, (i, j) in zip(INERTIA_ATTRS, ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)), strict=True):
+        low, high = written_range(el.get(attr, "0").strip())
+        up[i, j] = up[j, i] = high - inertia[i, j]
+        down[i, j] = down[j, i] = inertia[i, j] - low
+    floor = _NEGLIGIBLE_MOMENT + _TRIANGLE_TOL * float(np.abs(moments).max())
+    directions = [vectors[:, k] for k in range(3) if moments[k] < 0.0] + list(np.eye(3))
+    for x in directions:
+        xx = np.outer(x, x)
+        highest = float(x @ inertia @ x) + float(np.sum(np.where(xx >= 0.0, xx * up, -xx * down)))
+        if highest < -floor:
+            return True
+    return False
 
 
 def _list(values: np.ndarray) -> str:

@@ -214,7 +214,12 @@ class _RobotReader(Reader):
         if text is None:
             return (1, 0)
         parts = text.split(".")
-        parsed = tuple(int(p) for p in parts) if len(parts) == 2 and all(map(_VERSION_PART.fullmatch, parts)) else None
+        # int() of the significant digits, at most 20 (more is no version, and int() refuses past 4,300)
+        parsed = (
+            tuple(int(p.lstrip(" \t\n\r\f\v+0")[:20] or "0") for p in parts)
+            if len(parts) == 2 and all(map(_VERSION_PART.fullmatch, parts))
+            else None
+        )
         if parsed not in _VERSIONS:
             self.report(
                 "robot-version",

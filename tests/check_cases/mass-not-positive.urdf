@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- mass-not-positive: a zero mass on a link that has a shape -->
+<!-- mass-not-positive: a zero mass on a link that collides -->
 <robot name="r">
   <link name="a"/>
   <link name="b">
@@ -7,11 +7,11 @@
       <mass value="0"/> <!-- HERE -->
       <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
     </inertial>
-    <visual>
+    <collision>
       <geometry>
         <sphere radius="0.1"/>
       </geometry>
-    </visual>
+    </collision>
   </link>
   <joint name="j" type="revolute">
     <parent link="a"/>
