@@ -34,6 +34,7 @@ ELEMENT = {
     "xml-declaration": "",
     "xml-namespace-undeclared": "",
     "xml-namespace-default": "",
+    "xml-trailing-nul": "",
     "xacro-unexpanded": "<origin>",
     "root-not-robot": "<sdf>",
     "robot-name-missing": "<robot>",
@@ -60,7 +61,7 @@ ELEMENT = {
     **dict.fromkeys(["element-unknown", "element-duplicate", "origin-rpy-and-quat", "quat-zero", "quat-not-unit"], J),
     **dict.fromkeys(["limit-bounds-missing"], J),
     **dict.fromkeys(["inertia-missing", "mass-missing", "mass-not-positive", "inertia-not-positive-definite"], B),
-    **dict.fromkeys(["mass-negative", "inertia-negative", "geometry-zero"], B),
+    **dict.fromkeys(["mass-negative", "inertia-negative", "geometry-zero", "mass-zero-visual"], B),
     **dict.fromkeys(["inertia-triangle", "geometry-missing", "geometry-unknown", "geometry-size", "mesh-missing"], B),
     **dict.fromkeys(["mesh-format", "mesh-outside", "mesh-uri-malformed", "package-unresolved", "material-undefined"], B),
     **dict.fromkeys(["suppression-invalid", "suppression-unused"], ""),  # about a comment, not an element
@@ -70,7 +71,7 @@ INLINE = ("file-unreadable", "file-too-large", "check-budget", "mesh-unreadable"
 OPTIONS = {"check-budget": {"deadline": 0.0}}  # a run whose time budget ran out long ago (time.monotonic() > 0)
 SUPPRESSION_CODES = ("suppression-invalid", "suppression-unused")
 # mimic-joint-type needs a floating joint to exist
-INFO_ALLOWED = ("joint-floating", "joint-planar", "mimic-joint-type", "suppression-unused")
+INFO_ALLOWED = ("joint-floating", "joint-planar", "mimic-joint-type", "suppression-unused", "mass-zero-visual")
 ERD_ERRORS = {  # example-robot-data files that are broken upstream, and how
     "ur_description/urdf/ur3.urdf": {"robot-name-missing", "no-links"},  # an empty <robot/>
     "alex_description/urdf/alex_psyonic_hands.urdf": {"mimic-undefined"},  # fingers mimic 'index_q1' etc., not defined

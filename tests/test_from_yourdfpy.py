@@ -63,9 +63,9 @@ def test_the_files_yourdfpy_or_kinfk_refuses_are_the_known_ones() -> None:
             _pair(path)
         except pytest.skip.Exception:
             refused.add(erd_id(path))
-    # ur3.urdf: no robot name and no links (yourdfpy: KeyError 'name'); alex_psyonic_hands: its
-    # mimics name joints that do not exist (kinfk: mimic-undefined, from the object as from the file).
-    assert refused == {"ur_description/urdf/ur3.urdf", "alex_description/urdf/alex_psyonic_hands.urdf"}
+    # ur3.urdf: no robot name and no links (yourdfpy: KeyError 'name'). (alex_psyonic_hands, whose
+    # mimics name joints that do not exist, loads: mimic-undefined does not block.)
+    assert refused == {"ur_description/urdf/ur3.urdf"}
 
 
 @pytest.mark.parametrize("path", FILES, ids=erd_id)

@@ -26,10 +26,12 @@ CONFIGS_PER_FILE = 4
 REFUSED = {
     # <robot> without name and without links: nothing to pose (yourdfpy raises KeyError 'name').
     "ur_description/urdf/ur3.urdf": {"robot-name-missing", "no-links"},
-    # Its fingers mimic 'index_q1' etc., which do not exist (the joints are 'Left_index_q1', ...):
-    # yourdfpy silently poses them as "0 + offset", pinocchio rejects the file.
-    "alex_description/urdf/alex_psyonic_hands.urdf": {"mimic-undefined"},
 }
+# Its fingers mimic 'index_q1' etc., which do not exist (the joints are 'Left_index_q1', ...):
+# kinfk reads them as independent joints, as urdfdom does; yourdfpy silently poses them as
+# "0 + offset" and pinocchio with mimic rejects the file, so tests/test_mimic_undefined_leader.py
+# compares it with pinocchio without mimic instead.
+UNDEFINED_LEADERS = {"alex_description/urdf/alex_psyonic_hands.urdf"}
 # pinocchio rejects these ("The parent joint of the mimic joint is not in the kinematic tree"):
 # their mimic leaders come after the follower or sit on another branch. kinfk and yourdfpy load them.
 PINOCCHIO_REJECTS = {
@@ -41,7 +43,7 @@ PINOCCHIO_REJECTS = {
 
 def test_example_robot_data_is_complete() -> None:
     assert len(FILES) >= 60, "example-robot-data ships about 69 URDFs"
-    assert set(REFUSED) | PINOCCHIO_REJECTS <= {erd_id(f) for f in FILES}
+    assert set(REFUSED) | PINOCCHIO_REJECTS | UNDEFINED_LEADERS <= {erd_id(f) for f in FILES}
 
 
 def _configurations(robot: kinfk.Robot, seed: int) -> np.ndarray:
@@ -58,6 +60,9 @@ def _load_or_refusal(path: pathlib.Path) -> kinfk.Robot | None:
             kinfk.load(path)
         assert {f.code for f in info.value.findings} == REFUSED[rid]
         assert str(path) in str(info.value)
+        return None
+    if rid in UNDEFINED_LEADERS:
+        assert {f.code for f in kinfk.load(path).findings if f.severity == "error"} == {"mimic-undefined"}
         return None
     return kinfk.load(path)
 

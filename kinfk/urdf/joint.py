@@ -177,13 +177,15 @@ def _dynamics(reader: Reader, parts: dict[str, etree._Element], what: str) -> No
     """The numbers of ``<calibration>``, ``<dynamics>`` and ``<safety_controller>``: the poses do not
     depend on them, but urdfdom refuses the joint (so ROS and pinocchio refuse the file) when one
     is not a number, when ``k_velocity`` is missing, or when ``<dynamics>`` has neither damping nor
-    friction (measured with urdfdom 6, pinocchio 4.1)."""
+    friction; pinocchio refuses a negative friction (measured with urdfdom 6, pinocchio 4.1)."""
     for tag, (attrs, required) in _JOINT_NUMBERS.items():
         el = parts.get(tag)
         if el is None:
             continue
         for attr in attrs:
-            reader.number(el, what, attr, required=attr == required)
+            value = reader.number(el, what, attr, required=attr == required)
+            if attr == "friction" and value is not None and value < 0.0:  # pinocchio refuses it, urdfdom not
+                reader.report("limit-negative", el, what, f"<dynamics> friction {value} is negative", "expected friction >= 0")
         if tag == "dynamics" and el.get("damping") is None and el.get("friction") is None:
             reader.report(
                 "dynamics-empty",

@@ -53,8 +53,10 @@ def resolve_mimics(joints: dict[str, Joint], report: Callable[..., None], close:
     follower of it, so a chain of n mimics costs n steps, not n².
 
     A mimic on a fixed joint has nothing to move (reduced models keep them after fixing a
-    gripper): it is ignored with a warning. Each broken link of a chain is reported once, on the
-    joint whose own ``<mimic>`` is broken; ``close`` gives the hint for an undefined leader.
+    gripper): it is ignored with a warning. A mimic of an undefined joint is read as urdfdom reads
+    it, which never looks the leader up: the joint is an independent one, its own followers follow
+    it, and the error does not block. Each broken link of a chain is reported once, on the joint
+    whose own ``<mimic>`` is broken; ``close`` gives the hint for an undefined leader.
     """
     folds = _fold(joints)
     resolved: dict[str, Mimic] = {}
@@ -82,7 +84,7 @@ def resolve_mimics(joints: dict[str, Joint], report: Callable[..., None], close:
                 "mimic-undefined",
                 line,
                 what,
-                f"mimics joint '{joint.mimic.joint}', which is not defined",
+                f"mimics joint '{joint.mimic.joint}', which is not defined; it is read as an independent joint",
                 close(joint.mimic.joint),
             )
         elif leader.name != joint.name and leader.type not in ONE_DOF_TYPES:
@@ -116,16 +118,17 @@ _Fold = Mimic | tuple[int, tuple[str, ...]] | None  # folded; on a cycle (its le
 def _fold(joints: dict[str, Joint]) -> dict[str, _Fold]:
     """Each 1-DoF joint with a ``<mimic>`` -> its fold: ``Mimic(leader, m, o)`` when its chain ends at
     an independent joint (value = m * value(leader) + o); for a joint on a mimic cycle, the cycle's
-    length and the names to show, from the joint round to it again; None when the chain breaks (an
-    undefined leader, one that does not move, or a cycle further down). One walk per chain: a
-    joint met again is looked up, and a joint met again in the same walk closes a cycle."""
+    length and the names to show, from the joint round to it again; None when the chain breaks (a
+    leader that does not move, or a cycle further down). A joint whose leader is undefined ends its
+    chain as an independent joint does (urdfdom reads it as one). One walk per chain: a joint met
+    again is looked up, and a joint met again in the same walk closes a cycle."""
     folds: dict[str, _Fold] = {}
     for start in joints.values():
         path: list[tuple[Joint, Mimic]] = []  # the joints walked, each with its own <mimic>
         on_path: dict[str, int] = {}
-        joint: Joint | None = start
+        joint = start
         end: _Fold = None
-        while joint is not None and joint.mimic is not None and joint.type in ONE_DOF_TYPES:
+        while joint.mimic is not None and joint.type in ONE_DOF_TYPES and joint.mimic.joint in joints:
             if joint.name in folds:
                 end = folds[joint.name]
                 break
@@ -137,9 +140,9 @@ def _fold(joints: dict[str, Joint]) -> dict[str, _Fold]:
                 break
             on_path[joint.name] = len(path)
             path.append((joint, joint.mimic))
-            joint = joints.get(joint.mimic.joint)  # None: undefined, the chain breaks
+            joint = joints[joint.mimic.joint]
         else:
-            if joint is not None and joint.type in ONE_DOF_TYPES:  # an independent joint ends the chain
+            if joint.type in ONE_DOF_TYPES:  # an independent joint ends the chain (or one whose leader is undefined)
                 end = Mimic(joint.name)
         for follower, mimic in reversed(path):  # value(follower) = m * value(leader) + o, value(leader) = M * value(end) + O
             if isinstance(end, Mimic):

@@ -16,6 +16,7 @@ from lxml import etree
 
 from ..catalogue import finding
 from ..errors import Finding, Location, URDFSyntaxError
+from ..numbers import NUMBERS  # the one number grammar (a number list found in the raw text)
 from .findings import Repeats
 
 # Far above any real URDF (the largest of example-robot-data is 210 kB; tests/test_big_trees.py reads a
@@ -23,15 +24,6 @@ from .findings import Repeats
 # all of it libxml2's tree (an element and a text node for each "<x/> "; tests/test_linear_time.py holds
 # it under 64), so one file stays under 4 GiB.
 MAX_FILE_BYTES = 64 * 1024 * 1024
-# Unambiguous on purpose: "[0-9]+\.?[0-9]*" could split a run of digits in n ways and backtrack
-# quadratically on "111...1x" (30,000 digits took 32 s); each digit here has one place to go.
-_NUMBER = r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|[+-]?(?:inf|infinity|nan)"
-# A whole attribute of ASCII numbers separated by XML whitespace (float() alone would take '1_0'
-# as 10 and Arabic-Indic or fullwidth digits as numbers).
-NUMBERS = re.compile(rf"[ \t\r\n]*(?:(?:{_NUMBER})(?:[ \t\r\n]+(?:{_NUMBER}))*)?[ \t\r\n]*", re.IGNORECASE)
-_PLAIN = r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"  # _NUMBER without inf and nan
-# count -> that many plain numbers separated by single spaces: how exporters write them, read fast.
-PLAIN_NUMBERS = {count: re.compile(" ".join([_PLAIN] * count)) for count in (1, 3, 4)}
 _XML_OPTIONS = dict(
     resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False, remove_comments=True, remove_pis=True
 )
@@ -67,12 +59,15 @@ _NUMBER_LISTS = {
 
 def read_xml(data: bytes, file: str) -> tuple[etree._Element, list[Finding]]:
     """The root element of ``data`` and the warnings about its XML (a version other than 1.0,
-    undeclared namespace prefixes, a default namespace), or :class:`URDFSyntaxError` with one finding.
+    undeclared namespace prefixes, a default namespace, NUL bytes after the document), or
+    :class:`URDFSyntaxError` with one finding.
 
     What libxml2 refuses but urdfdom reads is read the way urdfdom reads it, each time with a
     warning: the declaration is read as version 1.0, an undeclared prefix is declared on the root
-    element (its elements and attributes then count as a namespaced extension), and URDF elements in
-    a default namespace lose it. Everything else libxml2 refuses stays refused (no recover mode).
+    element (its elements and attributes then count as a namespaced extension), URDF elements in
+    a default namespace lose it, and NUL bytes that only pad the end of the file are left out
+    (urdfdom stops at the first NUL). Everything else libxml2 refuses stays refused (no recover
+    mode): a NUL anywhere else, or anything but whitespace after or among the padding NULs.
     """
 
     def refuse(code: str, line: int, message: str, hint: str = "") -> URDFSyntaxError:
@@ -109,7 +104,21 @@ def read_xml(data: bytes, file: str) -> tuple[etree._Element, list[Finding]]:
     try:
         root, undeclared = _parse(data, prolog_end)
     except _RefusedError as refused:
-        raise _syntax_error(data, file, refused) from None
+        padding = _trailing_nuls(data)
+        if padding is None:
+            raise _syntax_error(data, file, refused) from None
+        try:  # only NUL bytes (and whitespace) after the document: read it as urdfdom does
+            root, undeclared = _parse(data[:padding], prolog_end)
+        except _RefusedError:
+            raise _syntax_error(data, file, refused) from None  # broken before the NULs too
+        count = data.count(b"\x00", padding)
+        warn(
+            "xml-trailing-nul",
+            data.count(b"\n", 0, padding) + 1,
+            f"{count} NUL byte{'s' if count > 1 else ''} (0x00) after the document",
+            f"remove {'them' if count > 1 else 'it'}: XML holds no NUL bytes (libxml2 refuses the file; urdfdom stops at the first)",
+        )
+        data = data[:padding]
     except ValueError as err:  # e.g. an encoding declaration lxml cannot honour
         raise refuse("xml-invalid", 0, f"not readable XML: {err}") from None
     doc = root.getroottree()
@@ -246,6 +255,16 @@ def _drop_default_namespaces(root: etree._Element) -> dict[str, int]:
             found.setdefault(uri, el.sourceline or 0)
             el.tag = local
     return found
+
+
+def _trailing_nuls(data: bytes) -> int | None:
+    """Where the NUL bytes that end ``data`` start, when they (with whitespace between them) are
+    its only NULs and nothing else follows them; None otherwise. urdfdom reads a file's text up to
+    its first NUL, so a document padded so (simulator bundles end files with one) loads there."""
+    first = data.find(b"\x00")
+    if first < 0 or data[first:].strip(b" \t\r\n\x00"):
+        return None
+    return first
 
 
 def _syntax_error(data: bytes, file: str, refused: _RefusedError) -> URDFSyntaxError:

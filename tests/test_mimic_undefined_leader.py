@@ -1,0 +1,172 @@
+"""A ``<mimic joint="X">`` whose leader X does not exist is read as urdfdom reads it.
+
+urdfdom never looks a mimic's leader up: ``check_urdf`` prints the tree, and pinocchio's
+``buildModelFromXML(text)`` (mimic off, its default) makes the joint an ordinary one; only
+``mimic=True`` refuses the file ("The parent joint of the mimic joint is not in the kinematic
+tree"). kinfk loads such a joint as an independent joint with a non-blocking ``mimic-undefined``
+error, and a joint that mimics it follows it. The oracle for the poses is pinocchio without mimic,
+whose q gets each follower's value written out (multiplier x leader + offset). example-robot-data's
+alex_psyonic_hands has eight such fingers, four on each hand (they mimic 'index_q1', the joints are
+'Left_index_q1' and 'Right_index_q1').
+"""
+
+from __future__ import annotations
+
+import pathlib
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+import kinfk
+from kinfk.check import check_file
+from kinfk.cli import main
+
+from conftest import ORACLE_TOL, SEED, erd_share, pinocchio_q
+
+# f mimics a joint that does not exist; g mimics f, h mimics g (a chain whose root leader is missing).
+CHAIN = """<robot name="undefined_leader">
+  <link name="a"/><link name="b"/><link name="c"/><link name="d"/><link name="e"/>
+  <joint name="i" type="revolute">
+    <parent link="a"/><child link="b"/><origin xyz="0.1 0 0.2" rpy="0 0.3 0"/><axis xyz="0 0 1"/>
+    <limit lower="-2" upper="2" effort="1" velocity="1"/>
+  </joint>
+  <joint name="f" type="continuous">
+    <parent link="b"/><child link="c"/><origin xyz="0.3 0 0" rpy="0.2 0 0"/><axis xyz="0 1 0"/>
+    <mimic joint="nowhere" multiplier="3" offset="1"/>
+  </joint>
+  <joint name="g" type="revolute">
+    <parent link="c"/><child link="d"/><origin xyz="0 0.2 0"/><axis xyz="1 0 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/>
+    <mimic joint="f" multiplier="-2" offset="0.25"/>
+  </joint>
+  <joint name="h" type="prismatic">
+    <parent link="d"/><child link="e"/><origin xyz="0 0 0.4"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+    <mimic joint="g" multiplier="0.5" offset="0.1"/>
+  </joint>
+</robot>
+"""
+MIMIC_LINE = next(n for n, line in enumerate(CHAIN.splitlines(), 1) if 'joint="nowhere"' in line)
+ALEX = "alex_description/urdf/alex_psyonic_hands.urdf"
+FINGERS = [f"{side}_{finger}_q2" for side in ("Left", "Right") for finger in ("index", "middle", "ring", "pinky")]
+
+
+@pytest.fixture
+def chain(tmp_path: pathlib.Path) -> pathlib.Path:
+    path = tmp_path / "chain.urdf"
+    path.write_text(CHAIN)
+    return path
+
+
+def _pinocchio_without_mimic(text: str, names: tuple[str, ...], links: tuple[str, ...], qs: np.ndarray) -> list[dict]:
+    """pinocchio's T_root_link at each row of ``qs``, values of ``names`` (every joint of the file
+    pinocchio takes as independent, followers included), the text read with mimic off."""
+    pin = pytest.importorskip("pinocchio")
+    model = pin.buildModelFromXML(text)
+    data = model.createData()
+    poses = []
+    for q in qs:
+        pin.framesForwardKinematics(model, data, pinocchio_q(pin, model, dict(zip(names, q, strict=True))))
+        poses.append({link: data.oMf[model.getFrameId(link, pin.BODY)].homogeneous.copy() for link in links})
+    return poses
+
+
+def _with_followers(robot: kinfk.Robot, qs: np.ndarray) -> tuple[tuple[str, ...], np.ndarray]:
+    """Every 1-DoF joint's value at each row of ``qs`` (kinfk's q): the followers' written out."""
+    names = list(robot.joint_names)
+    columns = [qs[:, k] for k in range(len(names))]
+    for follower, mimic in robot.model.mimic_of.items():
+        names.append(follower)
+        columns.append(mimic.multiplier * qs[:, robot.joint_names.index(mimic.joint)] + mimic.offset)
+    return tuple(names), np.stack(columns, axis=1)
+
+
+def _configurations(robot: kinfk.Robot, seed: int, n: int = 5) -> np.ndarray:
+    lower, upper = robot.limits
+    lower = np.where(np.isfinite(lower), lower, -np.pi)
+    upper = np.where(np.isfinite(upper), upper, np.pi)
+    return np.random.default_rng(seed).uniform(lower, upper, size=(n, robot.dof))
+
+
+def test_the_joint_loads_as_an_independent_one_with_a_non_blocking_error(chain: pathlib.Path) -> None:
+    robot = kinfk.load(chain)
+    assert robot.joint_names == ("i", "f")  # f has a value of its own; g and h follow it
+    assert {name: (m.joint, m.multiplier, m.offset) for name, m in robot.model.mimic_of.items()} == {
+        "g": ("f", -2.0, 0.25),
+        "h": ("f", -1.0, 0.225),  # 0.5 * (-2 f + 0.25) + 0.1
+    }
+    (found,) = [f for f in robot.findings if f.code == "mimic-undefined"]
+    assert (found.severity, found.blocking) == ("error", False)
+    assert found.location == kinfk.Location(str(chain), MIMIC_LINE, "joint 'f'")
+    assert "mimics joint 'nowhere', which is not defined; it is read as an independent joint" in str(found)
+    # g and h are fine mimics of their own: nothing else is an error
+    assert [f.code for f in robot.findings if f.severity == "error"] == ["mimic-undefined"]
+
+
+def test_strict_loading_and_check_still_report_it(chain: pathlib.Path, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(kinfk.InvalidRobotError, match="mimic"):
+        kinfk.load(chain, strict=True)
+    assert [(f.code, f.blocking) for f in check_file(chain) if f.severity == "error"] == [("mimic-undefined", False)]
+    assert main(["check", str(chain)]) == 1  # an error all the same: the file is broken
+    out = capsys.readouterr().out
+    assert f"{chain}:{MIMIC_LINE}: error mimic-undefined joint 'f':" in out
+    assert main(["pose", str(chain), "-q", "i=0.5", "-q", "f=0.25"]) == 0  # and it poses
+
+
+def test_poses_equal_pinocchio_without_mimic(chain: pathlib.Path) -> None:
+    robot = kinfk.load(chain)
+    qs = _configurations(robot, SEED)
+    names, full = _with_followers(robot, qs)
+    expected = _pinocchio_without_mimic(CHAIN, names, robot.link_names, full)
+    batch = robot.fk(qs)
+    for k in range(len(qs)):
+        for link in robot.link_names:
+            np.testing.assert_allclose(batch[link][k], expected[k][link], rtol=0, atol=ORACLE_TOL, err_msg=link)
+
+
+def test_urdfdom_reads_it_and_pinocchio_refuses_it_only_with_mimic() -> None:
+    """The rule's rationale, measured: urdfdom 6 (pinocchio) loads it as an ordinary joint, and
+    refuses it only when asked to build mimics; urdfdom 3 (check_urdf) reads it."""
+    pin = pytest.importorskip("pinocchio")
+    model = pin.buildModelFromXML(CHAIN)
+    assert [model.names[j] for j in range(1, model.njoints)] == ["i", "f", "g", "h"]
+    with pytest.raises(ValueError, match="mimic"):
+        pin.buildModelFromXML(CHAIN, mimic=True)
+    check_urdf = shutil.which("check_urdf")
+    if check_urdf is None:
+        pytest.skip("Debian's check_urdf (liburdfdom-tools) is not installed")
+    with subprocess.Popen([check_urdf, "/dev/stdin"], stdin=subprocess.PIPE, stdout=subprocess.PIPE) as run:
+        out, _ = run.communicate(CHAIN.encode(), timeout=60)
+    assert run.returncode == 0 and b"Successfully Parsed XML" in out
+
+
+@pytest.fixture
+def alex() -> pathlib.Path:
+    try:
+        path = erd_share() / "example-robot-data" / "robots" / ALEX
+    except Exception:  # importlib.metadata.PackageNotFoundError: not installed
+        pytest.skip("example-robot-data is not installed")
+    if not path.is_file():
+        pytest.skip(f"example-robot-data has no {ALEX}")
+    return path
+
+
+def test_alex_s_eight_fingers_load_and_pose_as_pinocchio_without_mimic(alex: pathlib.Path) -> None:
+    robot = kinfk.load(alex)
+    undefined = [f for f in robot.findings if f.code == "mimic-undefined"]
+    assert sorted(f.location.element for f in undefined) == sorted(f"joint '{name}'" for name in FINGERS)
+    assert not any(f.blocking for f in undefined)
+    assert set(FINGERS) <= set(robot.joint_names)  # each one independent, as pinocchio reads it
+    text = alex.read_text()
+    pin = pytest.importorskip("pinocchio")
+    model = pin.buildModelFromXML(text)
+    assert sorted(robot.joint_names) == sorted(model.names[j] for j in range(1, model.njoints) if model.joints[j].nq in (1, 2))
+    qs = _configurations(robot, SEED + 23)
+    names, full = _with_followers(robot, qs)
+    expected = _pinocchio_without_mimic(text, names, robot.link_names, full)
+    batch = robot.fk(qs)
+    for k in range(len(qs)):
+        for link in robot.link_names:
+            np.testing.assert_allclose(batch[link][k], expected[k][link], rtol=0, atol=ORACLE_TOL, err_msg=link)
