@@ -1,0 +1,233 @@
+"""The judges of the mutation corpus (tests/mutation_corpus.py), each run so that a crash is an answer.
+
+- urdfdom 6: ``pinocchio.buildModelFromXML(text)`` (the urdfdom 6 parser inside pinocchio's wheel)
+  in long-lived worker subprocesses fed one variant at a time; a worker that dies or hangs is the
+  variant's answer ("crashes", "hangs") and is restarted for the next. urdfdom's refusal is the
+  ValueError "does not contain a valid URDF model"; any other exception is pinocchio's own; an
+  urdfdom ``Error`` on stderr of a model that builds "complains". Variants of a base with a mimic
+  are also built with ``mimic=True``.
+- urdfdom 3: Debian's ``/usr/bin/check_urdf FILE`` (liburdfdom-tools), a non-zero exit refuses.
+- kinfk: ``kinfk.check.check_file`` in this process: every finding, its severity and whether it
+  blocks ``kinfk.load``.
+
+The three run at once (two urdfdom 6 workers, two check_urdf threads, kinfk here): a machine of two
+cores judges 5,000 variants in about half a minute.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import json
+import os
+import pathlib
+import select
+import subprocess
+import sys
+import threading
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from mutation_corpus import Variant
+
+from kinfk.check import check_file
+
+CHECK_URDF_3 = "/usr/bin/check_urdf"
+TIMEOUT_S = 10.0  # per variant: no parser takes more than milliseconds on these files
+WORKERS = 2  # urdfdom 6 workers, and check_urdf threads
+_REFUSAL = "does not contain a valid URDF model"
+
+# The worker: one JSON request per line in, one JSON answer per line out (on a copy of the real
+# stdout: urdfdom logs to stdout and stderr, which go to a file read back after each variant).
+_WORKER = r"""
+import json, os, sys, tempfile
+answers = os.fdopen(os.dup(1), "w")
+log = tempfile.TemporaryFile()
+os.dup2(log.fileno(), 1)
+os.dup2(log.fileno(), 2)
+import pinocchio
+
+def build(text, mimic):
+    os.ftruncate(log.fileno(), 0)
+    os.lseek(log.fileno(), 0, 0)
+    try:
+        pinocchio.buildModelFromXML(text, mimic=mimic) if mimic else pinocchio.buildModelFromXML(text)
+        error = None
+    except Exception as err:
+        error = f"{type(err).__name__}: {err}"
+    said = os.pread(log.fileno(), 65536, 0).decode("utf-8", "replace")
+    errors = [line.strip() for line in said.splitlines() if line.startswith("Error")]
+    return error, errors
+
+for line in sys.stdin:
+    request = json.loads(line)
+    answer = {"i": request["i"], "plain": build(request["text"], False)}
+    if request["mimic"]:
+        answer["mimic"] = build(request["text"], True)
+    answers.write(json.dumps(answer) + "\n")
+    answers.flush()
+"""
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """One parser's answer: ``accepts``, ``refuses`` (urdfdom refuses the file), ``pinocchio-refuses``
+    (urdfdom reads it, pinocchio cannot build it), ``complains`` (an urdfdom error, yet it loads),
+    ``crashes`` or ``hangs``; ``message`` is the first thing it said."""
+
+    verdict: str
+    message: str = ""
+
+    @property
+    def refuses(self) -> bool:
+        return self.verdict in ("refuses", "pinocchio-refuses", "crashes", "hangs")
+
+
+@dataclass(frozen=True)
+class Found:
+    """A kinfk finding, without its line (lines move when an element is removed or duplicated)."""
+
+    code: str
+    severity: str
+    blocking: bool
+    element: str
+    message: str
+
+
+@dataclass(frozen=True)
+class Judged:
+    """Every judge's answer for one variant; ``new`` are kinfk's findings its base does not have."""
+
+    variant: Variant
+    urdfdom6: Verdict
+    urdfdom6_mimic: Verdict | None
+    urdfdom3: Verdict | None
+    findings: tuple[Found, ...]
+    new: tuple[Found, ...]
+
+
+def _u6_verdict(answer: list[object]) -> Verdict:
+    error, errors = answer
+    assert isinstance(errors, list)
+    said = str(errors[0]) if errors else ""
+    if error is None:
+        return Verdict("complains", said) if errors else Verdict("accepts")
+    if _REFUSAL in str(error):
+        return Verdict("refuses", said or str(error))
+    return Verdict("pinocchio-refuses", str(error).splitlines()[0])
+
+
+def urdfdom6(texts: Sequence[tuple[str, bool]]) -> list[tuple[Verdict, Verdict | None]]:
+    """``buildModelFromXML`` on each (text, with_mimic), in :data:`WORKERS` worker processes."""
+    results: list[tuple[Verdict, Verdict | None] | None] = [None] * len(texts)
+    chunks = [list(range(len(texts)))[k::WORKERS] for k in range(WORKERS)]
+    threads = [threading.Thread(target=_drive, args=(texts, chunk, results)) for chunk in chunks]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert all(r is not None for r in results)
+    return results  # type: ignore[return-value]
+
+
+def _drive(texts: Sequence[tuple[str, bool]], todo: list[int], results: list[tuple[Verdict, Verdict | None] | None]) -> None:
+    """Feed ``todo`` to a worker; a worker that dies or hangs is that variant's answer, and a new
+    worker takes the rest."""
+    while todo:
+        worker = subprocess.Popen(
+            [sys.executable, "-c", _WORKER], stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL
+        )
+        assert worker.stdin is not None and worker.stdout is not None
+        requests = "".join(json.dumps({"i": i, "text": texts[i][0], "mimic": texts[i][1]}) + "\n" for i in todo)
+        feeder = threading.Thread(target=_feed, args=(worker.stdin, requests), daemon=True)
+        feeder.start()
+        done = 0
+        while done < len(todo):
+            ready, _, _ = select.select([worker.stdout], [], [], TIMEOUT_S)
+            line = worker.stdout.readline() if ready else b""
+            if not line:
+                break
+            answer = json.loads(line)
+            assert answer["i"] == todo[done]
+            mimic = answer.get("mimic")
+            results[todo[done]] = (_u6_verdict(answer["plain"]), _u6_verdict(mimic) if mimic else None)
+            done += 1
+        if done < len(todo):  # the worker died or hangs on todo[done]
+            hung = worker.poll() is None
+            worker.kill()
+            status = Verdict("hangs", f"no answer in {TIMEOUT_S:g} s") if hung else Verdict("crashes", f"exit {worker.wait()}")
+            results[todo[done]] = (status, status if texts[todo[done]][1] else None)
+            done += 1
+        worker.wait()
+        feeder.join()
+        todo = todo[done:]
+
+
+def _feed(pipe: object, requests: str) -> None:
+    try:
+        pipe.write(requests.encode())  # type: ignore[attr-defined]
+        pipe.close()  # type: ignore[attr-defined]
+    except (BrokenPipeError, ValueError):  # the worker died: the driver restarts it
+        pass
+
+
+def urdfdom3(paths: Sequence[pathlib.Path]) -> list[Verdict]:
+    """Debian's ``check_urdf PATH`` on each path, :data:`WORKERS` at a time."""
+
+    def one(path: pathlib.Path) -> Verdict:
+        try:
+            out = subprocess.run([CHECK_URDF_3, str(path)], capture_output=True, timeout=TIMEOUT_S)
+        except subprocess.TimeoutExpired:
+            return Verdict("hangs", f"no answer in {TIMEOUT_S:g} s")
+        said = [line.strip() for line in (out.stderr + out.stdout).decode("utf-8", "replace").splitlines()]
+        errors = [line for line in said if line.startswith("Error")]
+        if out.returncode < 0:
+            return Verdict("crashes", f"killed by signal {-out.returncode}")
+        if out.returncode:
+            return Verdict("refuses", errors[0] if errors else f"exit {out.returncode}")
+        return Verdict("complains", errors[0]) if errors else Verdict("accepts")
+
+    with concurrent.futures.ThreadPoolExecutor(WORKERS) as pool:
+        return list(pool.map(one, paths))
+
+
+def kinfk_findings(path: pathlib.Path) -> tuple[Found, ...]:
+    """``check_file``'s findings; an exception is reported as a finding of code ``crash``."""
+    try:
+        findings = check_file(path)
+    except Exception as err:  # a crash is an answer here, and the test fails on it
+        return (Found("crash", "error", True, "", f"{type(err).__name__}: {err}"),)
+    return tuple(Found(f.code, f.severity, f.blocking, f.location.element, f.message) for f in findings)
+
+
+def judge(variants: Sequence[Variant], folder: pathlib.Path, with_urdfdom3: bool) -> list[Judged]:
+    """Every judge on every variant (written to ``folder``, one file each), all at once."""
+    paths = []
+    for k, variant in enumerate(variants):
+        path = folder / f"{k:05d}.urdf"
+        path.write_bytes(variant.text.encode("utf-8"))
+        paths.append(path)
+    texts = [(v.text, "<mimic" in v.text) for v in variants]
+    with concurrent.futures.ThreadPoolExecutor(2) as pool:
+        u6 = pool.submit(urdfdom6, texts)
+        u3 = pool.submit(urdfdom3, paths) if with_urdfdom3 else None
+        found = [kinfk_findings(p) for p in paths]
+        base_found = {}
+        for name in dict.fromkeys(v.base for v in variants):
+            base = folder / f"base-{name}.urdf"
+            from mutation_corpus import bases
+
+            base.write_text(bases()[name])
+            base_found[name] = set(kinfk_findings(base))
+        plain = u6.result()
+        third = u3.result() if u3 is not None else [None] * len(variants)
+    return [
+        Judged(v, p[0], p[1], t, f, tuple(x for x in f if x not in base_found[v.base]))
+        for v, p, t, f in zip(variants, plain, third, found, strict=True)
+    ]
+
+
+def urdfdom3_available() -> str:
+    """Empty when Debian's check_urdf is installed, else why the urdfdom 3 judge is skipped."""
+    if os.access(CHECK_URDF_3, os.X_OK):
+        return ""
+    return f"{CHECK_URDF_3} is missing (apt-get install liburdfdom-tools)"
