@@ -24,8 +24,9 @@ def read_joint(reader: Reader, el: etree._Element) -> Joint | None:
     what = f"joint '{name}'" if name else "<joint>"
     parts = children_by_tag(el)
     with reader.kinematics():  # an error in what follows leaves the poses undefined
-        if not name:
-            reader.report("attribute-missing", el, what, "joint has no name attribute", 'expected <joint name="...">')
+        if not name:  # urdfdom reads name="" (its joint is named ''), but kinfk gives joint values by name
+            said = "joint has no name attribute" if name is None else "joint has an empty name"
+            reader.report("attribute-missing", el, what, said, 'expected <joint name="...">')
         jtype = _joint_type(reader, el, what)
         parent = _link_ref(reader, el, parts.get("parent"), what, "parent")
         child = _link_ref(reader, el, parts.get("child"), what, "child")
@@ -200,7 +201,7 @@ def _mimic(reader: Reader, el: etree._Element | None, what: str) -> Mimic | None
     if el is None:
         return None
     leader = el.get("joint")
-    if not leader:
+    if leader is None:  # joint="" names a joint that is not defined, as urdfdom reads it (mimics.py)
         reader.report("attribute-missing", el, what, "<mimic> has no joint", 'expected <mimic joint="...">')
         return None
     multiplier = reader.number(el, what, "multiplier", required=False, default=1.0)
