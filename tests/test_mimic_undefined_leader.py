@@ -48,9 +48,70 @@ CHAIN = """<robot name="undefined_leader">
   </joint>
 </robot>
 """
+# Followers of undefined-leader joints across branches: k (written before f) follows f, p follows k
+# (a follower of a follower, in another branch), g follows f and h follows g; m mimics another
+# undefined joint and n follows m. Independent as urdfdom reads them: i, f, m.
+TREE = """<robot name="undefined_leader_tree">
+  <link name="a"/><link name="b"/><link name="c"/><link name="d"/><link name="e"/>
+  <link name="s"/><link name="t"/><link name="u"/><link name="v"/>
+  <joint name="k" type="revolute">
+    <parent link="a"/><child link="s"/><origin xyz="0 -0.3 0.1" rpy="0 0 0.4"/><axis xyz="1 0 0"/>
+    <limit lower="-2" upper="2" effort="1" velocity="1"/>
+    <mimic joint="f" multiplier="0.5" offset="-0.2"/>
+  </joint>
+  <joint name="i" type="revolute">
+    <parent link="a"/><child link="b"/><origin xyz="0.1 0 0.2" rpy="0 0.3 0"/><axis xyz="0 0 1"/>
+    <limit lower="-2" upper="2" effort="1" velocity="1"/>
+  </joint>
+  <joint name="f" type="prismatic">
+    <parent link="b"/><child link="c"/><origin xyz="0.3 0 0" rpy="0.2 0 0"/><axis xyz="0 0.6 0.8"/>
+    <limit lower="-0.5" upper="0.5" effort="1" velocity="1"/>
+    <mimic joint="nowhere" multiplier="3" offset="1"/>
+  </joint>
+  <joint name="g" type="revolute">
+    <parent link="c"/><child link="d"/><origin xyz="0 0.2 0"/><axis xyz="1 0 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/>
+    <mimic joint="f" multiplier="2"/>
+  </joint>
+  <joint name="h" type="continuous">
+    <parent link="d"/><child link="e"/><origin xyz="0 0 0.4" rpy="0.1 0.2 0.3"/><axis xyz="0 1 0"/>
+    <mimic joint="g" multiplier="-1.5" offset="0.3"/>
+  </joint>
+  <joint name="m" type="revolute">
+    <parent link="s"/><child link="t"/><origin xyz="0.2 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+    <mimic joint="also_nowhere"/>
+  </joint>
+  <joint name="n" type="prismatic">
+    <parent link="t"/><child link="u"/><origin xyz="0 0.1 0" rpy="0.5 0 0"/><axis xyz="1 0 0"/>
+    <limit lower="-4" upper="4" effort="1" velocity="1"/>
+    <mimic joint="m" multiplier="4"/>
+  </joint>
+  <joint name="p" type="revolute">
+    <parent link="u"/><child link="v"/><origin xyz="0 0 0.15"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/>
+    <mimic joint="k" multiplier="3" offset="0.1"/>
+  </joint>
+</robot>
+"""
+# Each follower as kinfk folds it, derived by hand: value = multiplier x leader + offset, composed.
+TREE_FOLDS = {
+    "k": ("f", 0.5, -0.2),
+    "g": ("f", 2.0, 0.0),
+    "h": ("f", -3.0, 0.3),  # -1.5 * (2 f) + 0.3
+    "n": ("m", 4.0, 0.0),
+    "p": ("f", 1.5, -0.5),  # 3 * (0.5 f - 0.2) + 0.1
+}
 MIMIC_LINE = next(n for n, line in enumerate(CHAIN.splitlines(), 1) if 'joint="nowhere"' in line)
 ALEX = "alex_description/urdf/alex_psyonic_hands.urdf"
 FINGERS = [f"{side}_{finger}_q2" for side in ("Left", "Right") for finger in ("index", "middle", "ring", "pinky")]
+
+
+@pytest.fixture
+def tree(tmp_path: pathlib.Path) -> pathlib.Path:
+    path = tmp_path / "tree.urdf"
+    path.write_text(TREE)
+    return path
 
 
 @pytest.fixture
@@ -170,3 +231,80 @@ def test_alex_s_eight_fingers_load_and_pose_as_pinocchio_without_mimic(alex: pat
     for k in range(len(qs)):
         for link in robot.link_names:
             np.testing.assert_allclose(batch[link][k], expected[k][link], rtol=0, atol=ORACLE_TOL, err_msg=link)
+
+
+def _lines_of(text: str, needle: str) -> list[int]:
+    return [n for n, line in enumerate(text.splitlines(), 1) if needle in line]
+
+
+def test_followers_in_other_branches_and_before_the_leader_in_the_file(tree: pathlib.Path) -> None:
+    robot = kinfk.load(tree)
+    assert sorted(robot.joint_names) == ["f", "i", "m"]
+    folds = {name: (m.joint, m.multiplier, m.offset) for name, m in robot.model.mimic_of.items()}
+    assert folds.keys() == TREE_FOLDS.keys()
+    for name, (leader, multiplier, offset) in TREE_FOLDS.items():
+        assert folds[name][0] == leader, name
+        assert folds[name][1:] == pytest.approx((multiplier, offset), abs=1e-15), name
+    undefined = [f for f in robot.findings if f.code == "mimic-undefined"]
+    assert [(f.location.line, f.location.element, f.blocking) for f in undefined] == [
+        (_lines_of(TREE, 'joint="nowhere"')[0], "joint 'f'", False),
+        (_lines_of(TREE, 'joint="also_nowhere"')[0], "joint 'm'", False),
+    ]
+    assert [f.code for f in robot.findings if f.severity == "error"] == ["mimic-undefined"] * 2
+    qs = _configurations(robot, SEED + 1)
+    names, full = _with_followers(robot, qs)
+    expected = _pinocchio_without_mimic(TREE, names, robot.link_names, full)
+    batch = robot.fk(qs)
+    for k in range(len(qs)):
+        for link in robot.link_names:
+            np.testing.assert_allclose(batch[link][k], expected[k][link], rtol=0, atol=ORACLE_TOL, err_msg=link)
+
+
+@pytest.mark.parametrize("text", [CHAIN, TREE], ids=["chain", "tree"])
+@pytest.mark.parametrize("frame", ["world", "local"])
+def test_jacobian_columns_are_pinocchio_s_without_mimic_summed_by_the_chain_rule(
+    tmp_path: pathlib.Path, text: str, frame: str
+) -> None:
+    """Column j of kinfk's Jacobian is d(twist)/d(q_j): pinocchio (mimic off) has a column for every
+    joint, and a follower x with value a * q_j + b adds a times its column to j's."""
+    pin = pytest.importorskip("pinocchio")
+    path = tmp_path / "robot.urdf"
+    path.write_text(text)
+    robot = kinfk.load(path)
+    model = pin.buildModelFromXML(text)
+    data = model.createData()
+    reference = {"world": pin.LOCAL_WORLD_ALIGNED, "local": pin.LOCAL}[frame]
+    for q in _configurations(robot, SEED + 2, n=3):
+        values = dict(zip(robot.joint_names, q, strict=True))
+        weights: dict[str, dict[str, float]] = {name: {name: 1.0} for name in robot.joint_names}
+        for follower, mimic in robot.model.mimic_of.items():
+            values[follower] = mimic.multiplier * values[mimic.joint] + mimic.offset
+            weights[mimic.joint][follower] = mimic.multiplier
+        pin.computeJointJacobians(model, data, pinocchio_q(pin, model, values))
+        pin.updateFramePlacements(model, data)
+        for link in robot.link_names:
+            J_pin = pin.getFrameJacobian(model, data, model.getFrameId(link, pin.BODY), reference)
+            expected = np.zeros((6, robot.dof))
+            for column, name in enumerate(robot.joint_names):
+                for joint, weight in weights[name].items():
+                    expected[:, column] += weight * J_pin[:, model.joints[model.getJointId(joint)].idx_v]
+            np.testing.assert_allclose(robot.jacobian(link, q, frame=frame), expected, rtol=0, atol=ORACLE_TOL, err_msg=link)
+
+
+@pytest.mark.parametrize("command", [["pose"], ["chain", "--to", "v"], ["tree"], ["info"]], ids=["pose", "chain", "tree", "info"])
+def test_the_command_line_names_the_error_count_in_one_line_and_goes_on(
+    tree: pathlib.Path, command: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main([*command, str(tree)]) == 0
+    err = capsys.readouterr().err
+    assert f"kinfk: {tree} has 2 errors (none blocks posing); kinfk check {tree} lists them\n" in err
+    assert "Traceback" not in err
+
+
+def test_a_follower_s_value_is_refused_as_input_and_the_leader_s_accepted(tree: pathlib.Path) -> None:
+    """q names the independent joints only: f (whose leader is undefined) takes a value, its followers not."""
+    robot = kinfk.load(tree)
+    poses = robot.fk({"i": 0.1, "f": 0.2, "m": -0.3})
+    assert set(poses) == set(robot.link_names)
+    with pytest.raises(kinfk.KinfkError, match="'g'"):
+        robot.fk({"i": 0.1, "f": 0.2, "m": -0.3, "g": 0.4})

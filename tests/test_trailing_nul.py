@@ -40,6 +40,20 @@ PADDED = {  # name -> (the file, the line of the first NUL, how many NULs)
     "no newline": (ROBOT.rstrip() + b"\x00\x00", LAST - 1, 2),
     "spaced": (ROBOT + b"\x00\n \x00\t\x00\r\n", LAST, 3),
     "after a comment": (ROBOT + b"<!-- end -->\n\x00", LAST + 1, 1),
+    "whitespace runs between": (ROBOT + b"\x00\x00 \r\n\t\x00\n\n\x00 ", LAST, 4),
+    "after a UTF-8 BOM": (b"\xef\xbb\xbf" + ROBOT + b"\x00", LAST, 1),
+}
+# Other warnings of read_xml keep their place beside the padding's (urdfdom loads each of these).
+WITH_OTHERS = {
+    "version 1.1": (ROBOT.replace(b'version="1.0"', b'version="1.1"') + b"\x00", "xml-declaration"),
+    "an undeclared prefix": (
+        ROBOT.replace(b'<link name="a"/>', b'<link name="a" drake:x="1"/>') + b"\x00",
+        "xml-namespace-undeclared",
+    ),
+    "a default namespace": (
+        ROBOT.replace(b'<robot name="r">', b'<robot name="r" xmlns="urn:x">') + b"\x00",
+        "xml-namespace-default",
+    ),
 }
 REFUSED = {  # name -> (the file, the line xml-invalid names, words of its message)
     "inside an element": (ROBOT.replace(b'<link name="b"/>', b'<link name="b"/>\x00'), 4, "NUL byte (0x00) at column 19"),
@@ -49,6 +63,33 @@ REFUSED = {  # name -> (the file, the line xml-invalid names, words of its messa
     "an element after the NUL": (ROBOT + b"\x00<robot/>", LAST, "NUL byte"),
     "text after </robot>": (ROBOT + b"garbage", LAST, "Extra content at the end of the document"),
     "a truncated document": (ROBOT[: ROBOT.index(b"</joint>")] + b"\x00", 8, "NUL byte"),
+    "inside a comment": (
+        ROBOT.replace(b'<link name="b"/>', b'<link name="b"/><!-- x\x00y -->'),
+        4,
+        "NUL byte (0x00) at column 25",
+    ),
+    "inside a trailing comment": (ROBOT + b"<!-- a\x00 -->\n", LAST, "NUL byte (0x00) at column 7"),
+    "inside CDATA": (ROBOT.replace(b'<link name="b"/>', b'<link name="b"><![CDATA[\x00]]></link>'), 4, "NUL byte"),
+    "inside an attribute name": (ROBOT.replace(b'<link name="b"/>', b'<link na\x00me="b"/>'), 4, "NUL byte (0x00) at column 11"),
+    "inside the end tag": (ROBOT.replace(b"</robot>", b"</robot\x00>"), LAST - 1, "NUL byte (0x00) at column 8"),
+    "between the declaration and the root": (ROBOT.replace(b"?>\n", b"?>\n\x00\n"), 2, "NUL byte (0x00) at column 1"),
+    "only NULs": (b"\x00" * 5, 1, "Document is empty"),
+    "whitespace then NULs": (b"\n \x00\x00", 2, "NUL byte"),
+    "a vertical tab after the NUL": (ROBOT + b"\x00\x0b\x00", LAST, "NUL byte (0x00) at column 1, after </robot>"),
+    "a UTF-16 document padded with a UTF-16 NUL": (
+        ROBOT.decode().replace('"1.0"?>', '"1.0" encoding="UTF-16"?>').encode("utf-16") + "\x00".encode("utf-16-le"),
+        LAST,
+        "Extra content at the end of the document",
+    ),
+    "UTF-16 without a BOM or a declaration": (ROBOT.split(b"\n", 1)[1].decode().encode("utf-16-be"), 1, "NUL byte"),
+}
+# Byte-for-byte the same robot in UTF-16, which libxml2 decodes: read as the UTF-8 file reads, or
+# refused, never misread as text padded with NULs. (urdfdom 6 and 3 refuse these: TinyXML reads
+# UTF-8 only.)
+UTF16 = {
+    "with a BOM": ROBOT.decode().replace('"1.0"?>', '"1.0" encoding="UTF-16"?>').encode("utf-16"),
+    "with a BOM, no declaration": ROBOT.split(b"\n", 1)[1].decode().encode("utf-16"),
+    "little-endian, declared": ROBOT.decode().replace('"1.0"?>', '"1.0" encoding="UTF-16"?>').encode("utf-16-le"),
 }
 
 
@@ -90,17 +131,18 @@ def test_every_other_nul_or_trailing_text_is_still_refused(
     assert one_line(capsys.readouterr().err)
 
 
-def test_urdfdom_reads_up_to_the_first_nul() -> None:
+def test_urdfdom_reads_up_to_the_first_nul(tmp_path: pathlib.Path) -> None:
     """The rule's reason, measured: pinocchio (urdfdom 6) and check_urdf (urdfdom 3) load the padded
     files and refuse a NUL inside the document or text after </robot>. (Text after the NUL is
-    never read by urdfdom, which loads that file too; kinfk refuses it, as libxml2 does.)"""
+    never read by urdfdom, which loads that file too; kinfk refuses it, as libxml2 does.) Both
+    refuse UTF-16 files, which TinyXML does not decode."""
     pin = pytest.importorskip("pinocchio")
     check_urdf = shutil.which("check_urdf")
 
     def urdfdom(data: bytes) -> list[bool]:
         loads = []
         try:
-            pin.buildModelFromXML(data.decode("latin-1"))
+            pin.buildModelFromUrdf(str(_write(tmp_path, data)))  # the bytes as they are (a BOM, UTF-16)
             loads.append(True)
         except ValueError:
             loads.append(False)
@@ -111,9 +153,15 @@ def test_urdfdom_reads_up_to_the_first_nul() -> None:
 
     for name, (data, _, _) in PADDED.items():
         assert all(urdfdom(data)), name
-    for name in ("inside an element", "inside a value", "before the document", "text after </robot>", "a truncated document"):
-        assert not any(urdfdom(REFUSED[name][0])), name
+    for name in REFUSED:
+        if name not in ("text after the NUL", "an element after the NUL", "a vertical tab after the NUL"):
+            assert not any(urdfdom(REFUSED[name][0])), name
     assert all(urdfdom(REFUSED["text after the NUL"][0]))
+    assert all(urdfdom(REFUSED["a vertical tab after the NUL"][0]))  # not XML whitespace: kinfk refuses it
+    for name, (data, _) in WITH_OTHERS.items():
+        assert all(urdfdom(data)), name
+    for name, data in UTF16.items():
+        assert not any(urdfdom(data)), name
 
 
 def test_check_and_the_command_line_warn_and_go_on(tmp_path: pathlib.Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -147,3 +195,54 @@ def test_a_xacro_file_padded_with_nul_is_refused_as_xacro_refuses_it(
     assert [(f.code, f.location.line) for f in check_file(path)] == [("xacro-error", LAST)]
     assert main(["expand", str(path)]) == 1
     assert one_line(capsys.readouterr().err)
+
+
+@pytest.mark.parametrize("name", WITH_OTHERS)
+def test_other_xml_warnings_stay_beside_the_padding_s(tmp_path: pathlib.Path, name: str) -> None:
+    data, code = WITH_OTHERS[name]
+    robot = kinfk.load(_write(tmp_path, data))
+    assert sorted(f.code for f in robot.findings) == sorted([code, "xml-trailing-nul"])
+    clean = kinfk.load(_write(tmp_path, ROBOT, "clean.urdf"))
+    for link in clean.link_names:
+        assert np.array_equal(robot.fk([0.4])[link], clean.fk([0.4])[link])
+
+
+@pytest.mark.parametrize("name", UTF16)
+def test_a_utf16_file_is_read_as_its_utf8_twin_or_refused_never_misread(tmp_path: pathlib.Path, name: str) -> None:
+    path = _write(tmp_path, UTF16[name])
+    clean = kinfk.load(_write(tmp_path, ROBOT, "clean.urdf"))
+    try:
+        robot = kinfk.load(path)
+    except kinfk.URDFSyntaxError as refused:
+        assert [f.code for f in refused.findings] == ["xml-invalid"]
+        return
+    assert "xml-trailing-nul" not in [f.code for f in robot.findings]
+    assert (robot.model.name, robot.link_names, robot.joint_names) == (clean.model.name, clean.link_names, clean.joint_names)
+    q = np.array([[0.0], [0.7], [-1.9]])
+    for link in clean.link_names:
+        assert np.array_equal(robot.fk(q)[link], clean.fk(q)[link])
+
+
+@pytest.mark.parametrize("expression", [r"'\x00'", r"'\0'", r"'a\u0000b'"], ids=["hex escape", "octal escape", "unicode escape"])
+def test_a_nul_in_xacro_output_is_refused_in_one_line(
+    tmp_path: pathlib.Path, expression: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A xacro expression may evaluate to text with a NUL (xacro itself writes it into the name, as
+    the assertion on xacro.process_file shows); the expanded document is then not XML: refused, on
+    the expanded line, never read as padding."""
+    path = _write(
+        tmp_path,
+        b'<?xml version="1.0"?>\n<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">\n'
+        + f'  <xacro:property name="n" value="${{{expression}}}"/>\n'.encode()
+        + b'  <link name="a${n}"/>\n</robot>\n',
+        "robot.urdf.xacro",
+    )
+    xacro = pytest.importorskip("xacro")
+    assert "\x00" in xacro.process_file(str(path)).getElementsByTagName("link")[0].getAttribute("name")
+    (found,) = check_file(path)
+    assert (found.code, found.blocking) == ("xml-invalid", True)
+    assert "NUL byte (0x00)" in str(found)
+    for command in (["expand"], ["tree"], ["pose"]):
+        assert main([*command, str(path)]) == 1
+        err = capsys.readouterr().err
+        assert one_line(err) and "NUL byte" in err and "robot.urdf.xacro" in err, command
