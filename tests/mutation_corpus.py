@@ -20,6 +20,7 @@ from __future__ import annotations
 import copy
 import pathlib
 import random
+import re
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
@@ -149,6 +150,12 @@ class Variant:
     def id(self) -> str:
         return f"{self.base}:{self.target}:{self.mutation}"
 
+    @property
+    def mutation_class(self) -> str:
+        """What the variant does, whichever base and which of alike elements: ``target:mutation``
+        with names and positions left out, e.g. ``/robot/joint/limit/@effort:nan``."""
+        return re.sub(r"\[[^\]]*\]", "", self.target) + ":" + self.mutation
+
 
 def bases() -> dict[str, str]:
     """The base robots by name: their text, each loaded by every judge without an error."""
@@ -180,6 +187,18 @@ def corpus(seed: int = SEED, per_class: int = PER_CLASS) -> list[Variant]:
     ids = [v.id for v in variants]
     assert len(set(ids)) == len(ids), "variant ids must be unique"
     return variants
+
+
+def covering_sample(variants: list[Variant], seed: int = SEED) -> list[Variant]:
+    """One variant of each mutation class for each URDF version of the bases (a file of version 1.2
+    is read more strictly), drawn with ``random.Random(seed)``, in corpus order: every class the
+    corpus holds, in a fraction of its size."""
+    rng = random.Random(seed)
+    versions = {name: etree.fromstring(text.encode()).get("version", "1.0") for name, text in bases().items()}
+    members: dict[tuple[str, str], list[int]] = {}
+    for index, variant in enumerate(variants):
+        members.setdefault((variant.mutation_class, versions[variant.base]), []).append(index)
+    return [variants[i] for i in sorted(rng.choice(group) for group in members.values())]
 
 
 def base_variants(base: str, text: str, rng: random.Random, per_class: int) -> list[Variant]:

@@ -10,8 +10,9 @@
 - kinfk: ``kinfk.check.check_file`` in this process: every finding, its severity and whether it
   blocks ``kinfk.load``.
 
-The three run at once (two urdfdom 6 workers, two check_urdf threads, kinfk here): a machine of two
-cores judges 5,000 variants in about half a minute.
+The three run at once (two urdfdom 6 workers, two check_urdf threads, kinfk here). The test judges
+:func:`mutation_corpus.covering_sample`; ``scripts/compare_validators.py`` judges the whole corpus
+and counts with the functions at the end of this module.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import concurrent.futures
 import json
 import os
 import pathlib
+import re
 import select
 import subprocess
 import sys
@@ -27,8 +29,9 @@ import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from mutation_corpus import Variant
+from mutation_corpus import Variant, bases
 
+from kinfk.catalogue import RULES
 from kinfk.check import check_file
 
 CHECK_URDF_3 = "/usr/bin/check_urdf"
@@ -101,6 +104,7 @@ class Judged:
     urdfdom6: Verdict
     urdfdom6_mimic: Verdict | None
     urdfdom3: Verdict | None
+    base_urdfdom3: Verdict | None  # urdfdom 3 on the variant's base (it refuses a file of version 1.2)
     findings: tuple[Found, ...]
     new: tuple[Found, ...]
 
@@ -201,6 +205,10 @@ def kinfk_findings(path: pathlib.Path) -> tuple[Found, ...]:
 
 def judge(variants: Sequence[Variant], folder: pathlib.Path, with_urdfdom3: bool) -> list[Judged]:
     """Every judge on every variant (written to ``folder``, one file each), all at once."""
+    names = list(dict.fromkeys(v.base for v in variants))
+    base_paths = [folder / f"base-{name}.urdf" for name in names]
+    for name, path in zip(names, base_paths, strict=True):
+        path.write_text(bases()[name])
     paths = []
     for k, variant in enumerate(variants):
         path = folder / f"{k:05d}.urdf"
@@ -209,20 +217,15 @@ def judge(variants: Sequence[Variant], folder: pathlib.Path, with_urdfdom3: bool
     texts = [(v.text, "<mimic" in v.text) for v in variants]
     with concurrent.futures.ThreadPoolExecutor(2) as pool:
         u6 = pool.submit(urdfdom6, texts)
-        u3 = pool.submit(urdfdom3, paths) if with_urdfdom3 else None
+        u3 = pool.submit(urdfdom3, [*paths, *base_paths]) if with_urdfdom3 else None
         found = [kinfk_findings(p) for p in paths]
-        base_found = {}
-        for name in dict.fromkeys(v.base for v in variants):
-            base = folder / f"base-{name}.urdf"
-            from mutation_corpus import bases
-
-            base.write_text(bases()[name])
-            base_found[name] = set(kinfk_findings(base))
+        base_found = {name: set(kinfk_findings(path)) for name, path in zip(names, base_paths, strict=True)}
         plain = u6.result()
-        third = u3.result() if u3 is not None else [None] * len(variants)
+        third: list[Verdict | None] = list(u3.result()) if u3 is not None else [None] * (len(paths) + len(names))
+    base_u3 = dict(zip(names, third[len(paths) :], strict=True))
     return [
-        Judged(v, p[0], p[1], t, f, tuple(x for x in f if x not in base_found[v.base]))
-        for v, p, t, f in zip(variants, plain, third, found, strict=True)
+        Judged(v, p[0], p[1], t, base_u3[v.base], f, tuple(x for x in f if x not in base_found[v.base]))
+        for v, p, t, f in zip(variants, plain, third[: len(paths)], found, strict=True)
     ]
 
 
@@ -231,3 +234,39 @@ def urdfdom3_available() -> str:
     if os.access(CHECK_URDF_3, os.X_OK):
         return ""
     return f"{CHECK_URDF_3} is missing (apt-get install liburdfdom-tools)"
+
+
+# --- what the test and scripts/compare_validators.py assert and count -----------------------------
+Allowlist = dict[tuple[str, str], str]  # (mutation class, kinfk code) -> why its kinematics is undefined
+
+
+def says_urdfdom_refuses(found: Found) -> bool:
+    """Whether the finding's rule (its rationale) or its message says urdfdom or pinocchio refuses
+    the file: one clause (between semicolons or sentences) naming the parser and its refusal."""
+    rule = RULES.get(found.code)
+    text = f"{rule.rationale if rule else ''}; {found.message}"
+    clauses = re.split(r";|\.\s", text)
+    return any(re.search(r"\b(urdfdom|pinocchio)\b", c) and re.search(r"\brefuses?\b", c) for c in clauses)
+
+
+def misses(judged: Sequence[Judged]) -> list[Judged]:
+    """Variants urdfdom 6 (pinocchio) refuses without a new kinfk finding that says so."""
+    return [j for j in judged if j.urdfdom6.refuses and not any(says_urdfdom_refuses(f) for f in j.new)]
+
+
+def blocking_unrefused(judged: Sequence[Judged]) -> list[tuple[Judged, Found]]:
+    """Each blocking kinfk finding on a variant urdfdom 6 (pinocchio) builds."""
+    return [(j, f) for j in judged if not j.urdfdom6.refuses for f in j.findings if f.blocking]
+
+
+def urdfdom_differences(judged: Sequence[Judged]) -> dict[str, set[str]]:
+    """Mutation class -> which judge alone refuses ("urdfdom 6"; "pinocchio": urdfdom 6 reads it,
+    pinocchio cannot build it; "urdfdom 3"), over the variants
+    of bases both load: urdfdom 3 refuses a file of version 1.2, so every variant of one."""
+    out: dict[str, set[str]] = {}
+    for j in judged:
+        if j.urdfdom3 is None or j.base_urdfdom3 is None or j.base_urdfdom3.refuses or j.urdfdom6.refuses == j.urdfdom3.refuses:
+            continue
+        alone = "urdfdom 3" if j.urdfdom3.refuses else "pinocchio" if j.urdfdom6.verdict == "pinocchio-refuses" else "urdfdom 6"
+        out.setdefault(j.variant.mutation_class, set()).add(alone)
+    return out
