@@ -3,10 +3,18 @@
 Every text number kinfk reads follows :data:`NUMBER`: URDF attributes (:mod:`kinfk.urdf.document`
 and the raw-text scan of :mod:`kinfk.urdf.safexml`), ``-q``, ``--floating``, ``--planar`` and
 ``--point`` values, batch CSV cells (with a ``deg`` suffix, :data:`CELL`), copied CSV cells and
-``--time-budget`` / ``--fps``. It is ASCII decimal as C's ``strtod`` (urdfdom) reads it, where
-Python's ``float()`` would also take ``1_0`` as 10, Arabic-Indic or fullwidth digits and Unicode
-blanks around them. ``inf``, ``infinity`` and ``nan`` (in any case of their ASCII letters) are
-numbers of the grammar, so that each caller refuses them as not finite in its own words.
+``--time-budget`` / ``--fps``; whole numbers (``--port``, ``--max-indent``, the port of a viewer
+request's Host header, the PID in a partial output's name) follow :data:`WHOLE`. It is ASCII
+decimal as C's ``strtod`` (urdfdom) reads it, where Python's ``float()`` would also take ``1_0`` as
+10, Arabic-Indic or fullwidth digits and Unicode blanks around them. ``inf``, ``infinity`` and
+``nan`` (in any case of their ASCII letters) are numbers of the grammar, so that each caller
+refuses them as not finite in its own words. :data:`JSON_NUMBER` is the part of it that JSON
+(RFC 8259) holds as written, for copied cells written to JSON Lines.
+
+Not read here, and why: ``<robot version>`` parts are urdfdom's unsigned integers (leading blanks
+and ``+``, :mod:`kinfk.urdf.reader`), not decimals; xacro expressions are Python, evaluated as
+xacro evaluates them; .npy, Parquet and Arrow inputs hold binary numbers (their dtypes are checked,
+text columns refused); meshes are read by trimesh in their formats' own grammars.
 
 Every pattern here is unambiguous: each character of a text has one place to go in it, so a match
 that fails backtracks over each character at most once and takes time linear in the text. The CLI
@@ -40,6 +48,9 @@ PLAIN_NUMBERS = {count: re.compile(" ".join([DECIMAL] * count)) for count in (1,
 _SUFFIXED = rf"{BLANK}*({NUMBER})({DEGREES})?{BLANK}*"
 SUFFIXED_TEXT = re.compile(_SUFFIXED)
 CELL = re.compile(_SUFFIXED.encode())  # the same, for the bytes of a CSV cell
+# RFC 8259's number: no '+', no leading zeros, digits on both sides of a '.'; a copied cell in this
+# grammar goes to JSON Lines as written (a nanosecond time stamp keeps every digit).
+JSON_NUMBER = re.compile(r"-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?")
 
 
 def read_number(text: str) -> tuple[float, bool] | None:
@@ -63,6 +74,17 @@ def positive(text: str) -> float | None:
         return None
     value = float(text)
     return value if math.isfinite(value) and value > 0.0 else None
+
+
+WHOLE = re.compile(r"[0-9]{1,18}")  # a count or a port: ASCII digits, as many as any such value needs
+
+
+def whole(text: str) -> int | None:
+    """A whole number >= 0 written as ``text`` (ASCII digits, nothing around it, at most 18 of
+    them), else None: an option's value such as ``--port 7000`` or ``--max-indent 32``. ``int()``
+    would also take ``' 7_000 '``, ``+7`` and Arabic-Indic digits, and refuse 4,301 digits with a
+    ValueError of its own."""
+    return int(text) if WHOLE.fullmatch(text) else None
 
 
 def written_range(word: str) -> tuple[float, float]:

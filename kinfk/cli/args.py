@@ -15,6 +15,14 @@ from ..numbers import read_number  # one number grammar for -q, --floating, --pl
 from ..robot import Robot
 from .command import UsageError
 
+SHOWN_VALUE = 60  # characters of a refused value a message quotes: enough to know it, one short line for 1 MB
+
+
+def shown(text: str) -> str:
+    """A value from the command line or a file, as a message quotes it (escaped, at most
+    :data:`SHOWN_VALUE` characters and a count of the rest)."""
+    return printable(text, SHOWN_VALUE)
+
 
 def add_q_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
@@ -39,23 +47,24 @@ def parse_joint_values(robot: Robot, items: Sequence[str], all_degrees: bool) ->
     independent = frozenset(robot.joint_names)  # a set: many -q items on a big robot stay linear
     for item in items:
         name, sep, text = item.partition("=")
+        option = f"-q {shown(item)}"
         if not sep or not name:
-            raise UsageError(f"-q {item}: expected NAME=VALUE, e.g. -q elbow=0.5 or -q elbow=30deg")
+            raise UsageError(f"{option}: expected NAME=VALUE, e.g. -q elbow=0.5 or -q elbow=30deg")
         if name not in independent:
             if name not in {j.name for j in robot.joints}:
                 raise UnknownNameError("joint", name, robot.joint_names, robot.name)
-            raise UsageError(f"-q {item}: {why_not_in_q(robot, name)}")
+            raise UsageError(f"{option}: {why_not_in_q(robot, name)}")
         prismatic = robot.joint(name).type == "prismatic"
         read = read_number(text)
         if read is None:
-            raise UsageError(f"-q {item}: '{text}' is not a number; expected e.g. 0.5 or 30deg")
+            raise UsageError(f"{option}: '{shown(text)}' is not a number; expected e.g. 0.5 or 30deg")
         value, suffixed = read
         if not math.isfinite(value):
-            raise UsageError(f"-q {item}: value must be finite")
+            raise UsageError(f"{option}: value must be finite")
         if suffixed and prismatic:
-            raise UsageError(f"-q {item}: '{name}' is prismatic; give metres, not degrees")
+            raise UsageError(f"{option}: '{name}' is prismatic; give metres, not degrees")
         if name in values:
-            raise UsageError(f"-q {item}: joint '{name}' is given twice")
+            raise UsageError(f"{option}: joint '{name}' is given twice")
         degrees = suffixed or (all_degrees and not prismatic)  # --deg is for angles; metres stay metres
         values[name] = math.radians(value) if degrees else value
     return values

@@ -17,7 +17,7 @@ from ..check.report import FORMATS, render, summary
 from ..errors import Finding, KinfkError, printable
 from ..numbers import positive
 from ..urdf.safexml import MAX_FILE_BYTES
-from .args import note, plural
+from .args import note, plural, shown
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
 from .robot_file import add_mesh_arguments, add_robot_arguments, mesh_options, read_options, robot_file
 
@@ -216,7 +216,7 @@ def _seconds(text: str) -> float:
     """``--time-budget``: a positive, finite number of seconds, in the one number grammar (no ``1_0``)."""
     value = positive(text)
     if value is None:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a time budget; expected a number of seconds > 0, e.g. 60")
+        raise argparse.ArgumentTypeError(f"'{shown(text)}' is not a time budget; expected a number of seconds > 0, e.g. 60")
     return value
 
 

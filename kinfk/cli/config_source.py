@@ -25,19 +25,16 @@ from ..data.files import dataset_files
 from ..data.parquet import check_row_groups, open_parquet
 from ..data.states import layout
 from ..errors import InputFileError, printable
-from ..numbers import CELL, NUMBER_TEXT
+from ..numbers import CELL, NUMBER_TEXT  # a cell: a number of the one grammar, XML blanks around it, maybe a deg suffix
 from ..robot import Robot
 from .args import note, why_not_in_q
 from .command import UsageError
 from .config_header import expected_csv, read_header
 
 CHUNK_ROWS = 16_384
+NUMBER = NUMBER_TEXT  # a CSV's number is kinfk.numbers' (tests/test_batch_failures.py holds it to the URDF reader's)
 CONFIG_FORMATS = (".csv", ".npy")
 
-# One number, and a cell: the number grammar of kinfk.numbers (the URDF reader's and -q's), blanks as
-# in XML around it, maybe a deg suffix. Unambiguous, so a 1 MB cell is refused in linear time.
-NUMBER = NUMBER_TEXT  # (copied cells are judged with it too, kinfk.cli.output)
-_FIELD = CELL
 _PLAIN = b"0123456789.eE+-, \t\r\n"  # a chunk of only these bytes needs no per-field check (see _parse)
 _BLANKS = b" \t\r\n"  # around a cell, as around a number
 
@@ -161,7 +158,7 @@ class ConfigSource:
                     chunk = np.fromfile(handle, dtype=dtype, count=n * width)
                     if chunk.size != n * width:  # the file shrank after its header was checked
                         raise UsageError(f"{self.path}: file ends after {start + chunk.size // max(width, 1)} of {rows} rows")
-                    chunk = chunk.reshape(n, width).astype(float)
+                    chunk = chunk.reshape(n, width).astype(float)  # binary numbers (dtype checked): no text to read
                     self._finite(chunk, start)
                     if self.all_degrees:
                         chunk[:, self._angular] = np.radians(chunk[:, self._angular])
@@ -216,7 +213,7 @@ class ConfigSource:
                 plain = not text.translate(None, _PLAIN)
         suffixed = None
         try:
-            if not plain and not all(_FIELD.fullmatch(t) for row in fields for t in row):
+            if not plain and not all(CELL.fullmatch(t) for row in fields for t in row):
                 raise ValueError
             if not plain and b"deg" in text:
                 suffixed = np.array([[t.rstrip().endswith(b"deg") for t in row] for row in fields], dtype=bool).reshape(
@@ -227,7 +224,7 @@ class ConfigSource:
         except ValueError:
             # the grammar is a subset of float()'s, so a field numpy refused is one the grammar refuses
             line_no, c, t = next(
-                (n, c, t) for (n, _), row in zip(rows, fields, strict=True) for c, t in enumerate(row) if not _FIELD.fullmatch(t)
+                (n, c, t) for (n, _), row in zip(rows, fields, strict=True) for c, t in enumerate(row) if not CELL.fullmatch(t)
             )
             expected = f"a number for joint '{self.joint_names[self._columns[c]]}'" if extra else f"{width} numbers per row"
             raise UsageError(f"{self.path}:{line_no}: '{_shown(t)}' is not a number; expected {expected}") from None

@@ -19,7 +19,7 @@ import numpy as np
 from .. import transforms
 from ..errors import UnknownNameError
 from ..robot import Robot
-from .args import fmt, note, read_number
+from .args import fmt, note, read_number, shown
 from .command import UsageError
 
 FIELDS = {"floating": ("x", "y", "z", "roll", "pitch", "yaw"), "planar": ("u", "v", "angle")}
@@ -88,7 +88,7 @@ def _items(robot: Robot, kind: str, items: list[str], all_degrees: bool) -> dict
     free = robot.floating_joints if kind == "floating" else robot.planar_joints
     values: dict[str, list[float]] = {}
     for item in items:
-        option = f"--{kind} {item}"
+        option = f"--{kind} {shown(item)}"
         name, sep, text = item.partition("=")
         if not sep or not name:
             raise UsageError(f"{option}: expected {FORMS[kind]}, e.g. --{kind} {_example(kind)}")
@@ -111,7 +111,7 @@ def _items(robot: Robot, kind: str, items: list[str], all_degrees: bool) -> dict
         for part, what in zip(texts, names, strict=True):
             read = read_number(part)
             if read is None or not math.isfinite(read[0]):
-                raise UsageError(f"{option}: {what} '{part}' is not a finite number; expected e.g. 0.5 or 30deg")
+                raise UsageError(f"{option}: {what} '{shown(part)}' is not a finite number; expected e.g. 0.5 or 30deg")
             value, suffixed = read
             if suffixed and what not in ANGLES:
                 raise UsageError(f"{option}: {what} is a length; give metres, not degrees")

@@ -31,7 +31,7 @@ import numpy as np
 
 from ..errors import printable
 from ..robot import Robot
-from .args import LimitCheck, add_q_options, configuration, note, plural, read_number
+from .args import LimitCheck, add_q_options, configuration, note, plural, read_number, shown
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
 from .config_source import ConfigSource, add_strict_columns_option, read_configs
 from .free_joints import add_free_joint_options, free_joints, note_unset
@@ -144,9 +144,8 @@ def _point(args: argparse.Namespace, link: str) -> list[float]:
     for text in args.point:
         read = read_number(text)
         if read is None or read[1] or not math.isfinite(read[0]):
-            shown = " ".join(args.point)
             raise UsageError(
-                f"--point {shown}: '{text}' is not a finite number; expected X Y Z in metres, in the frame of '{link}'"
+                f"--point {shown(' '.join(args.point))}: '{shown(text)}' is not a finite number; expected X Y Z in metres, in the frame of '{link}'"
             )
         point.append(read[0])
     return point

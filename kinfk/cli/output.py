@@ -15,7 +15,6 @@ import io
 import json
 import math
 import os
-import re
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager, suppress
@@ -26,13 +25,13 @@ import numpy as np
 
 from ..data.files import PARTIAL, remove_stale_partials
 from ..errors import InputFileError, OutputError, printable
+from ..numbers import JSON_NUMBER, NUMBER_TEXT
 from .command import UsageError
-from .config_source import NUMBER, ConfigSource
+from .config_source import ConfigSource
 from .orientation import DEFAULT_ORIENTATION, Orientation
 
 OUTPUT_FORMATS = (".csv", ".npy", ".jsonl")
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")  # what spreadsheets read as the start of a formula
-_JSON_NUMBER = re.compile(r"-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?")  # RFC 8259's grammar
 
 
 class _Sink:
@@ -133,18 +132,17 @@ def csv_text(name: str) -> str:
 def copied_csv(cell: str) -> str:
     """A copied cell (of an input column that is not a joint) for a CSV output: a number as it was
     written, any other text escaped and made safe for spreadsheets (:func:`csv_text`)."""
-    if cell.startswith(_FORMULA_START) and NUMBER.fullmatch(cell):  # only such a start needs the grammar
+    if cell.startswith(_FORMULA_START) and NUMBER_TEXT.fullmatch(cell):  # only such a start needs the grammar
         return cell
     return csv_text(cell)
 
 
 def copied_json(cell: str) -> str:
-    """A copied cell as a JSON value: a number in JSON's grammar as written (a nanosecond time stamp
-    keeps every digit), another finite number as its float, an empty cell null, other text a string."""
-    if _JSON_NUMBER.fullmatch(cell):
-        return cell
-    if NUMBER.fullmatch(cell) and math.isfinite(float(cell)):
-        return repr(float(cell))
+    """A copied cell as a JSON value: a finite number in JSON's grammar as written (a nanosecond time
+    stamp keeps every digit), another finite number as its float, an empty cell null, other text (and
+    ``nan``, ``inf`` or ``1e999``, which JSON readers would take as infinite) a string."""
+    if NUMBER_TEXT.fullmatch(cell) and math.isfinite(float(cell)):
+        return cell if JSON_NUMBER.fullmatch(cell) else repr(float(cell))
     return "null" if not cell else json.dumps(cell)
 
 

@@ -12,7 +12,9 @@ from collections.abc import Iterator
 
 from ..errors import printable
 from ..model import Joint
+from ..numbers import whole
 from ..robot import Robot
+from .args import shown
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, add_command, exit_codes
 from .describe import joint_summary, write_lines
 from .robot_file import add_robot_arguments, load_robot
@@ -57,12 +59,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def _levels(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = -1
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a number of levels; expected an integer >= 0, e.g. 32")
+    value = whole(text)  # the one number grammar: int() took ' 3 ', '3_2' and Arabic-Indic digits
+    if value is None:
+        raise argparse.ArgumentTypeError(f"'{shown(text)}' is not a number of levels; expected an integer >= 0, e.g. 32")
     return value
 
 

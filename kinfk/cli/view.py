@@ -16,11 +16,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import KinfkError, printable
-from ..numbers import positive
+from ..numbers import positive, whole
 from ..robot import Robot
 from ..urdf.packages import PackageSearch
 from ..urdf.xacro_reads import recording
-from .args import add_q_options, configuration, note, plural
+from .args import add_q_options, configuration, note, plural, shown
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
 from .config_source import add_strict_columns_option, read_configs
 from .free_joints import add_free_joint_options, free_joints, note_unset
@@ -65,9 +65,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--collision", action="store_true", help="draw collision geometry instead of visuals")
     parser.add_argument("--frames", action="store_true", help="draw every link frame (axis triads) and joint axes")
     parser.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1: this machine only)")
-    parser.add_argument(
-        "--port", type=int, help="port for the page, 0 to 65535 (default 7000 or the next free one; 0 any free one)"
-    )
+    parser.add_argument("--port", help="port for the page, 0 to 65535 (default 7000 or the next free one; 0 any free one)")
     parser.add_argument(
         "--trajectory", metavar="FILE", help="animate configurations from a .csv or .npy file (as pose --configs)"
     )
@@ -89,13 +87,16 @@ def _fps(text: str) -> float:
     """``--fps``: a positive, finite number (``nan`` and ``inf`` were taken, and ``1_0`` as 10)."""
     value = positive(text)
     if value is None:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a frame rate; expected a number of frames per second > 0, e.g. 30")
+        raise argparse.ArgumentTypeError(
+            f"'{shown(text)}' is not a frame rate; expected a number of frames per second > 0, e.g. 30"
+        )
     return value
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.port is not None and not 0 <= args.port <= 65535:  # the OS would take 99999 as 34463
-        raise UsageError(f"--port {args.port}: expected 0 to 65535 (0 picks a free port)")
+    port = None if args.port is None else whole(args.port)  # ASCII digits: int() took 7_000, ' 7000', ٧٠٠٠
+    if args.port is not None and (port is None or port > 65535):  # the OS would take 99999 as 34463
+        raise UsageError(f"--port {shown(args.port)}: expected 0 to 65535 (0 picks a free port)")
     if args.watch and (args.html or args.trajectory):
         raise UsageError(
             "--watch redraws a served page as FILE changes; --html writes a page once" if args.html
@@ -116,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
     from ..view.viewer import Viewer  # the viewer stack (meshcat, trimesh) loads only here
 
     viewer = Viewer(
-        robot, host=args.host, port=args.port, collision=args.collision, frames=args.frames,
+        robot, host=args.host, port=port, collision=args.collision, frames=args.frames,
         packages=packages, package_dirs=args.package_dir, **mesh_options(args),
     )  # fmt: skip
     try:

@@ -13,8 +13,10 @@ from contextlib import contextmanager, suppress
 from pathlib import Path, PurePosixPath
 
 from ..errors import InputFileError, OutputError
+from ..numbers import whole
 
 PARTIAL = ".kinfk-partial-"  # OUT + PARTIAL + PID: an output being written
+_MAX_PID = 2**31 - 1  # pid_t: os.kill raises OverflowError past it, and no process of ours has such a PID
 
 
 def alive(pid: int) -> bool:
@@ -36,8 +38,8 @@ def remove_stale_partials(target: Path) -> None:
     except OSError:
         return  # an unreadable folder: creating the temporary file will say what is wrong
     for name in entries:
-        pid = name[len(prefix) :]
-        if pid.isascii() and pid.isdigit() and int(pid) > 0 and (int(pid) == os.getpid() or not alive(int(pid))):
+        pid = whole(name[len(prefix) :])  # the one number grammar's: ASCII digits only, no '+' or '_'
+        if pid is not None and 0 < pid <= _MAX_PID and (pid == os.getpid() or not alive(pid)):
             try:
                 os.unlink(target.parent / name)
             except OSError:

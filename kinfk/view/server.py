@@ -29,6 +29,7 @@ import zmq
 from meshcat.servers import zmqserver
 
 from ..errors import ArgumentError, printable
+from ..numbers import whole
 from . import page
 
 LOOPBACK_NAMES = ("127.0.0.1", "localhost", "::1")
@@ -63,9 +64,10 @@ def _split_host(header: str) -> tuple[str, int] | None:
         name, _, port_text = header.partition(":")
         if ":" in port_text:  # an IPv6 address without brackets
             return None
-    if not name or (port_text and not (port_text.isascii() and port_text.isdigit())):
+    port = whole(port_text) if port_text else 80  # int() of 4,301 digits raised ValueError: a 500 and a traceback
+    if not name or port is None:
         return None
-    return _canonical(name), int(port_text) if port_text else 80
+    return _canonical(name), port
 
 
 def _canonical(name: str) -> str:
