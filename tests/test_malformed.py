@@ -148,7 +148,8 @@ BAD_NUMBERS = [
 # Errors that leave the kinematics defined: the file loads, the finding stays on the robot.
 NOT_BLOCKING = {("robot-name-missing", "no name"), ("limit-missing", "has no <limit>"), ("attribute-missing", "no effort")}
 NOT_BLOCKING |= {("attribute-missing", "no velocity")}
-NOT_BLOCKING |= {("mimic-undefined", "")}  # read as an independent joint, as urdfdom reads it
+NOT_BLOCKING |= {("mimic-undefined", ""), ("mimic-leader-type", "")}  # read as an independent joint, as urdfdom reads it
+NOT_BLOCKING |= {("mimic-joint-type", "")}  # the <mimic> is ignored, as urdfdom and pinocchio ignore it
 
 
 @pytest.mark.parametrize(("code", "text", "element", "says"), RULES, ids=[r[0] for r in RULES])

@@ -30,23 +30,13 @@ BLOCKING_ALLOWED: mutation_judges.Allowlist = {
     # TinyXML2 reads the first <robot> and ignores a second root element; XML allows one root, so
     # which robot is meant is a guess.
     ("/:second-root", "xml-invalid"): "two root elements: which robot is meant is a guess",
-    # urdfdom names the joint '' (a missing name it refuses); kinfk gives joint values by name
-    # (q mappings, -q NAME=VALUE, CSV columns), so the joint has no value one can give.
-    ("/robot/joint/@name:empty", "attribute-missing"): "a joint named '' has no name to give its value by",
     # <axis/> without xyz: urdfdom leaves the axis (0, 0, 0), and pinocchio's joint then scales
     # instead of rotating (measured: R = cos(q) I); the joint moves about no direction.
-    ("/robot/joint/axis/@xyz:removed", "attribute-missing"): "urdfdom reads <axis/> as the zero axis",
-    ("/robot/joint/axis:emptied", "attribute-missing"): "urdfdom reads <axis/> as the zero axis",
-    ("/robot/joint/axis/@xyz:zero", "axis-zero"): "a zero axis is no direction to move about",
-    ("/robot/joint/origin/@quat_xyzw:zero", "quat-zero"): "a zero quaternion is no rotation",
-    # A mimic leader made fixed, floating or planar has no single value for its followers to
-    # follow (urdfdom ignores <mimic>; pinocchio with mimic refuses it).
-    ("/robot/joint:type=fixed", "mimic-leader-type"): "the leader of a mimic no longer has one value",
-    ("/robot/joint:type=floating", "mimic-leader-type"): "the leader of a mimic no longer has one value",
-    ("/robot/joint:type=planar", "mimic-leader-type"): "the leader of a mimic no longer has one value",
-    # A mimic follower made floating or planar takes several values; a mimic gives one.
-    ("/robot/joint:type=floating", "mimic-joint-type"): "one mimic value for a joint of six",
-    ("/robot/joint:type=planar", "mimic-joint-type"): "one mimic value for a joint of three",
+    ("/robot/joint/axis/@xyz:removed", "attribute-missing"): "urdfdom reads `<axis/>` as the zero axis, no direction",
+    ("/robot/joint/axis:emptied", "attribute-missing"): "urdfdom reads `<axis/>` as the zero axis, no direction",
+    ("/robot/joint/axis/@xyz:zero", "axis-zero"): "a zero axis is no direction to move about (pinocchio scales by cos q)",
+    # quat_xyzw="0 0 0 0" (URDF 1.1): urdfdom puts the identity in its place (measured in pinocchio), a guess.
+    ("/robot/joint/origin/@quat_xyzw:zero", "quat-zero"): "a zero quaternion is no rotation (urdfdom guesses the identity)",
 }
 
 # Mutation class -> the judges that alone refuse it, over bases both urdfdom versions load (urdfdom

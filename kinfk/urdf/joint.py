@@ -23,10 +23,11 @@ def read_joint(reader: Reader, el: etree._Element) -> Joint | None:
     name = el.get("name")
     what = f"joint '{name}'" if name else "<joint>"
     parts = children_by_tag(el)
+    if name == "":  # urdfdom 3 and 6 read it (the joint is named ''), and so does kinfk: its value is q's
+        reader.report("attribute-missing", el, what, "joint has an empty name", 'expected <joint name="...">')
     with reader.kinematics():  # an error in what follows leaves the poses undefined
-        if not name:  # urdfdom reads name="" (its joint is named ''), but kinfk gives joint values by name
-            said = "joint has no name attribute" if name is None else "joint has an empty name"
-            reader.report("attribute-missing", el, what, said, 'expected <joint name="...">')
+        if name is None:
+            reader.report("attribute-missing", el, what, "joint has no name attribute", 'expected <joint name="...">')
         jtype = _joint_type(reader, el, what)
         parent = _link_ref(reader, el, parts.get("parent"), what, "parent")
         child = _link_ref(reader, el, parts.get("child"), what, "child")
@@ -44,7 +45,7 @@ def read_joint(reader: Reader, el: etree._Element) -> Joint | None:
             f"{jtype} joint has no <limit>; kinfk leaves it unbounded",
             "expected <limit lower upper effort velocity>",
         )
-    if not (name and parent and child):
+    if name is None or not (parent and child):
         return None
     # A joint with a blocking error still takes part in the tree checks; the file is refused anyway.
     kind = jtype if jtype in JOINT_TYPES else "fixed"

@@ -53,9 +53,10 @@ def resolve_mimics(joints: dict[str, Joint], report: Callable[..., None], close:
     follower of it, so a chain of n mimics costs n steps, not n².
 
     A mimic on a fixed joint has nothing to move (reduced models keep them after fixing a
-    gripper): it is ignored with a warning. A mimic of an undefined joint is read as urdfdom reads
-    it, which never looks the leader up: the joint is an independent one, its own followers follow
-    it, and the error does not block. Each broken link of a chain is reported once, on the joint
+    gripper): it is ignored with a warning; one on a floating or planar joint is ignored with an
+    error that does not block. A mimic of an undefined joint, or of one that is not a 1-DoF joint,
+    is read as urdfdom reads it, which never looks the leader up: the joint is an independent one,
+    its own followers follow it, and the error does not block. Each broken link of a chain is reported once, on the joint
     whose own ``<mimic>`` is broken; ``close`` gives the hint for an undefined leader.
     """
     folds = _fold(joints)
@@ -74,7 +75,7 @@ def resolve_mimics(joints: dict[str, Joint], report: Callable[..., None], close:
                 "mimic-joint-type",
                 line,
                 what,
-                f"a {joint.type} joint cannot mimic",
+                f"a {joint.type} joint cannot mimic; <mimic> is ignored",
                 "mimic applies to revolute, continuous and prismatic joints",
             )
             continue
@@ -92,7 +93,7 @@ def resolve_mimics(joints: dict[str, Joint], report: Callable[..., None], close:
                 "mimic-leader-type",
                 line,
                 what,
-                f"mimics the {leader.type} joint '{leader.name}'",
+                f"mimics the {leader.type} joint '{leader.name}'; it is read as an independent joint",
                 "expected a revolute, continuous or prismatic leader",
             )
         elif leader.name != joint.name and (leader.type == "prismatic") != (joint.type == "prismatic"):
@@ -128,7 +129,7 @@ def _fold(joints: dict[str, Joint]) -> dict[str, _Fold]:
         on_path: dict[str, int] = {}
         joint = start
         end: _Fold = None
-        while joint.mimic is not None and joint.type in ONE_DOF_TYPES and joint.mimic.joint in joints:
+        while joint.mimic is not None and joint.type in ONE_DOF_TYPES and _leads(joints.get(joint.mimic.joint)):
             if joint.name in folds:
                 end = folds[joint.name]
                 break
@@ -142,7 +143,7 @@ def _fold(joints: dict[str, Joint]) -> dict[str, _Fold]:
             path.append((joint, joint.mimic))
             joint = joints[joint.mimic.joint]
         else:
-            if joint.type in ONE_DOF_TYPES:  # an independent joint ends the chain (or one whose leader is undefined)
+            if joint.type in ONE_DOF_TYPES:  # an independent joint ends the chain (or one whose leader cannot lead)
                 end = Mimic(joint.name)
         for follower, mimic in reversed(path):  # value(follower) = m * value(leader) + o, value(leader) = M * value(end) + O
             if isinstance(end, Mimic):
@@ -152,6 +153,12 @@ def _fold(joints: dict[str, Joint]) -> dict[str, _Fold]:
                 end = None  # leads into a broken chain or a cycle: reported where it breaks
             folds[follower.name] = end
     return folds
+
+
+def _leads(leader: Joint | None) -> bool:
+    """Whether a ``<mimic>`` of ``leader`` is followed: an undefined leader or one that is not a
+    1-DoF joint makes its follower an independent joint (urdfdom never reads <mimic>)."""
+    return leader is not None and leader.type in ONE_DOF_TYPES
 
 
 SHOWN_CYCLE = 12  # joints of a mimic cycle a finding names; a longer one is named by its ends
