@@ -12,6 +12,10 @@ directory, a lowered size limit, a mesh that is a directory), runs:
 
 Prints a Markdown table; ``--write`` also puts it into ``docs/validators.md`` and the rule
 catalogue into ``docs/rules.md`` (between ``<!-- table:start -->`` and ``<!-- table:end -->``).
+``--write`` (or ``--corpus``) also judges the whole mutation corpus (tests/mutation_corpus.py,
+about 8,000 variants; tests/test_mutation_corpus.py judges one of each class) with urdfdom 6,
+urdfdom 3 and kinfk, and writes its counts into ``docs/validators.md`` (between
+``<!-- corpus:start -->`` and ``<!-- corpus:end -->``); a minute or two on two cores.
 
     python scripts/compare_validators.py --write
 """
@@ -45,6 +49,7 @@ from kinfk.check.suppress import NOT_INLINE  # noqa: E402
 CASES = REPO / "tests" / "check_cases"
 DOCS = REPO / "docs"
 START, END = "<!-- table:start -->", "<!-- table:end -->"
+CORPUS_START, CORPUS_END = "<!-- corpus:start -->", "<!-- corpus:end -->"
 TIMEOUT_S = 10.0
 SMALL_LIMIT = 1024  # bytes: file-too-large is measured with kinfk's limit lowered to this
 CAUGHT, MISSED, HANGS, CRASHES = "✔", "✘", "hangs", "crashes"
@@ -321,30 +326,59 @@ def rules_table() -> str:
     return "\n".join(rows)
 
 
-def replace_table(path: pathlib.Path, table: str) -> None:
-    """Put ``table`` between the markers of ``path`` (which must have them)."""
+def corpus_counts(tmp: pathlib.Path) -> str:
+    """The whole mutation corpus judged (tests/mutation_judges.py), its counts in Markdown."""
+    sys.path.insert(0, str(REPO / "tests"))
+    import mutation_corpus
+    import mutation_judges
+    from test_mutation_corpus import BLOCKING_ALLOWED, URDFDOM3_DIFFERS
+
+    variants = mutation_corpus.corpus()
+    judged = mutation_judges.judge(variants, tmp, with_urdfdom3=not mutation_judges.urdfdom3_available())
+    import pinocchio
+
+    third = "" if mutation_judges.urdfdom3_available() else f", check_urdf {_dpkg_version('liburdfdom-tools')} (apt, urdfdom 3)"
+    measured = (
+        f"Measured with kinfk {kinfk.__version__}, pinocchio {pinocchio.__version__} (urdfdom 6 inside){third}; "
+        f"corpus seed {mutation_corpus.SEED}, {len(variants):,} variants."
+    )
+    return measured + "\n\n" + mutation_judges.summary(judged, BLOCKING_ALLOWED, URDFDOM3_DIFFERS)
+
+
+def replace_table(path: pathlib.Path, table: str, start: str = START, end: str = END) -> None:
+    """Put ``table`` between the markers ``start`` and ``end`` of ``path`` (which must have them)."""
     text = path.read_text()
-    if START not in text or END not in text:
-        raise SystemExit(f"{path}: expected the markers {START} and {END}")
-    head, rest = text.split(START, 1)
-    tail = rest.split(END, 1)[1]
-    path.write_text(f"{head}{START}\n{table}\n{END}{tail}")
+    if start not in text or end not in text:
+        raise SystemExit(f"{path}: expected the markers {start} and {end}")
+    head, rest = text.split(start, 1)
+    tail = rest.split(end, 1)[1]
+    path.write_text(f"{head}{start}\n{table}\n{end}{tail}")
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--write", action="store_true", help="write docs/validators.md and docs/rules.md")
     parser.add_argument("--why", action="store_true", help="also print each tool's first complaint per case")
+    parser.add_argument("--corpus", action="store_true", help="only the mutation corpus (with --write: only its counts)")
     args = parser.parse_args(argv)
     why: list[str] | None = [] if args.why else None
-    with tempfile.TemporaryDirectory(prefix="kinfk-compare-") as tmp:
-        table = comparison(pathlib.Path(tmp), why)
-    print(table)
-    if why:
-        print("\n" + "\n".join(why))
+    table = ""
+    if not args.corpus:
+        with tempfile.TemporaryDirectory(prefix="kinfk-compare-") as tmp:
+            table = comparison(pathlib.Path(tmp), why)
+        print(table)
+        if why:
+            print("\n" + "\n".join(why))
+    counts = ""
+    if args.write or args.corpus:
+        with tempfile.TemporaryDirectory(prefix="kinfk-corpus-") as tmp:
+            counts = corpus_counts(pathlib.Path(tmp))
+        print("\n" + counts)
     if args.write:
-        replace_table(DOCS / "validators.md", table)
-        replace_table(DOCS / "rules.md", rules_table())
+        if table:  # not with --corpus
+            replace_table(DOCS / "validators.md", table)
+            replace_table(DOCS / "rules.md", rules_table())
+        replace_table(DOCS / "validators.md", counts, CORPUS_START, CORPUS_END)
     return 0
 
 

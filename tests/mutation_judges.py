@@ -270,3 +270,71 @@ def urdfdom_differences(judged: Sequence[Judged]) -> dict[str, set[str]]:
         alone = "urdfdom 3" if j.urdfdom3.refuses else "pinocchio" if j.urdfdom6.verdict == "pinocchio-refuses" else "urdfdom 6"
         out.setdefault(j.variant.mutation_class, set()).add(alone)
     return out
+
+
+def summary(judged: Sequence[Judged], allowed: Allowlist, differs: dict[str, set[str]]) -> str:
+    """The corpus's counts in Markdown, for docs/validators.md: verdicts, misses, blocking errors
+    (with ``allowed``'s reasons) and where urdfdom 3 and 6 differ (``differs``: the expected classes)."""
+    n = len(judged)
+    u6 = [j for j in judged if j.urdfdom6.verdict == "refuses"]
+    pin = [j for j in judged if j.urdfdom6.verdict == "pinocchio-refuses"]
+    odd = [j for j in judged if j.urdfdom6.verdict in ("crashes", "hangs")]
+    refused = [j for j in judged if j.urdfdom6.refuses]
+    said = [j for j in refused if any(says_urdfdom_refuses(f) for f in j.new)]
+    blocking = [j for j in judged if any(f.blocking for f in j.findings)]
+    unrefused = blocking_unrefused(judged)
+    per_entry: dict[tuple[str, str], int] = {}
+    for j, f in unrefused:
+        per_entry[(j.variant.mutation_class, f.code)] = per_entry.get((j.variant.mutation_class, f.code), 0) + 1
+    outside = sum(count for key, count in per_entry.items() if key not in allowed)
+    third = [j for j in judged if j.urdfdom3 is not None]
+    rows = [
+        f"Judged {n:,} variants of {len({j.variant.base for j in judged})} bases "
+        f"({', '.join(sorted({j.variant.base for j in judged}))}):",
+        "",
+        "| | variants |",
+        "|---|---|",
+        f"| refused by urdfdom 6 (pinocchio's `buildModelFromXML`: not a valid URDF model) | {len(u6):,} |",
+        f"| read by urdfdom 6, refused by pinocchio | {len(pin):,} |",
+        f"| urdfdom 6 crashes or hangs | {len(odd):,} |",
+    ]
+    if third:
+        loaded = [j for j in third if j.base_urdfdom3 is not None and not j.base_urdfdom3.refuses]
+        rows += [
+            f"| refused by urdfdom 3 (`check_urdf`, non-zero exit) | {sum(j.urdfdom3.refuses for j in third if j.urdfdom3):,} |",
+            f"| of them on bases urdfdom 3 reads (it refuses a file of version 1.2) | "
+            f"{sum(j.urdfdom3.refuses for j in loaded if j.urdfdom3):,} of {len(loaded):,} |",
+        ]
+    else:
+        rows.append(f"| urdfdom 3 | not judged: {urdfdom3_available()} |")
+    rows += [
+        f"| refused by urdfdom 6 or pinocchio, with a kinfk finding that says so | {len(said):,} |",
+        f"| refused by urdfdom 6 or pinocchio, **missed** by kinfk | {len(refused) - len(said):,} |",
+        f"| with a blocking kinfk error (`kinfk.load` refuses) | {len(blocking):,} |",
+        f"| of those, refused by urdfdom 6 or pinocchio | {sum(j.urdfdom6.refuses for j in blocking):,} |",
+        f"| of those, built by pinocchio: allowed below | {sum(per_entry.get(k, 0) for k in allowed):,} blocking errors |",
+        f"| of those, built by pinocchio and not allowed | {outside:,} blocking errors |",
+        "",
+        "Blocking kinfk errors on variants pinocchio builds, each allowed because the file's kinematics is undefined"
+        " (or not read):",
+        "",
+        "| mutation | kinfk rule | variants | why kinfk refuses it |",
+        "|---|---|---|---|",
+    ]
+    rows += [f"| `{c}` | `{code}` | {per_entry.get((c, code), 0)} | {why} |" for (c, code), why in allowed.items()]
+    if third:
+        measured = urdfdom_differences(judged)
+        count = {
+            c: sum(1 for j in loaded if j.variant.mutation_class == c and j.urdfdom3 and j.urdfdom6.refuses != j.urdfdom3.refuses)
+            for c in measured
+        }
+        rows += [
+            "",
+            "Where urdfdom 3 and urdfdom 6 differ (on variants of bases both read): the mutation, who alone refuses it",
+            f"({'as' if measured == differs else 'NOT as'} tests/test_mutation_corpus.py expects):",
+            "",
+            "| mutation | refused only by | variants |",
+            "|---|---|---|",
+            *(f"| `{c}` | {', '.join(sorted(who))} | {count[c]} |" for c, who in sorted(measured.items())),
+        ]
+    return "\n".join(rows)
