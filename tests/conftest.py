@@ -22,6 +22,9 @@ REPO = pathlib.Path(__file__).resolve().parents[1]
 ROBOTS = REPO / "robots"
 ORACLE_TOL = 1e-12  # max abs difference of any matrix entry against yourdfpy / pinocchio
 SEED = 20261213
+# Debian's check_urdf (liburdfdom-tools: urdfdom 3); the test extra's pinocchio puts urdfdom 6's
+# check_urdf first on an activated venv's PATH, so the tests that compare with urdfdom 3 name it.
+CHECK_URDF_3 = "/usr/bin/check_urdf"
 
 
 # A robot file with one error (a zero axis on a revolute joint), for exit-code tests.

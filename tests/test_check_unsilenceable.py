@@ -27,8 +27,8 @@ from conftest import REPO, ZERO_AXIS_URDF, one_line
 
 MALFORMED = "<robot name='r'><link name='a'></robot>\n"  # xml-invalid: blocks, and the file is not checked
 DOCTYPE = '<?xml version="1.0"?>\n<!DOCTYPE robot [<!ENTITY a "b">]>\n<robot name="r"><link name="a"/></robot>\n'
-# A zero axis (axis-zero: blocks loading, line 4) behind a bare comment, and a massless body with
-# a shape (mass-not-positive: a warning that does not block, line 8) behind a named one.
+# A zero axis (axis-zero: blocks loading, line 4) behind a bare comment, and a massless body that
+# collides (mass-not-positive: a warning that does not block, line 8) behind a named one.
 COMMENTED = """\
 <robot name="r">
   <link name="a"/>
@@ -40,7 +40,7 @@ COMMENTED = """\
       <mass value="0"/>
       <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/>
     </inertial>
-    <visual><geometry><sphere radius="0.1"/></geometry></visual>
+    <collision><geometry><sphere radius="0.1"/></geometry></collision>
   </link>
 </robot>
 """

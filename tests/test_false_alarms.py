@@ -29,7 +29,7 @@ from kinfk.urdf.meshes import Folders, resolve
 from kinfk.view.mesh_resolver import ConfinedResolver
 from kinfk.view.scene import link_parts
 
-from conftest import write
+from conftest import CHECK_URDF_3, write
 
 pytestmark = pytest.mark.usefixtures("no_ros_paths")  # the package search sees only the folders a test makes
 
@@ -72,11 +72,11 @@ def test_urdfdom_loads_an_empty_name_and_refuses_a_missing_one() -> None:
         pinocchio.buildModelFromXML('<robot><link name="base"/></robot>')
 
 
-@pytest.mark.skipif(shutil.which("check_urdf") is None, reason="Debian's check_urdf (liburdfdom-tools) is not installed")
+@pytest.mark.skipif(shutil.which(CHECK_URDF_3) is None, reason="Debian's check_urdf (liburdfdom-tools) is not installed")
 @pytest.mark.parametrize(("attribute", "code"), [(' name=""', 0), ("", 255)])
 def test_check_urdf_agrees(tmp_path: Path, attribute: str, code: int) -> None:
     path = write(tmp_path / "r.urdf", f'<robot{attribute}><link name="base"/></robot>\n')
-    done = subprocess.run(["check_urdf", str(path)], capture_output=True, text=True, timeout=60)
+    done = subprocess.run([CHECK_URDF_3, str(path)], capture_output=True, text=True, timeout=60)
     assert done.returncode == code
 
 

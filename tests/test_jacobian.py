@@ -108,9 +108,10 @@ def _row(values: dict[str, np.ndarray], k: int) -> dict[str, np.ndarray]:
 
 
 def _leader(robot: kinfk.Robot, joint: kinfk.Joint) -> tuple[str, float]:
-    """The joint of ``joint_names`` that drives ``joint``, and the factor: followers of followers fold."""
+    """The joint of ``joint_names`` that drives ``joint``, and the factor: followers of followers fold.
+    A joint whose ``<mimic>`` names no 1-DoF joint is read as an independent one (as urdfdom reads it)."""
     multiplier = 1.0
-    while joint.mimic is not None:
+    while joint.mimic is not None and joint.name not in robot.joint_names:
         multiplier *= joint.mimic.multiplier
         joint = robot.joint(joint.mimic.joint)
     return joint.name, multiplier

@@ -120,13 +120,19 @@ def test_a_default_namespace_is_read_as_plain_urdf(where: str, tmp_path: pathlib
     assert_poses_equal_pinocchio(path, robot)
 
 
-def test_a_nul_byte_after_the_robot_is_named(tmp_path: pathlib.Path) -> None:
-    path = write(tmp_path, PLANAR.encode() + b"\x00")
+def test_a_nul_byte_inside_the_robot_is_named_and_one_after_it_is_a_warning(tmp_path: pathlib.Path) -> None:
+    """urdfdom reads a file up to its first NUL: one after </robot> (simulator bundles pad files so)
+    loads, one inside the document is refused (tests/test_trailing_nul.py measures both)."""
+    text = PLANAR.replace('<link name="tool"/>', '<link name="tool"/>\x00', 1)
+    path = write(tmp_path, text.encode())
     with pytest.raises(kinfk.URDFSyntaxError) as info:
         kinfk.load(path)
-    line = PLANAR.count("\n") + 1
-    message = f"{path}:{line}: not well-formed XML: a NUL byte (0x00) at column 1, after </robot>"
+    ((line, column),) = [(n, row.index("\x00") + 1) for n, row in enumerate(text.splitlines(), 1) if "\x00" in row]
+    message = f"{path}:{line}: not well-formed XML: a NUL byte (0x00) at column {column}"
     assert str(info.value) == message + "; remove it; XML text holds no NUL bytes"
+    padded = write(tmp_path, PLANAR.encode() + b"\x00")
+    (finding,) = kinfk.load(padded).findings
+    assert (finding.code, finding.location.line) == ("xml-trailing-nul", PLANAR.count("\n") + 1)
 
 
 def test_text_that_is_not_xml_names_line_and_column(tmp_path: pathlib.Path) -> None:
@@ -233,8 +239,11 @@ def test_a_massless_frame_link_is_not_reported_but_a_massless_body_is() -> None:
     frame = PLANAR.replace('<link name="tool"/>', f'<link name="tool">{inertial}</link>')
     assert frame != PLANAR
     assert kinfk.load_string(frame).findings == ()
-    body = frame.replace(inertial, inertial + '<visual><geometry><sphere radius="0.1"/></geometry></visual>')
+    shape = '<geometry><sphere radius="0.1"/></geometry>'
+    body = frame.replace(inertial, inertial + f"<collision>{shape}</collision>")
     assert [f.code for f in kinfk.load_string(body).findings] == ["mass-not-positive"]
+    marker = frame.replace(inertial, inertial + f"<visual>{shape}</visual>")  # shown, not colliding
+    assert [f.code for f in kinfk.load_string(marker).findings] == ["mass-zero-visual"]
 
 
 def test_placeholder_shapes_are_warnings_not_errors() -> None:

@@ -23,7 +23,7 @@ import kinfk
 from kinfk.check import check_file
 from kinfk.cli import main
 
-from conftest import ORACLE_TOL, SEED, erd_share, pinocchio_q
+from conftest import CHECK_URDF_3, ORACLE_TOL, SEED, erd_share, pinocchio_q
 
 # f mimics a joint that does not exist; g mimics f, h mimics g (a chain whose root leader is missing).
 CHAIN = """<robot name="undefined_leader">
@@ -195,7 +195,7 @@ def test_urdfdom_reads_it_and_pinocchio_refuses_it_only_with_mimic() -> None:
     assert [model.names[j] for j in range(1, model.njoints)] == ["i", "f", "g", "h"]
     with pytest.raises(ValueError, match="mimic"):
         pin.buildModelFromXML(CHAIN, mimic=True)
-    check_urdf = shutil.which("check_urdf")
+    check_urdf = shutil.which(CHECK_URDF_3)
     if check_urdf is None:
         pytest.skip("Debian's check_urdf (liburdfdom-tools) is not installed")
     with subprocess.Popen([check_urdf, "/dev/stdin"], stdin=subprocess.PIPE, stdout=subprocess.PIPE) as run:

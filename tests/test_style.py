@@ -44,6 +44,7 @@ def test_modules_stay_small() -> None:
 # function, its __getattr__); only kinfk/__main__.py imports the command line.
 LAYERS: dict[str, tuple[int, str]] = {
     "kinfk.errors": (0, "core"),
+    "kinfk.numbers": (0, "core"),
     "kinfk.catalogue": (0, "core"),
     "kinfk.model": (0, "core"),
     "kinfk.transforms": (0, "core"),

@@ -20,7 +20,7 @@ import kinfk
 from kinfk.check import check_file
 from kinfk.cli import main
 
-from conftest import one_line
+from conftest import CHECK_URDF_3, one_line
 
 ROBOT = b"""<?xml version="1.0"?>
 <robot name="r">
@@ -33,6 +33,8 @@ ROBOT = b"""<?xml version="1.0"?>
 </robot>
 """
 LAST = ROBOT.count(b"\n") + 1  # the line after </robot>
+# Refused by urdfdom 6 (pinocchio) and kinfk, read by urdfdom 3 (measured: check_urdf exits 0).
+AFTER_ROOT = ("text after </robot>", "inside a trailing comment")
 PADDED = {  # name -> (the file, the line of the first NUL, how many NULs)
     "one": (ROBOT + b"\x00", LAST, 1),
     "humanoid": (ROBOT.replace(b"\n", b"\r\n") + b"\x00", LAST, 1),  # CRLF, as pybullet_data writes it
@@ -133,11 +135,11 @@ def test_every_other_nul_or_trailing_text_is_still_refused(
 
 def test_urdfdom_reads_up_to_the_first_nul(tmp_path: pathlib.Path) -> None:
     """The rule's reason, measured: pinocchio (urdfdom 6) and check_urdf (urdfdom 3) load the padded
-    files and refuse a NUL inside the document or text after </robot>. (Text after the NUL is
+    files and refuse a NUL inside the document; urdfdom 6 refuses text or an unclosed comment after </robot>, urdfdom 3 reads them. (Text after the NUL is
     never read by urdfdom, which loads that file too; kinfk refuses it, as libxml2 does.) Both
     refuse UTF-16 files, which TinyXML does not decode."""
     pin = pytest.importorskip("pinocchio")
-    check_urdf = shutil.which("check_urdf")
+    check_urdf = shutil.which(CHECK_URDF_3)
 
     def urdfdom(data: bytes) -> list[bool]:
         loads = []
@@ -154,8 +156,10 @@ def test_urdfdom_reads_up_to_the_first_nul(tmp_path: pathlib.Path) -> None:
     for name, (data, _, _) in PADDED.items():
         assert all(urdfdom(data)), name
     for name in REFUSED:
-        if name not in ("text after the NUL", "an element after the NUL", "a vertical tab after the NUL"):
+        if name not in ("text after the NUL", "an element after the NUL", "a vertical tab after the NUL", *AFTER_ROOT):
             assert not any(urdfdom(REFUSED[name][0])), name
+    for name in AFTER_ROOT:  # urdfdom 6 refuses what follows the root element, urdfdom 3 reads it
+        assert urdfdom(REFUSED[name][0]) == [False, True][: 1 + (check_urdf is not None)], name
     assert all(urdfdom(REFUSED["text after the NUL"][0]))
     assert all(urdfdom(REFUSED["a vertical tab after the NUL"][0]))  # not XML whitespace: kinfk refuses it
     for name, (data, _) in WITH_OTHERS.items():
