@@ -225,7 +225,7 @@ def manifest(folder: Path, name: str) -> None:
 def found_by_find(library: Path) -> Path:
     """The folder ``$(find acme_arm)`` gives a xacro file in ``acme_arm/urdf/``."""
     pytest.importorskip("xacro")
-    from kinfk.urdf.xacro_files import expand
+    from kinfk.urdf.xacro.files import expand
 
     xacro = write(
         library / "acme_arm" / "urdf" / "arm.urdf.xacro",

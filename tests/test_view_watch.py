@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 import kinfk
-from kinfk.urdf.xacro_reads import recording
+from kinfk.urdf.xacro.reads import recording
 from kinfk.view import watch as watch_module
 from kinfk.view.watch import Watch, robot_files, stamp
 

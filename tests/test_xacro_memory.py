@@ -22,7 +22,7 @@ import pytest
 
 import kinfk
 from kinfk.cli import main
-from kinfk.urdf.xacro_files import expand
+from kinfk.urdf.xacro.files import expand
 
 from conftest import REPO, SEED, kinfk_with_peak, one_line, peak_mb
 
@@ -392,8 +392,8 @@ def _links(node: minidom.Node) -> list[tuple[str, str, str, str]]:
 
 @pytest.mark.parametrize("content_only", [True, False])
 def test_the_splice_leaves_what_minidom_insert_before_leaves(content_only: bool) -> None:
-    from kinfk.urdf.xacro_budget import Budget
-    from kinfk.urdf.xacro_document import replacer
+    from kinfk.urdf.xacro.budget import Budget
+    from kinfk.urdf.xacro.document import replacer
 
     rng = random.Random(SEED)
     for _ in range(300):

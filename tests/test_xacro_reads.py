@@ -1,4 +1,4 @@
-"""kinfk/urdf/xacro_reads.py: the files a xacro expansion read, sandboxed or trusted."""
+"""kinfk/urdf/xacro/reads.py: the files a xacro expansion read, sandboxed or trusted."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 
 import kinfk
-from kinfk.urdf import xacro_reads
-from kinfk.urdf.xacro_reads import recording
+from kinfk.urdf.xacro import reads as xacro_reads
+from kinfk.urdf.xacro.reads import recording
 
 from conftest import REPO
 

@@ -20,9 +20,9 @@ import pytest
 import kinfk
 from kinfk.cli import main
 from kinfk.urdf.safexml import MAX_FILE_BYTES
-from kinfk.urdf.xacro_budget import Budget, Refused
-from kinfk.urdf.xacro_calls import bounded, math_functions, python_functions
-from kinfk.urdf.xacro_eval import Evaluator, Namespace
+from kinfk.urdf.xacro.budget import Budget, Refused
+from kinfk.urdf.xacro.calls import bounded, math_functions, python_functions
+from kinfk.urdf.xacro.eval import Evaluator, Namespace
 
 from conftest import REPO
 

@@ -21,7 +21,7 @@ from ..model import Geometry, Link, RobotModel
 from ..urdf import meshes
 from ..urdf.findings import Findings
 from ..urdf.packages import PackageSearch
-from ..urdf.xacro_budget import DEADLINE_S
+from ..urdf.xacro.budget import DEADLINE_S
 from . import suppress
 
 # A run's time budget (kinfk check DIR): a base and a rate for each byte of its robot files, so that

@@ -92,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
     if stdin:
         data, label = read_stdin(), STDIN_LABEL
         if xacro:
-            from ..urdf.xacro_files import expand
+            from ..urdf.xacro.files import expand
 
             data = expand(
                 STDIN_LABEL, options["xacro_args"], options["packages"],

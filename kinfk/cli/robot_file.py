@@ -223,7 +223,7 @@ def _load_stdin(args: argparse.Namespace) -> Robot:
     if not args.xacro:
         return load_string(data, STDIN_LABEL)
     from .. import urdf
-    from ..urdf.xacro_files import expand
+    from ..urdf.xacro.files import expand
 
     options = read_options(args)
     text = expand(

@@ -19,7 +19,7 @@ from ..errors import KinfkError, printable
 from ..numbers import positive, whole
 from ..robot import Robot
 from ..urdf.packages import PackageSearch
-from ..urdf.xacro_reads import recording
+from ..urdf.xacro.reads import recording
 from .args import add_q_options, configuration, note, plural, shown
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
 from .config_source import add_strict_columns_option, read_configs

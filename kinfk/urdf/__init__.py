@@ -1,7 +1,7 @@
 """URDF and xacro text -> :class:`~kinfk.model.RobotModel` and findings.
 
 Safe XML (:mod:`.safexml`), the element readers (:mod:`.document`, :mod:`.joint`, :mod:`.link`,
-:mod:`.vocabulary`), the tree (:mod:`.tree`), xacro expansion in a sandbox (:mod:`.xacro_files`),
+:mod:`.vocabulary`), the tree (:mod:`.tree`), xacro expansion in a sandbox (:mod:`.xacro`),
 package and mesh resolution (:mod:`.packages`, :mod:`.meshes`) and installed descriptions by name
 (:mod:`.names`). Nothing here solves kinematics or draws.
 """

@@ -114,13 +114,13 @@ def read_robot_file(
     """URDF bytes of a robot file and the name messages use for them: the path itself, or for a
     ``.xacro`` file (or any file with ``xacro=True``) ``PATH#expanded``, since line numbers then
     count in xacro's output. ``xacro=False`` reads even a ``.xacro`` file as URDF. xacro runs
-    sandboxed (see :mod:`kinfk.urdf.xacro_files`) unless ``trust_xacro``; ``$(env NAME)`` reads only
+    sandboxed (see :mod:`kinfk.urdf.xacro.files`) unless ``trust_xacro``; ``$(env NAME)`` reads only
     the variables in ``xacro_env``; ``deadline`` (absolute :func:`time.monotonic`) replaces its
     per-file time limit."""
     name = os.fspath(path)
     if not (name.endswith(".xacro") if xacro is None else xacro):
         return read_file(name), name
-    from .xacro_files import expand  # the xacro machinery (and its sandbox) loads only for xacro files
+    from .xacro.files import expand  # the xacro machinery (and its sandbox) loads only for xacro files
 
     read_file(name)  # the same one-line errors for a missing or unreadable file
     text = expand(name, xacro_args, packages, trust=trust_xacro, env=xacro_env, deadline=deadline)

@@ -6,12 +6,12 @@ installation is needed.
 xacro is imported only when a ``.xacro`` file is loaded.
 
 By default a xacro file cannot run code (issue 11): while kinfk expands it, xacro's ``eval`` (of
-``${...}``, yaml units and ``$(eval ...)``) is replaced by :mod:`kinfk.urdf.xacro_eval`, files are read
+``${...}``, yaml units and ``$(eval ...)``) is replaced by :mod:`kinfk.urdf.xacro.eval`, files are read
 only below the file's folder (or its package) and the package folders, ``$(env NAME)`` reads only
 the variables named in ``env``, and the expansion is bounded in time, calls, memory and output
-(:mod:`kinfk.urdf.xacro_budget`, charged before it is spent). ``trust=True`` gives xacro's own
+(:mod:`kinfk.urdf.xacro.budget`, charged before it is spent). ``trust=True`` gives xacro's own
 behaviour, except that a ``<!DOCTYPE>`` is refused in every file either way, before it is parsed,
-as in URDF (:mod:`kinfk.urdf.xacro_document`). xacro keeps its state in module globals, so
+as in URDF (:mod:`kinfk.urdf.xacro.document`). xacro keeps its state in module globals, so
 expansions take turns.
 """
 
@@ -26,15 +26,15 @@ from collections.abc import Callable, Collection, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
-from ..catalogue import finding
-from ..errors import ArgumentError, Location, URDFSyntaxError
-from .packages import search
-from .safexml import MAX_FILE_BYTES
-from .xacro_budget import MAX_BYTES, MAX_ITEMS, Budget, Refused, text_size
-from .xacro_calls import REFUSED_PYTHON, bounded, math_functions, python_functions
-from .xacro_document import bounded_extension, document, evaluator_text, read, replacer, serialise
-from .xacro_eval import Evaluator, Namespace
-from .xacro_reads import confined, noting
+from ...catalogue import finding
+from ...errors import ArgumentError, Location, URDFSyntaxError
+from ..packages import search
+from ..safexml import MAX_FILE_BYTES
+from .budget import MAX_BYTES, MAX_ITEMS, Budget, Refused, text_size
+from .calls import REFUSED_PYTHON, bounded, math_functions, python_functions
+from .document import bounded_extension, document, evaluator_text, read, replacer, serialise
+from .eval import Evaluator, Namespace
+from .reads import confined, noting
 
 _TURNS = threading.Lock()
 _PACKAGE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")

@@ -2,11 +2,11 @@
 
 xacro reads every file with :mod:`xml.dom.minidom` (expat underneath), copies a macro's body for
 each call and a block for each ``insert_block``, and joins the text of ``${...}`` and ``$(...)``
-substitutions. Here (see :mod:`kinfk.urdf.xacro_files`, which installs these in xacro):
+substitutions. Here (see :mod:`kinfk.urdf.xacro.files`, which installs these in xacro):
 
 - :func:`read` refuses a ``<!DOCTYPE>`` before any parse (expat would expand its entities, and
   xacro would write the DOCTYPE into its output), and charges the nodes a file's text can become
-  to the expansion's :class:`~kinfk.urdf.xacro_budget.Budget` before parsing it;
+  to the expansion's :class:`~kinfk.urdf.xacro.budget.Budget` before parsing it;
 - the documents it makes charge every node and attribute a copy creates, as it creates it;
 - :func:`evaluator_text` is xacro's ``eval_text`` with the joined text bounded before it is joined;
 - :func:`serialise` writes the URDF as UTF-8, refused once over the file limit.
@@ -21,7 +21,7 @@ from collections.abc import Callable
 from typing import Any, cast
 from xml.dom import expatbuilder, minidom
 
-from .xacro_budget import (
+from .budget import (
     ATTRIBUTE_BYTES,
     MAX_ITEMS,
     NODE_BYTES,

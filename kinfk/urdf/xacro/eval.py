@@ -6,7 +6,7 @@ xacro evaluates expressions with ``eval`` behind a filter on names that start wi
 ``python.type`` and ``python.vars`` still reach every object of the process (issue 11). Here only
 data and a fixed table of functions are reachable: constants, names of the symbol table, operators,
 literals, subscripts, attributes of namespaces (``math.``, ``python.``, ``xacro.``, include
-namespaces) and of yaml dictionaries, and calls to the functions of :mod:`kinfk.urdf.xacro_calls`. Anything else, and any value
+namespaces) and of yaml dictionaries, and calls to the functions of :mod:`kinfk.urdf.xacro.calls`. Anything else, and any value
 over a bound, is :class:`Refused`.
 """
 
@@ -19,7 +19,7 @@ import re
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from typing import Any
 
-from .xacro_budget import (
+from .budget import (
     ITEM_BYTES,
     MAX_INT_BITS,
     MAX_ITEMS,

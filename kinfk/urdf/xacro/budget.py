@@ -38,7 +38,7 @@ class Refused(BaseException):
     """A construct or a bound that the sandbox refuses (``file``, ``line``: where, when known better
     than xacro's file stack; ``code``: the finding's rule). A BaseException, not an Exception, so
     that none of xacro's ``except Exception`` handlers (which re-word and sometimes skip errors: an
-    ``optional`` include that fails) can swallow it; :func:`kinfk.urdf.xacro_files.expand` catches it."""
+    ``optional`` include that fails) can swallow it; :func:`kinfk.urdf.xacro.files.expand` catches it."""
 
     def __init__(self, message: str, file: str | None = None, line: int = 0, code: str = "xacro-error") -> None:
         super().__init__(message)

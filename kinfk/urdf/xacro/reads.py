@@ -23,7 +23,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any, Protocol
 
-from .xacro_budget import YAML_BYTES_PER_BYTE, Budget, Refused
+from .budget import YAML_BYTES_PER_BYTE, Budget, Refused
 
 _LOCAL = threading.local()
 _WILDCARD = re.compile(r"[*?[]")

@@ -1,6 +1,6 @@
-"""The functions a sandboxed xacro expression may call (see :mod:`kinfk.urdf.xacro_eval`): math and a
+"""The functions a sandboxed xacro expression may call (see :mod:`kinfk.urdf.xacro.eval`): math and a
 few builtins, the ones whose plain versions could run for hours or allocate without bound
-replaced by bounded versions that charge the expansion's :class:`~kinfk.urdf.xacro_budget.Budget`."""
+replaced by bounded versions that charge the expansion's :class:`~kinfk.urdf.xacro.budget.Budget`."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ import operator
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from typing import Any
 
-from .xacro_budget import MAX_INT_BITS, MAX_ITEMS, MAX_WIDTH, Budget, Refused
-from .xacro_eval import precheck
+from .budget import MAX_INT_BITS, MAX_ITEMS, MAX_WIDTH, Budget, Refused
+from .eval import precheck
 
 
 # --- the functions an expression may call ---------------------------------------------------------
