@@ -290,9 +290,10 @@ def blocks(text: str, language: str) -> list[str]:
     return re.findall(rf"```{language}\n(.*?)```", text, re.DOTALL)
 
 
-def test_the_readme_workflow_and_hook_snippets_work(tmp_path: pathlib.Path) -> None:
-    readme = (REPO / "README.md").read_text()
-    docs = [yaml.safe_load(block) for block in blocks(readme, "yaml")]
+def test_the_workflow_and_hook_snippets_work(tmp_path: pathlib.Path) -> None:
+    """docs/check.md's GitHub workflow (moved there from the README) and pre-commit snippets."""
+    page = (REPO / "docs" / "check.md").read_text()
+    docs = [yaml.safe_load(block) for block in blocks(page, "yaml")]
     (workflow,) = [d for d in docs if "jobs" in d]
     steps = workflow["jobs"]["kinfk"]["steps"]
     assert workflow["jobs"]["kinfk"]["permissions"]["security-events"] == "write"
@@ -311,8 +312,13 @@ def test_the_readme_workflow_and_hook_snippets_work(tmp_path: pathlib.Path) -> N
             assert result.stdout.startswith("::notice file=robots/floating_base.urdf,line=82,title=joint-floating::")
         else:
             assert yaml.safe_load(result.stdout)["version"] == "2.1.0"  # JSON is YAML
-    (pre_commit,) = [d for d in docs if "repos" in d]
-    assert [h["id"] for h in pre_commit["repos"][0]["hooks"]] == ["kinfk-check"]
+    pre_commits = [d for d in docs if "repos" in d]  # the hook fetched by pre-commit, and a local one
+    assert len(pre_commits) == 2
+    for pre_commit in pre_commits:
+        assert [h["id"] for h in pre_commit["repos"][0]["hooks"]] == ["kinfk-check"]
+    (local,) = [d["repos"][0]["hooks"][0] for d in pre_commits if d["repos"][0]["repo"] == "local"]
+    (hook,) = yaml.safe_load((REPO / ".pre-commit-hooks.yaml").read_text())
+    assert (local["entry"], local["files"]) == (hook["entry"], hook["files"])  # the same files, the same run
 
 
 @pytest.mark.parametrize("doc", ["README.md", "docs/check.md"])

@@ -1,4 +1,6 @@
-"""The README must not drift: its set-up commands, CI script, tour and snippet stay true."""
+"""The README and the docs pages it links must not drift: its set-up commands, CI script, tour
+and snippets, and the examples moved from it to docs/ (the Jacobian, datasets, interop), stay
+true; the README stays a tour, and every page is one click from it."""
 
 from __future__ import annotations
 
@@ -16,6 +18,12 @@ import kinfk
 from conftest import REPO
 
 README = (REPO / "README.md").read_text()
+DOCS = REPO / "docs"
+TOUR_LINES = 250  # issue 24: a tour a person reads in five minutes; reference goes to docs/
+
+
+def page(name: str) -> str:
+    return (REPO / name).read_text()
 
 
 def _setup_lines() -> list[str]:
@@ -44,11 +52,20 @@ def test_first_command_runs() -> None:
     assert "tool0" in result.stdout
 
 
-@pytest.mark.parametrize("section", ["## Tour", "## Velocity kinematics"])
-def test_console_commands_run_and_show_what_they_print(section: str) -> None:
-    tour = README.split(section, 1)[1].split("```console", 1)[1].split("```", 1)[0]
+@pytest.mark.parametrize(
+    ("name", "section", "least"),
+    [
+        ("README.md", "## Tour", 3),
+        ("docs/jacobian.md", "# Velocity kinematics", 1),
+        ("docs/datasets.md", "## CSV and .npy batches", 2),
+    ],
+)
+def test_console_commands_run_and_show_what_they_print(name: str, section: str, least: int) -> None:
+    """The first console block after SECTION: every command exits 0 and prints the lines shown
+    under it (a command shown without output only has to succeed)."""
+    tour = page(name).split(section, 1)[1].split("```console", 1)[1].split("```", 1)[0]
     commands = [(line[2:].split("  #")[0], i) for i, line in enumerate(tour.splitlines()) if line.startswith("$ ")]
-    assert len(commands) >= (3 if section == "## Tour" else 1)
+    assert len(commands) >= least
     lines = tour.splitlines()
     for command, at in commands:
         args = [
@@ -68,29 +85,58 @@ def test_console_commands_run_and_show_what_they_print(section: str) -> None:
             assert result.stdout.splitlines() == shown, command
 
 
-def test_python_snippet_runs() -> None:
-    snippet = README.split("```python\n", 1)[1].split("```", 1)[0]
+@pytest.mark.parametrize("name", ["README.md", "docs/python.md"])
+def test_python_snippet_runs(name: str) -> None:
+    snippet = page(name).split("```python\n", 1)[1].split("```", 1)[0]
     result = subprocess.run([sys.executable, "-c", snippet], capture_output=True, text=True, cwd=REPO, timeout=60)
     assert result.returncode == 0, result.stderr
 
 
 def test_every_robot_named_in_readme_exists() -> None:
-    for name in re.findall(r"robots/([\w-]+\.urdf)", README):
+    for name in re.findall(r"(?<![\w/-])robots/([\w-]+\.urdf)", README + "".join(p.read_text() for p in DOCS.glob("*.md"))):
         assert (REPO / "robots" / name).is_file(), name
 
 
-def test_the_datasets_section_runs_as_written(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_the_readme_stays_a_tour() -> None:
+    assert len(README.splitlines()) <= TOUR_LINES
+
+
+def test_every_docs_page_is_one_click_from_the_readme() -> None:
+    linked = set(re.findall(r"\]\(docs/([\w-]+\.md)[)#]", README))
+    assert linked == {p.name for p in DOCS.glob("*.md")}
+
+
+def _anchor(heading: str) -> str:
+    """GitHub's id for a heading: lower case, punctuation but - and _ dropped, spaces to -."""
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+@pytest.mark.parametrize("name", ["README.md", *sorted(f"docs/{p.name}" for p in DOCS.glob("*.md"))])
+def test_every_relative_link_leads_somewhere(name: str) -> None:
+    """A link to a file names one that exists; a #fragment names a heading of that page."""
+    here = REPO / name
+    for target in re.findall(r"\]\(([^)\s]+)\)", page(name)):
+        if re.match(r"[a-z]+:", target):
+            continue
+        path, _, fragment = target.partition("#")
+        file = (here.parent / path).resolve() if path else here
+        assert file.exists(), (name, target)
+        if fragment:
+            headings = re.findall(r"^#+ (.+)$", file.read_text(), re.M)
+            assert fragment in {_anchor(h) for h in headings}, (name, target)
+
+
+def test_the_datasets_page_runs_as_written(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Its Python writes a dataset, its commands pose it (one process, then --dask local), its
     Dask snippet reads it back: every block as printed, in order, in a fresh folder."""
-    section = README.split("## Datasets", 1)[1].split("\n## ", 1)[0]
-    blocks = re.findall(r"```(python|sh)\n(.*?)```", section, re.S)
+    blocks = re.findall(r"```(python|sh)\n(.*?)```", page("docs/datasets.md"), re.S)
     assert [kind for kind, _ in blocks] == ["python", "sh", "python"]
     (tmp_path / "robots").symlink_to(REPO / "robots")
     monkeypatch.chdir(tmp_path)
     namespace: dict[str, object] = {}
     for kind, code in blocks:
         if kind == "python":
-            exec(compile(code, "README.md", "exec"), namespace)
+            exec(compile(code, "docs/datasets.md", "exec"), namespace)
             continue
         for line in code.strip().splitlines():
             args = shlex.split(line)
@@ -105,16 +151,15 @@ def test_the_datasets_section_runs_as_written(tmp_path: Path, monkeypatch: pytes
     np.testing.assert_array_equal(np.asarray(namespace["tool_x"]), np.concatenate(column))
 
 
-def test_the_interop_section_runs_as_written(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_the_interop_page_runs_as_written(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Its Python (yourdfpy in, a GLB out) and its commands (export, a trajectory, expand), as
     printed, in a fresh folder; what they write is read back."""
-    section = README.split("## Interop", 1)[1].split("\n## ", 1)[0]
-    blocks = re.findall(r"```(python|sh)\n(.*?)```", section, re.S)
+    blocks = re.findall(r"```(python|sh)\n(.*?)```", page("docs/interop.md"), re.S)
     assert [kind for kind, _ in blocks] == ["python", "sh"]
     for folder in ("robots", "tests"):
         (tmp_path / folder).symlink_to(REPO / folder)
     monkeypatch.chdir(tmp_path)
-    exec(compile(blocks[0][1], "README.md", "exec"), {})
+    exec(compile(blocks[0][1], "docs/interop.md", "exec"), {})
     for line in blocks[1][1].strip().splitlines():
         args = shlex.split(line.split("  #")[0])
         assert args[0] == "kinfk"
