@@ -1,8 +1,10 @@
 """docs/cli.md stays true: every ``$`` line of its console blocks runs (in a shell, from the
-repository's root) and prints what is shown under it, and every option it names exists."""
+repository's root) and prints what is shown under it, and every option it names exists (as every
+option the README and the pages moved out of it name does)."""
 
 from __future__ import annotations
 
+import functools
 import re
 import shlex
 import subprocess
@@ -38,10 +40,23 @@ def test_every_example_runs_and_prints_what_is_shown(command: str, shown: list[s
     assert result.stdout.splitlines() == shown, command
 
 
-def test_every_option_named_exists() -> None:
-    helps = " ".join(
-        run_cli(command, "--help").stdout
-        for command in ("pose", "jacobian", "view", "tree", "chain", "check", "export", "expand")
-    )
-    named = set(re.findall(r"(?<![\w-])--[a-z][a-z-]+", DOC))
-    assert named and not sorted(n for n in named if n not in helps)
+# The README and the pages moved out of it name only kinfk's options (check.md also names git's
+# and pre-commit's, performance.md and validators.md the scripts'; python.md none).
+PAGES = [
+    "docs/cli.md",
+    "README.md",
+    *(f"docs/{name}.md" for name in ("viewer", "datasets", "interop", "loading", "safety", "jacobian")),
+]
+COMMANDS = ("pose", "jacobian", "view", "tree", "chain", "check", "export", "expand", "info", "robots")
+
+
+@functools.cache
+def helps() -> str:
+    """Every subcommand's --help, and kinfk's own."""
+    return " ".join(run_cli(*command, "--help").stdout for command in [[], *([c] for c in COMMANDS)])
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_every_option_named_exists(page: str) -> None:
+    named = set(re.findall(r"(?<![\w-])--[a-z][a-z-]+", (REPO / page).read_text()))
+    assert named and not sorted(n for n in named if n not in helps())
