@@ -28,7 +28,8 @@ import numpy as np
 import pytest
 
 import kinfk.cli
-from kinfk.cli import config_source, main, output
+from kinfk.cli import main, output
+from kinfk.data import configs as config_source
 from kinfk.urdf.safexml import NUMBERS
 
 from conftest import REPO, ROBOTS, one_line

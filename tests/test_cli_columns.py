@@ -1,4 +1,4 @@
-"""Batch CSVs as logs and pandas write them (kinfk/cli/config_header.py, config_source.py, output.py):
+"""Batch CSVs as logs and pandas write them (kinfk/data/csv_header.py, csv_rows.py, configs.py; kinfk/cli/output.py):
 columns that are not joints copied through, ``--strict-columns``, typo columns refused, ``deg`` cells.
 
 Every pose is compared with the same configurations given without the extra columns, or with
@@ -18,7 +18,8 @@ import numpy as np
 import pytest
 
 import kinfk
-from kinfk.cli import config_source, main
+from kinfk.cli import main
+from kinfk.data import configs as config_source
 
 from conftest import ROBOTS, SEED, one_line, run_cli
 

@@ -20,7 +20,8 @@ import numpy as np
 import pytest
 
 import kinfk
-from kinfk.cli import config_source, main
+from kinfk.cli import main
+from kinfk.data import configs as config_source
 
 from conftest import REPO, ROBOTS, SEED, ZERO_AXIS_URDF, one_line, run_cli
 

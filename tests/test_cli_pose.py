@@ -23,7 +23,8 @@ import pytest
 
 import kinfk
 from kinfk import transforms
-from kinfk.cli import config_source, main
+from kinfk.cli import main
+from kinfk.data import configs as config_source
 
 from conftest import REPO, ROBOTS, SEED, one_line, run_cli
 

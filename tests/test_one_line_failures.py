@@ -21,8 +21,9 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from kinfk.cli import config_source, main
+from kinfk.cli import main
 from kinfk.cli.command import EXIT_SIGNAL
+from kinfk.data import configs as config_source
 from kinfk.data.files import PARTIAL
 
 from conftest import REPO, ROBOTS, one_line
@@ -390,7 +391,8 @@ def test_non_utf8_file_names_in_sarif_and_the_page(
 # `-` (stdin) with no stdin is one line. One process for every case (main() in turn), with a timeout.
 WORKER = """
 import contextlib, io, json, os, sys
-from kinfk.cli import config_source, main
+from kinfk.cli import main
+from kinfk.data import configs as config_source
 results = []
 for argv in json.loads(sys.argv[1]):
     out, err = io.StringIO(), io.StringIO()

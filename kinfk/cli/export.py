@@ -13,7 +13,7 @@ from ..errors import OutputError
 from ..robot import Robot
 from .args import LimitCheck, add_q_options, configuration, note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
-from .config_source import add_strict_columns_option, is_parquet, read_configs
+from .configs import add_strict_columns_option, is_parquet, read_configs
 from .free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
 from .output import atomic_output
 from .robot_file import add_mesh_arguments, add_robot_arguments, load_robot, mesh_options, read_options

@@ -29,11 +29,12 @@ from typing import Literal
 
 import numpy as np
 
+from ..data.configs import ConfigSource
 from ..errors import printable
 from ..robot import Robot
 from .args import LimitCheck, add_q_options, configuration, note, plural, read_number, shown
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
-from .config_source import ConfigSource, add_strict_columns_option, read_configs
+from .configs import add_strict_columns_option, read_configs
 from .free_joints import add_free_joint_options, free_joints, note_unset
 from .output import OUTPUT_FORMATS, atomic_output, copied_csv, copied_json, csv_text, json_safe
 from .robot_file import add_robot_arguments, load_robot

@@ -23,11 +23,11 @@ from typing import IO, Any
 
 import numpy as np
 
+from ..data.configs import ConfigSource
 from ..data.files import PARTIAL, remove_stale_partials
 from ..errors import InputFileError, OutputError, printable
 from ..numbers import JSON_NUMBER, NUMBER_TEXT
 from .command import UsageError
-from .config_source import ConfigSource
 from .orientation import DEFAULT_ORIENTATION, Orientation
 
 OUTPUT_FORMATS = (".csv", ".npy", ".jsonl")

@@ -17,7 +17,7 @@ from ..errors import printable
 from ..robot import Robot
 from .args import LimitCheck, add_q_options, configuration, fmt, note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
-from .config_source import add_strict_columns_option, is_parquet, parquet_jobs, read_configs
+from .configs import add_strict_columns_option, is_parquet, parquet_jobs, read_configs
 from .describe import tips
 from .free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
 from .orientation import Orientation, add_quat_option

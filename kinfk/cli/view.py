@@ -22,7 +22,7 @@ from ..urdf.packages import PackageSearch
 from ..urdf.xacro.reads import recording
 from .args import add_q_options, configuration, note, plural, shown
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
-from .config_source import add_strict_columns_option, read_configs
+from .configs import add_strict_columns_option, read_configs
 from .free_joints import add_free_joint_options, free_joints, note_unset
 from .output import atomic_output
 from .robot_file import (

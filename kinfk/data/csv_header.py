@@ -1,4 +1,4 @@
-"""The header line of a batch CSV: which column holds which joint, and which columns are not joints.
+"""The header line of a CSV of configurations: which column holds which joint, and which columns are not joints.
 
 A column that is not a joint (a log's ``time``, pandas' unnamed index column ``""`` or
 ``Unnamed: 0``) is kept aside, to be copied to the output, unless ``strict`` refuses it. Two kinds
@@ -17,8 +17,7 @@ import csv
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from ..errors import CloseMatches, UnknownNameError
-from .command import UsageError
+from ..errors import CloseMatches, ConfigurationError, UnknownNameError
 
 TYPO_RATIO = 0.8  # 'elbw' ~ 'elbow' (0.89) and 'shoulder_pan' ~ 'shoulder_pan_joint' (0.8); 'index' ~ 'index_joint' (0.63) is not
 
@@ -57,41 +56,45 @@ def read_header(
     ``strict`` refuses every column that is not a joint (``--strict-columns``).
     """
     if line.startswith((b"\xff\xfe", b"\xfe\xff")) or b"\x00" in line:
-        raise UsageError(f"{path}:1: UTF-16 text; expected a UTF-8 (or ASCII) CSV")
+        raise ConfigurationError(f"{path}:1: UTF-16 text; expected a UTF-8 (or ASCII) CSV")
     body = line.removeprefix(b"\xef\xbb\xbf")
     try:
         text = body.decode("utf-8")
     except UnicodeDecodeError as err:
-        raise UsageError(f"{path}:1: not UTF-8 (byte 0x{body[err.start]:02x}, Latin-1?); expected a UTF-8 CSV") from None
+        raise ConfigurationError(f"{path}:1: not UTF-8 (byte 0x{body[err.start]:02x}, Latin-1?); expected a UTF-8 CSV") from None
     try:
         row = next(csv.reader([text.rstrip("\r\n")], skipinitialspace=True), [])  # RFC 4180: "a,b" is one name
     except csv.Error as err:  # a name over the csv module's field limit, a bare CR (old Mac line endings)
-        raise UsageError(f"{path}:1: the header is not CSV ({err}); {expected_csv()}") from None
+        raise ConfigurationError(f"{path}:1: the header is not CSV ({err}); {expected_csv()}") from None
     columns = [c.strip() for c in row]
     expected = f"expected a header of joint names, e.g. {','.join(joint_names[:3])}"
     if not text.strip() or (strict and any(not c for c in columns)):
-        raise UsageError(f"{path}:1: {expected}" + (" (--strict-columns: a column has no name)" if text.strip() else ""))
+        raise ConfigurationError(f"{path}:1: {expected}" + (" (--strict-columns: a column has no name)" if text.strip() else ""))
     index = {name: k for k, name in enumerate(joint_names)}
     seen: dict[str, int] = {}  # name -> its column (1-based): one pass, however long the header
     joints, positions, extra = [], [], []
     for number, column in enumerate(columns, start=1):
         if column in seen:
             kind = "joint" if column in index else "column"
-            raise UsageError(f"{path}:1: {kind} '{column}' appears twice in the header (columns {seen[column]} and {number})")
+            raise ConfigurationError(
+                f"{path}:1: {kind} '{column}' appears twice in the header (columns {seen[column]} and {number})"
+            )
         seen[column] = number
         if column in index:
             joints.append(index[column])
             positions.append(number - 1)
         elif column in not_in_q:
-            raise UsageError(f"{path}:1: header: column '{column}': {not_in_q[column]}; drop the column")
+            raise ConfigurationError(f"{path}:1: header: column '{column}': {not_in_q[column]}; drop the column")
         elif strict:
-            raise UsageError(f"{path}:1: header: {UnknownNameError('joint', column, joint_names, robot_name)} (--strict-columns)")
+            raise ConfigurationError(
+                f"{path}:1: header: {UnknownNameError('joint', column, joint_names, robot_name)} (--strict-columns)"
+            )
         else:
             extra.append((number - 1, column))
     if extra:
         _refuse_typos(path, extra, [n for n in joint_names if n not in seen], robot_name)
     if extra and not joints:
-        raise UsageError(f"{path}:1: no column of the header is a joint of robot '{robot_name}'; {expected}")
+        raise ConfigurationError(f"{path}:1: no column of the header is a joint of robot '{robot_name}'; {expected}")
     return Header(len(columns), tuple(joints), tuple(positions), tuple(extra))
 
 
@@ -102,7 +105,7 @@ def _refuse_typos(path: str, extra: list[tuple[int, str]], absent: list[str], ro
     for _, column in extra:
         close = close_matches(column.lower(), lowered, n=1, cutoff=TYPO_RATIO)
         if close and column:
-            raise UsageError(
+            raise ConfigurationError(
                 f"{path}:1: header: column '{column}' is not a joint of robot '{robot_name}'; did you mean"
                 f" '{lowered[close[0]]}'? (a column this close to a joint's name is refused as a likely typo;"
                 " rename it if it is not one)"
