@@ -14,7 +14,7 @@ import trimesh
 
 import kinfk
 from kinfk.cli import main
-from kinfk.view.export import CYLINDER_SECTIONS, FORMATS, scene_bytes
+from kinfk.parts.export import CYLINDER_SECTIONS, FORMATS, scene_bytes
 
 from conftest import ROBOTS, SEED, erd_share, one_line, run_cli
 

@@ -23,10 +23,10 @@ import pytest
 
 import kinfk
 from kinfk.check import check_file
+from kinfk.parts.mesh_resolver import ConfinedResolver
 from kinfk.urdf import meshes
 from kinfk.urdf.expanded import absolute_mesh_paths
 from kinfk.urdf.meshes import Folders, resolve
-from kinfk.view.mesh_resolver import ConfinedResolver
 from kinfk.view.scene import link_parts
 
 from conftest import CHECK_URDF_3, write

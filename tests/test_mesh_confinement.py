@@ -217,7 +217,7 @@ def test_export_and_view_html_do_not_copy_an_outside_mesh(layout: Path, kind: st
 
 
 def test_the_python_api_takes_mesh_dirs_and_trust_meshes(layout: Path) -> None:
-    from kinfk.view.export import posed_scene
+    from kinfk.parts.export import posed_scene
 
     robot = kinfk.load(urdf(layout / "checkout" / "urdf" / "robot.urdf", spellings(layout)["absolute"]))
     warn: list[str] = []

@@ -1,4 +1,4 @@
-"""Mesh files -> triangle arrays and colours (kinfk.view.mesh_files), on small files written here.
+"""Mesh files -> triangle arrays and colours (kinfk.parts.mesh_files), on small files written here.
 
 Every format trimesh reads for robots, with the quirks real description packages have: OBJ with and
 without MTL, UVs, textures or vertex colours; STL binary (with a "solid" header) and ASCII; PLY
@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from kinfk.view.mesh_files import DEFAULT_RGB8, MeshArrays, load_mesh
+from kinfk.parts.mesh_files import DEFAULT_RGB8, MeshArrays, load_mesh
 
 KD = (0.2, 0.4, 0.6)
 KD8 = np.round(np.array(KD) * 255)  # trimesh holds MTL colours as uint8
@@ -279,7 +279,7 @@ def test_a_mesh_that_is_no_regular_file_is_not_opened(tmp_path: Path) -> None:
 
 
 def test_merge_keeps_every_distinct_corner_once() -> None:
-    from kinfk.view.mesh_files import _merge
+    from kinfk.parts.mesh_files import _merge
 
     rng = np.random.default_rng(20261215)
     pool = rng.normal(size=(50, 6))

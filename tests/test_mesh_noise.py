@@ -11,7 +11,7 @@ import pytest
 
 import kinfk
 from kinfk.check import check_file
-from kinfk.view.mesh_files import load_mesh
+from kinfk.parts.mesh_files import load_mesh
 from kinfk.view.scene import link_parts
 
 from conftest import write

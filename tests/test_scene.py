@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 
 import kinfk
-from kinfk.view import mesh_files, scene
+from kinfk.parts import mesh_files
+from kinfk.view import scene
 from kinfk.view.mesh_geometry import MeshGeometry
 
 from conftest import erd_id, erd_urdfs

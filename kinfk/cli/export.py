@@ -18,7 +18,7 @@ from .free_joints import FreeJoints, add_free_joint_options, free_joints, note_u
 from .output import atomic_output
 from .robot_file import add_mesh_arguments, add_robot_arguments, load_robot, mesh_options, read_options
 
-FORMATS = (".glb", ".gltf", ".obj", ".stl", ".ply")  # kinfk.view.export.FORMATS, without importing trimesh for --help
+FORMATS = (".glb", ".gltf", ".obj", ".stl", ".ply")  # kinfk.parts.export.FORMATS, without importing trimesh for --help
 
 EPILOG = """\
 examples:
@@ -149,7 +149,7 @@ def _frame_names(pattern: str, frames: int) -> list[str]:
 
 def _write(robot: Robot, args: argparse.Namespace, q: object, free: FreeJoints, packages: Mapping[str, str], name: str) -> None:
     """The scene at ``q`` written to ``name`` (through a partial file); mesh warnings on stderr."""
-    from ..view.export import posed_scene, scene_bytes  # trimesh: only when a scene is built
+    from ..parts.export import posed_scene, scene_bytes  # trimesh: only when a scene is built
 
     warn: list[str] = []
     scene = posed_scene(

@@ -17,7 +17,7 @@ sends no per-vertex colours at all. Textures themselves are not sent: a page car
 vertex, which keeps it small (a robot's textures are mostly colour swatches).
 
 A mesh file is opened only when it is a regular file (never waited on: a FIFO is refused), and
-the files it names in turn are read through :class:`kinfk.view.mesh_resolver.ConfinedResolver`,
+the files it names in turn are read through :class:`kinfk.parts.mesh_resolver.ConfinedResolver`,
 from the folders the mesh itself may be read from (:class:`kinfk.urdf.meshes.Folders`).
 """
 
@@ -36,7 +36,7 @@ from ..urdf.meshes import LFS_REASON, NOT_REGULAR, Folders, is_lfs_pointer, open
 from . import dae_repair
 from .mesh_resolver import ConfinedResolver
 
-DEFAULT_RGB8 = (179, 179, 184)  # a part without colours in a file whose other parts have them (scene.DEFAULT_RGBA)
+DEFAULT_RGB8 = (179, 179, 184)  # a part without colours in a file whose other parts have them (part.DEFAULT_RGBA)
 FLAT_DOT = 0.999  # a corner whose normal is within ~2.5 degrees of its face's is flat-shaded
 SHARP_DOT = np.cos(np.radians(30))  # a corner further than 30 degrees from its face's smooths over an edge
 SHARP_SHARE = 0.1  # a file with more such corners than this has no normals worth keeping (a cube's 8 shared corners)
@@ -152,7 +152,7 @@ def _arrays(loaded: Any, scale: np.ndarray) -> MeshArrays | str:
 
 def _whole_dae(data: bytes, loaded: Any, resolver: ConfinedResolver) -> Any:
     """``loaded``, or the file (``data``) read again without the broken materials that made
-    pycollada drop some of its geometry (:mod:`kinfk.view.dae_repair`)."""
+    pycollada drop some of its geometry (:mod:`kinfk.parts.dae_repair`)."""
     if not dae_repair.lost_geometry(data, len(_placed(loaded))):
         return loaded
     repaired = dae_repair.reload_without_broken_materials(data, resolver)
