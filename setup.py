@@ -1,11 +1,11 @@
-"""Builds kinfk's one compiled piece, the forward-kinematics kernel (kinfk/_kernel.pyx), with Cython,
+"""Builds kinfk's one compiled piece, the forward-kinematics kernel (kinfk/solver/_kernel.pyx), with Cython,
 where a C compiler works.
 
 Everything else is in pyproject.toml. OpenMP threads the loop over configurations where the
 compiler supports it (GCC on Linux); elsewhere the same loop runs on one core. Without a working
 compiler (none installed, ``CC=false``, or a failed compile or link) the install goes on without
 the extension, after a one-line warning: kinfk then runs the same recursion in NumPy
-(kinfk/_kernel_numpy.py; ``kinfk --version`` says which). ``KINFK_REQUIRE_COMPILED=1`` makes that
+(kinfk/solver/numpy_kernel.py; ``kinfk --version`` says which). ``KINFK_REQUIRE_COMPILED=1`` makes that
 failure an error instead, for builds that must ship the compiled kernel.
 """
 
@@ -58,9 +58,9 @@ class OptionalBuildExt(build_ext):
 
 openmp = ["-fopenmp"] if sys.platform.startswith("linux") else []
 kernel = Extension(
-    "kinfk._kernel",
-    ["kinfk/_kernel.pyx"],
-    depends=["kinfk/_kernel.h"],
+    "kinfk.solver._kernel",
+    ["kinfk/solver/_kernel.pyx"],
+    depends=["kinfk/solver/_kernel.h", "kinfk/solver/_kernel_solve.h"],
     include_dirs=[numpy.get_include()],  # the kernel makes its single-configuration result with numpy's C API
     define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")],
     extra_compile_args=["-O3", *openmp],

@@ -15,8 +15,8 @@ from .errors import ArgumentError, ConfigurationError, UnknownNameError
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike, NDArray
 
-    from .fk import Program
     from .model import Joint
+    from .solver.program import Program
 
     Array = NDArray[np.float64]
     Configuration = ArrayLike | Mapping[str, ArrayLike]
@@ -31,7 +31,7 @@ def checked(
     planar: Mapping[str, ArrayLike] | None,
     out: Array | None = None,
 ) -> tuple[Array, dict[str, Array], bool]:
-    """The inputs of :func:`kinfk.fk.run` for ``program``, every one checked.
+    """The inputs of :func:`kinfk.solver.run.run` for ``program``, every one checked.
 
     Args:
         program: the compiled program the values are for.

@@ -9,7 +9,9 @@ joint vectors (N, dof) to an array (N, len(links), 4, 4). :func:`pose_files` run
 The robot enters a graph once, as one key (``dask.delayed``), and travels pickled by its model
 (:meth:`kinfk.Robot.__reduce__`): each worker unpickles it once and compiles it once, and every
 partition it runs uses that copy. Each task runs the kernel on ``threads`` threads (default 1:
-Dask already runs a task per worker thread, and OpenMP threads on top would oversubscribe).
+Dask already runs a task per worker thread, and OpenMP threads on top would oversubscribe),
+the robot's own setting for that task (:meth:`kinfk.Robot.with_settings`), so tasks with
+different ``threads`` never share one.
 """
 
 from __future__ import annotations
@@ -28,7 +30,6 @@ import dask.dataframe as dd
 import numpy as np
 import pandas as pd
 
-from . import fk as solver
 from .data import layout, pose_columns, pose_file, pose_values, states
 from .data.files import remove_stale_partials
 from .errors import ArgumentError, ConfigurationError, InputFileError, KinfkError, OutputError
@@ -70,7 +71,7 @@ def fk(
         matrix: pose columns ``LINK.m00 ... LINK.m33`` (row-major ``T_root_link``) instead of
             ``LINK.x LINK.y LINK.z`` (metres) and the quaternion (DataFrames only; arrays hold matrices).
         quat: the quaternion's column order, ``wxyz`` or ``xyzw`` (DataFrames only).
-        threads: kernel threads per task (batches of at least ``kinfk.fk.THREADED_FROM`` rows).
+        threads: kernel threads per task (batches of at least ``kinfk.solver.run.THREADED_FROM`` rows).
 
     Returns:
         a Dask DataFrame: ``data``'s columns copied through, then :func:`kinfk.data.pose_columns`
@@ -134,8 +135,7 @@ def _fk_array(q: da.Array, robot: Robot, links: tuple[str, ...], threads: int) -
 
 
 def _array_block(q: np.ndarray, robot: Robot, links: tuple[str, ...], threads: int) -> np.ndarray:
-    with _kernel_threads(threads):
-        return robot.fk(np.ascontiguousarray(q, dtype=np.float64), links=links).array
+    return robot.with_settings(threads=threads).fk(np.ascontiguousarray(q, dtype=np.float64), links=links).array
 
 
 def _fk_frame(
@@ -173,32 +173,9 @@ def _frame_partition(
 ) -> pd.DataFrame:
     where = f"partition {partition_info['number']}" if partition_info else "a partition"
     q = states(part, robot, state_column=state_column, state_order=state_order, where=where)
-    with _kernel_threads(threads):
-        poses = robot.fk(q, links=links)
+    poses = robot.with_settings(threads=threads).fk(q, links=links)
     values = pose_values([poses[link] for link in links], links, matrix=matrix, quat=quat)
     return pd.concat([part, pd.DataFrame(values, index=part.index)], axis=1)  # one concat: no fragmented frame
-
-
-# kinfk.fk.THREADS is read by every batch; a task sets it for as long as any task of this module
-# runs in the process, then puts the process's own value back (Dask's local threaded scheduler runs
-# tasks in the user's process). Tasks overlapping with different `threads` share the first one's.
-_threads_lock = threading.Lock()
-_threads_state = {"users": 0, "saved": solver.THREADS}
-
-
-@contextmanager
-def _kernel_threads(threads: int) -> Iterator[None]:
-    with _threads_lock:
-        if _threads_state["users"] == 0:
-            _threads_state["saved"], solver.THREADS = solver.THREADS, threads
-        _threads_state["users"] += 1
-    try:
-        yield
-    finally:
-        with _threads_lock:
-            _threads_state["users"] -= 1
-            if _threads_state["users"] == 0:
-                solver.THREADS = _threads_state["saved"]
 
 
 def pose_files(
@@ -298,8 +275,7 @@ def _pose_one(robot: Robot, source: str, target: str, threads: int, options: dic
     # A kinfk error is the task's result, not its exception: a failed task would have the worker
     # log a many-line "Compute Failed" of its own, and the one-line error is the caller's to give.
     try:
-        with _kernel_threads(threads):
-            return int(pose_file(robot, source, target, **options))
+        return int(pose_file(robot.with_settings(threads=threads), source, target, **options))
     except KinfkError as err:
         return err
 

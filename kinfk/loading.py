@@ -23,6 +23,8 @@ def load(
     xacro: bool | None = None,
     trust_xacro: bool = False,
     xacro_env: Collection[str] = (),
+    kernel: str | None = None,
+    threads: int | None = None,
 ) -> Robot:
     """Load the robot file at ``path``: URDF, or ``.xacro`` expanded with the xacro package.
 
@@ -44,6 +46,10 @@ def load(
             expands the files whose name ends in ``.xacro``.
         trust_xacro: xacro's full behaviour (any Python, file or variable), for a file you trust.
         xacro_env: the environment variables a sandboxed file may read with ``$(env NAME)``.
+        kernel: the robot's kernel, ``"compiled"`` or ``"numpy"``; None: ``KINFK_KERNEL``, else
+            the compiled one where it was built (:attr:`Robot.kernel`).
+        threads: the threads a large batch may run on; None: this machine's cores, at most 8
+            (:attr:`Robot.threads`).
 
     Returns:
         the :class:`Robot`.
@@ -53,31 +59,36 @@ def load(
             error); every error found is in ``.findings``. :class:`~kinfk.URDFSyntaxError`, a
             subclass, when the file is not well-formed, safe XML or a xacro file cannot be expanded.
         InputFileError: the file is missing, a folder, not a regular file or not readable.
-        ArgumentError: ``xacro_args`` names an argument the file does not declare, or a
-            ``package_dirs`` entry is not a folder.
+        ArgumentError: ``xacro_args`` names an argument the file does not declare, a
+            ``package_dirs`` entry is not a folder, or ``kernel`` or ``threads`` is not as described.
     """
     search = PackageSearch(packages, package_dirs)  # one crawl for every $(find) of the expansion
-    return Robot(urdf.load(path, xacro_args, search, strict, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env))
+    model = urdf.load(path, xacro_args, search, strict, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env)
+    return Robot(model, kernel=kernel, threads=threads)
 
 
-def load_string(text: str | bytes, file: str = "<string>", *, strict: bool = False) -> Robot:
+def load_string(
+    text: str | bytes, file: str = "<string>", *, strict: bool = False, kernel: str | None = None, threads: int | None = None
+) -> Robot:
     """Load a robot from URDF text (not xacro: expand it first, or :func:`load` the file).
 
     Args:
         text: the URDF document, str or bytes.
         file: the name used in error messages and findings.
         strict: refuse the text on any error, not only on a blocking one.
+        kernel, threads: the robot's solver settings, as for :func:`load`.
 
     Returns:
         the :class:`Robot`.
 
     Raises:
         InvalidRobotError: as for :func:`load` (:class:`~kinfk.URDFSyntaxError`: not well-formed, safe XML).
+        ArgumentError: ``kernel`` or ``threads`` is not as :func:`load` describes.
     """
-    return Robot(urdf.parse(text, file, strict))
+    return Robot(urdf.parse(text, file, strict), kernel=kernel, threads=threads)
 
 
-def from_yourdfpy(urdf: Any, *, strict: bool = False) -> Robot:
+def from_yourdfpy(urdf: Any, *, strict: bool = False, kernel: str | None = None, threads: int | None = None) -> Robot:
     """The robot a ``yourdfpy.URDF`` object describes, as it is now (edits made in memory count;
     no file is read): the same model as :func:`load` of the file it was loaded from.
 
@@ -95,13 +106,15 @@ def from_yourdfpy(urdf: Any, *, strict: bool = False) -> Robot:
     Args:
         urdf: a ``yourdfpy.URDF`` (yourdfpy is imported only here, and only to check the type).
         strict: refuse the robot on any error, not only on a blocking one.
+        kernel, threads: the robot's solver settings, as for :func:`load`.
 
     Returns:
         the :class:`Robot`.
 
     Raises:
         ArgumentError: ``urdf`` is not a ``yourdfpy.URDF`` (a ``ValueError`` subclass, as every
-            kinfk argument error), or one of its origins is not a rigid (4, 4) transform.
+            kinfk argument error), one of its origins is not a rigid (4, 4) transform, or
+            ``kernel`` or ``threads`` is not as :func:`load` describes.
         InvalidRobotError: as for :func:`load`: a blocking error leaves the poses undefined.
     """
     try:
@@ -114,4 +127,4 @@ def from_yourdfpy(urdf: Any, *, strict: bool = False) -> Robot:
     from .urdf.from_yourdfpy import urdf_text
     from .urdf.reader import parse  # the parameter's name hides the module `urdf` here
 
-    return Robot(parse(urdf_text(urdf), f"<yourdfpy {urdf.robot.name}>", strict))
+    return Robot(parse(urdf_text(urdf), f"<yourdfpy {urdf.robot.name}>", strict), kernel=kernel, threads=threads)

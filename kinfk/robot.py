@@ -5,21 +5,24 @@
 ('shoulder', 'elbow')
 >>> robot.fk([0.3, -0.2])["tool"]            # (4, 4) T_root_tool
 >>> robot.fk(np.zeros((1000, 2)))["tool"]    # (1000, 4, 4)
+>>> robot.with_settings(kernel="numpy", threads=1)  # the same robot on another kernel, one thread
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
-from functools import cached_property
+from collections.abc import Callable, Iterable, Mapping
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from . import configuration, transforms
-from .errors import ConfigurationError, Finding, UnknownNameError
-from .fk import Program, compile_program, run, run_jacobian, run_select
-from .model import Joint, Link, RobotModel
+from .errors import ConfigurationError
+from .model import RobotModel
 from .poses import Poses
+from .robot_base import RobotBase
+from .solver import choice
+from .solver.program import Program, compile_program
+from .solver.run import run, run_jacobian, run_select
 
 if TYPE_CHECKING:
     import trimesh
@@ -34,155 +37,77 @@ _ORIGIN = np.zeros(3)  # jacobian's default point: the link's origin
 _ORIGIN.setflags(write=False)
 
 
-class Robot:
+class Robot(RobotBase):
     """A robot ready for forward kinematics. Poses are ``T_root_link``: link frame -> root frame.
 
     ``Robot(model)`` compiles a validated model into the solver's program once. ``q`` is the joint
     vector in :attr:`joint_names` order (radians; metres for prismatic joints), or a mapping
     joint name -> value. ``model`` is the frozen :class:`~kinfk.RobotModel` it was built from.
+
+    ``kernel`` and ``threads`` are this robot's own solver settings (:attr:`kernel`,
+    :attr:`threads`; :meth:`with_settings` gives a copy with others); None means the default:
+    the kernel ``KINFK_KERNEL`` names, else the compiled one where it was built, else NumPy, and
+    this machine's cores, at most 8 (:mod:`kinfk.solver.choice`). A pickled robot keeps the
+    settings it was given; a default is chosen again where it is unpickled.
+
+    Raises:
+        ArgumentError: ``kernel`` is not 'compiled', 'numpy' or None (or names a compiled
+            kernel this install lacks), or ``threads`` is not a positive integer or None.
+        ConfigurationError: ``kernel`` is None and ``KINFK_KERNEL`` is set to an unusable value.
     """
 
-    def __init__(self, model: RobotModel) -> None:
-        self.model = model
-        self._program = compile_program(model)
-        # fk's lean path
-        self._kernel, self._dof, self._link_names = self._program.kernel, len(model.joint_names), self._program.link_names
+    def __init__(self, model: RobotModel, *, kernel: str | None = None, threads: int | None = None) -> None:
+        super().__init__(model)
+        self._asked = (kernel, threads)  # as given: what pickling keeps
+        self._kernel_name, self._threads = choice.kernel(kernel), choice.threads(threads)
+        self._program = compile_program(model, kernel=self._kernel_name)
+        self._solve_lean = self._program.kernel.solve_lean  # fk's lean path, with the next two
+        self._dof, self._link_names = len(model.joint_names), self._program.link_names
         self._paths: dict[frozenset[str], Program] = {}
         self._selections: dict[tuple[str, ...], tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]] = {}
-        self._joint_by_name = {j.name: j for j in model.joints}
-        self._joint_set = frozenset(model.joint_names)
         self._position = {name: k for k, name in enumerate(self._program.link_names)}
-        self._link_by_name = {link.name: link for link in model.links}
 
-    def __reduce__(self) -> tuple[type[Robot], tuple[RobotModel]]:
-        # Pickled as its model (frozen values), the compiled kernel rebuilt on loading: the kernel
-        # holds typed views Cython cannot pickle, and what it holds follows from the model anyway.
-        return type(self), (self.model,)
+    def __reduce__(self) -> tuple[Callable[..., Robot], tuple[type[Robot], RobotModel, str | None, int | None]]:
+        # Pickled as its model (frozen values) and its settings as given, the compiled kernel
+        # rebuilt on loading: the kernel holds typed views Cython cannot pickle, and what it holds
+        # follows from the model anyway.
+        return _unpickle, (type(self), self.model, *self._asked)
+
+    @property
+    def kernel(self) -> str:
+        """The kernel this robot's poses run on: ``"compiled"`` or ``"numpy"``."""
+        return self._kernel_name
+
+    @property
+    def threads(self) -> int:
+        """The threads a batch of at least ``kinfk.solver.run.THREADED_FROM`` configurations may
+        run on (the compiled kernel with OpenMP; smaller batches run on one)."""
+        return self._threads
+
+    def with_settings(self, *, kernel: str | None = None, threads: int | None = None) -> Robot:
+        """This robot with other solver settings, a new object (this one is not changed).
+
+        Args:
+            kernel: ``"compiled"`` or ``"numpy"``; None keeps this robot's.
+            threads: a positive integer; None keeps this robot's.
+
+        Returns:
+            a :class:`Robot` of the same model; with the same kernel it shares this robot's
+            compiled programs (cheap enough to call once per task).
+
+        Raises:
+            ArgumentError: as for :class:`Robot`.
+        """
+        asked = (self._asked[0] if kernel is None else kernel, self._asked[1] if threads is None else threads)
+        if kernel is not None and choice.kernel(kernel) != self._kernel_name:
+            return type(self)(self.model, kernel=kernel, threads=asked[1])
+        robot = object.__new__(type(self))  # not copy.copy, which would go through __reduce__ and recompile
+        robot.__dict__.update(self.__dict__)  # the programs and caches shared: they follow from the model and kernel
+        robot._asked, robot._threads = asked, choice.threads(asked[1])
+        return robot
 
     def __repr__(self) -> str:
         return f"<kinfk.Robot '{self.name}': {len(self.link_names)} links, {self.dof} dof, root '{self.root}'>"
-
-    # --- what the robot is -------------------------------------------------------------------
-    @property
-    def name(self) -> str:
-        """The ``<robot name>``."""
-        return self.model.name
-
-    @property
-    def findings(self) -> tuple[Finding, ...]:
-        """What ``kinfk check`` reports from the file itself (none of it blocking: errors that leave
-        the poses defined, warnings, infos), in file order. Mesh files are not looked at here."""
-        return self.model.findings
-
-    @property
-    def root(self) -> str:
-        """The root link: the frame every pose is expressed in."""
-        return self.model.root
-
-    @property
-    def joint_names(self) -> tuple[str, ...]:
-        """Independent 1-DoF joints (revolute, continuous, prismatic; no mimic followers), in file order.
-
-        This is the order of ``q``.
-        """
-        return self.model.joint_names
-
-    @property
-    def dof(self) -> int:
-        """``len(joint_names)``."""
-        return len(self.model.joint_names)
-
-    @cached_property
-    def link_names(self) -> tuple[str, ...]:
-        """Every link, root first, then in topological (depth-first, file-order) order."""
-        return self._program.link_names
-
-    @property
-    def joints(self) -> tuple[Joint, ...]:
-        """Every joint, in topological order."""
-        return self.model.joints
-
-    @cached_property
-    def floating_joints(self) -> tuple[str, ...]:
-        """Floating joints, set through ``fk(..., floating={name: T})``."""
-        return tuple(j.name for j in self.model.joints if j.type == "floating")
-
-    @cached_property
-    def planar_joints(self) -> tuple[str, ...]:
-        """Planar joints, set through ``fk(..., planar={name: (u, v, angle_rad)})``."""
-        return tuple(j.name for j in self.model.joints if j.type == "planar")
-
-    @cached_property
-    def limits(self) -> tuple[Array, Array]:
-        """``(lower, upper)`` read-only arrays in ``joint_names`` order; -inf/inf for continuous joints."""
-        lower = np.array([self._bound(n, 0) for n in self.joint_names], dtype=float)
-        upper = np.array([self._bound(n, 1) for n in self.joint_names], dtype=float)
-        lower.setflags(write=False)  # cached and shared by every caller: writing would change the robot
-        upper.setflags(write=False)
-        return lower, upper
-
-    def _bound(self, name: str, which: int) -> float:
-        limit = self._joint_by_name[name].limit
-        value = None if limit is None else (limit.lower, limit.upper)[which]
-        return (-np.inf, np.inf)[which] if value is None else value
-
-    def joint(self, name: str) -> Joint:
-        """The joint called ``name`` (its C_i as ``.origin``, ``.axis``, ``.motion``, ``.limit``).
-
-        Args:
-            name: any joint, fixed, mimic, floating and planar ones included.
-
-        Returns:
-            the frozen :class:`~kinfk.Joint` (``origin`` (4, 4) T_parent_jointframe, ``axis`` (3,) unit).
-
-        Raises:
-            UnknownNameError: the robot has no joint ``name``; the message lists close matches.
-        """
-        if name not in self._joint_by_name:
-            raise UnknownNameError("joint", name, self._joint_by_name, self.name)
-        return self._joint_by_name[name]
-
-    def link(self, name: str) -> Link:
-        """The link called ``name``.
-
-        Args:
-            name: one of :attr:`link_names`.
-
-        Returns:
-            the frozen :class:`~kinfk.Link` (its inertial, visuals and collisions).
-
-        Raises:
-            UnknownNameError: the robot has no link ``name``; the message lists close matches.
-        """
-        if name not in self._link_by_name:
-            raise UnknownNameError("link", name, self.link_names, self.name)
-        return self._link_by_name[name]
-
-    def configuration(self, values: Mapping[str, ArrayLike] | None = None, default: float = 0.0) -> Array:
-        """``q`` in :attr:`joint_names` order from a mapping that may leave joints out.
-
-        The bridge between names and :meth:`fk`'s vector, doing what ``kinfk pose -q`` does with the
-        joints not given; ``fk`` itself refuses a mapping that misses a joint, so a forgotten joint
-        is never a silent zero there.
-
-        >>> q = robot.configuration({"elbow_joint": 0.5})   # (dof,), every other joint at 0
-        >>> robot.fk(q)["tool0"]
-
-        Args:
-            values: joint name -> value (radians; metres for prismatic joints), each a number or a
-                shape (N,) array; None names none.
-            default: the value of every joint of :attr:`joint_names` that ``values`` leaves out.
-
-        Returns:
-            a new array, shape (dof,), or (N, dof) when a value is an (N,) array (numbers repeat).
-
-        Raises:
-            UnknownNameError: ``values`` names a joint that is not in :attr:`joint_names` (fixed,
-                mimic, floating and planar joints included); the message lists close matches.
-            ConfigurationError: a value or ``default`` is not finite numbers, a value is not a
-                number or (N,) array, or the arrays' lengths differ.
-        """
-        return configuration.partial(values, default, self.joint_names, self._joint_set, self.name)
 
     # --- forward kinematics ------------------------------------------------------------------
     def fk(
@@ -223,21 +148,21 @@ class Robot:
         if links is None and floating is None and planar is None and out is None:
             # The common single-configuration call, kept lean: checks and allocation in the kernel;
             # None for anything else (a batch, a mapping, NaN), which the general path handles.
-            poses = self._kernel.solve_lean(q, self._dof, self._link_names, self._position)
-            if poses is not None:
-                return poses
+            array = self._solve_lean(q, self._dof)
+            if array is not None:
+                return Poses(array, self._link_names, self._position)
         if links is None:
             q_batch, free, single = self._inputs(self._program, q, floating, planar, out)
-            Ts = run(self._program, q_batch, free, out)
+            Ts = run(self._program, q_batch, self._threads, free, out)
             return Poses(Ts[0] if single else Ts, self.link_names, self._position)
         if out is not None:
             raise ConfigurationError("out= applies to fk of every link (links=None)")
         program, wanted, positions, index = self._selection(links if isinstance(links, tuple) else tuple(links))
         lean = self._lean(q) if floating is None and planar is None else None
         if lean is not None and (program.reads_every_joint or np.isfinite(lean).all()):
-            return Poses(run_select(program, lean[None], positions)[0], wanted, index)
+            return Poses(run_select(program, lean[None], positions, 1)[0], wanted, index)
         q_batch, free, single = self._inputs(program, q, floating, planar)
-        Ts = run_select(program, q_batch, positions, free)  # only the links asked for: the rest stay in the kernel
+        Ts = run_select(program, q_batch, positions, self._threads, free)  # only the links asked for: the rest stay in the kernel
         return Poses(Ts[0] if single else Ts, wanted, index)
 
     def pose(
@@ -364,7 +289,7 @@ class Robot:
                 return J
         offset = configuration.jacobian_point(frame, point, link)
         q_batch, free, single = self._inputs(program, q, floating, planar)
-        J = run_jacobian(program, q_batch, offset, frame == "local", free)[0]
+        J = run_jacobian(program, q_batch, offset, frame == "local", self._threads, free)[0]
         return J[0] if single else J
 
     def _selection(self, links: tuple[str, ...]) -> tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]:
@@ -376,7 +301,7 @@ class Robot:
                 self.link(link)  # raises UnknownNameError with close matches
             key = frozenset(wanted)
             if key not in self._paths:
-                self._paths[key] = compile_program(self.model, wanted)
+                self._paths[key] = compile_program(self.model, wanted, kernel=self._kernel_name)
             program = self._paths[key]
             position = {name: k for k, name in enumerate(program.link_names)}
             positions = np.array([position[link] for link in wanted], dtype=np.intp)
@@ -393,3 +318,8 @@ class Robot:
     ) -> tuple[Array, dict[str, Array], bool]:
         q_batch, single = configuration.batch(q, self.joint_names, self._joint_set, self.name)
         return configuration.checked(program, q_batch, single, self.joint, floating, planar, out)
+
+
+def _unpickle(cls: type[Robot], model: RobotModel, kernel: str | None, threads: int | None) -> Robot:
+    """A pickled robot, rebuilt from its model and the settings it was given (Robot.__reduce__)."""
+    return cls(model, kernel=kernel, threads=threads)

@@ -145,3 +145,32 @@ def inverse(T: ArrayLike) -> Array:
     out[..., :3, 3] = -np.einsum("...ij,...j->...i", Rt, T[..., :3, 3])
     out[..., 3, 3] = 1.0
     return out
+
+
+def free_motion(joint_type: str, axis: Array, value: Array) -> Array:
+    """M(value) (N, 4, 4) of a free joint: a ``"floating"`` joint's value is its (N, 4, 4) motion
+    already; a ``"planar"`` joint's (N, 3) value ``(u, v, angle_rad)`` translates by
+    ``u e1 + v e2`` in the plane normal to the unit ``axis`` (:func:`plane_basis`), then rotates
+    about it."""
+    if joint_type == "floating":
+        return value
+    e1, e2 = plane_basis(axis)
+    M = np.zeros((value.shape[0], 4, 4))
+    M[:, :3, :3] = rot_axis(axis, value[:, 2])
+    M[:, :3, 3] = value[:, :1] * e1 + value[:, 1:2] * e2
+    M[:, 3, 3] = 1.0
+    return M
+
+
+def plane_basis(normal: Array) -> tuple[Array, Array]:
+    """Right-handed orthonormal (e1, e2) spanning the plane normal to the unit ``normal``.
+
+    For a normal along +z this is (x, y); otherwise e1 is the component of the principal axis least
+    aligned with the normal, orthogonalised, and e2 = normal x e1.
+    """
+    if np.array_equal(normal, [0.0, 0.0, 1.0]):
+        return np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+    seed = np.eye(3)[int(np.argmin(np.abs(normal)))]
+    e1 = seed - normal * (seed @ normal)
+    e1 /= np.linalg.norm(e1)
+    return e1, np.cross(normal, e1)

@@ -86,7 +86,7 @@ from bench_jacobian import (  # noqa: E402  (scripts/, first on the path when th
 from bench_jacobian import agreement as jacobian_agreement  # noqa: E402
 
 import kinfk  # noqa: E402
-from kinfk import fk  # noqa: E402
+from kinfk import solver  # noqa: E402
 
 SEED = 20261213
 N_BATCH = 100_000  # kinfk batched
@@ -258,12 +258,8 @@ def load_urchin(path: pathlib.Path) -> Any:
 
 def load_on(kernel: str, path: pathlib.Path, tip: str) -> kinfk.Robot:
     """The robot with its programs (every link, and the tip's path) on ``kernel``."""
-    chosen, fk.KERNEL = fk.KERNEL, kernel
-    try:
-        robot = kinfk.load(path)
-        robot.pose(tip, np.zeros((1, robot.dof)))  # compiles the tip's program now, on this kernel
-    finally:
-        fk.KERNEL = chosen
+    robot = kinfk.load(path, kernel=kernel)
+    robot.pose(tip, np.zeros((1, robot.dof)))  # compiles the tip's program now
     return robot
 
 
@@ -361,15 +357,15 @@ def bench_robot(name: str, path: pathlib.Path, tip: str, res: Results) -> bool:
         poses_np, lambda link: data.oMf[frames[link]].homogeneous
     )
     same = float(np.abs(robot_np.fk(qs_batch[:1000]).array - robot.fk(qs_batch[:1000]).array).max())
-    res.agreement.setdefault(f"kinfk numpy kernel vs {fk.KERNEL}", {})[name] = same
-    print(f"  max |kinfk numpy kernel - pinocchio|: {diff:.1e}; - kinfk {fk.KERNEL} kernel, 1000 configurations: {same:.1e}")
+    res.agreement.setdefault(f"kinfk numpy kernel vs {robot.kernel}", {})[name] = same
+    print(f"  max |kinfk numpy kernel - pinocchio|: {diff:.1e}; - kinfk {robot.kernel} kernel, 1000 configurations: {same:.1e}")
     if not diff < AGREE_TOL:
         print(f"  MISMATCH (> {AGREE_TOL:g}): the NumPy kernel's timings would compare different work; stopping")
         return False
 
     # The tip's Jacobian, frame="world" (pinocchio's LOCAL_WORLD_ALIGNED), through each call timed below.
     pin_jacobian, columns = pinocchio_jacobian(model, data, tip), pinocchio_columns(model, robot.joint_names)
-    kernels = {fk.KERNEL: robot, "numpy": robot_np}
+    kernels = {robot.kernel: robot, "numpy": robot_np}
     diffs = jacobian_agreement(kernels, pin_jacobian, columns, tip, qs_single[0], pin_qs[0], qs_batch[:1000])
     for kernel, diff in diffs.items():
         res.agreement.setdefault(f"kinfk {kernel} kernel jacobian vs pinocchio", {})[name] = diff
@@ -521,7 +517,7 @@ def machine() -> dict[str, Any]:
         "python": platform.python_version(),
         "executable": sys.executable,
         "kinfk": str(pathlib.Path(kinfk.__file__).parent),
-        "kinfk_kernel": fk.kernel_description(),
+        "kinfk_kernel": solver.kernel_description(),
         "kinfk_git": git_state(),
         "numpy": np.__version__,
         "pinocchio": pin.__version__,
@@ -616,7 +612,7 @@ def report(res: Results, robots: list[str]) -> None:
             print(f"  spot check against robot.pose at 3 rows: max abs diff {b['spot_check_max_abs_diff']:.1e}")
 
     print(
-        f"\nthe NumPy kernel (what kinfk runs when installed without a C compiler; kinfk rows above: {fk.kernel_description()})"
+        f"\nthe NumPy kernel (what kinfk runs when installed without a C compiler; kinfk rows above: {solver.kernel_description()})"
     )
     rwidth = max((len(r["ratio"]) for r in res.numpy_ratios), default=0) + 2
     for r in res.numpy_ratios:
@@ -661,7 +657,7 @@ def main(argv: list[str] | None = None) -> int:
     res = Results(machine=machine())
     m, v = res.machine, res.machine["versions"]
     print(f"kinfk bench: python {m['python']} ({m['executable']}), kinfk from {m['kinfk']} at {m['kinfk_git']}")
-    print(f"kinfk rows: the {fk.kernel_description()} kernel; 'kinfk numpy' rows: the NumPy kernel")
+    print(f"kinfk rows: the {solver.kernel_description()} kernel; 'kinfk numpy' rows: the NumPy kernel")
     print(f"numpy {m['numpy']}, pinocchio {m['pinocchio']}, yourdfpy {v['yourdfpy']}, urchin {v['urchin']}")
     print(f"{m['cpu']}, {m['cpu_count']} CPUs ({m['cpus_usable']} usable)")
     print(f"OPENBLAS_CORETYPE={m['OPENBLAS_CORETYPE']} OPENBLAS_L2_SIZE={m['OPENBLAS_L2_SIZE']} (left as they are)")
@@ -692,7 +688,7 @@ def dask_main(rows: int, json_out: str | None) -> int:
 
     res = Results(machine=machine())
     print(
-        f"kinfk bench --dask: kinfk from {res.machine['kinfk']} at {res.machine['kinfk_git']}, kernel {fk.kernel_description()}"
+        f"kinfk bench --dask: kinfk from {res.machine['kinfk']} at {res.machine['kinfk_git']}, kernel {solver.kernel_description()}"
     )
     busy(res, "start")
     runs = bench_dask(erd_robots() / ROBOTS["Panda"][0], rows)

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import kinfk
-from kinfk import fk
+from kinfk.solver import choice
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 ROBOTS = REPO / "robots"
@@ -122,14 +122,14 @@ def share() -> pathlib.Path:
 
 
 # The kernels this installation has: "compiled" (where it was built) and "numpy" (always).
-KERNELS = tuple(fk.KERNELS)
+KERNELS = tuple(choice.KERNELS)
 
 
 @pytest.fixture(params=KERNELS)
 def kernel(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
-    """Each kernel in turn, for the whole test: every program compiled during it (the robots it
-    loads, the links its poses select) runs on that kernel."""
-    monkeypatch.setattr(fk, "KERNEL", request.param)
+    """Each kernel in turn, for the whole test: the default kernel (KINFK_KERNEL, read when a robot
+    is built) of every robot it loads, so their programs (the links its poses select too) run on it."""
+    monkeypatch.setenv("KINFK_KERNEL", request.param)
     return str(request.param)
 
 

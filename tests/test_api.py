@@ -156,17 +156,18 @@ def test_the_built_package_holds_every_module_py_typed_and_the_stub(tmp_path: Pa
     modules = {p.relative_to(REPO).as_posix() for p in (REPO / "kinfk").rglob("*.py")}
     assert modules - built == set()
     assert {f"kinfk/{sub}/__init__.py" for sub in ("urdf", "check", "view", "cli")} <= built
-    assert {"kinfk/py.typed", "kinfk/_kernel.pyi", "kinfk/_kernel.pyx", "kinfk/_kernel.h", "kinfk/_kernel_solve.h"} <= built
+    kernel = {f"kinfk/solver/{name}" for name in ("_kernel.pyi", "_kernel.pyx", "_kernel.h", "_kernel_solve.h")}
+    assert {"kinfk/py.typed", *kernel} <= built
 
 
 def test_the_kernel_stub_types_the_compiled_module_with_the_one_kind() -> None:
-    """_kernel.pyi types the compiled module for mypy: its Kind is kinfk._kernel_api's (defined
+    """_kernel.pyi types the compiled module for mypy: its Kind is kinfk.solver.protocol's (defined
     once, for both kernels), the very class the .so re-exports."""
-    _kernel = pytest.importorskip("kinfk._kernel", reason="installed without the compiled kernel")
-    from kinfk import _kernel_api
+    _kernel = pytest.importorskip("kinfk.solver._kernel", reason="installed without the compiled kernel")
+    from kinfk.solver import protocol
 
-    stub = ast.parse((REPO / "kinfk" / "_kernel.pyi").read_text())
+    stub = ast.parse((REPO / "kinfk" / "solver" / "_kernel.pyi").read_text())
     imported = {(node.module, alias.name) for node in stub.body if isinstance(node, ast.ImportFrom) for alias in node.names}
-    assert ("_kernel_api", "Kind") in imported
+    assert ("protocol", "Kind") in imported
     assert not any(isinstance(node, ast.ClassDef) and node.name == "Kind" for node in stub.body)
-    assert _kernel.Kind is _kernel_api.Kind
+    assert _kernel.Kind is protocol.Kind

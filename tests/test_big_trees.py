@@ -19,10 +19,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kinfk import fk
 from kinfk.cli import main
 from kinfk.cli.info import NAMES_SHOWN
 from kinfk.cli.tree import MAX_INDENT
+from kinfk.solver import kernel_description
 
 from conftest import REPO, ROBOTS, kinfk_with_peak, peak_mb
 
@@ -218,7 +218,7 @@ def test_info_of_a_long_chain_cuts_long_lists(chain: dict[str, Run]) -> None:
     first = ", ".join(f"j{k}" for k in range(1, NAMES_SHOWN + 1))
     assert f"dof     {CHAIN_LINKS}: {first}, … and {CHAIN_LINKS - NAMES_SHOWN:,} more (--json lists them all)" in rows
     assert f"links   {CHAIN_LINKS + 1}" in rows and f"joints  {CHAIN_LINKS}: {CHAIN_LINKS} revolute" in rows
-    assert rows[-2:] == [f"tips    link{CHAIN_LINKS}", f"kernel  {fk.kernel_description()}"]
+    assert rows[-2:] == [f"tips    link{CHAIN_LINKS}", f"kernel  {kernel_description()}"]
     ok(chain["info-json"])
     info = json.loads(chain["info-json"].stdout)
     assert info["joint_names"] == [f"j{k}" for k in range(1, CHAIN_LINKS + 1)] and info["tips"] == [f"link{CHAIN_LINKS}"]

@@ -15,8 +15,8 @@ from xml.sax.saxutils import quoteattr
 
 import pytest
 
-from kinfk import fk
 from kinfk.cli import main
+from kinfk.solver import kernel_description
 
 from conftest import REPO, ROBOTS, run_cli
 
@@ -273,7 +273,7 @@ def test_info_gripper_text_exactly(capsys: pytest.CaptureFixture[str], monkeypat
     monkeypatch.chdir(REPO)  # so that the file row is the relative path given
     assert main(["info", "robots/gripper.urdf"]) == 0
     captured = capsys.readouterr()
-    assert captured.out == GRIPPER_INFO + f"kernel    {fk.kernel_description()}\n" and captured.err == ""
+    assert captured.out == GRIPPER_INFO + f"kernel    {kernel_description()}\n" and captured.err == ""
 
 
 def test_info_gripper_json_folds_the_mimic_of_a_mimic(capsys: pytest.CaptureFixture[str]) -> None:

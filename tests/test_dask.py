@@ -29,7 +29,6 @@ from distributed import Client, LocalCluster
 
 import kinfk
 import kinfk.dask
-from kinfk import fk as solver
 from kinfk.data import pose_columns, pose_values
 
 from conftest import REPO, ROBOTS, SEED
@@ -78,12 +77,12 @@ def _counts() -> dict[str, int]:
 
 
 class ThreadsRobot(kinfk.Robot):
-    """Records kinfk.fk.THREADS as each batch sees it."""
+    """Records the threads each batch runs on (the robot's setting)."""
 
     seen: list[int] = []  # noqa: RUF012 (a test's record, in one process)
 
     def fk(self, q: Any, **options: Any) -> kinfk.Poses:
-        ThreadsRobot.seen.append(solver.THREADS)
+        ThreadsRobot.seen.append(self.threads)
         return super().fk(q, **options)
 
 
@@ -373,15 +372,15 @@ def test_pose_files_starts_and_closes_its_own_local_cluster(robot: kinfk.Robot, 
 
 
 def test_tasks_run_the_kernel_on_the_threads_asked_and_put_the_setting_back(robot: kinfk.Robot) -> None:
-    before = solver.THREADS
     ThreadsRobot.seen.clear()
     q = da.from_array(_q(robot, 30, SEED), chunks=(10, 6))
-    with dask.config.set(scheduler="sync"):  # in this process, where THREADS can be read
-        kinfk.dask.fk(q, ThreadsRobot(robot.model), links=LINKS).compute()
+    given = ThreadsRobot(robot.model, threads=2)
+    with dask.config.set(scheduler="sync"):  # in this process, where the record can be read
+        kinfk.dask.fk(q, given, links=LINKS).compute()
         assert ThreadsRobot.seen == [1, 1, 1]
-        kinfk.dask.fk(q, ThreadsRobot(robot.model), links=LINKS, threads=3).compute()
+        kinfk.dask.fk(q, given, links=LINKS, threads=3).compute()
     assert ThreadsRobot.seen[3:] == [3, 3, 3]
-    assert solver.THREADS == before
+    assert given.threads == 2
 
 
 def test_import_kinfk_and_kinfk_data_load_no_dask() -> None:

@@ -61,11 +61,12 @@ def test_the_install_has_no_compiled_kernel_and_says_numpy(venv: pathlib.Path) -
     assert version.returncode == 0, version.stderr
     assert version.stdout.endswith("(kernel: numpy)\n")
     where = run(
-        [str(venv / "python"), "-c", "import kinfk, kinfk.fk as fk; print(kinfk.__file__); print(list(fk.KERNELS))"], venv
+        [str(venv / "python"), "-c", "import kinfk, kinfk.solver as s; print(kinfk.__file__); print(list(s.KERNELS))"], venv
     )
     file, kernels = where.stdout.splitlines()
     assert pathlib.Path(file).is_relative_to(venv.parent) and kernels == "['numpy']", where.stdout + where.stderr
-    assert not list(pathlib.Path(file).parent.glob("_kernel*.so"))
+    assert not list(pathlib.Path(file).parent.rglob("_kernel*.so"))
+    assert (pathlib.Path(file).parent / "solver" / "_kernel.pyx").is_file()  # the source ships, as package data
 
 
 def test_kinfk_kernel_compiled_says_this_install_has_no_compiled_kernel(venv: pathlib.Path) -> None:

@@ -20,7 +20,8 @@ import numpy as np
 import pytest
 
 import kinfk
-from kinfk import fk
+from kinfk.solver import choice
+from kinfk.solver.run import THREADED_FROM, threads_for
 
 from conftest import KERNELS, ORACLE_TOL, ROBOTS, SEED, erd_id, erd_urdfs, path_joints, pinocchio_q
 
@@ -287,11 +288,12 @@ def test_the_finite_difference_robots_have_prismatic_mimic_and_free_joints() -> 
 
 
 # --- 3. a batch equals a loop of singles ---------------------------------------------------------------
-@pytest.mark.parametrize("n", [7, fk.THREADED_FROM + 3], ids=["below-threaded", "threaded"])
+@pytest.mark.parametrize("n", [7, THREADED_FROM + 3], ids=["below-threaded", "threaded"])
 @pytest.mark.parametrize("frame", FRAMES)
 def test_a_batch_equals_a_loop_of_singles_bit_for_bit(n: int, frame: Frame, kernel: str) -> None:
     robot = _free_robot()
-    assert fk._threads(n) == (1 if n < fk.THREADED_FROM else fk.THREADS)  # the threaded split where built with OpenMP
+    threaded = 1 if n < THREADED_FROM else robot.threads  # the threaded split where built with OpenMP
+    assert threads_for(n, robot.threads) == threaded
     floating, planar = _free_values(robot, n, SEED + 3)
     Q = _configurations(robot, n, SEED + 3)
     point = POINT if frame == "local" else None
@@ -345,9 +347,8 @@ def test_planar_2r_matches_its_closed_form(kernel: str) -> None:
 
 
 # --- 5. both kernels -----------------------------------------------------------------------------------
-def _on(kernel: str, monkeypatch: pytest.MonkeyPatch, source: pathlib.Path | str) -> kinfk.Robot:
-    monkeypatch.setattr(fk, "KERNEL", kernel)
-    return kinfk.load(source) if isinstance(source, pathlib.Path) else kinfk.load_string(source)
+def _on(kernel: str, source: pathlib.Path | str) -> kinfk.Robot:
+    return kinfk.load(source, kernel=kernel) if isinstance(source, pathlib.Path) else kinfk.load_string(source, kernel=kernel)
 
 
 @needs_compiled
@@ -362,11 +363,12 @@ def _on(kernel: str, monkeypatch: pytest.MonkeyPatch, source: pathlib.Path | str
         "free_jacobian",
     ],
 )
-def test_the_numpy_kernel_equals_the_compiled_one(source: str, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_the_numpy_kernel_equals_the_compiled_one(source: str) -> None:
     files = {erd_id(p): p for p in erd_urdfs()}
     where: pathlib.Path | str = files[source] if source in files else FREE_URDF if source == "free_jacobian" else ROBOTS / source
-    compiled, numpy = _on("compiled", monkeypatch, where), _on("numpy", monkeypatch, where)
-    assert isinstance(compiled._program.kernel, fk.KERNELS["compiled"]) and isinstance(numpy._program.kernel, fk.KERNELS["numpy"])
+    compiled, numpy = _on("compiled", where), _on("numpy", where)
+    assert isinstance(compiled._program.kernel, choice.KERNELS["compiled"])
+    assert isinstance(numpy._program.kernel, choice.KERNELS["numpy"])
     floating, planar = _free_values(compiled, 5, SEED + 5)
     Q = _configurations(compiled, 5, SEED + 5)
     for link, point in _cases(compiled):

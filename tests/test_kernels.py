@@ -1,5 +1,6 @@
-"""The two kernels, compiled (kinfk/_kernel.pyx, where built) and NumPy (kinfk/_kernel_numpy.py),
-compute the same poses and refuse the same rows; KINFK_KERNEL chooses between them
+"""The two kernels, compiled (kinfk/solver/_kernel.pyx, where built) and NumPy
+(kinfk/solver/numpy_kernel.py), compute the same poses and refuse the same rows; ``kernel=`` and
+KINFK_KERNEL choose between them
 (the fallback where the compiled one is missing: tests/test_install_without_compiler.py).
 
 The agreement tests compare the kernels with each other (the oracle tests compare each with
@@ -21,7 +22,8 @@ import numpy as np
 import pytest
 
 import kinfk
-from kinfk import _kernel_api, _kernel_numpy, fk
+from kinfk.solver import choice, numpy_kernel, protocol
+from kinfk.solver.program import Program, compile_program, identity_motions
 
 from conftest import KERNELS, ORACLE_TOL, REPO, ROBOTS, SEED, erd_id, erd_urdfs
 
@@ -43,10 +45,9 @@ FREE_URDF = """<robot name="free">
 """
 
 
-def on(kernel: str, monkeypatch: pytest.MonkeyPatch, path: pathlib.Path) -> kinfk.Robot:
+def on(kernel: str, path: pathlib.Path) -> kinfk.Robot:
     """``path`` loaded with its programs on ``kernel``."""
-    monkeypatch.setattr(fk, "KERNEL", kernel)
-    return kinfk.load(path)
+    return kinfk.load(path, kernel=kernel)
 
 
 def configurations(robot: kinfk.Robot, n: int = N_CONFIGS) -> np.ndarray:
@@ -56,10 +57,10 @@ def configurations(robot: kinfk.Robot, n: int = N_CONFIGS) -> np.ndarray:
     return np.random.default_rng(SEED).uniform(lower, upper, size=(n, robot.dof))
 
 
-def solve(program: fk.Program, q: np.ndarray) -> tuple[int, np.ndarray]:
+def solve(program: Program, q: np.ndarray) -> tuple[int, np.ndarray]:
     """The kernel's own answer: rows reported bad, and the poses (free joints at identity)."""
     out = np.full((len(q), len(program.link_names), 4, 4), -7.0)
-    return program.kernel.solve(q, fk._identity_motions(len(program.free_joints)), out, 1), out
+    return program.kernel.solve(q, identity_motions(len(program.free_joints)), out, 1), out
 
 
 def assert_agree(a: np.ndarray, b: np.ndarray) -> None:
@@ -68,40 +69,41 @@ def assert_agree(a: np.ndarray, b: np.ndarray) -> None:
 
 # --- the one Kind ---------------------------------------------------------------------------------
 def test_the_compiled_kernel_switches_on_the_numbers_of_kind() -> None:
-    """The C constants of kinfk/_kernel.h are kinfk._kernel_api.Kind's numbers, name for name (the
-    source; the built module checks the same when it loads, see the next test)."""
-    text = (REPO / "kinfk" / "_kernel.h").read_text()
+    """The C constants of kinfk/solver/_kernel.h are kinfk.solver.protocol.Kind's numbers, name for
+    name (the source; the built module checks the same when it loads, see the next test)."""
+    text = (REPO / "kinfk" / "solver" / "_kernel.h").read_text()
     block = re.search(r"^enum \{(.*)\};$", text, re.MULTILINE)
-    assert block is not None, "no `enum { ... };` line in kinfk/_kernel.h"
+    assert block is not None, "no `enum { ... };` line in kinfk/solver/_kernel.h"
     constants = dict(re.findall(r"KINFK_([A-Z_]+) = (\d+)", block.group(1)))
-    assert {name: int(value) for name, value in constants.items()} == {k.name: k.value for k in _kernel_api.Kind}
+    assert {name: int(value) for name, value in constants.items()} == {k.name: k.value for k in protocol.Kind}
 
 
 @needs_compiled
 def test_the_compiled_module_checked_its_kinds_and_reexports_the_one_kind() -> None:
-    from kinfk import _kernel
+    from kinfk.solver import _kernel
 
-    assert _kernel._C_KINDS == {k.name: k.value for k in _kernel_api.Kind}
-    assert _kernel.Kind is _kernel_api.Kind
+    assert _kernel._C_KINDS == {k.name: k.value for k in protocol.Kind}
+    assert _kernel.Kind is protocol.Kind
     assert isinstance(_kernel.OPENMP, bool)
 
 
 def test_the_kernel_fixture_puts_every_program_on_its_kernel(kernel: str) -> None:
     robot = kinfk.load(ROBOTS / "ur5.urdf")
-    program = fk.compile_program(robot.model, ["wrist_1_link"])
-    expected = fk.KERNELS[kernel]
+    program = robot._selection(("wrist_1_link",))[0]  # the program of a selection of links
+    expected = choice.KERNELS[kernel]
+    assert robot.kernel == kernel
     assert isinstance(robot._program.kernel, expected) and isinstance(program.kernel, expected)
 
 
 # --- agreement ------------------------------------------------------------------------------------
 @needs_compiled
 @pytest.mark.parametrize("path", erd_urdfs(), ids=erd_id)
-def test_the_kernels_agree_on_every_example_robot(path: pathlib.Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_the_kernels_agree_on_every_example_robot(path: pathlib.Path) -> None:
     try:
-        compiled = on("compiled", monkeypatch, path)
+        compiled = on("compiled", path)
     except kinfk.InvalidRobotError:
         pytest.skip("kinfk refuses the file (tests/test_oracles.py asserts why)")
-    numpy = on("numpy", monkeypatch, path)
+    numpy = on("numpy", path)
     Q = configurations(compiled)
     assert_agree(numpy.fk(Q).array, compiled.fk(Q).array)
     for q in Q[:3]:
@@ -122,20 +124,19 @@ def test_the_kernels_agree_on_every_example_robot(path: pathlib.Path, monkeypatc
     q_bad = Q[2].copy()  # one configuration: neither lean path takes it (the general path explains)
     for robot in (compiled, numpy):
         kernel, dof = robot._program.kernel, robot.dof
-        assert kernel.solve_lean(q_bad, dof, robot.link_names, {}) is None and kernel.pose_lean(q_bad, dof) is None
+        assert kernel.solve_lean(q_bad, dof) is None and kernel.pose_lean(q_bad, dof) is None
 
 
 @needs_compiled
 @pytest.mark.parametrize("name", ["planar_2r.urdf", "ur5.urdf", "gripper.urdf", "floating_base.urdf"])
-def test_a_nan_in_a_column_off_the_path_is_no_bad_row_on_either_kernel(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_nan_in_a_column_off_the_path_is_no_bad_row_on_either_kernel(name: str) -> None:
     robot = kinfk.load(ROBOTS / name)
     first = robot.joint(robot.joint_names[0]).child  # one joint from the root: reads column 0 only
     Q = configurations(robot, 6)
     Q[:, 1:] = np.nan
     results = {}
     for kernel in ("compiled", "numpy"):
-        monkeypatch.setattr(fk, "KERNEL", kernel)
-        program = fk.compile_program(robot.model, [first])
+        program = compile_program(robot.model, [first], kernel=kernel)
         results[kernel] = solve(program, Q)
         assert not program.reads_every_joint
     assert results["compiled"][0] == results["numpy"][0] == 0
@@ -143,10 +144,10 @@ def test_a_nan_in_a_column_off_the_path_is_no_bad_row_on_either_kernel(name: str
 
 
 @needs_compiled
-def test_free_joints_agree_one_set_for_every_row_or_one_per_row(tmp_path: pathlib.Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_free_joints_agree_one_set_for_every_row_or_one_per_row(tmp_path: pathlib.Path) -> None:
     path = tmp_path / "free.urdf"
     path.write_text(FREE_URDF)
-    robots = {kernel: on(kernel, monkeypatch, path) for kernel in ("compiled", "numpy")}
+    robots = {kernel: on(kernel, path) for kernel in ("compiled", "numpy")}
     rng = np.random.default_rng(SEED)
     Q = configurations(robots["compiled"])
     angle = rng.uniform(-np.pi, np.pi, size=(len(Q), 3))
@@ -166,10 +167,10 @@ def test_free_joints_agree_one_set_for_every_row_or_one_per_row(tmp_path: pathli
 @needs_compiled
 def test_a_batch_over_several_numpy_passes_equals_the_compiled_batch(monkeypatch: pytest.MonkeyPatch) -> None:
     path = ROBOTS / "floating_base.urdf"
-    compiled = on("compiled", monkeypatch, path)
-    monkeypatch.setattr(_kernel_numpy, "CHUNK", 5)  # 23 rows: passes of 5, 5, 5, 5 and 3
-    numpy = on("numpy", monkeypatch, path)
-    assert isinstance(numpy._program.kernel, _kernel_numpy.Kernel) and numpy._program.kernel.per_pass == 5
+    compiled = on("compiled", path)
+    monkeypatch.setattr(numpy_kernel, "CHUNK", 5)  # 23 rows: passes of 5, 5, 5, 5 and 3
+    numpy = on("numpy", path)
+    assert isinstance(numpy._program.kernel, numpy_kernel.Kernel) and numpy._program.kernel.per_pass == 5
     rng = np.random.default_rng(SEED)
     Q = configurations(compiled, 23)
     bases = np.array([kinfk.transforms.from_xyz_rpy(rng.uniform(-1, 1, 3), rng.uniform(-3, 3, 3)) for _ in Q])
@@ -184,9 +185,9 @@ def test_a_big_tree_takes_fewer_configurations_per_pass() -> None:
         np.full(links, 0, dtype=np.intp), np.zeros(links, dtype=np.intc), np.tile(np.eye(4), (links, 1, 1)),
         np.zeros((links, 3)), np.full(links, -1, dtype=np.intp), np.zeros(links), np.zeros(links), np.full(links, -1, dtype=np.intp),
     )  # fmt: skip
-    kernel = _kernel_numpy.Kernel(*arrays, np.eye(4)[None])
-    assert 12 * links * kernel.per_pass <= _kernel_numpy.PASS_DOUBLES or kernel.per_pass == 1
-    assert kernel.per_pass < _kernel_numpy.CHUNK
+    kernel = numpy_kernel.Kernel(*arrays, np.eye(4)[None])
+    assert 12 * links * kernel.per_pass <= numpy_kernel.PASS_DOUBLES or kernel.per_pass == 1
+    assert kernel.per_pass < numpy_kernel.CHUNK
 
 
 def test_an_empty_batch_and_a_robot_without_joints(kernel: str) -> None:
@@ -205,18 +206,19 @@ def python(code: str, **env: str) -> subprocess.CompletedProcess[str]:
 
 
 def test_kinfk_kernel_numpy_selects_the_numpy_kernel_and_version_says_so() -> None:
-    done = python("from kinfk import fk; from kinfk.cli import main; print(fk.KERNEL); main(['--version'])", KINFK_KERNEL="numpy")
+    code = "import kinfk; from kinfk.cli import main; print(kinfk.load('robots/ur5.urdf').kernel); main(['--version'])"
+    done = python(code, KINFK_KERNEL="numpy")
     assert done.returncode == 0, done.stderr
     assert done.stdout == f"numpy\nkinfk {kinfk.__version__} (kernel: numpy)\n"
 
 
 @needs_compiled
 def test_by_default_the_compiled_kernel_runs_and_version_says_so() -> None:
-    from kinfk import _kernel
+    from kinfk.solver import _kernel
 
     done = python("from kinfk.cli import main; main(['--version'])")
     openmp = "OpenMP, " if _kernel.OPENMP else ""
-    cpu = "generic"  # the lanes are cloned for AVX2 and SSE2 on x86_64 Linux only (kinfk/_kernel.h)
+    cpu = "generic"  # the lanes are cloned for AVX2 and SSE2 on x86_64 Linux only (kinfk/solver/_kernel.h)
     if sys.platform.startswith("linux") and platform.machine() == "x86_64":
         cpu = "AVX2" if "avx2" in pathlib.Path("/proc/cpuinfo").read_text().split() else "SSE2"
     assert done.stdout == f"kinfk {kinfk.__version__} (kernel: compiled, {openmp}4 lanes {cpu})\n", done.stderr

@@ -15,13 +15,13 @@ import numpy as np
 import pytest
 
 import kinfk
-from kinfk import fk
 from kinfk.poses import Poses
+from kinfk.solver import run
 
 from conftest import ROBOTS, SEED
 
 POOL_TIMEOUT = 60  # seconds for a pool's whole map; a hung child fails the test at this point
-ROWS = 2 * fk.THREADED_FROM  # a batch this long is threaded
+ROWS = 2 * run.THREADED_FROM  # a batch this long is threaded
 FILES = [pytest.param(ROBOTS / name, id=name) for name in ("ur5.urdf", "quadruped.urdf")]
 
 _INHERITED: dict[str, object] = {}  # what a forked child received from its parent (see _inherit)
@@ -61,13 +61,12 @@ def _poses(robot: kinfk.Robot, q: np.ndarray) -> Poses:
 
 
 @pytest.mark.parametrize("path", FILES)
-def test_a_child_forked_after_a_threaded_batch_computes_the_same_batch(path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(fk, "THREADS", 2)  # threads even on a one-core machine
-    robot = kinfk.load(path)
+def test_a_child_forked_after_a_threaded_batch_computes_the_same_batch(path) -> None:
+    robot = kinfk.load(path, threads=2)  # threads even on a one-core machine
     q = configurations(robot, ROWS)
-    assert fk._threads(ROWS) == 2, "the parent's batch must be a threaded one"
+    assert run.threads_for(ROWS, robot.threads) == 2, "the parent's batch must be a threaded one"
     parent = robot.fk(q).array
-    assert fk._threads_pid == os.getpid()
+    assert run._OpenMPPool.pid == os.getpid()
     children = in_pool("fork", _inherited_batch, [(), ()], initargs=(robot, q))
     assert len(children) == 2
     for child in children:

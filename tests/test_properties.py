@@ -21,7 +21,6 @@ from hypothesis import HealthCheck, given, seed, settings
 from hypothesis import strategies as st
 
 import kinfk
-from kinfk import fk
 
 from conftest import ROBOTS, SEED, erd_share, path_joints
 
@@ -43,10 +42,11 @@ PRISMATIC_FILES = [pytest.param(p, id=p.name) for p in LOCAL_FILES if 'type="pri
 @functools.cache
 def load(path: pathlib.Path | str, kernel: str) -> kinfk.Robot:
     """The robot, its program on ``kernel`` (the test's, which the ``kernel`` fixture has set)."""
-    assert kernel == fk.KERNEL
     if isinstance(path, str):
         path = erd_share() / "example-robot-data" / "robots" / path
-    return kinfk.load(path)
+    robot = kinfk.load(path)
+    assert robot.kernel == kernel
+    return robot
 
 
 # --- references written here ---------------------------------------------------------------------
@@ -273,7 +273,7 @@ def test_a_batch_of_floating_bases_equals_one_at_a_time(kernel: str) -> None:
 # --- hypothesis ----------------------------------------------------------------------------------
 @pytest.mark.parametrize("name", ["planar_2r.urdf", "ur5.urdf"])
 @seed(SEED)
-# the kernel fixture sets kinfk.fk.KERNEL once for every example, as intended
+# the kernel fixture sets KINFK_KERNEL once for every example, as intended
 @settings(max_examples=50, deadline=None, database=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data())
 def test_random_configurations_hypothesis(name: str, kernel: str, data: st.DataObject) -> None:

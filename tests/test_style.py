@@ -50,11 +50,10 @@ LAYERS: dict[str, tuple[int, str]] = {
     "kinfk.transforms": (0, "core"),
     "kinfk.poses": (0, "core"),
     "kinfk.urdf": (1, "urdf"),
-    "kinfk.fk": (2, "solver"),
-    "kinfk._kernel": (2, "solver"),
-    "kinfk._kernel_api": (2, "solver"),
-    "kinfk._kernel_numpy": (2, "solver"),
+    "kinfk.solver": (2, "solver"),  # program, run, kernel choice, protocol, the NumPy and compiled kernels
+    "kinfk.fk": (2, "solver"),  # kernel_description for kinfk.cli, until it imports it from kinfk.solver
     "kinfk.configuration": (2, "solver"),
+    "kinfk.robot_base": (2, "solver"),
     "kinfk.robot": (2, "solver"),
     "kinfk.loading": (2, "solver"),
     "kinfk.check": (3, "check"),
@@ -238,8 +237,16 @@ PLANTED = [
         "kinfk/__init__.py:2: from . import view: kinfk may import",
     ),
     ("__init__.py", "import kinfk.cli\n", "kinfk/__init__.py:1: import kinfk.cli: public API (layer 4) imports kinfk.cli"),
-    ("_kernel.pyx", "from .cli import main\n", "kinfk/_kernel.pyx:1: from .cli import main: solver (layer 2) imports kinfk.cli"),
-    ("_kernel.pyx", "from .cli.x cimport y\n", "kinfk/_kernel.pyx:1: from .cli.x import y: solver (layer 2) imports kinfk.cli.x"),
+    (
+        "solver/_kernel.pyx",
+        "from ..cli import main\n",
+        "kinfk/solver/_kernel.pyx:1: from ..cli import main: solver (layer 2) imports kinfk.cli",
+    ),
+    (
+        "solver/_kernel.pyx",
+        "from ..cli.x cimport y\n",
+        "kinfk/solver/_kernel.pyx:1: from ..cli.x import y: solver (layer 2) imports kinfk.cli.x",
+    ),
     (
         "catalogue.py",
         "importlib.import_module('kinfk.view')\n",
@@ -254,7 +261,7 @@ PLANTED = [
     ("robot.py", "def scene():\n    from .view.export import posed_scene\n", ""),
     ("fk.py", "def scene():\n    from .view.export import posed_scene\n", "kinfk/fk.py:2: from .view.export import posed_scene"),
     ("helpers.py", "", "kinfk/helpers.py: kinfk.helpers is in no layer"),
-    ("_kernel.pyx", "from cython.parallel cimport prange\nfrom libc.math cimport cos\nfrom .model import Joint\n", ""),
+    ("solver/_kernel.pyx", "from cython.parallel cimport prange\nfrom libc.math cimport cos\nfrom ..model import Joint\n", ""),
     ("__init__.py", "if TYPE_CHECKING:\n    from . import view\nelse:\n    from .robot import Robot\n", ""),
 ]
 

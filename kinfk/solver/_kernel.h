@@ -1,4 +1,4 @@
-/* C of kinfk/_kernel.pyx (included by the C file Cython writes next to it): cos and sin, the
+/* C of kinfk/solver/_kernel.pyx (included by the C file Cython writes next to it): cos and sin, the
    program's arrays, and the recursion T_root_child = T_root_parent @ C_k @ M_k(phi_k) (_kernel_solve.h). */
 #ifndef KINFK_KERNEL_H
 #define KINFK_KERNEL_H
@@ -16,10 +16,10 @@ static inline void kinfk_cos_sin(const double* x, double* c, double* s, Py_ssize
     }
 }
 
-/* The motion kinds (kinfk._kernel_api.Kind's numbers; _kernel.pyx checks them on import). */
+/* The motion kinds (kinfk.solver.protocol.Kind's numbers; _kernel.pyx checks them on import). */
 enum { KINFK_FIXED = 0, KINFK_R_X = 1, KINFK_R_Y = 2, KINFK_R_Z = 3, KINFK_R_AXIS = 4, KINFK_TRANSLATE = 5, KINFK_FREE = 6 };
 
-/* The constant arrays of kinfk.fk.Program, as pointers (C and axis row-major: 16 and 3 per link),
+/* The constant arrays of kinfk.solver.program.Program, as pointers (C and axis row-major: 16 and 3 per link),
    and the moving links (R_X, R_Y, R_Z, R_AXIS, TRANSLATE): ``row[k]`` is link k's row in the
    angle scratch (-1: not moving); ``moving`` rows, padded to an even count, of link ``mlink[m]``
    (0 for padding). */

@@ -1,6 +1,6 @@
 /* T_root_child = T_root_parent @ C_k @ M_k(phi_k) for KINFK_W configurations at once, one in each
    lane of a GCC vector of doubles (KINFK_W = 1: one double), and the Jacobian of the last link.
-   kinfk/_kernel.h includes this file once per width, with KINFK_W, KINFK_VD and KINFK_SOLVE
+   kinfk/solver/_kernel.h includes this file once per width, with KINFK_W, KINFK_VD and KINFK_SOLVE
    defined. Every lane does the arithmetic of the one-configuration recursion, operation for
    operation and in the same order (no fused multiply-add: none is asked for), so a
    configuration's poses and Jacobian do not depend on the batch it is in.

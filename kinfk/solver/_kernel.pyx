@@ -1,12 +1,13 @@
 # cython: language_level=3, boundscheck=False, wraparound=False, cdivision=True, initializedcheck=False
 """The compiled forward-kinematics kernel: T_root_child = T_root_parent @ C_k @ M_k(phi_k), in C.
 
-Called by :func:`kinfk.fk.run` with the flat, read-only arrays of a :class:`kinfk.fk.Program`.
-For each configuration n and each link k > 0 in topological order (kinfk/_kernel_solve.h):
+Called by :mod:`kinfk.solver.run` with the flat, read-only arrays of a
+:class:`kinfk.solver.program.Program`. For each configuration n and each link k > 0 in
+topological order (kinfk/solver/_kernel_solve.h):
 
 - A = T[parent[k]] @ C[k]                       (C[k] is the constant offset C_i; last rows are 0 0 0 1)
 - phi = scale[k] * q[n, index[k]] + shift[k]     (mimic multiplier/offset and axis sign folded in)
-- then, by ``kind[k]`` (a :class:`kinfk._kernel_api.Kind`):
+- then, by ``kind[k]`` (a :class:`kinfk.solver.protocol.Kind`):
 
   - ``FIXED``: T[k] = A
   - ``R_X``, ``R_Y``, ``R_Z``: two columns of A rotate by phi (the lecture's eqs. 17-19)
@@ -28,8 +29,7 @@ from libc.string cimport memcpy
 import numpy as np
 cimport numpy as cnp
 
-from ._kernel_api import Kind
-from .poses import Poses
+from .protocol import Kind
 
 cnp.import_array()
 
@@ -40,7 +40,7 @@ cdef extern from "_kernel.h":
     const char* kinfk_lanes_isa()  # the instructions the lanes run on this CPU: AVX2, SSE2 or generic
     int KINFK_FIXED, KINFK_R_X, KINFK_R_Y, KINFK_R_Z, KINFK_R_AXIS, KINFK_TRANSLATE, KINFK_FREE
     ctypedef struct Program "kinfk_program":
-        # the constant arrays of kinfk.fk.Program, as pointers; the moving links' rows (see _kernel.h)
+        # the constant arrays of kinfk.solver.program.Program, as pointers; the moving links' rows (see _kernel.h)
         Py_ssize_t links
         const Py_ssize_t* parent
         const int* kind
@@ -53,7 +53,7 @@ cdef extern from "_kernel.h":
         const Py_ssize_t* row
         const Py_ssize_t* mlink
         Py_ssize_t moving
-    # The recursion and the Jacobian (kinfk/_kernel_solve.h, whose comment gives the arguments):
+    # The recursion and the Jacobian (kinfk/solver/_kernel_solve.h, whose comment gives the arguments):
     # one configuration, or KINFK_LANES at once; returns the lanes, as bits, whose joint values
     # reaching a link are not all finite.
     int kinfk_solve1(
@@ -70,7 +70,7 @@ cdef extern from "_kernel.h":
 _C_KINDS = {"FIXED": KINFK_FIXED, "R_X": KINFK_R_X, "R_Y": KINFK_R_Y, "R_Z": KINFK_R_Z, "R_AXIS": KINFK_R_AXIS,
             "TRANSLATE": KINFK_TRANSLATE, "FREE": KINFK_FREE}  # fmt: skip
 if _C_KINDS != {name: int(kind) for name, kind in Kind.__members__.items()}:
-    raise ImportError(f"kinfk._kernel was built with motion kinds {_C_KINDS}, not kinfk._kernel_api.Kind's: rebuild it")
+    raise ImportError(f"kinfk._kernel was built with motion kinds {_C_KINDS}, not kinfk.solver.protocol.Kind's: rebuild it")
 OPENMP = bool(KINFK_OPENMP)  # whether this build threads large batches (compiled with OpenMP)
 LANES = KINFK_LANES
 LANES_ISA = kinfk_lanes_isa().decode()
@@ -191,12 +191,11 @@ cdef class Kernel:
             return None
         return J
 
-    def solve_lean(self, object q, Py_ssize_t dof, object names, object index):
-        """Every link's pose, as ``Poses(array (L, 4, 4), names, index)``, for one configuration
-        ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) of finite values, free
-        joints at identity; otherwise None (the caller's general path checks
-        and explains). The single-configuration call kept lean: checks, allocation and the
-        result built in C."""
+    def solve_lean(self, object q, Py_ssize_t dof):
+        """Every link's pose (L, 4, 4), a new array, for one configuration ``q`` when it is a
+        C-contiguous float64 ndarray of shape (dof,) of finite values, free joints at identity;
+        otherwise None (the caller's general path checks and explains). The single-configuration
+        call kept lean: checks and allocation in C."""
         cdef const double* q0 = self._lean(q, dof)
         if q0 == NULL:
             return None
@@ -207,11 +206,7 @@ cdef class Kernel:
         cdef cnp.ndarray out = cnp.PyArray_EMPTY(3, dims, cnp.NPY_DOUBLE, 0)
         if self._one(q0, <double*> cnp.PyArray_DATA(out), NULL, 0, NULL, dof):
             return None
-        result = Poses.__new__(Poses)
-        result.array = out
-        result.names = names
-        result._index = index
-        return result
+        return out
 
     def solve_select(
         self, const double[:, ::1] q, const double[:, :, :, ::1] free, const Py_ssize_t[::1] select,
@@ -266,7 +261,7 @@ cdef class Kernel:
                 ), min(KINFK_LANES, N - n))
         else:
             # A plain loop, no OpenMP call at all: the path for a process forked after a threaded
-            # batch, where GNU OpenMP's thread pool is a copy whose threads do not exist (fk.py).
+            # batch, where GNU OpenMP's thread pool is a copy whose threads do not exist (run.py).
             # Each block is the same call as in the threaded loop, so the values are identical.
             with nogil:
                 for b in range(blocks):

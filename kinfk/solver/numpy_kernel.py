@@ -1,7 +1,8 @@
 """The forward-kinematics kernel in NumPy: the compiled kernel's recursion, vectorised over configurations.
 
-kinfk runs it where the compiled kernel (kinfk/_kernel.pyx) was not built, for want of a C
-compiler at install time, or when KINFK_KERNEL=numpy asks for it (see :mod:`kinfk.fk`). Same
+kinfk runs it where the compiled kernel (kinfk/solver/_kernel.pyx) was not built, for want of a C
+compiler at install time, or when asked (``kernel="numpy"``, KINFK_KERNEL=numpy: see
+:mod:`kinfk.solver.choice`). Same
 constructor, the same methods (``solve``, ``solve_select``, ``jacobian`` and the lean ones), same rows reported bad; for each link k > 0 in
 topological order, over every configuration n of a pass at once:
 
@@ -22,13 +23,12 @@ big trees) so that its frames stay in the CPU's cache, and is then transposed in
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
-from ._kernel_api import Kind
-from .poses import Poses
+from .protocol import Kind
 
 if TYPE_CHECKING:
     from numpy.typing import NDArray
@@ -55,7 +55,7 @@ class Step(NamedTuple):
 
 
 class Kernel:
-    """The constant arrays of one program (kinfk.fk.compile_program), and the recursion over them."""
+    """The constant arrays of one program (kinfk.solver.program.compile_program), and the recursion over them."""
 
     def __init__(
         self,
@@ -162,15 +162,14 @@ class Kernel:
         J, out = np.empty((1, 6, dof)), np.empty((1, 1, 4, 4))
         return None if self.jacobian(q[None], self.identity[None], point, local, J, out, 1) else J[0]  # type: ignore[index]
 
-    def solve_lean(self, q: object, dof: int, names: tuple[str, ...], index: Mapping[str, int]) -> Poses | None:
-        """Every link's pose, as ``Poses(array (L, 4, 4), names, index)``, for one configuration
-        ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) of finite values, free
-        joints at identity; otherwise None (the caller's general path
-        checks and explains)."""
+    def solve_lean(self, q: object, dof: int) -> Array | None:
+        """Every link's pose (L, 4, 4), a new array, for one configuration ``q`` when it is a
+        C-contiguous float64 ndarray of shape (dof,) of finite values, free joints at identity;
+        otherwise None (the caller's general path checks and explains)."""
         if not _lean(q, dof):
             return None
         out = np.empty((self.links, 4, 4))
-        return None if self._one(q, out) else Poses(out, names, index)  # type: ignore[arg-type]
+        return None if self._one(q, out) else out  # type: ignore[arg-type]
 
     def _one(self, q: Array, out: Array) -> int:
         """One configuration ``q`` (dof,) into ``out`` (L, 4, 4), free joints at identity; returns 1

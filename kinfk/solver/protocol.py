@@ -1,8 +1,8 @@
 """What every forward-kinematics kernel implements: the motion kinds and the ``Kernel`` interface.
 
-Two kernels run the same recursion (see :mod:`kinfk.fk`): the compiled one (kinfk/_kernel.pyx,
-built by Cython when a C compiler is found at install time) and the NumPy one
-(:mod:`kinfk._kernel_numpy`, always there). :class:`Kind` is defined here once; the .pyx switches
+Two kernels run the same recursion (see :mod:`kinfk.solver`): the compiled one
+(kinfk/solver/_kernel.pyx, built by Cython when a C compiler is found at install time) and the
+NumPy one (:mod:`kinfk.solver.numpy_kernel`, always there). :class:`Kind` is defined here once; the .pyx switches
 on C constants with the same numbers and refuses to load if they differ from these.
 """
 
@@ -12,16 +12,12 @@ from enum import IntEnum
 from typing import TYPE_CHECKING, Protocol
 
 if TYPE_CHECKING:
-    from collections.abc import Mapping
-
     import numpy as np
     from numpy.typing import NDArray
 
-    from .poses import Poses
-
 
 class Kind(IntEnum):
-    """The motion M_k of link k's joint, as the kernels switch on it (kinfk.fk maps each Motion to one)."""
+    """The motion M_k of link k's joint, as the kernels switch on it (kinfk.solver.program maps each Motion to one)."""
 
     FIXED = 0  # M = I
     R_X = 1  # rotation about a principal axis: two columns of T_parent @ C_k rotate by phi
@@ -34,7 +30,7 @@ class Kind(IntEnum):
 
 class Kernel(Protocol):
     """One program's constant arrays, ready to solve (the constructor takes them as
-    ``Kernel(parent, kind, C, axis, index, scale, shift, slot, identity)``, see kinfk.fk.compile_program)."""
+    ``Kernel(parent, kind, C, axis, index, scale, shift, slot, identity)``, see kinfk.solver.program.compile_program)."""
 
     def solve(self, q: NDArray[np.float64], free: NDArray[np.float64], out: NDArray[np.float64], threads: int) -> int:
         """Fill ``out`` (N, L, 4, 4) from ``q`` (N, dof) and free-joint motions ``free`` (N, F, 4, 4)
@@ -52,11 +48,10 @@ class Kernel(Protocol):
         lean configuration ``q`` (as for :meth:`solve_lean`); otherwise None."""
         ...
 
-    def solve_lean(self, q: object, dof: int, names: tuple[str, ...], index: Mapping[str, int]) -> Poses | None:
-        """Every link's pose, as ``Poses(array (L, 4, 4), names, index)``, for one configuration
-        ``q`` when it is a C-contiguous float64 ndarray of shape (dof,) of finite values, free
-        joints at identity; otherwise None (the caller's general path
-        checks and explains)."""
+    def solve_lean(self, q: object, dof: int) -> NDArray[np.float64] | None:
+        """Every link's pose (L, 4, 4), a new array, for one configuration ``q`` when it is a
+        C-contiguous float64 ndarray of shape (dof,) of finite values, free joints at identity;
+        otherwise None (the caller's general path checks and explains)."""
         ...
 
     def solve_select(

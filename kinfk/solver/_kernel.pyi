@@ -1,12 +1,9 @@
-"""Types of the compiled kernel (kinfk/_kernel.pyx), for type checkers: the .so has none of its own."""
-
-from collections.abc import Mapping
+"""Types of the compiled kernel (kinfk/solver/_kernel.pyx), for type checkers: the .so has none of its own."""
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ._kernel_api import Kind as Kind  # the .pyx checks its C numbers against Kind's and re-exports it
-from .poses import Poses
+from .protocol import Kind as Kind  # the .pyx checks its C numbers against Kind's and re-exports it
 
 OPENMP: bool  # whether this build threads large batches (compiled with OpenMP)
 LANES: int  # configurations a batch computes at once, one in each lane of a vector
@@ -28,7 +25,7 @@ class Kernel:
     def solve(self, q: NDArray[np.float64], free: NDArray[np.float64], out: NDArray[np.float64], threads: int) -> int: ...
     def pose_lean(self, q: object, dof: int) -> NDArray[np.float64] | None: ...
     def jacobian_lean(self, q: object, dof: int, point: NDArray[np.float64], local: bool) -> NDArray[np.float64] | None: ...
-    def solve_lean(self, q: object, dof: int, names: tuple[str, ...], index: Mapping[str, int]) -> Poses | None: ...
+    def solve_lean(self, q: object, dof: int) -> NDArray[np.float64] | None: ...
     def solve_select(
         self, q: NDArray[np.float64], free: NDArray[np.float64], select: NDArray[np.intp], out: NDArray[np.float64], threads: int
     ) -> int: ...
