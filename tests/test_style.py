@@ -55,6 +55,7 @@ LAYERS: dict[str, tuple[int, str]] = {
     "kinfk.configuration": (2, "solver"),
     "kinfk.robot_base": (2, "solver"),
     "kinfk.robot": (2, "solver"),
+    "kinfk.parts": (2, "solver"),  # drawn parts (issue 24 item 4): Robot.scene builds them, the view and export read them
     "kinfk.loading": (2, "solver"),
     "kinfk.check": (3, "check"),
     "kinfk.view": (3, "view"),
