@@ -111,5 +111,5 @@ def __dir__() -> list[str]:
 if not TYPE_CHECKING:
     # Hidden from type checkers, which see the names above and the TYPE_CHECKING imports instead:
     # a visible module __getattr__ would make them accept any `kinfk.anything` (and type the
-    # package's own `from . import _kernel` as its return value).
+    # package's own `from . import name` of a module that is not there as its return value).
     __getattr__ = _lazy
