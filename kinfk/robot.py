@@ -230,13 +230,13 @@ class Robot(RobotBase):
             collision: the collision geometry instead of the visual.
 
         Returns:
-            the scene (``scene.export("posed.glb")`` writes it; see :func:`kinfk.view.export.posed_scene`).
+            the scene (``scene.export("posed.glb")`` writes it; see :func:`kinfk.parts.export.posed_scene`).
 
         Raises:
             ConfigurationError, UnknownNameError: as for :meth:`fk` (a batch is refused). A mesh
                 that cannot be read is a warning naming it, the rest is in the scene.
         """
-        from .view.export import posed_scene  # lazily, as kinfk/__init__ does: the view loads trimesh and meshcat
+        from .parts.export import posed_scene  # lazily: it loads trimesh (not meshcat: no view)
 
         return posed_scene(self, q, collision, floating=floating, planar=planar)
 

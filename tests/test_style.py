@@ -65,10 +65,9 @@ LAYERS: dict[str, tuple[int, str]] = {
     "kinfk.cli": (5, "cli"),
     "kinfk.__main__": (6, "python -m kinfk"),
 }
-# importer -> what it may import inside functions only (an upward import allowed only so). Robot.scene
-# builds its trimesh scene in kinfk.view.export, imported in the method as kinfk/__init__ imports the
-# view: `import kinfk` and fk still load no view, trimesh or meshcat (tests/test_api.py).
-LAZY_ONLY = {"kinfk": ("kinfk.view",), "kinfk.robot": ("kinfk.view",)}
+# importer -> what it may import inside functions only (an upward import allowed only so): kinfk/__init__
+# imports the view lazily, so `import kinfk` and fk load no view, trimesh or meshcat (tests/test_api.py).
+LAZY_ONLY = {"kinfk": ("kinfk.view",)}
 
 
 def layer(module: str) -> tuple[int, str] | None:
@@ -259,7 +258,11 @@ PLANTED = [
         "from .view.export import posed_scene\n",
         "kinfk/robot.py:1: from .view.export import posed_scene: solver (layer 2) imports kinfk.view.export",
     ),
-    ("robot.py", "def scene():\n    from .view.export import posed_scene\n", ""),
+    (
+        "robot.py",
+        "def scene():\n    from .view.export import posed_scene\n",
+        "kinfk/robot.py:2: from .view.export import posed_scene",
+    ),
     ("fk.py", "def scene():\n    from .view.export import posed_scene\n", "kinfk/fk.py:2: from .view.export import posed_scene"),
     ("helpers.py", "", "kinfk/helpers.py: kinfk.helpers is in no layer"),
     ("solver/_kernel.pyx", "from cython.parallel cimport prange\nfrom libc.math cimport cos\nfrom ..model import Joint\n", ""),
