@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 
 from kinfk.cli import main
-from kinfk.cli.info import NAMES_SHOWN
-from kinfk.cli.tree import MAX_INDENT
+from kinfk.cli.commands.info import NAMES_SHOWN
+from kinfk.cli.commands.tree import MAX_INDENT
 from kinfk.solver import kernel_description
 
 from conftest import REPO, ROBOTS, kinfk_with_peak, peak_mb

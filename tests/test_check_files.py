@@ -251,10 +251,10 @@ def test_stdin_filename(tmp_path: pathlib.Path) -> None:
 def test_stdin_too_large_is_refused(capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
     import io
 
-    import kinfk.cli.check
+    import kinfk.cli.commands.check
     import kinfk.urdf.safexml
 
-    for module in (kinfk.cli.check, kinfk.urdf.safexml):
+    for module in (kinfk.cli.commands.check, kinfk.urdf.safexml):
         monkeypatch.setattr(module, "MAX_FILE_BYTES", 64)
     monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(GOOD.encode() * 100)))
     assert main(["check", "-"]) == 1

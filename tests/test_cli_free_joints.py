@@ -1,4 +1,4 @@
-"""``--floating`` and ``--planar`` (kinfk/cli/free_joints.py): free joints set from the command line.
+"""``--floating`` and ``--planar`` (kinfk/cli/options/free_joints.py): free joints set from the command line.
 
 Expected poses are hand-derived (floating_base.urdf's arm_joint origin is (0.2, 0, 0.1) on a body
 whose floating joint has an identity origin; the planar robot below is written here), not kinfk's.

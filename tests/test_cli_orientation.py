@@ -1,4 +1,4 @@
-"""``--quat wxyz|xyzw`` and ``--deg`` on output (kinfk/cli/orientation.py): every label says which.
+"""``--quat wxyz|xyzw`` and ``--deg`` on output (kinfk/cli/options/orientation.py): every label says which.
 
 Printed quaternions and angles are turned back into the printed matrix with formulas written here
 (the quaternion's rotation matrix, URDF's R_z(yaw) R_y(pitch) R_x(roll)), not kinfk's.

@@ -1,4 +1,4 @@
-"""The robot FILE argument (kinfk/cli/robot_file.py): xacro arguments in xacro's own positional
+"""The robot FILE argument (kinfk/cli/options/robot_file.py): xacro arguments in xacro's own positional
 form (``FILE NAME:=VALUE``) and ``-`` for stdin, through ``main([...])`` and a real subprocess.
 
 The oracle is tests/xacro's arm written out by hand (arm_left_by_hand.urdf: ``prefix:=left_``).

@@ -460,7 +460,7 @@ def test_an_unforeseen_oserror_or_memoryerror_is_still_one_line(
 ) -> None:
     """main's last resort: every known place turns these into a KinfkError; one nobody foresaw
     (a system error from a library, say) is one line, exit code 2, its file name escaped."""
-    from kinfk.cli import tree
+    from kinfk.cli.commands import tree
 
     def fails(args: object) -> int:
         raise error

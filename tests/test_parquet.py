@@ -406,7 +406,7 @@ def test_without_pyarrow_parquet_says_what_to_install(tmp_path: Path) -> None:
 
 
 def test_kinfk_data_imports_no_pyarrow_until_used() -> None:
-    code = "import json, sys, kinfk, kinfk.data, kinfk.cli.pose; print(json.dumps('pyarrow' in sys.modules))"
+    code = "import json, sys, kinfk, kinfk.data, kinfk.cli.commands.pose; print(json.dumps('pyarrow' in sys.modules))"
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, timeout=120)
     assert result.returncode == 0 and result.stdout.strip() == "false", result.stderr
 

@@ -33,7 +33,7 @@ from playwright.sync_api import Browser, Page
 import kinfk
 from kinfk import transforms
 from kinfk.cli import main
-from kinfk.cli.args import fmt
+from kinfk.cli.messages import fmt
 from kinfk.view import Viewer
 from kinfk.view import page as page_module
 

@@ -1,5 +1,8 @@
-"""The ``kinfk`` command line: argparse subcommands, one module each (pose, check, view,
-tree, info, chain, robots), and the options and output they share.
+"""The ``kinfk`` command line: argparse subcommands, one module each in :mod:`.commands` (pose,
+jacobian, check, view, tree, info, chain, robots, export, expand), the options they share in
+:mod:`.options` (the robot FILE, -q, --floating/--planar, --quat, --configs), and beside them the
+subcommand's frame and exit codes (:mod:`.command`), the batch outputs (:mod:`.output`), the words
+for joints (:mod:`.describe`) and of messages (:mod:`.messages`).
 
 :func:`main` is the one place that turns a :class:`~kinfk.KinfkError` into a one-line message on
 stderr and an exit code: 0 ok, 1 the robot file is bad, 2 bad usage (unknown joint or link,

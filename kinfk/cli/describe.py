@@ -11,7 +11,7 @@ import numpy as np
 from ..errors import printable
 from ..model import Joint, Motion
 from ..robot import Robot
-from .args import fmt
+from .messages import fmt
 
 
 def axis_label(joint: Joint) -> str:

@@ -11,12 +11,13 @@ import numpy as np
 
 from ..errors import OutputError
 from ..robot import Robot
-from .args import LimitCheck, add_q_options, configuration, note, plural
 from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
-from .configs import add_strict_columns_option, is_parquet, read_configs
-from .free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
+from .messages import note, plural
+from .options.configs import add_strict_columns_option, is_parquet, read_configs
+from .options.free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
+from .options.joint_values import LimitCheck, add_q_options, configuration
+from .options.robot_file import add_mesh_arguments, add_robot_arguments, load_robot, mesh_options, read_options
 from .output import atomic_output
-from .robot_file import add_mesh_arguments, add_robot_arguments, load_robot, mesh_options, read_options
 
 FORMATS = (".glb", ".gltf", ".obj", ".stl", ".ply")  # kinfk.parts.export.FORMATS, without importing trimesh for --help
 

@@ -36,7 +36,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = _parser(argv)
     args, extra = parser.parse_known_args(argv)
     if extra:  # NAME:=VALUE after FILE is a xacro argument, as with xacro itself
-        from .robot_file import take_xacro_args
+        from .options.robot_file import take_xacro_args
 
         extra = take_xacro_args(args, extra)
         if extra:
@@ -145,16 +145,16 @@ def _stop_signals() -> Iterator[None]:
 # command -> module that defines it; only the module of the command being run is imported, so a
 # `kinfk pose` query does not pay for `check` or `view` (the top-level --help imports them all).
 COMMANDS = {
-    "pose": "kinfk.cli.pose",
-    "jacobian": "kinfk.cli.jacobian",
-    "check": "kinfk.cli.check",
-    "view": "kinfk.cli.view",
-    "tree": "kinfk.cli.tree",
-    "info": "kinfk.cli.info",
-    "chain": "kinfk.cli.chain",
-    "robots": "kinfk.cli.robots",
+    "pose": "kinfk.cli.commands.pose",
+    "jacobian": "kinfk.cli.commands.jacobian",
+    "check": "kinfk.cli.commands.check",
+    "view": "kinfk.cli.commands.view",
+    "tree": "kinfk.cli.commands.tree",
+    "info": "kinfk.cli.commands.info",
+    "chain": "kinfk.cli.commands.chain",
+    "robots": "kinfk.cli.commands.robots",
     "export": "kinfk.cli.export",
-    "expand": "kinfk.cli.expand",
+    "expand": "kinfk.cli.commands.expand",
 }
 
 

@@ -28,7 +28,7 @@ from ..data.files import PARTIAL, remove_stale_partials
 from ..errors import InputFileError, OutputError, printable
 from ..numbers import JSON_NUMBER, NUMBER_TEXT
 from .command import UsageError
-from .orientation import DEFAULT_ORIENTATION, Orientation
+from .options.orientation import DEFAULT_ORIENTATION, Orientation
 
 OUTPUT_FORMATS = (".csv", ".npy", ".jsonl")
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")  # what spreadsheets read as the start of a formula

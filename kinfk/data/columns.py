@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from ..robot import Robot
 
 QUAT_ORDERS = ("wxyz", "xyzw")
-_XYZW = [1, 2, 3, 0]  # wxyz -> xyzw, as kinfk.cli.orientation reorders it
+_XYZW = [1, 2, 3, 0]  # wxyz -> xyzw, as kinfk.cli.options.orientation reorders it
 MATRIX_FIELDS = tuple(f"m{r}{c}" for r in range(4) for c in range(4))
 
 

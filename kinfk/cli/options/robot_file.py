@@ -17,12 +17,12 @@ import sys
 from collections.abc import Mapping, Sequence
 from typing import TypedDict
 
-from ..errors import InputFileError, UnknownNameError
-from ..loading import load, load_string
-from ..robot import Robot
-from ..urdf.packages import PackageSearch
-from .args import note, plural
-from .command import UsageError
+from ...errors import InputFileError, UnknownNameError
+from ...loading import load, load_string
+from ...robot import Robot
+from ...urdf.packages import PackageSearch
+from ..command import UsageError
+from ..messages import note, plural
 
 # xacro's own positional form, ``xacro robot.urdf.xacro prefix:=left_``: a NAME:=VALUE after FILE
 # is an argument, not a file (a name that is not an identifier, say './a:=b', stays a file name).
@@ -191,7 +191,7 @@ def robot_file(file: str, package_dirs: Sequence[str] = ()) -> str:
     looked for in the packages of ``package_dirs``)."""
     if os.path.exists(file):
         return file
-    from ..urdf.names import find_robot  # only names need the package search
+    from ...urdf.names import find_robot  # only names need the package search
 
     try:
         return str(find_robot(file, package_dirs=package_dirs))
@@ -209,7 +209,7 @@ def read_stdin() -> bytes:
         raise InputFileError(STDIN_LABEL, "cannot be read (no standard input)")
     if sys.stdin.isatty():
         raise UsageError("FILE -: stdin is a terminal; pipe a robot into it, e.g. xacro robot.urdf.xacro | kinfk pose -")
-    from ..urdf.safexml import MAX_FILE_BYTES
+    from ...urdf.safexml import MAX_FILE_BYTES
 
     try:
         return bytes(stream.read(MAX_FILE_BYTES + 1))
@@ -222,8 +222,8 @@ def _load_stdin(args: argparse.Namespace) -> Robot:
     data = read_stdin()
     if not args.xacro:
         return load_string(data, STDIN_LABEL)
-    from .. import urdf
-    from ..urdf.xacro.files import expand
+    from ... import urdf
+    from ...urdf.xacro.files import expand
 
     options = read_options(args)
     text = expand(

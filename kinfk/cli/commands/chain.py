@@ -9,15 +9,16 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from .. import transforms
-from ..model import Joint
-from ..robot import Robot
-from .args import add_q_options, configuration, fmt, plural
-from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
-from .describe import joint_summary, matrix_lines, motion_term, value_source, write_lines
-from .free_joints import FIELDS, FreeJoints, add_free_joint_options, free_joints, note_unset
-from .orientation import Orientation
-from .robot_file import add_robot_arguments, load_robot
+from ... import transforms
+from ...model import Joint
+from ...robot import Robot
+from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
+from ..describe import joint_summary, matrix_lines, motion_term, value_source, write_lines
+from ..messages import fmt, plural
+from ..options.free_joints import FIELDS, FreeJoints, add_free_joint_options, free_joints, note_unset
+from ..options.joint_values import add_q_options, configuration
+from ..options.orientation import Orientation
+from ..options.robot_file import add_robot_arguments, load_robot
 
 EPILOG = f"""\
 Each joint i is T_parent_child = C_i M_i(φ_i): C_i is the constant offset (the joint's <origin>),

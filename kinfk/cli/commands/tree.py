@@ -10,14 +10,14 @@ from __future__ import annotations
 import argparse
 from collections.abc import Iterator
 
-from ..errors import printable
-from ..model import Joint
-from ..numbers import whole
-from ..robot import Robot
-from .args import shown
-from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, add_command, exit_codes
-from .describe import joint_summary, write_lines
-from .robot_file import add_robot_arguments, load_robot
+from ...errors import printable
+from ...model import Joint
+from ...numbers import whole
+from ...robot import Robot
+from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, add_command, exit_codes
+from ..describe import joint_summary, write_lines
+from ..messages import shown
+from ..options.robot_file import add_robot_arguments, load_robot
 
 MAX_INDENT = 32  # levels drawn with │ / spaces (128 columns); deeper links carry "… (depth d)" instead
 

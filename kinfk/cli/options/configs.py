@@ -8,14 +8,15 @@ from __future__ import annotations
 import argparse
 import os
 
-from ..data.configs import ConfigSource
-from ..data.configs import read_configs as read_config_file
-from ..data.files import dataset_files
-from ..data.parquet import check_row_groups, open_parquet
-from ..data.states import layout
-from ..robot import Robot
-from .args import note, why_not_in_q
-from .command import UsageError
+from ...data.configs import ConfigSource
+from ...data.configs import read_configs as read_config_file
+from ...data.files import dataset_files
+from ...data.parquet import check_row_groups, open_parquet
+from ...data.states import layout
+from ...robot import Robot
+from ..command import UsageError
+from ..messages import note
+from .joint_values import why_not_in_q
 
 
 def add_strict_columns_option(parser: argparse.ArgumentParser, extra_use: str) -> None:

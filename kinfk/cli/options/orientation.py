@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import transforms
+from ... import transforms
 
 QUAT_ORDERS = ("wxyz", "xyzw")
 _XYZW = [1, 2, 3, 0]  # wxyz -> xyzw

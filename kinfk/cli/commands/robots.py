@@ -6,10 +6,10 @@ import argparse
 import json
 import sys
 
-from ..errors import UnknownNameError, printable
-from ..urdf.names import descriptions, looked, none_installed, shortest_name
-from ..urdf.packages import PackageSearch
-from .command import EXIT_OK, EXIT_USAGE, add_command, exit_codes
+from ...errors import UnknownNameError, printable
+from ...urdf.names import descriptions, looked, none_installed, shortest_name
+from ...urdf.packages import PackageSearch
+from ..command import EXIT_OK, EXIT_USAGE, add_command, exit_codes
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:

@@ -8,18 +8,18 @@ import os
 import sys
 from dataclasses import dataclass
 
-from .. import __version__
-from ..catalogue import RULES
-from ..check.config import ConfigFinder, parse_codes
-from ..check.engine import check_file, check_text, run_deadline
-from ..check.files import macro_file, robot_files
-from ..check.report import FORMATS, render, summary
-from ..errors import Finding, KinfkError, printable
-from ..numbers import positive
-from ..urdf.safexml import MAX_FILE_BYTES
-from .args import note, plural, shown
-from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
-from .robot_file import add_mesh_arguments, add_robot_arguments, mesh_options, read_options, robot_file
+from ... import __version__
+from ...catalogue import RULES
+from ...check.config import ConfigFinder, parse_codes
+from ...check.engine import check_file, check_text, run_deadline
+from ...check.files import macro_file, robot_files
+from ...check.report import FORMATS, render, summary
+from ...errors import Finding, KinfkError, printable
+from ...numbers import positive
+from ...urdf.safexml import MAX_FILE_BYTES
+from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
+from ..messages import note, plural, shown
+from ..options.robot_file import add_mesh_arguments, add_robot_arguments, mesh_options, read_options, robot_file
 
 EXITS = exit_codes(
     EXIT_OK,

@@ -11,14 +11,14 @@ from __future__ import annotations
 
 import argparse
 
-from ..urdf.expanded import MeshPathError, absolute_mesh_paths
-from ..urdf.meshes import mesh_access
-from ..urdf.reader import read_robot_file
-from ..urdf.safexml import read_xml
-from .args import note
-from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
-from .output import atomic_output
-from .robot_file import STDIN, STDIN_LABEL, add_mesh_arguments, add_robot_arguments, read_options, read_stdin, robot_file
+from ...urdf.expanded import MeshPathError, absolute_mesh_paths
+from ...urdf.meshes import mesh_access
+from ...urdf.reader import read_robot_file
+from ...urdf.safexml import read_xml
+from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
+from ..messages import note
+from ..options.robot_file import STDIN, STDIN_LABEL, add_mesh_arguments, add_robot_arguments, read_options, read_stdin, robot_file
+from ..output import atomic_output
 
 EPILOG = f"""\
 What is written: a .xacro FILE (or any FILE with --xacro) expanded exactly as every kinfk command
@@ -92,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
     if stdin:
         data, label = read_stdin(), STDIN_LABEL
         if xacro:
-            from ..urdf.xacro.files import expand
+            from ...urdf.xacro.files import expand
 
             data = expand(
                 STDIN_LABEL, options["xacro_args"], options["packages"],

@@ -1,27 +1,19 @@
-"""What several subcommands share: the -q option, joint-value parsing, limit checks,
-and the words of their messages (note, plural, fmt)."""
+"""Joint values from the command line, as several subcommands take them: the -q option, --deg and
+--strict-limits, joint-value parsing, why a joint takes no value, and limit checks."""
 
 from __future__ import annotations
 
 import argparse
 import math
-import sys
 from collections.abc import Sequence
 
 import numpy as np
 
-from ..errors import UnknownNameError, printable
-from ..numbers import read_number  # one number grammar for -q, --floating, --planar, --point and --configs
-from ..robot import Robot
-from .command import UsageError
-
-SHOWN_VALUE = 60  # characters of a refused value a message quotes: enough to know it, one short line for 1 MB
-
-
-def shown(text: str) -> str:
-    """A value from the command line or a file, as a message quotes it (escaped, at most
-    :data:`SHOWN_VALUE` characters and a count of the rest)."""
-    return printable(text, SHOWN_VALUE)
+from ...errors import UnknownNameError
+from ...numbers import read_number  # one number grammar for -q, --floating, --planar, --point and --configs
+from ...robot import Robot
+from ..command import UsageError
+from ..messages import note, shown
 
 
 def add_q_options(parser: argparse.ArgumentParser) -> None:
@@ -125,17 +117,3 @@ class LimitCheck:
         if self.rows_outside:
             more = f"; {self.rows_outside} of {self.rows_seen} configurations are outside limits" if self.rows_seen > 1 else ""
             note(f"warning: {self.first}{more}")
-
-
-def note(message: str) -> None:
-    print(f"kinfk: {printable(message, None)}", file=sys.stderr)  # notes name joints, columns, files
-
-
-def fmt(values: Sequence[float] | np.ndarray, width: int = 0) -> str:
-    """Numbers to 6 decimals, -0 shown as 0."""
-    return " ".join(f"{round(float(v), 6) + 0.0: {width}.6f}" for v in values)  # + 0.0 turns -0.0 into 0.0
-
-
-def plural(count: int, noun: str) -> str:
-    """``1 link``, ``2 links``."""
-    return f"{count} {noun}{'' if count == 1 else 's'}"

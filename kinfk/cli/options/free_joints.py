@@ -16,11 +16,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import transforms
-from ..errors import UnknownNameError
-from ..robot import Robot
-from .args import fmt, note, read_number, shown
-from .command import UsageError
+from ... import transforms
+from ...errors import UnknownNameError
+from ...numbers import read_number
+from ...robot import Robot
+from ..command import UsageError
+from ..messages import fmt, note, shown
 
 FIELDS = {"floating": ("x", "y", "z", "roll", "pitch", "yaw"), "planar": ("u", "v", "angle")}
 ANGLES = frozenset({"roll", "pitch", "yaw", "angle"})

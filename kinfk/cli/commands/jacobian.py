@@ -29,15 +29,17 @@ from typing import Literal
 
 import numpy as np
 
-from ..data.configs import ConfigSource
-from ..errors import printable
-from ..robot import Robot
-from .args import LimitCheck, add_q_options, configuration, note, plural, read_number, shown
-from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
-from .configs import add_strict_columns_option, read_configs
-from .free_joints import add_free_joint_options, free_joints, note_unset
-from .output import OUTPUT_FORMATS, atomic_output, copied_csv, copied_json, csv_text, json_safe
-from .robot_file import add_robot_arguments, load_robot
+from ...data.configs import ConfigSource
+from ...errors import printable
+from ...numbers import read_number
+from ...robot import Robot
+from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
+from ..messages import note, plural, shown
+from ..options.configs import add_strict_columns_option, read_configs
+from ..options.free_joints import add_free_joint_options, free_joints, note_unset
+from ..options.joint_values import LimitCheck, add_q_options, configuration
+from ..options.robot_file import add_robot_arguments, load_robot
+from ..output import OUTPUT_FORMATS, atomic_output, copied_csv, copied_json, csv_text, json_safe
 
 ROWS = ("vx", "vy", "vz", "wx", "wy", "wz")
 UNITS = ("m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s")

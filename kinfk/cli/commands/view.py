@@ -15,17 +15,17 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..errors import KinfkError, printable
-from ..numbers import positive, whole
-from ..robot import Robot
-from ..urdf.packages import PackageSearch
-from ..urdf.xacro.reads import recording
-from .args import add_q_options, configuration, note, plural, shown
-from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
-from .configs import add_strict_columns_option, read_configs
-from .free_joints import add_free_joint_options, free_joints, note_unset
-from .output import atomic_output
-from .robot_file import (
+from ...errors import KinfkError, printable
+from ...numbers import positive, whole
+from ...robot import Robot
+from ...urdf.packages import PackageSearch
+from ...urdf.xacro.reads import recording
+from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
+from ..messages import note, plural, shown
+from ..options.configs import add_strict_columns_option, read_configs
+from ..options.free_joints import add_free_joint_options, free_joints, note_unset
+from ..options.joint_values import add_q_options, configuration
+from ..options.robot_file import (
     STDIN,
     add_mesh_arguments,
     add_robot_arguments,
@@ -35,10 +35,11 @@ from .robot_file import (
     read_options,
     robot_file,
 )
+from ..output import atomic_output
 
 if TYPE_CHECKING:
-    from ..view.viewer import Viewer
-    from ..view.watch import Watch
+    from ...view.viewer import Viewer
+    from ...view.watch import Watch
 
 EPILOG = """\
 examples:
@@ -114,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
     note_unset(robot, free)
     if args.html and Path(args.html).suffix.lower() not in (".html", ".htm"):
         raise UsageError(f"--html {args.html}: expected a file name ending in .html")
-    from ..view.viewer import Viewer  # the viewer stack (meshcat, trimesh) loads only here
+    from ...view.viewer import Viewer  # the viewer stack (meshcat, trimesh) loads only here
 
     viewer = Viewer(
         robot, host=args.host, port=port, collision=args.collision, frames=args.frames,
@@ -153,7 +154,7 @@ def _load(args: argparse.Namespace) -> tuple[Robot, Watch | None]:
     (a save while it loads is a change)."""
     if not args.watch:
         return load_robot(args), None
-    from ..view.watch import Watch, robot_files
+    from ...view.watch import Watch, robot_files
 
     file = robot_file(args.file, args.package_dir)
     watch = Watch(robot_files(file, None))
@@ -167,9 +168,9 @@ def _follow(viewer: Viewer, args: argparse.Namespace, watch: Watch, stop: thread
     """``--watch``: until ``stop`` is set, reload the robot file when a file it depends on changes, and
     redraw it with its findings (as kinfk check prints them), or show why it no longer loads, the
     last good robot staying on screen. Each reload is one line on stderr."""
-    from ..check.engine import check_file, load_and_check
-    from ..check.report import line
-    from ..view.watch import robot_files
+    from ...check.engine import check_file, load_and_check
+    from ...check.report import line
+    from ...view.watch import robot_files
 
     file, options = robot_file(args.file, args.package_dir), read_options(args)
     meshes = mesh_options(args)

@@ -13,14 +13,14 @@ import json
 from collections import Counter
 from collections.abc import Sequence
 
-from ..errors import printable
-from ..fk import kernel_description
-from ..model import JOINT_TYPES
-from ..robot import Robot
-from .args import plural
-from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, add_command, exit_codes
-from .describe import tips
-from .robot_file import add_robot_arguments, load_robot
+from ...errors import printable
+from ...fk import kernel_description
+from ...model import JOINT_TYPES
+from ...robot import Robot
+from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, add_command, exit_codes
+from ..describe import tips
+from ..messages import plural
+from ..options.robot_file import add_robot_arguments, load_robot
 
 NAMES_SHOWN = 20  # names of one info row before "… and N more"
 

@@ -11,18 +11,19 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..data.columns import poses_in
-from ..data.parquet import pose_file
-from ..errors import printable
-from ..robot import Robot
-from .args import LimitCheck, add_q_options, configuration, fmt, note, plural
-from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
-from .configs import add_strict_columns_option, is_parquet, parquet_jobs, read_configs
-from .describe import tips
-from .free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
-from .orientation import Orientation, add_quat_option
-from .output import csv_text, json_safe, write_poses
-from .robot_file import add_robot_arguments, load_robot
+from ...data.columns import poses_in
+from ...data.parquet import pose_file
+from ...errors import printable
+from ...robot import Robot
+from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
+from ..describe import tips
+from ..messages import fmt, note, plural
+from ..options.configs import add_strict_columns_option, is_parquet, parquet_jobs, read_configs
+from ..options.free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
+from ..options.joint_values import LimitCheck, add_q_options, configuration
+from ..options.orientation import Orientation, add_quat_option
+from ..options.robot_file import add_robot_arguments, load_robot
+from ..output import csv_text, json_safe, write_poses
 
 EPILOG = """\
 examples:
@@ -268,7 +269,7 @@ def _on_dask(
     if args.strict_limits:
         raise UsageError("--strict-limits: joint limits are not checked on Dask workers; drop it or --dask")
     try:
-        from .. import dask as on_dask  # dask: only for --dask
+        from ... import dask as on_dask  # dask: only for --dask
     except ModuleNotFoundError as err:
         raise UsageError(f"--dask: install kinfk[data] ({err.name} is not installed)") from None
     logging.getLogger("distributed").setLevel(logging.CRITICAL)  # a failed task is our one-line error, not its log
