@@ -13,13 +13,11 @@ import numpy as np
 from .errors import ArgumentError, ConfigurationError, UnknownNameError
 
 if TYPE_CHECKING:
-    from numpy.typing import ArrayLike, NDArray
+    from numpy.typing import ArrayLike
 
     from .model import Joint
     from .solver.program import Program
-
-    Array = NDArray[np.float64]
-    Configuration = ArrayLike | Mapping[str, ArrayLike]
+    from .typing import Array, Configuration
 
 
 def checked(

@@ -20,7 +20,7 @@ import numpy as np
 from .errors import Finding
 
 if TYPE_CHECKING:
-    from numpy.typing import NDArray
+    from numpy.typing import ArrayLike, DTypeLike, NDArray
 
 
 OneDofType = Literal["revolute", "continuous", "prismatic"]
@@ -71,10 +71,12 @@ class _Rebuilt:
         return type(self), tuple(getattr(self, f.name) for f in fields(self))
 
 
-def _readonly(a: NDArray[np.float64]) -> NDArray[np.float64]:
-    a = np.array(a, dtype=float)
-    a.setflags(write=False)
-    return a
+def readonly(a: ArrayLike, dtype: DTypeLike = float) -> np.ndarray:
+    """A read-only C-ordered copy of ``a`` as ``dtype``: the arrays of kinfk's values (a joint's
+    origin, a compiled program, a drawn part) are shared by every robot, pose and scene using them."""
+    out = np.array(a, dtype=dtype, order="C")
+    out.setflags(write=False)
+    return out
 
 
 @dataclass(frozen=True)
@@ -116,8 +118,8 @@ class Joint(_Rebuilt):
     line: int = 0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "origin", _readonly(self.origin))
-        object.__setattr__(self, "axis", _readonly(self.axis))
+        object.__setattr__(self, "origin", readonly(self.origin))
+        object.__setattr__(self, "axis", readonly(self.axis))
         assert self.type in JOINT_TYPES, self.type
         assert self.origin.shape == (4, 4) and self.axis.shape == (3,)
 
@@ -174,7 +176,7 @@ class Visual(_Rebuilt):
     line: int = 0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "origin", _readonly(self.origin))
+        object.__setattr__(self, "origin", readonly(self.origin))
 
 
 @dataclass(frozen=True)
@@ -187,7 +189,7 @@ class Collision(_Rebuilt):
     line: int = 0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "origin", _readonly(self.origin))
+        object.__setattr__(self, "origin", readonly(self.origin))
 
 
 @dataclass(frozen=True)
@@ -200,8 +202,8 @@ class Inertial(_Rebuilt):
     line: int = 0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "origin", _readonly(self.origin))
-        object.__setattr__(self, "inertia", _readonly(self.inertia))
+        object.__setattr__(self, "origin", readonly(self.origin))
+        object.__setattr__(self, "inertia", readonly(self.inertia))
 
 
 @dataclass(frozen=True)

@@ -28,9 +28,7 @@ if TYPE_CHECKING:
     import trimesh
     from numpy.typing import ArrayLike, NDArray
 
-    Array = NDArray[np.float64]
-    Configuration = ArrayLike | Mapping[str, ArrayLike]
-    Free = Mapping[str, ArrayLike] | None  # floating= and planar= values
+    from .typing import Array, Configuration, FreeValues
 
 
 _ORIGIN = np.zeros(3)  # jacobian's default point: the link's origin
@@ -220,7 +218,9 @@ class Robot(RobotBase):
         T_root_a, T_root_b = self._poses([frame_a, frame_b], q, floating, planar)
         return transforms.inverse(T_root_a) @ T_root_b
 
-    def scene(self, q: Configuration, collision: bool = False, *, floating: Free = None, planar: Free = None) -> trimesh.Scene:
+    def scene(
+        self, q: Configuration, collision: bool = False, *, floating: FreeValues = None, planar: FreeValues = None
+    ) -> trimesh.Scene:
         """The robot posed at ``q`` as a ``trimesh.Scene``: one node per visual (``LINK/visual/0``,
         ...; ``collision``: per collision, ``LINK/collision/0``) at ``T_root_link @ T_link_visual``,
         root frame, metres, with the URDF's colours (a mesh file's own vertex colours kept).
@@ -309,12 +309,12 @@ class Robot(RobotBase):
             self._selections[links] = (program, wanted, positions, {link: i for i, link in enumerate(wanted)})
         return self._selections[links]
 
-    def _poses(self, links: list[str], q: Configuration, floating: Free, planar: Free) -> list[Array]:
+    def _poses(self, links: list[str], q: Configuration, floating: FreeValues, planar: FreeValues) -> list[Array]:
         poses = self.fk(q, links=tuple(links), floating=floating, planar=planar)
         return [poses[link] for link in links]
 
     def _inputs(
-        self, program: Program, q: Configuration, floating: Free, planar: Free, out: Array | None = None
+        self, program: Program, q: Configuration, floating: FreeValues, planar: FreeValues, out: Array | None = None
     ) -> tuple[Array, dict[str, Array], bool]:
         q_batch, single = configuration.batch(q, self.joint_names, self._joint_set, self.name)
         return configuration.checked(program, q_batch, single, self.joint, floating, planar, out)

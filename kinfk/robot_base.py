@@ -17,9 +17,9 @@ from .errors import Finding, UnknownNameError
 from .model import Joint, Link, RobotModel
 
 if TYPE_CHECKING:
-    from numpy.typing import ArrayLike, NDArray
+    from numpy.typing import ArrayLike
 
-    Array = NDArray[np.float64]
+    from .typing import Array
 
 
 class RobotBase:

@@ -10,6 +10,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import kinfk
@@ -171,3 +172,20 @@ def test_the_kernel_stub_types_the_compiled_module_with_the_one_kind() -> None:
     assert ("protocol", "Kind") in imported
     assert not any(isinstance(node, ast.ClassDef) and node.name == "Kind" for node in stub.body)
     assert _kernel.Kind is protocol.Kind
+
+
+def test_the_public_type_aliases_annotate_what_the_api_takes_and_returns() -> None:
+    """kinfk.typing's aliases are the types of fk's q and of a pose (users annotate with them)."""
+    import typing
+
+    import kinfk.typing as kt
+
+    assert set(kt.__all__) == {"Array", "ArrayLike", "Configuration", "FreeValues"}
+    assert typing.get_args(kt.Array)[1] == np.dtype[np.float64]
+    assert typing.get_args(kt.FreeValues)[-1] is type(None)
+    robot = kinfk.load_string(
+        '<robot name="r"><link name="a"/><link name="b"/><joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint></robot>'
+    )
+    q: kt.Configuration = {"j": 0.5}
+    pose: kt.Array = robot.fk(q)["b"]
+    assert pose.dtype == np.float64 and pose.shape == (4, 4)

@@ -45,6 +45,7 @@ def test_modules_stay_small() -> None:
 LAYERS: dict[str, tuple[int, str]] = {
     "kinfk.errors": (0, "core"),
     "kinfk.numbers": (0, "core"),
+    "kinfk.typing": (0, "core"),
     "kinfk.catalogue": (0, "core"),
     "kinfk.model": (0, "core"),
     "kinfk.transforms": (0, "core"),

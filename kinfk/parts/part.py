@@ -13,6 +13,8 @@ from typing import Literal
 
 import numpy as np
 
+from ..model import readonly
+
 DEFAULT_RGBA = (0.7, 0.7, 0.72, 1.0)  # drawn when a visual has no colour of its own
 COLLISION_RGBA = (0.85, 0.45, 0.1, 0.6)  # every collision part: see-through orange
 
@@ -58,16 +60,16 @@ class Triangles:
     flat: bool
 
     def __post_init__(self) -> None:
-        vertices = np.array(self.vertices, dtype=float)
-        faces = np.array(self.faces, dtype=np.int64)
+        vertices = readonly(self.vertices)
+        faces = readonly(self.faces, np.int64)
         assert vertices.ndim == 2 and vertices.shape[1] == 3 and len(vertices) > 0, vertices.shape
         assert faces.ndim == 2 and faces.shape[1] == 3, faces.shape
-        object.__setattr__(self, "vertices", _readonly(vertices))
-        object.__setattr__(self, "faces", _readonly(faces))
+        object.__setattr__(self, "vertices", vertices)
+        object.__setattr__(self, "faces", faces)
         if self.colors_rgb8 is not None:
-            colors = np.array(self.colors_rgb8, dtype=np.uint8)
+            colors = readonly(self.colors_rgb8, np.uint8)
             assert colors.shape == vertices.shape, "colors_rgb8 must be (n, 3) like vertices"
-            object.__setattr__(self, "colors_rgb8", _readonly(colors))
+            object.__setattr__(self, "colors_rgb8", colors)
 
     def extent(self) -> tuple[np.ndarray, np.ndarray]:
         """Lowest and highest corner (3,) of the vertices."""
@@ -95,17 +97,11 @@ class Part:
     corners_link: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
-        T = np.array(self.T_link_part, dtype=float)
+        T = readonly(self.T_link_part)
         assert T.shape == (4, 4), T.shape
-        object.__setattr__(self, "T_link_part", _readonly(T))
+        object.__setattr__(self, "T_link_part", T)
         low, high = self.geometry.extent()
-        object.__setattr__(self, "corners_link", _readonly(box_corners(low, high, T)))
-
-
-def _readonly(array: np.ndarray) -> np.ndarray:
-    # a part is a value: its arrays are shared by every viewer and scene that draws it
-    array.flags.writeable = False
-    return array
+        object.__setattr__(self, "corners_link", readonly(box_corners(low, high, T)))
 
 
 def box_corners(low: np.ndarray, high: np.ndarray, T_a_b: np.ndarray) -> np.ndarray:

@@ -33,7 +33,8 @@ from .protocol import Kind
 if TYPE_CHECKING:
     from numpy.typing import NDArray
 
-    Array = NDArray[np.float64]
+    from ..typing import Array
+
 
 CHUNK = 2048  # configurations per pass, at most
 PASS_DOUBLES = 1 << 21  # at most 16 MB of frames per pass: big trees take fewer configurations

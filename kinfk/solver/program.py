@@ -15,14 +15,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..model import Joint, Mimic, Motion, RobotModel
+from ..model import Joint, Mimic, Motion, RobotModel, readonly
 from .choice import KERNELS
 from .protocol import Kernel, Kind
 
 if TYPE_CHECKING:
-    from numpy.typing import NDArray
+    from ..typing import Array
 
-    Array = NDArray[np.float64]
 
 # The kernel's kind for each M_i; R_x, R_y, R_z rotate two columns of T_parent @ C_i, every
 # translation moves along its axis, and floating and planar motions come from the caller (see protocol.py).
@@ -33,12 +32,6 @@ KIND: dict[Motion, Kind] = {
 }  # fmt: skip
 assert KIND.keys() == set(Motion), "every Motion needs a kernel kind"
 _PRINCIPAL_ROTATIONS = (Kind.R_X, Kind.R_Y, Kind.R_Z)  # a negative principal axis flips the sign of phi
-
-
-def _readonly(a: np.ndarray) -> np.ndarray:
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True)
@@ -91,9 +84,8 @@ def compile_program(model: RobotModel, targets: Iterable[str] | None = None, *, 
             free.append(joint)
     names = (model.root, *(j.child for j in joints))
     arrays = (
-        _readonly(np.array(parent, dtype=np.intp)), _readonly(np.array(kind, dtype=np.intc)), _readonly(np.array(C, dtype=float)),
-        _readonly(np.array(axis, dtype=float)), _readonly(np.array(index, dtype=np.intp)), _readonly(np.array(scale)),
-        _readonly(np.array(shift)), _readonly(np.array(slot, dtype=np.intp)),
+        readonly(parent, np.intp), readonly(kind, np.intc), readonly(C), readonly(axis), readonly(index, np.intp),
+        readonly(scale), readonly(shift), readonly(slot, np.intp),
     )  # fmt: skip
     reads_all = set(index) >= set(range(len(model.joint_names)))
     built = KERNELS[kernel](*arrays, identity_motions(len(free))[0])

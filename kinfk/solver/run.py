@@ -21,7 +21,8 @@ from .program import Program
 if TYPE_CHECKING:
     from numpy.typing import NDArray
 
-    Array = NDArray[np.float64]
+    from ..typing import Array
+
 
 THREADED_FROM = 4096  # configurations; below this one thread is faster than starting more
 _NO_FREE = np.zeros((1, 1, 4, 4))
