@@ -153,7 +153,7 @@ COMMANDS = {
     "info": "kinfk.cli.commands.info",
     "chain": "kinfk.cli.commands.chain",
     "robots": "kinfk.cli.commands.robots",
-    "export": "kinfk.cli.export",
+    "export": "kinfk.cli.commands.export",
     "expand": "kinfk.cli.commands.expand",
 }
 

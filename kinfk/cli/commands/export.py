@@ -9,15 +9,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import OutputError
-from ..robot import Robot
-from .command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
-from .messages import note, plural
-from .options.configs import add_strict_columns_option, is_parquet, read_configs
-from .options.free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
-from .options.joint_values import LimitCheck, add_q_options, configuration
-from .options.robot_file import add_mesh_arguments, add_robot_arguments, load_robot, mesh_options, read_options
-from .output import atomic_output
+from ...errors import OutputError
+from ...robot import Robot
+from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
+from ..messages import note, plural
+from ..options.configs import add_strict_columns_option, is_parquet, read_configs
+from ..options.free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
+from ..options.joint_values import LimitCheck, add_q_options, configuration
+from ..options.robot_file import add_mesh_arguments, add_robot_arguments, load_robot, mesh_options, read_options
+from ..output import atomic_output
 
 FORMATS = (".glb", ".gltf", ".obj", ".stl", ".ply")  # kinfk.parts.export.FORMATS, without importing trimesh for --help
 
@@ -150,7 +150,7 @@ def _frame_names(pattern: str, frames: int) -> list[str]:
 
 def _write(robot: Robot, args: argparse.Namespace, q: object, free: FreeJoints, packages: Mapping[str, str], name: str) -> None:
     """The scene at ``q`` written to ``name`` (through a partial file); mesh warnings on stderr."""
-    from ..parts.export import posed_scene, scene_bytes  # trimesh: only when a scene is built
+    from ...parts.export import posed_scene, scene_bytes  # trimesh: only when a scene is built
 
     warn: list[str] = []
     scene = posed_scene(
