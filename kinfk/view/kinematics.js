@@ -1,6 +1,6 @@
 // kinfk's page, part 1: the chain Python hands over, evaluated here, and poses written the way
 // `kinfk pose` prints them. Pure functions, no DOM. Matrices are 16 numbers, row by row (float64).
-// The conventions are kinfk's (kinfk/fk.py, kinfk/transforms.py, kinfk/cli/pose.py and args.py).
+// The conventions are kinfk's (kinfk/solver/, kinfk/transforms.py, kinfk/cli/commands/pose.py and cli/options/joint_values.py).
 "use strict";
 
 const kinfkMath = (() => {
