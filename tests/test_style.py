@@ -52,7 +52,6 @@ LAYERS: dict[str, tuple[int, str]] = {
     "kinfk.poses": (0, "core"),
     "kinfk.urdf": (1, "urdf"),
     "kinfk.solver": (2, "solver"),  # program, run, kernel choice, protocol, the NumPy and compiled kernels
-    "kinfk.fk": (2, "solver"),  # kernel_description for kinfk.cli, until it imports it from kinfk.solver
     "kinfk.configuration": (2, "solver"),
     "kinfk.robot_base": (2, "solver"),
     "kinfk.robot": (2, "solver"),
@@ -253,7 +252,11 @@ PLANTED = [
         "importlib.import_module('kinfk.view')\n",
         "kinfk/catalogue.py:1: importlib.import_module('kinfk.view'): core",
     ),
-    ("fk.py", "import_module('..view', __name__)\n", "kinfk/fk.py:1: import_module('..view', __name__): solver (layer 2)"),
+    (
+        "loading.py",
+        "import_module('..view', __name__)\n",
+        "kinfk/loading.py:1: import_module('..view', __name__): solver (layer 2)",
+    ),
     (
         "robot.py",
         "from .view.export import posed_scene\n",
@@ -264,7 +267,11 @@ PLANTED = [
         "def scene():\n    from .view.export import posed_scene\n",
         "kinfk/robot.py:2: from .view.export import posed_scene",
     ),
-    ("fk.py", "def scene():\n    from .view.export import posed_scene\n", "kinfk/fk.py:2: from .view.export import posed_scene"),
+    (
+        "loading.py",
+        "def scene():\n    from .view.export import posed_scene\n",
+        "kinfk/loading.py:2: from .view.export import posed_scene",
+    ),
     ("helpers.py", "", "kinfk/helpers.py: kinfk.helpers is in no layer"),
     ("solver/_kernel.pyx", "from cython.parallel cimport prange\nfrom libc.math cimport cos\nfrom ..model import Joint\n", ""),
     ("__init__.py", "if TYPE_CHECKING:\n    from . import view\nelse:\n    from .robot import Robot\n", ""),
@@ -287,7 +294,7 @@ def test_the_import_check_allows_what_the_layers_allow() -> None:
         "cli/main.py": "from .. import __version__\nfrom ..view import Viewer\nfrom ..check import check_file\n",
         "check/engine.py": "from .. import urdf\nfrom ..urdf import meshes\nfrom ..robot import Robot\n",
         "view/viewer.py": "from ..robot import Robot\nfrom .scene import Part\n",
-        "robot.py": "from . import transforms, urdf\nfrom .fk import run\n",
+        "robot.py": "from . import transforms, urdf\nfrom .solver import run\n",
         "urdf/reader.py": "from ..model import Link\nfrom .tree import build_model\n",
         "model.py": "from .errors import Finding\n",
     }

@@ -16,7 +16,7 @@ from typing import Any
 
 from .. import __version__
 from ..errors import InvalidRobotError, KinfkError, OutputError, printable
-from ..fk import kernel_description
+from ..solver import kernel_description
 from .command import EXIT_BAD_ROBOT, EXIT_CODES, EXIT_OK, EXIT_OUTPUT, EXIT_SIGNAL, EXIT_USAGE
 
 STOP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))

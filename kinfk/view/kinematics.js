@@ -82,7 +82,7 @@ const kinfkMath = (() => {
     return q.map((v) => (sign * v) / norm);
   }
 
-  // Python's f"{round(v, 6) + 0.0: .6f}" (kinfk.cli.args.fmt): toFixed rounds a tie up, round()
+  // Python's f"{round(v, 6) + 0.0: .6f}" (kinfk.cli.messages.fmt): toFixed rounds a tie up, round()
   // to even, so an exact tie (only a value with 7 decimals can be one) is settled here; -0 shows as 0.
   function fixed6(v) {
     if (Number.isNaN(v)) return " nan";

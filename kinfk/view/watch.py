@@ -46,7 +46,7 @@ def robot_files(
     read: Iterable[Path] = (),
 ) -> tuple[Path, ...]:
     """The files a load of the robot file ``file`` depends on, each once, in this order: the file,
-    ``read`` (what its xacro expansion read, see :func:`kinfk.urdf.xacro_reads.recording`), then
+    ``read`` (what its xacro expansion read, see :func:`kinfk.urdf.xacro.reads.recording`), then
     for every mesh of a visual or collision of ``model`` (None: none) the file it resolves to, or,
     when it resolves to nothing yet, every place looked at (creating one of them changes the robot)."""
     files = [Path(os.path.abspath(file)), *read]

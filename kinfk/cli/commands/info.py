@@ -14,9 +14,9 @@ from collections import Counter
 from collections.abc import Sequence
 
 from ...errors import printable
-from ...fk import kernel_description
 from ...model import JOINT_TYPES
 from ...robot import Robot
+from ...solver import kernel_description
 from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, add_command, exit_codes
 from ..describe import tips
 from ..messages import plural
