@@ -21,6 +21,9 @@ if TYPE_CHECKING:
     from .typing import Array
 
 
+QUAT_ORDERS = ("wxyz", "xyzw")  # the orders a quaternion is written in (kinfk writes wxyz; URDF 1.1 reads xyzw)
+
+
 def rot_x(angle_rad: ArrayLike) -> Array:
     """R_x(phi), lecture eq. (17). Shape (..., 3, 3) for angles of shape (...)."""
     c, s = np.cos(angle_rad), np.sin(angle_rad)

@@ -21,14 +21,13 @@ if TYPE_CHECKING:
 
     from ..robot import Robot
 
-QUAT_ORDERS = ("wxyz", "xyzw")
 _XYZW = [1, 2, 3, 0]  # wxyz -> xyzw, as kinfk.cli.options.orientation reorders it
 MATRIX_FIELDS = tuple(f"m{r}{c}" for r in range(4) for c in range(4))
 
 
 def _fields(matrix: bool, quat: str) -> tuple[str, ...]:
-    if quat not in QUAT_ORDERS:
-        raise ConfigurationError(f"quat={quat!r}; expected one of {', '.join(QUAT_ORDERS)}")
+    if quat not in transforms.QUAT_ORDERS:
+        raise ConfigurationError(f"quat={quat!r}; expected one of {', '.join(transforms.QUAT_ORDERS)}")
     return MATRIX_FIELDS if matrix else ("x", "y", "z", *(f"q{c}" for c in quat))
 
 

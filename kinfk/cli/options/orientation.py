@@ -11,19 +11,19 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from ... import transforms
 
-QUAT_ORDERS = ("wxyz", "xyzw")
 _XYZW = [1, 2, 3, 0]  # wxyz -> xyzw
 
 
 def add_quat_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--quat",
-        choices=QUAT_ORDERS,
+        choices=transforms.QUAT_ORDERS,
         help="quaternion order of the output: wxyz (default; kinfk, MuJoCo) or xyzw (ROS, scipy, pybullet, pinocchio);"
         " labels, CSV columns and JSON keys say which (quat_wxyz, quat_xyzw)",
     )
@@ -69,7 +69,7 @@ class Orientation:
         rpy = transforms.as_rpy(R)
         return np.degrees(rpy) if self.degrees else rpy
 
-    def record(self, T: np.ndarray) -> dict[str, list]:
+    def record(self, T: np.ndarray) -> dict[str, list[Any]]:
         """JSON-ready pose of one (4, 4) transform: matrix, xyz, the quaternion, rpy (full precision)."""
         return {
             "matrix": T.tolist(),

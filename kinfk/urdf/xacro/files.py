@@ -24,11 +24,11 @@ import re
 import threading
 from collections.abc import Callable, Collection, Iterator, Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from ...catalogue import finding
 from ...errors import ArgumentError, Location, URDFSyntaxError
-from ..packages import search
+from ..packages import PACKAGE_NAME, search
 from ..safexml import MAX_FILE_BYTES
 from .budget import MAX_BYTES, MAX_ITEMS, Budget, Refused, text_size
 from .calls import REFUSED_PYTHON, bounded, math_functions, python_functions
@@ -37,7 +37,6 @@ from .eval import Evaluator, Namespace
 from .reads import confined, noting
 
 _TURNS = threading.Lock()
-_PACKAGE_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
 TRUST_HINT = "--trust-xacro (trust_xacro=True) expands a file you trust with xacro's full behaviour"
 
 
@@ -146,7 +145,7 @@ def _find_through(base: Path, packages: Mapping[str, str]) -> Iterator[list[Path
                 f"$(find {package}): package '{package}' not found ({where.looked(package, base.resolve().parent)}); "
                 f"pass --package {package}=PATH or --package-dir FOLDER (a folder holding it)"
             )
-        if _PACKAGE_NAME.fullmatch(package):  # not '.ssh' nor 'a/../../etc': those open nothing
+        if PACKAGE_NAME.fullmatch(package):  # not '.ssh' nor 'a/../../etc': those open nothing
             found.append(root.resolve())
         return str(root)
 
@@ -226,14 +225,14 @@ def _sandbox(xacro: Any, budget: Budget, confinement: _Confinement, env: Collect
     def tokenize(text: str, sep: str = ",; ", skip_empty: bool = True) -> list[str]:
         """xacro.tokenize, with ``sep`` taken as characters (xacro puts it into a regex unescaped:
         a ReDoS no deadline can stop)."""
-        return xacro.tokenize(text, re.escape(sep), skip_empty)
+        return cast(list[str], xacro.tokenize(text, re.escape(sep), skip_empty))  # xacro is untyped
 
     def env_(name: str) -> str:
         if name not in env:
             raise Refused(
                 f"$(env {name}): kinfk passes no environment variable to a xacro file unless named (--xacro-env {name})"
             )
-        return original_env(name)
+        return cast(str, original_env(name))
 
     def optenv(name: str, default: str = "") -> str:
         return os.environ.get(name, default) if name in env else default
