@@ -228,7 +228,7 @@ def random_configs(robot: kinfk.Robot, n: int, seed: int) -> np.ndarray:
 
 
 def pinocchio_q(model: Any, values: dict[str, float]) -> np.ndarray:
-    """pinocchio's q from joint values (as tests/test_oracles.py): continuous joints take (cos, sin)."""
+    """pinocchio's q from joint values (as tests/oracles/test_oracles.py): continuous joints take (cos, sin)."""
     q = pin.neutral(model)
     for jid in range(1, model.njoints):
         name, joint = model.names[jid], model.joints[jid]

@@ -1,6 +1,6 @@
 """Which of kinfk's rules do other URDF validators catch? Measured, not claimed.
 
-For each case file in ``tests/check_cases/`` (one per rule, see ``tests/test_check_rules.py``) and
+For each case file in ``tests/check_cases/`` (one per rule, see ``tests/check/test_check_rules.py``) and
 a few cases that need bytes or a file system (an empty file, billion laughs, a rootless cycle, a
 directory, a lowered size limit, a mesh that is a directory), runs:
 
@@ -13,7 +13,7 @@ directory, a lowered size limit, a mesh that is a directory), runs:
 Prints a Markdown table; ``--write`` also puts it into ``docs/validators.md`` and the rule
 catalogue into ``docs/rules.md`` (between ``<!-- table:start -->`` and ``<!-- table:end -->``).
 ``--write`` (or ``--corpus``) also judges the whole mutation corpus (tests/mutation_corpus.py,
-about 8,000 variants; tests/test_mutation_corpus.py judges one of each class) with urdfdom 6,
+about 8,000 variants; tests/oracles/test_mutation_corpus.py judges one of each class) with urdfdom 6,
 urdfdom 3 and kinfk, and writes its counts into ``docs/validators.md`` (between
 ``<!-- corpus:start -->`` and ``<!-- corpus:end -->``); a minute or two on two cores.
 
@@ -328,7 +328,10 @@ def rules_table() -> str:
 
 def corpus_counts(tmp: pathlib.Path) -> str:
     """The whole mutation corpus judged (tests/mutation_judges.py), its counts in Markdown."""
-    sys.path.insert(0, str(REPO / "tests"))
+    sys.path[:0] = [
+        str(REPO / "tests"),
+        str(REPO / "tests" / "oracles"),
+    ]  # the helpers, then the test that holds the expectations
     import mutation_corpus
     import mutation_judges
     from test_mutation_corpus import BLOCKING_ALLOWED, URDFDOM3_DIFFERS

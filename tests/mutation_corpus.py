@@ -11,7 +11,7 @@ with names left out, joints told apart by type) ``per_class`` are drawn with ``r
 
 Each :class:`Variant` has a stable id, ``base:target:mutation``, e.g.
 ``ur5:/robot/joint[@name='elbow_joint']/limit/@effort:nan``; :func:`corpus` with the same seed
-gives the same variants, byte for byte. Not a test file: tests/test_mutation_corpus.py and
+gives the same variants, byte for byte. Not a test file: tests/oracles/test_mutation_corpus.py and
 scripts/compare_validators.py judge it (see tests/mutation_judges.py).
 """
 

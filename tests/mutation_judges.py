@@ -331,7 +331,7 @@ def summary(judged: Sequence[Judged], allowed: Allowlist, differs: dict[str, set
         rows += [
             "",
             "Where urdfdom 3 and urdfdom 6 differ (on variants of bases both read): the mutation, who alone refuses it",
-            f"({'as' if measured == differs else 'NOT as'} tests/test_mutation_corpus.py expects):",
+            f"({'as' if measured == differs else 'NOT as'} tests/oracles/test_mutation_corpus.py expects):",
             "",
             "| mutation | refused only by | variants |",
             "|---|---|---|",

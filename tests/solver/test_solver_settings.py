@@ -4,7 +4,7 @@ cores), kept when a robot pickles, and two robots of one process never sharing t
 
 Which kernel object a program holds and which thread count reaches the kernel's ``solve`` are
 read directly (a recording stand-in for the kernel); the kernels' values are tested against each
-other in tests/test_kernels.py and against yourdfpy and pinocchio in tests/test_oracles.py.
+other in tests/solver/test_kernels.py and against yourdfpy and pinocchio in tests/oracles/test_oracles.py.
 """
 
 from __future__ import annotations

@@ -58,7 +58,7 @@ def _load(path: pathlib.Path) -> kinfk.Robot:
     try:
         return kinfk.load(path)
     except kinfk.InvalidRobotError:
-        pytest.skip("kinfk refuses the file (tests/test_oracles.py asserts why)")
+        pytest.skip("kinfk refuses the file (tests/oracles/test_oracles.py asserts why)")
 
 
 def _free_robot() -> kinfk.Robot:
@@ -145,7 +145,7 @@ class _Pinocchio:
         self.pin = pin = pytest.importorskip("pinocchio")
         try:
             self.model = pin.buildModelFromUrdf(str(path), mimic=True)
-        except ValueError as error:  # tests/test_oracles.py asserts which files and why
+        except ValueError as error:  # tests/oracles/test_oracles.py asserts which files and why
             pytest.skip(f"pinocchio rejects the file: {str(error).strip().splitlines()[-1]}")
         self.robot = robot
         # pinocchio's v columns of kinfk's joints, by name (a continuous joint has nq = 2, nv = 1);

@@ -122,7 +122,7 @@ def test_a_default_namespace_is_read_as_plain_urdf(where: str, tmp_path: pathlib
 
 def test_a_nul_byte_inside_the_robot_is_named_and_one_after_it_is_a_warning(tmp_path: pathlib.Path) -> None:
     """urdfdom reads a file up to its first NUL: one after </robot> (simulator bundles pad files so)
-    loads, one inside the document is refused (tests/test_trailing_nul.py measures both)."""
+    loads, one inside the document is refused (tests/urdf/test_trailing_nul.py measures both)."""
     text = PLANAR.replace('<link name="tool"/>', '<link name="tool"/>\x00', 1)
     path = write(tmp_path, text.encode())
     with pytest.raises(kinfk.URDFSyntaxError) as info:

@@ -88,7 +88,7 @@ def test_an_unreadable_file_is_reported_whatever_is_selected(run, tmp_path: path
 
 def test_an_ignored_error_does_not_fail(run, tmp_path: pathlib.Path) -> None:
     """An error that does not block loading (a negative effort: the poses do not depend on it) can
-    be ignored; a blocking one (axis-zero) cannot, see tests/test_check_unsilenceable.py."""
+    be ignored; a blocking one (axis-zero) cannot, see tests/check/test_check_unsilenceable.py."""
     robot = write(tmp_path / "r.urdf", ROBOT.replace('effort="1"', 'effort="-1"'))
     assert run(robot)[:2] == (1, ["axis-not-unit", "limit-negative", "joint-floating"])
     assert run("--ignore", "limit-negative", robot)[:2] == (0, BOTH)

@@ -1,5 +1,5 @@
 """Files urdfdom 6 and pinocchio build that kinfk once refused, found by the mutation corpus
-(tests/test_mutation_corpus.py): each loads as urdfdom reads it, with a non-blocking error.
+(tests/oracles/test_mutation_corpus.py): each loads as urdfdom reads it, with a non-blocking error.
 
 - A ``<mimic>`` of a fixed, floating or planar joint: urdfdom never reads ``<mimic>``, so the
   follower is an ordinary joint (pinocchio without mimic; with mimic it refuses the file); kinfk
@@ -14,14 +14,12 @@ value written out (multiplier x leader + offset, derived by hand).
 
 from __future__ import annotations
 
-import pathlib
-
 import numpy as np
 import pytest
 
 import kinfk
 
-from conftest import ORACLE_TOL, SEED, pinocchio_q
+from conftest import ORACLE_TOL, ROBOTS, SEED, pinocchio_q
 
 LIMIT = '<limit lower="-2" upper="2" effort="1" velocity="1"/>'
 # 'f' mimics the joint 'lead' (its type is filled in), 'g' mimics f: f is read as independent, g
@@ -100,7 +98,7 @@ def test_a_mimic_on_a_floating_or_planar_joint_is_ignored(joint_type: str) -> No
             np.testing.assert_allclose(poses[link], expected[link], rtol=0, atol=ORACLE_TOL)
 
 
-UR5_PATH = pathlib.Path(__file__).resolve().parents[1] / "robots" / "ur5.urdf"
+UR5_PATH = ROBOTS / "ur5.urdf"
 UR5 = UR5_PATH.read_text()
 
 

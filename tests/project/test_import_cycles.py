@@ -1,6 +1,6 @@
 """No import circle among kinfk's modules (issue 24 item 5), inside a layer or across one.
 
-tests/test_style.py holds the layers: an import against them is upward, so a circle through two
+tests/project/test_style.py holds the layers: an import against them is upward, so a circle through two
 layers is already one of its failures. A circle inside a layer (``cli.args`` importing
 ``cli.config_source``, which imports ``cli.args``) breaks no layer rule and is found here. Every
 import that runs counts, at import time or inside a function alike, so that no module needs

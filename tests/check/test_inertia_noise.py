@@ -4,7 +4,7 @@ has no ``inertia-not-positive-definite``, and a zero mass on a link shown but no
 
 Principal moments are derived by hand (a diagonal inertia's are its diagonal; the block
 [[a, a], [a, a]] has 0 and 2a) and checked against the inertia pinocchio reads from the same text.
-The negative moment on a frame link is tested in tests/test_number_digits.py.
+The negative moment on a frame link is tested in tests/check/test_number_digits.py.
 """
 
 from __future__ import annotations

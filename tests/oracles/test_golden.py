@@ -10,19 +10,18 @@ so that a wrong origin in a file or a wrong convention in kinfk makes a test fai
 
 from __future__ import annotations
 
-import pathlib
-
 import numpy as np
 import numpy.typing as npt
 import pytest
 
 import kinfk
 
+from conftest import ROBOTS
+
 ATOL = 1e-12  # absolute, metres and rotation-matrix entries alike
 SEED = 20221003
 N_RANDOM = 25
 
-ROBOTS = pathlib.Path(__file__).resolve().parents[1] / "robots"
 PI = np.pi
 
 

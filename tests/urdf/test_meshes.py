@@ -153,7 +153,7 @@ def test_package_that_exists_nowhere(tmp_path: pathlib.Path) -> None:
     resolution = resolve(f"package://{MISSING_PKG}/{MESH}", robot, {PKG: str(tmp_path)})
     uri = f"package://{MISSING_PKG}/{MESH}"
     assert (resolution.uri, resolution.path, resolution.looked, resolution.package) == (uri, None, (), MISSING_PKG)
-    # where it looked: from the URDF's folder up, and that the package paths are not set (tests/test_packages.py)
+    # where it looked: from the URDF's folder up, and that the package paths are not set (tests/urdf/test_packages.py)
     assert resolution.searched.startswith(f"looked in every folder from {robot.parent} up"), resolution.searched
     assert resolution.searched.endswith("; ROS_PACKAGE_PATH and AMENT_PREFIX_PATH are not set")
 

@@ -29,7 +29,7 @@ REFUSED = {
 }
 # Its fingers mimic 'index_q1' etc., which do not exist (the joints are 'Left_index_q1', ...):
 # kinfk reads them as independent joints, as urdfdom does; yourdfpy silently poses them as
-# "0 + offset" and pinocchio with mimic rejects the file, so tests/test_mimic_undefined_leader.py
+# "0 + offset" and pinocchio with mimic rejects the file, so tests/urdf/test_mimic_undefined_leader.py
 # compares it with pinocchio without mimic instead.
 UNDEFINED_LEADERS = {"alex_description/urdf/alex_psyonic_hands.urdf"}
 # pinocchio rejects these ("The parent joint of the mimic joint is not in the kinematic tree"):

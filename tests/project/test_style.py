@@ -66,7 +66,7 @@ LAYERS: dict[str, tuple[int, str]] = {
     "kinfk.__main__": (6, "python -m kinfk"),
 }
 # importer -> what it may import inside functions only (an upward import allowed only so): kinfk/__init__
-# imports the view lazily, so `import kinfk` and fk load no view, trimesh or meshcat (tests/test_api.py).
+# imports the view lazily, so `import kinfk` and fk load no view, trimesh or meshcat (tests/project/test_api.py).
 LAZY_ONLY = {"kinfk": ("kinfk.view",)}
 
 
@@ -161,13 +161,13 @@ def upward_imports(sources: dict[str, str]) -> list[str]:
         importer = module_name(relative)
         own = layer(importer)
         if own is None:
-            problems.append(f"kinfk/{relative}: {importer} is in no layer; add it to LAYERS in tests/test_style.py")
+            problems.append(f"kinfk/{relative}: {importer} is in no layer; add it to LAYERS in tests/project/test_style.py")
             continue
         for line, statement, target, at_import_time in imports(relative, text, modules):
             theirs = layer(target)
             where = f"kinfk/{relative}:{line}: {statement}"
             if theirs is None:
-                problems.append(f"{where}: {target} is in no layer; add it to LAYERS in tests/test_style.py")
+                problems.append(f"{where}: {target} is in no layer; add it to LAYERS in tests/project/test_style.py")
             elif theirs[0] > own[0] and (at_import_time or not lazy(importer, target)):
                 problems.append(f"{where}: {own[1]} (layer {own[0]}) imports {target}, {theirs[1]} (layer {theirs[0]}): upward")
             elif theirs[0] == own[0] and theirs[1] != own[1]:

@@ -1,7 +1,7 @@
 """The two kernels, compiled (kinfk/solver/_kernel.pyx, where built) and NumPy
 (kinfk/solver/numpy_kernel.py), compute the same poses and refuse the same rows; ``kernel=`` and
 KINFK_KERNEL choose between them
-(the fallback where the compiled one is missing: tests/test_install_without_compiler.py).
+(the fallback where the compiled one is missing: tests/solver/test_install_without_compiler.py).
 
 The agreement tests compare the kernels with each other (the oracle tests compare each with
 yourdfpy and pinocchio): every example-robot-data robot at seeded random configurations, rows with
@@ -102,7 +102,7 @@ def test_the_kernels_agree_on_every_example_robot(path: pathlib.Path) -> None:
     try:
         compiled = on("compiled", path)
     except kinfk.InvalidRobotError:
-        pytest.skip("kinfk refuses the file (tests/test_oracles.py asserts why)")
+        pytest.skip("kinfk refuses the file (tests/oracles/test_oracles.py asserts why)")
     numpy = on("numpy", path)
     Q = configurations(compiled)
     assert_agree(numpy.fk(Q).array, compiled.fk(Q).array)
@@ -200,7 +200,7 @@ def test_an_empty_batch_and_a_robot_without_joints(kernel: str) -> None:
 # --- choosing the kernel --------------------------------------------------------------------------
 def python(code: str, **env: str) -> subprocess.CompletedProcess[str]:
     """``python -c CODE`` from the repository root, with KINFK_KERNEL as given (unset if not); an
-    install without the compiled kernel is tested in tests/test_install_without_compiler.py."""
+    install without the compiled kernel is tested in tests/solver/test_install_without_compiler.py."""
     environ = {k: v for k, v in os.environ.items() if k not in ("KINFK_KERNEL", "PYTHONPATH")} | env
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO, env=environ, timeout=120)
 
