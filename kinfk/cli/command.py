@@ -45,7 +45,7 @@ EXIT_CODES = exit_codes(EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT, stoppe
 
 
 def add_command(
-    sub: argparse._SubParsersAction,
+    sub: argparse._SubParsersAction[argparse.ArgumentParser],
     name: str,
     run: Callable[[argparse.Namespace], int],
     *,

@@ -37,7 +37,7 @@ _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")  # what spreadsheets read as t
 class _Sink:
     """A file handle whose write failures are :class:`OutputError` naming ``name``."""
 
-    def __init__(self, handle: IO, name: str) -> None:
+    def __init__(self, handle: IO[Any], name: str) -> None:
         self._handle, self.name = handle, name
 
     def write(self, data: Any) -> int:

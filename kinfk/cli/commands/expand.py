@@ -52,7 +52,7 @@ examples:
 {exit_codes(EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT, meanings={EXIT_BAD_ROBOT: "xacro cannot expand FILE or refuses it, or a mesh name cannot be made absolute"})}"""
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = add_command(
         sub,
         "expand",

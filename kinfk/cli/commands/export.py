@@ -55,7 +55,7 @@ Each file is written as OUT.kinfk-partial-PID and renamed when complete: an erro
 )
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = add_command(
         sub,
         "export",

@@ -73,7 +73,7 @@ matrices only. Without -o, CSV (or, with --json, JSON Lines) on stdout.
 )
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = add_command(
         sub,
         "jacobian",
@@ -135,8 +135,10 @@ def measures(J: np.ndarray, columns: list[int]) -> tuple[np.ndarray, np.ndarray]
 
 
 def _frame(args: argparse.Namespace) -> Literal["world", "local"]:
-    if args.frame == "world" or args.frame == "local":
-        return args.frame
+    if args.frame == "world":
+        return "world"
+    if args.frame == "local":
+        return "local"
     raise UsageError(f"--frame {args.frame}: expected world (the root's axes) or local (the link's axes)")
 
 

@@ -8,6 +8,7 @@ import json
 import logging
 import sys
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -57,7 +58,7 @@ infinity or NaN is written as null.
 )
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = add_command(
         sub,
         "pose",
@@ -159,9 +160,9 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _free_record(robot: Robot, free: FreeJoints) -> dict[str, dict[str, list]]:
+def _free_record(robot: Robot, free: FreeJoints) -> dict[str, dict[str, list[Any]]]:
     """The free joints' values as used (identity for those not given), for the JSON document."""
-    record: dict[str, dict[str, list]] = {}
+    record: dict[str, dict[str, list[Any]]] = {}
     if robot.floating_joints:
         record["floating"] = {n: free.floating.get(n, np.eye(4)).tolist() for n in robot.floating_joints}
     if robot.planar_joints:

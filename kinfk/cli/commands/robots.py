@@ -12,7 +12,7 @@ from ...urdf.packages import PackageSearch
 from ..command import EXIT_OK, EXIT_USAGE, add_command, exit_codes
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = add_command(
         sub,
         "robots",

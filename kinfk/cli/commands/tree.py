@@ -38,7 +38,7 @@ examples:
 {exit_codes(EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE)}"""
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = add_command(
         sub,
         "tree",

@@ -52,7 +52,7 @@ The server listens on 127.0.0.1 only unless --host says otherwise; Ctrl-C stops 
 """ + exit_codes(EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, meanings={EXIT_USAGE: "bad usage (unknown joint, bad value, missing file)"})
 
 
-def add_parser(sub: argparse._SubParsersAction) -> None:
+def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = add_command(
         sub,
         "view",
