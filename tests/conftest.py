@@ -20,8 +20,17 @@ from kinfk.solver import choice
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 ROBOTS = REPO / "robots"
-ORACLE_TOL = 1e-12  # max abs difference of any matrix entry against yourdfpy / pinocchio
-SEED = 20261213
+# Tolerances and the seed, defined once for every test.
+# ORACLE_TOL: max abs difference of any entry (metres, radians, rotation entries: all O(1)) between
+# kinfk and a float64 value from outside it: yourdfpy, pinocchio, a closed form or hand-written
+# decimals (0.225 against xacro's 0.75*0.3), or a printed number at full precision.
+ORACLE_TOL = 1e-12
+PRINT_TOL = 1e-6  # text output has 6 decimals: each printed number is off by at most 5e-7
+PAGE_TOL = 1e-9  # the viewer's page evaluates the chain in float64 JavaScript: max |page - Robot.fk| per entry
+# Looser, for float32 storage (glTF node matrices and vertices, exported meshes, three.js
+# animation keyframes): a float32 of a metre-sized robot is about 1e-7 m off.
+FLOAT32_TOL = 1e-6
+SEED = 20261213  # every seeded draw: numpy default_rng, random.Random and hypothesis' @seed (plus k for a k-th draw)
 # Debian's check_urdf (liburdfdom-tools: urdfdom 3); the test extra's pinocchio puts urdfdom 6's
 # check_urdf first on an activated venv's PATH, so the tests that compare with urdfdom 3 name it.
 CHECK_URDF_3 = "/usr/bin/check_urdf"

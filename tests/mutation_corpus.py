@@ -27,7 +27,9 @@ from dataclasses import dataclass
 from lxml import etree
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
-SEED = 23  # the corpus the test judges; any other seed draws other instances of the same classes
+# The corpus the test judges; any other seed draws other instances of the same classes. Kept apart
+# from conftest.SEED: docs/validators.md's counts were measured on this corpus (seed 23).
+SEED = 23
 PER_CLASS = 2  # instances drawn per class of alike elements in a robot file
 # Placeholders for characters an XML serialiser would write as references: replaced in the text.
 _TAB, _NEWLINE = "KINFKTAB", "KINFKNEWLINE"

@@ -22,7 +22,7 @@ import kinfk.check.files
 from kinfk.check.files import robot_files
 from kinfk.cli import main
 
-from conftest import REPO, one_line
+from conftest import REPO, SEED, one_line
 
 ROBOT = '<robot name="r">\n  <link name="a"/>\n</robot>\n'
 HOOKS = ("pre-commit", "post-checkout", "post-index-change", "pre-push", "fsmonitor-watchman", "reference-transaction")
@@ -212,7 +212,7 @@ def random_tree(r: random.Random, folder: pathlib.Path, depth: int = 0) -> None:
 
 
 @needs_git
-@pytest.mark.parametrize("seed", [1, 2])
+@pytest.mark.parametrize("seed", [SEED, SEED + 1])
 def test_random_rules_skip_what_git_ignores(tmp_path: pathlib.Path, seed: int) -> None:
     r = random.Random(seed)
     root = tmp_path / "repo"
@@ -266,7 +266,7 @@ def test_a_link_is_not_a_folder_to_a_folders_only_pattern(tmp_path: pathlib.Path
 # --- bounded: costly patterns, many patterns ----------------------------------------------------
 def test_patterns_that_backtrack_as_regular_expressions_cost_little(tmp_path: pathlib.Path) -> None:
     """Written as one regular expression, ``*a*a*a*a*a*a*b`` against 100 ``a`` backtracks for over a
-    minute (pathspec 1.1's 68 s, measured); kinfk checks a folder of such names under a CPU cap."""
+    minute (pathspec 1.1, measured once: docs/performance.md); kinfk checks a folder of such names under a CPU cap."""
     (tmp_path / ".git").mkdir()
     stars = ["*a" * k + "*b" for k in range(2, 30)] + ["**/" + "*[ab]" * 20 + "*c/**/x", "*" + "?" * 60 + "c*"]
     (tmp_path / ".gitignore").write_text("\n".join(stars) + "\n")

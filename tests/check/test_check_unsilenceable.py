@@ -287,7 +287,7 @@ def test_a_backtracking_glob_on_a_long_name_finishes_in_a_real_process(tmp_path:
 
 def test_the_old_regex_translation_does_not_finish(tmp_path: pathlib.Path) -> None:
     """What the glob was before: fnmatch-style regex, '*' as '[^/]*'. Three stars on the long name
-    already take hours (cubic: 3.3 s for 1,000 characters here); killed after a few seconds."""
+    already take hours (cubic; the measured time is in docs/performance.md); killed after a few seconds."""
     script = f"import re; re.compile({'[^/]*a' * 3 + '[^/]*b(?:/.*)?'!r}).fullmatch('a' * 10_000); print('done')"
     with pytest.raises(subprocess.TimeoutExpired):
         subprocess.run([sys.executable, "-c", script], capture_output=True, timeout=5)

@@ -17,7 +17,7 @@ import pytest
 import kinfk
 from kinfk.cli import main
 
-from conftest import REPO, ROBOTS, SEED, one_line, run_cli
+from conftest import PRINT_TOL, REPO, ROBOTS, SEED, one_line, run_cli
 
 LECTURE = str(ROBOTS / "lecture_chain.urdf")
 LINEAR = str(ROBOTS / "linear_axis.urdf")
@@ -25,7 +25,6 @@ FLOATING = str(ROBOTS / "floating_base.urdf")
 GRIPPER = str(ROBOTS / "gripper.urdf")
 QUADRUPED = str(ROBOTS / "quadruped.urdf")
 
-PRINT_TOL = 1e-6  # chain prints 6 decimals: each number is off by at most 5e-7
 EXAMPLE_LINE = r"^(?:\s+|examples?: )(kinfk {command} .*)$"  # an example command in --help (not the usage line)
 MATRIX_ROW = re.compile(r"^\s+\[(.*) \]$")
 

@@ -21,7 +21,7 @@ import kinfk
 from kinfk.cli import main
 from kinfk.data import configs as config_source
 
-from conftest import ROBOTS, SEED, one_line, run_cli
+from conftest import ORACLE_TOL, ROBOTS, SEED, one_line, run_cli
 
 UR5 = str(ROBOTS / "ur5.urdf")
 PLANAR = str(ROBOTS / "planar_2r.urdf")
@@ -29,7 +29,6 @@ LINEAR = str(ROBOTS / "linear_axis.urdf")  # x_axis, z_axis prismatic; head_yaw 
 GRIPPER = str(ROBOTS / "gripper.urdf")
 N = 5
 STAMPS = [1_700_000_000_123_456_789 + k for k in range(N)]  # nanoseconds: more digits than a float keeps
-TOL = 1e-12
 
 
 @functools.cache
@@ -184,7 +183,7 @@ def test_deg_cells_equal_radians(tmp_path: Path, capsys: pytest.CaptureFixture[s
     target = tmp_path / "out.npy"
     assert main(["pose", PLANAR, "--configs", str(configs), "-o", str(target), "--link", "tool"]) == 0
     expected = [robot(PLANAR).pose("tool", [math.radians(a), math.radians(b)]) for a, b in degrees]
-    np.testing.assert_allclose(np.load(target)[:, 0], expected, rtol=0, atol=TOL)
+    np.testing.assert_allclose(np.load(target)[:, 0], expected, rtol=0, atol=ORACLE_TOL)
 
 
 def test_deg_flag_reads_every_angle_as_degrees_and_leaves_metres(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -197,7 +196,7 @@ def test_deg_flag_reads_every_angle_as_degrees_and_leaves_metres(tmp_path: Path,
         {"x_axis": 0.5, "head_yaw": math.radians(45), "z_axis": 0.0},
     ]
     expected = [robot(LINEAR).fk([row[n] for n in names]).array for row in rows]
-    np.testing.assert_allclose(np.load(target), expected, rtol=0, atol=TOL)
+    np.testing.assert_allclose(np.load(target), expected, rtol=0, atol=ORACLE_TOL)
 
 
 def test_deg_flag_on_an_npy_batch(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -207,7 +206,7 @@ def test_deg_flag_on_an_npy_batch(tmp_path: Path, capsys: pytest.CaptureFixture[
     target = tmp_path / "out.npy"
     assert main(["pose", LINEAR, "--configs", str(tmp_path / "qs.npy"), "--deg", "--all", "-o", str(target)]) == 0
     q = [math.radians(v) if n == "head_yaw" else v for n, v in zip(names, given[0], strict=True)]
-    np.testing.assert_allclose(np.load(target)[0], robot(LINEAR).fk(q).array, rtol=0, atol=TOL)
+    np.testing.assert_allclose(np.load(target)[0], robot(LINEAR).fk(q).array, rtol=0, atol=ORACLE_TOL)
 
 
 @pytest.mark.parametrize(
@@ -234,7 +233,7 @@ def test_deg_cells_in_a_later_chunk(tmp_path: Path, capsys: pytest.CaptureFixtur
     target = tmp_path / "out.npy"
     assert main(["pose", PLANAR, "--configs", str(configs), "-o", str(target), "--link", "tool"]) == 0
     q = [[0, 0], [0.5, 0.25], [math.radians(90), math.radians(45)], [1, 2], [3, 4]]
-    np.testing.assert_allclose(np.load(target)[:, 0], [robot(PLANAR).pose("tool", row) for row in q], rtol=0, atol=TOL)
+    np.testing.assert_allclose(np.load(target)[:, 0], [robot(PLANAR).pose("tool", row) for row in q], rtol=0, atol=ORACLE_TOL)
 
 
 def test_log_with_deg_cells_through_a_subprocess(tmp_path: Path) -> None:
@@ -254,8 +253,8 @@ def test_log_with_deg_cells_through_a_subprocess(tmp_path: Path) -> None:
         "tool.qw",
     ]
     # l1 = 1, l2 = 0.5: shoulder 90 deg puts the tool at (0, 1.5); elbow 90 deg at (1, 0.5)
-    assert [float(v) for v in rows[1][2:4]] == pytest.approx([0.0, 1.5], abs=TOL)
-    assert [float(v) for v in rows[2][2:4]] == pytest.approx([1.0, 0.5], abs=TOL)
+    assert [float(v) for v in rows[1][2:4]] == pytest.approx([0.0, 1.5], abs=ORACLE_TOL)
+    assert [float(v) for v in rows[2][2:4]] == pytest.approx([1.0, 0.5], abs=ORACLE_TOL)
     assert 'copied to the output: "", time' in result.stderr
 
 
@@ -264,7 +263,7 @@ def test_one_joint_column_beside_others(tmp_path: Path, capsys: pytest.CaptureFi
     assert main(["pose", PLANAR, "--configs", str(configs), "--link", "tool"]) == 0
     rows = list(csv.reader(io.StringIO(capsys.readouterr().out)))
     assert [row[:2] for row in rows[1:]] == [["0", "a"], ["1", "b"]]
-    assert [float(v) for v in rows[1][2:4]] == pytest.approx([0.0, 1.5], abs=TOL)  # shoulder at 90 deg, elbow at 0
+    assert [float(v) for v in rows[1][2:4]] == pytest.approx([0.0, 1.5], abs=ORACLE_TOL)  # shoulder at 90 deg, elbow at 0
 
 
 def test_view_strict_columns(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -17,11 +17,10 @@ import kinfk
 from kinfk import transforms
 from kinfk.cli import main
 
-from conftest import ROBOTS, one_line, run_cli
+from conftest import ORACLE_TOL, ROBOTS, SEED, one_line, run_cli
 
 FLOATING = str(ROBOTS / "floating_base.urdf")
 PLANAR_2R = str(ROBOTS / "planar_2r.urdf")
-TOL = 1e-12  # hand-derived positions of O(1) m
 BASE_90 = "base_joint=0,0,1,0,0,90deg"  # body 1 m up, turned 90 degrees about z
 ARM_AT_BASE_90 = [0.0, 0.2, 1.1]  # arm_joint's origin (0.2, 0, 0.1) turned to (0, 0.2, 0.1), plus (0, 0, 1)
 
@@ -48,8 +47,8 @@ def pose_json(capsys: pytest.CaptureFixture[str], *args: str) -> dict:
 def test_floating_sets_the_body_pose(capsys: pytest.CaptureFixture[str]) -> None:
     out = pose_json(capsys, FLOATING, "--floating", BASE_90, "--link", "arm")
     T = np.array(out["poses"]["arm"]["matrix"])
-    assert T[:3, 3] == pytest.approx(ARM_AT_BASE_90, abs=TOL)
-    assert T[:3, :3] == pytest.approx(np.array([[0, -1, 0], [1, 0, 0], [0, 0, 1]]), abs=TOL)
+    assert T[:3, 3] == pytest.approx(ARM_AT_BASE_90, abs=ORACLE_TOL)
+    assert T[:3, :3] == pytest.approx(np.array([[0, -1, 0], [1, 0, 0], [0, 0, 1]]), abs=ORACLE_TOL)
     assert out["floating"]["base_joint"] == pytest.approx(transforms.from_xyz_rpy([0, 0, 1], [0, 0, math.pi / 2]))
 
 
@@ -63,7 +62,7 @@ def test_floating_in_radians_degrees_and_with_deg_agree(capsys: pytest.CaptureFi
     T = transforms.from_xyz_rpy([0.1, 0.2, 0.3], rpy)
     expected = robot.pose("camera", np.zeros(robot.dof), floating={"base_joint": T})
     for out in (radians, suffixed, flag):
-        assert np.array(out["poses"]["camera"]["matrix"]) == pytest.approx(expected, abs=TOL)
+        assert np.array(out["poses"]["camera"]["matrix"]) == pytest.approx(expected, abs=ORACLE_TOL)
 
 
 def test_identity_note_only_for_free_joints_not_given(capsys: pytest.CaptureFixture[str]) -> None:
@@ -77,8 +76,8 @@ def test_identity_note_only_for_free_joints_not_given(capsys: pytest.CaptureFixt
 def test_planar_sets_offsets_and_turn(slider: str, capsys: pytest.CaptureFixture[str]) -> None:
     # u = 0.1 along x, v = 0.2 along y, then 90 degrees about z: the tip 0.5 m along the turned x
     out = pose_json(capsys, slider, "--planar", "plane=0.1,0.2,90deg", "--link", "tip")
-    assert out["poses"]["tip"]["xyz"] == pytest.approx([0.1, 0.7, 0.0], abs=TOL)
-    assert out["planar"] == {"plane": pytest.approx([0.1, 0.2, math.pi / 2], abs=TOL)}
+    assert out["poses"]["tip"]["xyz"] == pytest.approx([0.1, 0.7, 0.0], abs=ORACLE_TOL)
+    assert out["planar"] == {"plane": pytest.approx([0.1, 0.2, math.pi / 2], abs=ORACLE_TOL)}
     assert "identity" not in capsys.readouterr().err
 
 
@@ -119,14 +118,14 @@ def test_a_robot_without_free_joints_says_so(capsys: pytest.CaptureFixture[str])
 
 def test_batch_rows_all_get_the_floating_pose(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     robot = kinfk.load(FLOATING)
-    qs = np.random.default_rng(3).uniform(-1, 1, (5, robot.dof))
+    qs = np.random.default_rng(SEED).uniform(-1, 1, (5, robot.dof))
     configs = tmp_path / "qs.npy"
     np.save(configs, qs)
     out = tmp_path / "poses.npy"
     assert main(["pose", FLOATING, "--configs", str(configs), "--floating", BASE_90, "--link", "camera", "-o", str(out)]) == 0
     T = transforms.from_xyz_rpy([0, 0, 1], [0, 0, math.pi / 2])
     expected = [robot.pose("camera", q, floating={"base_joint": T}) for q in qs]
-    assert np.load(out)[:, 0] == pytest.approx(np.array(expected), abs=TOL)
+    assert np.load(out)[:, 0] == pytest.approx(np.array(expected), abs=ORACLE_TOL)
 
 
 def test_chain_shows_the_given_motion_and_partial_products(capsys: pytest.CaptureFixture[str]) -> None:
@@ -159,5 +158,5 @@ def test_view_hands_the_free_joints_to_the_viewer(tmp_path: Path, monkeypatch: p
 def test_floating_through_a_subprocess() -> None:
     result = run_cli("pose", FLOATING, "--floating", BASE_90, "--link", "arm", "--json")
     assert result.returncode == 0, result.stderr
-    assert json.loads(result.stdout)["poses"]["arm"]["xyz"] == pytest.approx(ARM_AT_BASE_90, abs=TOL)
+    assert json.loads(result.stdout)["poses"]["arm"]["xyz"] == pytest.approx(ARM_AT_BASE_90, abs=ORACLE_TOL)
     assert "--floating NAME=x,y,z,roll,pitch,yaw" in run_cli("pose", "--help").stdout

@@ -23,13 +23,11 @@ import kinfk
 from kinfk.cli import main
 from kinfk.data import configs as config_source
 
-from conftest import REPO, ROBOTS, SEED, ZERO_AXIS_URDF, one_line, run_cli
+from conftest import ORACLE_TOL, PRINT_TOL, REPO, ROBOTS, SEED, ZERO_AXIS_URDF, one_line, run_cli
 
 PLANAR = str(ROBOTS / "planar_2r.urdf")
 UR5 = str(ROBOTS / "ur5.urdf")
 L1, L2 = 1.0, 0.5  # robots/planar_2r.urdf: the elbow's origin x and the tool joint's origin x
-TOL = 1e-12  # closed form vs printed at full precision (JSON, CSV): entries are O(1) m/rad
-PRINT_TOL = 1e-6  # text output has 6 decimals
 ROWS = ["vx", "vy", "vz", "wx", "wy", "wz"]
 JSON_KEYS = {
     "robot", "link", "frame", "axes_of", "point", "joints", "joint_names", "rows", "matrix",
@@ -87,7 +85,7 @@ def text_number(out: str, label: str) -> float:
 def test_world_frame_equals_the_closed_form(k: int, capsys: pytest.CaptureFixture[str]) -> None:
     q1, q2 = planar_q(4)[k]
     document = jacobian_json(capsys, PLANAR, "--link", "tool", *q_args(q1, q2))
-    np.testing.assert_allclose(document["matrix"], closed_form(q1, q2), rtol=0, atol=TOL)
+    np.testing.assert_allclose(document["matrix"], closed_form(q1, q2), rtol=0, atol=ORACLE_TOL)
     assert document["frame"] == "world" and document["axes_of"] == "base"
 
 
@@ -107,14 +105,14 @@ def test_text_output_labels_and_values(capsys: pytest.CaptureFixture[str]) -> No
 def test_local_frame_equals_the_closed_form(capsys: pytest.CaptureFixture[str]) -> None:
     for q1, q2 in planar_q(3):
         document = jacobian_json(capsys, PLANAR, "--link", "tool", *q_args(q1, q2), "--frame", "local")
-        np.testing.assert_allclose(document["matrix"], closed_form(q1, q2, local=True), rtol=0, atol=TOL)
+        np.testing.assert_allclose(document["matrix"], closed_form(q1, q2, local=True), rtol=0, atol=ORACLE_TOL)
         assert document["frame"] == "local" and document["axes_of"] == "tool"
 
 
 def test_point_along_the_link_lengthens_it(capsys: pytest.CaptureFixture[str]) -> None:
     q1, q2 = 0.7, 0.4
     document = jacobian_json(capsys, PLANAR, "--link", "tool", *q_args(q1, q2), "--point", "0.2", "0", "0")
-    np.testing.assert_allclose(document["matrix"], closed_form(q1, q2, l2=L2 + 0.2), rtol=0, atol=TOL)
+    np.testing.assert_allclose(document["matrix"], closed_form(q1, q2, l2=L2 + 0.2), rtol=0, atol=ORACLE_TOL)
     assert document["point"] == [0.2, 0.0, 0.0]
 
 
@@ -129,7 +127,7 @@ def test_point_off_the_link_is_turned_by_the_arm(capsys: pytest.CaptureFixture[s
     expected[0:2, 0] = (-p[1], p[0])
     expected[0:2, 1] = (-(p - o2)[1], (p - o2)[0])
     expected[5] = 1.0
-    np.testing.assert_allclose(document["matrix"], expected, rtol=0, atol=TOL)
+    np.testing.assert_allclose(document["matrix"], expected, rtol=0, atol=ORACLE_TOL)
 
 
 def test_json_schema(capsys: pytest.CaptureFixture[str]) -> None:
@@ -229,7 +227,7 @@ def test_batch_equals_a_loop_of_single_runs(
         assert stack.shape == (N_BATCH, 6, 2)
         assert stack.tolist() == [one["matrix"] for one in loop]
     for (a, b), one in zip(q, loop, strict=True):
-        np.testing.assert_allclose(one["matrix"], closed_form(a, b, local=True), rtol=0, atol=TOL)
+        np.testing.assert_allclose(one["matrix"], closed_form(a, b, local=True), rtol=0, atol=ORACLE_TOL)
 
 
 def test_batch_json_lines_on_stdout_and_clashing_column(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -237,7 +235,7 @@ def test_batch_json_lines_on_stdout_and_clashing_column(tmp_path: Path, capsys: 
     assert main(["jacobian", PLANAR, "--link", "tool", "--configs", str(write_batch(tmp_path, q)), "--json"]) == 0
     records = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
     for record, (a, b) in zip(records, q, strict=True):
-        np.testing.assert_allclose(record["matrix"], closed_form(a, b), rtol=0, atol=TOL)
+        np.testing.assert_allclose(record["matrix"], closed_form(a, b), rtol=0, atol=ORACLE_TOL)
     clash = tmp_path / "clash.csv"
     clash.write_text("matrix,shoulder,elbow\n1,0,0\n")
     assert main(["jacobian", PLANAR, "--link", "tool", "--configs", str(clash), "--json"]) == 2
@@ -301,6 +299,6 @@ def test_subprocess_json_equals_the_closed_form() -> None:
     q1, q2 = 1.2, -0.6
     result = run_cli("jacobian", PLANAR, "--link", "tool", *q_args(q1, q2), "--json")
     assert result.returncode == 0 and result.stderr == ""
-    np.testing.assert_allclose(json.loads(result.stdout)["matrix"], closed_form(q1, q2), rtol=0, atol=TOL)
+    np.testing.assert_allclose(json.loads(result.stdout)["matrix"], closed_form(q1, q2), rtol=0, atol=ORACLE_TOL)
     failed = run_cli("jacobian", PLANAR, "--link", "tol")
     assert failed.returncode == 2 and one_line(failed.stderr) and failed.stdout == ""

@@ -17,12 +17,11 @@ import pytest
 
 from kinfk.cli import main
 
-from conftest import ROBOTS, SEED, run_cli
+from conftest import ORACLE_TOL, ROBOTS, SEED, run_cli
 
 UR5 = str(ROBOTS / "ur5.urdf")
 PLANAR = str(ROBOTS / "planar_2r.urdf")
 LECTURE = str(ROBOTS / "lecture_chain.urdf")
-TOL = 1e-12  # rebuilt rotations vs the printed matrix (unitless entries)
 Q_ARGS = [
     "-q",
     "shoulder_pan_joint=17deg",
@@ -65,14 +64,14 @@ def test_json_keys_say_the_order_and_unit_and_rebuild_the_matrix(capsys: pytest.
     assert set(record) == {"matrix", "xyz", "quat_xyzw", "rpy_deg"}
     R = np.array(record["matrix"])[:3, :3]
     assert record["quat_xyzw"][3] >= 0
-    np.testing.assert_allclose(matrix_from_quat_xyzw(record["quat_xyzw"]), R, rtol=0, atol=TOL)
-    np.testing.assert_allclose(matrix_from_rpy(*np.radians(record["rpy_deg"])), R, rtol=0, atol=TOL)
+    np.testing.assert_allclose(matrix_from_quat_xyzw(record["quat_xyzw"]), R, rtol=0, atol=ORACLE_TOL)
+    np.testing.assert_allclose(matrix_from_rpy(*np.radians(record["rpy_deg"])), R, rtol=0, atol=ORACLE_TOL)
 
 
 def test_default_json_is_as_before(capsys: pytest.CaptureFixture[str]) -> None:
     record = json.loads(pose_out(capsys, "--json"))["poses"]["tool0"]
     assert set(record) == {"matrix", "xyz", "quat_wxyz", "rpy"}
-    np.testing.assert_allclose(matrix_from_rpy(*record["rpy"]), np.array(record["matrix"])[:3, :3], rtol=0, atol=TOL)
+    np.testing.assert_allclose(matrix_from_rpy(*record["rpy"]), np.array(record["matrix"])[:3, :3], rtol=0, atol=ORACLE_TOL)
 
 
 def test_text_labels_and_csv_header(capsys: pytest.CaptureFixture[str]) -> None:
@@ -135,6 +134,6 @@ def test_quat_and_deg_through_a_subprocess() -> None:
     result = run_cli("pose", PLANAR, "-q", "shoulder=90deg", "--quat", "xyzw", "--deg", "--json")
     assert result.returncode == 0, result.stderr
     record = json.loads(result.stdout)["poses"]["tool"]
-    assert record["quat_xyzw"] == pytest.approx([0, 0, math.sqrt(0.5), math.sqrt(0.5)], abs=TOL)
+    assert record["quat_xyzw"] == pytest.approx([0, 0, math.sqrt(0.5), math.sqrt(0.5)], abs=ORACLE_TOL)
     assert record["rpy_deg"] == pytest.approx([0, 0, 90], abs=1e-9)
     assert run_cli("pose", PLANAR, "--quat", "zyxw").returncode == 2

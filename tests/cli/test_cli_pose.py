@@ -26,7 +26,7 @@ from kinfk import transforms
 from kinfk.cli import main
 from kinfk.data import configs as config_source
 
-from conftest import REPO, ROBOTS, SEED, one_line, run_cli
+from conftest import ORACLE_TOL, PRINT_TOL, REPO, ROBOTS, SEED, one_line, run_cli
 
 UR5 = str(ROBOTS / "ur5.urdf")
 PLANAR = str(ROBOTS / "planar_2r.urdf")
@@ -35,8 +35,6 @@ QUADRUPED = str(ROBOTS / "quadruped.urdf")
 LECTURE = str(ROBOTS / "lecture_chain.urdf")
 FLOATING = str(ROBOTS / "floating_base.urdf")
 
-TOL = 1e-12  # quaternion / rpy / relative pose rebuilt here vs the printed matrix (entries are O(1) m or unitless)
-PRINT_TOL = 1e-6  # text output has 6 decimals: off by at most 5e-7
 N_BATCH = 12  # configurations in the small batches
 CHUNK = 7  # rows per chunk in the chunking tests; N_CHUNKED is not a multiple of it
 N_CHUNKED = 20
@@ -143,10 +141,10 @@ def test_json_quaternion_and_rpy_rebuild_the_matrix(path: str, capsys: pytest.Ca
     for link, record in json.loads(capsys.readouterr().out)["poses"].items():
         R = np.array(record["matrix"])[:3, :3]
         quat = record["quat_wxyz"]
-        assert math.isclose(sum(v * v for v in quat), 1.0, abs_tol=TOL) and quat[0] >= 0, link
-        np.testing.assert_allclose(matrix_from_quat_wxyz(quat), R, rtol=0, atol=TOL, err_msg=link)
+        assert math.isclose(sum(v * v for v in quat), 1.0, abs_tol=ORACLE_TOL) and quat[0] >= 0, link
+        np.testing.assert_allclose(matrix_from_quat_wxyz(quat), R, rtol=0, atol=ORACLE_TOL, err_msg=link)
         assert -math.pi / 2 <= record["rpy"][1] <= math.pi / 2, link
-        np.testing.assert_allclose(matrix_from_rpy(record["rpy"]), R, rtol=0, atol=TOL, err_msg=link)
+        np.testing.assert_allclose(matrix_from_rpy(record["rpy"]), R, rtol=0, atol=ORACLE_TOL, err_msg=link)
 
 
 def test_csv_parses_back_to_the_json_numbers_exactly(capsys: pytest.CaptureFixture[str]) -> None:
@@ -178,7 +176,7 @@ def test_relative_to_is_inverse_of_frame_times_link(
     T_root = robot(path).fk(q)
     for link in links:
         expected = rigid_inverse(T_root[frame]) @ T_root[link]
-        np.testing.assert_allclose(np.array(out["poses"][link]["matrix"]), expected, rtol=0, atol=TOL, err_msg=link)
+        np.testing.assert_allclose(np.array(out["poses"][link]["matrix"]), expected, rtol=0, atol=ORACLE_TOL, err_msg=link)
 
 
 def test_matrix_prints_four_rows_per_link(capsys: pytest.CaptureFixture[str]) -> None:
@@ -360,7 +358,7 @@ def test_batch_relative_to(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     assert got.shape == (N_BATCH, len(links), 4, 4)
     T_root = robot(QUADRUPED).fk(q)
     for k, link in enumerate(links):
-        np.testing.assert_allclose(got[:, k], rigid_inverse(T_root[frame]) @ T_root[link], rtol=0, atol=TOL, err_msg=link)
+        np.testing.assert_allclose(got[:, k], rigid_inverse(T_root[frame]) @ T_root[link], rtol=0, atol=ORACLE_TOL, err_msg=link)
         assert np.array_equal(got[:, k], robot(QUADRUPED).transform(frame, link, q)), link
 
 

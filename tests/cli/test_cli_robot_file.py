@@ -19,11 +19,10 @@ from mesh_writers import cube_triangles, stl_binary
 import kinfk
 from kinfk.cli import main
 
-from conftest import REPO, ROBOTS, one_line, run_cli
+from conftest import ORACLE_TOL, REPO, ROBOTS, one_line, run_cli
 
 ARM = str(REPO / "tests" / "xacro" / "kinfk_arm_description" / "urdf" / "arm.urdf.xacro")
 LEFT_BY_HAND = REPO / "tests" / "xacro" / "arm_left_by_hand.urdf"
-HAND_TOL = 1e-12  # hand-written decimals vs xacro's arithmetic
 UR5 = str(ROBOTS / "ur5.urdf")
 
 
@@ -52,7 +51,7 @@ def test_positional_xacro_arg_poses_equal_the_hand_written_urdf(capsys: pytest.C
     assert main(["pose", ARM, "prefix:=left_", "--all", "--json"]) == 0
     by_hand = kinfk.load(LEFT_BY_HAND)
     for link, record in json.loads(capsys.readouterr().out)["poses"].items():
-        np.testing.assert_allclose(record["matrix"], by_hand.fk(np.zeros(by_hand.dof))[link], rtol=0, atol=HAND_TOL)
+        np.testing.assert_allclose(record["matrix"], by_hand.fk(np.zeros(by_hand.dof))[link], rtol=0, atol=ORACLE_TOL)
 
 
 def test_check_takes_positional_xacro_args_among_its_files(capsys: pytest.CaptureFixture[str]) -> None:
@@ -87,7 +86,7 @@ def test_positional_xacro_args_through_a_subprocess() -> None:
     result = run_cli("pose", ARM, "prefix:=left_", "--link", "left_tool0", "--json")
     assert result.returncode == 0, result.stderr
     matrix = np.array(json.loads(result.stdout)["poses"]["left_tool0"]["matrix"])
-    np.testing.assert_allclose(matrix, kinfk.load(LEFT_BY_HAND).fk(np.zeros(3))["left_tool0"], rtol=0, atol=HAND_TOL)
+    np.testing.assert_allclose(matrix, kinfk.load(LEFT_BY_HAND).fk(np.zeros(3))["left_tool0"], rtol=0, atol=ORACLE_TOL)
     assert "NAME:=VALUE arguments after it set <xacro:arg> values" in " ".join(run_cli("tree", "--help").stdout.split())
 
 
@@ -173,7 +172,7 @@ def test_xacro_on_stdin_with_xacro_and_positional_args(
     assert main(["pose", "-", "--xacro", "prefix:=left_", "--all", "--json"]) == 0
     by_hand = kinfk.load(LEFT_BY_HAND)
     for link, record in json.loads(capsys.readouterr().out)["poses"].items():
-        np.testing.assert_allclose(record["matrix"], by_hand.fk(np.zeros(by_hand.dof))[link], rtol=0, atol=HAND_TOL)
+        np.testing.assert_allclose(record["matrix"], by_hand.fk(np.zeros(by_hand.dof))[link], rtol=0, atol=ORACLE_TOL)
 
 
 def test_xacro_on_stdin_without_xacro_is_read_as_urdf(
@@ -212,7 +211,7 @@ def test_stdin_through_a_subprocess() -> None:
         command, input=Path(ROBOTS / "planar_2r.urdf").read_text(), capture_output=True, text=True, timeout=60
     )
     assert result.returncode == 0, result.stderr
-    assert json.loads(result.stdout)["poses"]["tool"]["xyz"] == pytest.approx([0.0, 1.5, 0.0], abs=HAND_TOL)
+    assert json.loads(result.stdout)["poses"]["tool"]["xyz"] == pytest.approx([0.0, 1.5, 0.0], abs=ORACLE_TOL)
     xacro_in = subprocess.run(
         [sys.executable, "-m", "kinfk", "tree", "-", "--xacro", "prefix:=left_"],
         input=Path(ARM).read_text(), capture_output=True, text=True, timeout=60, cwd=Path(ARM).parent,

@@ -23,7 +23,7 @@ from kinfk import data, transforms
 from kinfk.cli import main
 from kinfk.data.files import PARTIAL
 
-from conftest import REPO, ROBOTS, SEED, one_line, run_cli
+from conftest import ORACLE_TOL, REPO, ROBOTS, SEED, one_line, run_cli
 
 pa = pytest.importorskip("pyarrow")
 pq = pytest.importorskip("pyarrow.parquet")
@@ -32,7 +32,6 @@ UR5 = str(ROBOTS / "ur5.urdf")
 PLANAR = str(ROBOTS / "planar_2r.urdf")
 LINKS = ("tool0", "forearm_link")  # two links of ur5 on one path
 ROWS, GROUP = 20, 7  # 20 rows in row groups of 7, 7, 6
-TOL = 1e-12  # the closed form vs kinfk (entries are O(1) m or unitless)
 KILL_WAIT = 60  # seconds the killed run may take to reach its second row group (never reached when it works)
 
 
@@ -171,7 +170,7 @@ def test_the_planar_arm_s_tool_is_the_closed_form(tmp_path: Path) -> None:
     got = [table.column(c)[0].as_py() for c in table.column_names]
     a = q1 + q2
     want = [math.cos(q1) + 0.5 * math.cos(a), math.sin(q1) + 0.5 * math.sin(a), 0.0, 0.0, 0.0, math.sin(a / 2), math.cos(a / 2)]
-    assert np.allclose(got, want, atol=TOL, rtol=0)
+    assert np.allclose(got, want, atol=ORACLE_TOL, rtol=0)
     assert pq.read_schema(out).metadata[b"kinfk.quat"] == b"xyzw"
 
 

@@ -24,7 +24,7 @@ from kinfk.cli.commands.info import NAMES_SHOWN
 from kinfk.cli.commands.tree import MAX_INDENT
 from kinfk.solver import kernel_description
 
-from conftest import REPO, ROBOTS, kinfk_with_peak, peak_mb
+from conftest import PRINT_TOL, REPO, ROBOTS, kinfk_with_peak, peak_mb
 
 CHAIN_LINKS = 20_000  # joints after the root of the chain
 WIDE_CHILDREN = 200_000  # children of the wide tree's root
@@ -32,7 +32,6 @@ OFFSET_M = 0.125  # each child's origin along x: a power of two, so k * 0.125 is
 THETA_RAD = 1e-4  # every chain joint in the --configs test (n * theta = 2 rad)
 PEAK_RSS_CEILING_MB = 1024  # issue 11 measured 3.2 GB for `tree` on a 20,000-link chain
 POSE_TOL = 1e-9  # metres: 20,000 rigid products in float64 drift by far less
-PRINT_TOL = 1e-6  # chain prints 6 decimals
 LIMIT = '<limit lower="-3.14159" upper="3.14159" effort="10" velocity="1"/>'
 LIMITS_TEXT = "[-3.14159, 3.14159] rad"
 

@@ -16,10 +16,8 @@ import pytest
 
 import kinfk
 
-from conftest import ROBOTS
+from conftest import ORACLE_TOL, ROBOTS, SEED
 
-ATOL = 1e-12  # absolute, metres and rotation-matrix entries alike
-SEED = 20221003
 N_RANDOM = 25
 
 PI = np.pi
@@ -68,7 +66,7 @@ def homogeneous(R: np.ndarray | None = None, p: npt.ArrayLike = (0.0, 0.0, 0.0))
 
 
 def assert_close(actual: np.ndarray, expected: np.ndarray) -> None:
-    np.testing.assert_allclose(actual, expected, rtol=0.0, atol=ATOL)
+    np.testing.assert_allclose(actual, expected, rtol=0.0, atol=ORACLE_TOL)
 
 
 def load(file_name: str) -> kinfk.Robot:

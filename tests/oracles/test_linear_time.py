@@ -1,11 +1,9 @@
 """Time and memory linear in the input (issue 22, class 4): small hostile files cannot stall a check.
 
 Each attack runs in a real process capped at ``CAP_BYTES`` of address space and killed at a
-timeout the old code ran far past (measured on the code before this file, kinfk 9168be5): 5,000
-chained mimics took 249 s, 1,000 in a cycle 7.8 s (growing with the cube), 2,000 undefined links
-8.5 s (with the square), 8,000 TAB-separated origins 3.8 s; 3,000,000 unknown elements (18 MB) took
-83 s and 3.7 GB, about 210 bytes of memory per byte of input; N xacro files that each ran to their
-10 s limit took N x 10 s. Peak memory is read in the process itself (``VmHWM`` after the
+timeout the old code ran far past (measured on the code before this file, kinfk 9168be5: cubic
+and quadratic resolvers, memory growing by hundreds of bytes per byte of input, N xacro files that
+each ran to their limit; the figures are in docs/performance.md). Peak memory is read in the process itself (``VmHWM`` after the
 imports, then after the check), per byte of the file checked.
 """
 
@@ -104,7 +102,7 @@ def write(tmp_path: Path, body: str, name: str = "robot.urdf") -> Path:
 # --- the mimic resolver -----------------------------------------------------------------------------
 def test_a_chain_of_5000_mimics_is_read_in_seconds(tmp_path: Path) -> None:
     path = write(tmp_path, links(5000) + chain(5000, '<mimic joint="j{prev}" multiplier="1" offset="0.5"/>'))
-    result = checked(path)  # the old resolver: O(n^3), 249 s
+    result = checked(path)  # the old resolver: O(n^3)
     assert codes(result) == {"mimic-portability": MAX_PER_RULE + 1}  # each mimics a mimic; pinocchio refuses them
     # The fold itself: j_k = j_(k-1) + 0.5, so j_k = j1 + 0.5 (k - 1), exact in binary.
     model = kinfk.urdf.load(path)
@@ -117,7 +115,7 @@ def test_a_chain_of_5000_mimics_is_read_in_seconds(tmp_path: Path) -> None:
 
 def test_a_cycle_of_5000_mimics_is_named_in_bounded_findings(tmp_path: Path) -> None:
     path = write(tmp_path, links(5000) + chain(5000, '<mimic joint="j{next}"/>', first=1))  # j1 -> j2 -> ... -> j1
-    result = checked(path)  # the old resolver: 1,000 in 7.8 s, each finding naming every joint of the cycle
+    result = checked(path)  # the old resolver: cubic, each finding naming every joint of the cycle
     assert codes(result) == {"mimic-cycle": MAX_PER_RULE + 1}
     first, *_ = (f for f in result["findings"] if f[1])  # line 0: the one that counts the rest
     assert first[2] == (
@@ -149,7 +147,7 @@ def test_a_misspelt_joint_among_40000_long_similar_names_is_one_line_in_seconds(
         for i in range(1, 40_000)
     )
     path = write(tmp_path, links(40_000) + joints)
-    typo = f"{stem}zzzzzz"  # the old difflib search over every name: 48 s here
+    typo = f"{stem}zzzzzz"  # the old difflib search over every name ran far past the timeout
     run = subprocess.run(
         [sys.executable, "-m", "kinfk", "pose", str(path), "-q", f"{typo}=1"],
         cwd=REPO, capture_output=True, text=True, timeout=SEARCH_TIMEOUT_S,
@@ -215,7 +213,7 @@ def test_findings_of_one_rule_past_the_limit_are_counted_in_one(tmp_path: Path) 
 
 # --- the whole run's time budget --------------------------------------------------------------------
 def slow_xacro() -> str:
-    """8,889 macro calls making 8,000 links and joints from 1.2 kB: over xacro's 10 s limit here."""
+    """8,889 macro calls making 8,000 links and joints from 1.2 kB: past xacro's time limit."""
     leaf = (
         f'<link name="l${{p}}"/><joint name="j${{p}}" type="revolute"><parent link="base"/><child link="l${{p}}"/>{LIMIT}</joint>'
     )

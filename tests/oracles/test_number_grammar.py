@@ -8,10 +8,10 @@ Lines), ``--time-budget``, ``--fps``, ``--port``, ``--max-indent``, the port of 
 Host header and the PID in a partial output's name. One child process (this file run as a script)
 runs every path on every token and times each; the module's tests judge what it saw.
 
-The bound, :data:`TOKEN_BOUND_S`, is generous on purpose: a linear scan of 1 MB takes milliseconds
-(the slowest path here, ``check`` of a file holding the token, well under a second), while the
-backtracking pattern the CLI once had (``[0-9]+\\.?[0-9]*``) took 30-40 s for 20 kB of digits ending
-in a letter and grows with the square (1 MB: hours). Five seconds separates the two on a loaded
+The bound, :data:`TOKEN_BOUND_S`, is generous on purpose: a linear scan of 1 MB stays far under it
+on every path, while the backtracking pattern the CLI once had (``[0-9]+\\.?[0-9]*``) ran far past
+it for 20 kB of digits ending in a letter and grows with the square (the figures, measured once:
+docs/performance.md). Five seconds separates the two on a loaded
 2-core CI machine without a false alarm; the child gives up on a token at :data:`ABANDON_S` (a
 SIGALRM, which ``re`` heeds mid-match) so that old code fails in minutes, not hours.
 """
@@ -23,6 +23,7 @@ import csv
 import importlib
 import io
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -37,7 +38,7 @@ from conftest import REPO
 N = 10**6  # characters of a hostile token
 TOKEN_BOUND_S = 5.0  # per token and path (see the module's docstring)
 ABANDON_S = 2 * TOKEN_BOUND_S  # the child stops a token's run here, and skips the path's other tokens
-CHILD_TIMEOUT_S = 600  # every path on every token: about 20 s on new code
+CHILD_TIMEOUT_S = 600  # every path on every token, a bound against a hang (the child's time: docs/performance.md)
 
 # Hostile tokens: each a near-number that a backtracking or per-character-quadratic reader chokes on.
 TOKENS = {
@@ -261,8 +262,15 @@ def seen(tmp_path_factory: pytest.TempPathFactory) -> dict[str, dict[str, dict]]
     """What every path did with every token, from one child process."""
     folder = tmp_path_factory.mktemp("hostile")
     try:
+        # The child runs this file as a script: its folder is on sys.path, conftest's (tests/) is not.
+        path = os.pathsep.join(p for p in (str(REPO / "tests"), os.environ.get("PYTHONPATH", "")) if p)
         done = subprocess.run(
-            [sys.executable, __file__, str(folder)], capture_output=True, text=True, timeout=CHILD_TIMEOUT_S, cwd=REPO
+            [sys.executable, __file__, str(folder)],
+            capture_output=True,
+            text=True,
+            timeout=CHILD_TIMEOUT_S,
+            cwd=REPO,
+            env={**os.environ, "PYTHONPATH": path},
         )
     except subprocess.TimeoutExpired:
         pytest.fail(f"every path on {len(TOKENS)} tokens of {N} characters took over {CHILD_TIMEOUT_S} s")

@@ -22,9 +22,8 @@ from hypothesis import strategies as st
 
 import kinfk
 
-from conftest import ROBOTS, SEED, erd_share, path_joints
+from conftest import ORACLE_TOL, ROBOTS, SEED, erd_share, path_joints
 
-TOL = 1e-12  # absolute, on rotation entries (O(1))
 SCALE_TOL = 1e-12  # relative: entries must agree to SCALE_TOL * (1 + largest magnitude involved)
 N_RANDOM = 8
 SHIFTS = (-0.3, 0.2, 0.7)  # the three t of the prismatic linearity check (metres)
@@ -117,8 +116,8 @@ def configurations(robot: kinfk.Robot) -> np.ndarray:
 
 def assert_rigid(Ts: np.ndarray) -> None:
     R = Ts[..., :3, :3]
-    np.testing.assert_allclose(np.swapaxes(R, -1, -2) @ R, np.broadcast_to(np.eye(3), R.shape), rtol=0, atol=TOL)
-    np.testing.assert_allclose(np.linalg.det(R), 1.0, rtol=0, atol=TOL)
+    np.testing.assert_allclose(np.swapaxes(R, -1, -2) @ R, np.broadcast_to(np.eye(3), R.shape), rtol=0, atol=ORACLE_TOL)
+    np.testing.assert_allclose(np.linalg.det(R), 1.0, rtol=0, atol=ORACLE_TOL)
     np.testing.assert_array_equal(Ts[..., 3, :], np.broadcast_to([0.0, 0.0, 0.0, 1.0], Ts[..., 3, :].shape))
 
 
@@ -238,7 +237,7 @@ def test_transforms_compose(path, kernel: str) -> None:
     for q in configurations(robot)[:6]:
         for a, b, c in rng.choice(robot.link_names, size=(10, 3)):
             assert_close(robot.transform(a, b, q) @ robot.transform(b, c, q), robot.transform(a, c, q))
-            np.testing.assert_allclose(robot.transform(a, a, q), np.eye(4), rtol=0, atol=TOL)
+            np.testing.assert_allclose(robot.transform(a, a, q), np.eye(4), rtol=0, atol=ORACLE_TOL)
 
 
 # --- the floating base ---------------------------------------------------------------------------

@@ -30,7 +30,7 @@ FRAMES: tuple[Frame, ...] = ("world", "local")
 CONFIGS = 3  # seeded random configurations per robot
 POINT = np.array([0.05, -0.02, 0.1])  # a tool tip in the link's frame, metres
 FD_STEP = 1e-5  # central differences: truncation ~ h^2 |J''| ~ 1e-10, rounding ~ eps / h ~ 1e-11
-FD_TOL = 1e-6
+FD_TOL = 1e-6  # looser than ORACLE_TOL: finite differences of O(1) poses, with FD_STEP's error
 KERNEL_TOL = 1e-13  # compiled against NumPy kernel, per entry
 needs_compiled = pytest.mark.skipif("compiled" not in KERNELS, reason="installed without the compiled kernel")
 

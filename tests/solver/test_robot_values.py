@@ -10,9 +10,8 @@ import pytest
 
 import kinfk
 
-from conftest import ROBOTS, SEED
+from conftest import ORACLE_TOL, ROBOTS, SEED
 
-TOL = 1e-12  # absolute, on pose entries (metres and rotation entries, O(1))
 TWO_PI = 6.28318530717959  # ur5.urdf's bound on every joint, as written there
 QUADRUPED_LEG = ([-0.8, -1.6, -2.6], [0.8, 1.6, 2.6])  # quadruped.urdf: hip roll, hip pitch, knee of each leg
 
@@ -93,7 +92,7 @@ def test_out_of_its_own_is_written_and_returned() -> None:
     assert np.array_equal(out, robot.fk(q).array)
     tool = robot.link_names[-1]
     assert tool == "tool0"
-    assert np.abs(poses[tool][0] - _zero_pose_by_hand(robot)).max() < TOL
+    assert np.abs(poses[tool][0] - _zero_pose_by_hand(robot)).max() < ORACLE_TOL
 
 
 def test_out_beside_q_in_one_buffer_is_accepted() -> None:
@@ -108,7 +107,7 @@ def test_out_beside_q_in_one_buffer_is_accepted() -> None:
     poses = robot.fk(q, out=out)
     assert poses.array is out
     for T in poses["tool0"]:
-        assert np.abs(T - _zero_pose_by_hand(robot)).max() < TOL
+        assert np.abs(T - _zero_pose_by_hand(robot)).max() < ORACLE_TOL
     assert not buffer[: robot.dof].any() and not buffer[-robot.dof :].any(), "q is left as it was"
 
 

@@ -14,9 +14,8 @@ import pytest
 
 from kinfk import transforms as tf
 
-from conftest import SEED
+from conftest import ORACLE_TOL, SEED
 
-TOL = 1e-12  # max abs difference of any entry; every formula here is O(1) in size
 N_RANDOM = 200
 
 
@@ -93,7 +92,7 @@ ANGLES = [0.0, 1e-12, -1e-12, 0.3, -1.2, math.pi / 2, math.pi - 1e-12, -math.pi,
 @pytest.mark.parametrize("angle", ANGLES)
 @pytest.mark.parametrize(("ours", "lecture"), [(tf.rot_x, lecture_R_x), (tf.rot_y, lecture_R_y), (tf.rot_z, lecture_R_z)])
 def test_principal_rotations_equal_the_lecture_matrices(ours, lecture, angle: float) -> None:
-    np.testing.assert_allclose(ours(angle), lecture(angle), rtol=0, atol=TOL)
+    np.testing.assert_allclose(ours(angle), lecture(angle), rtol=0, atol=ORACLE_TOL)
 
 
 @pytest.mark.parametrize(("ours", "lecture"), [(tf.rot_x, lecture_R_x), (tf.rot_y, lecture_R_y), (tf.rot_z, lecture_R_z)])
@@ -102,25 +101,25 @@ def test_principal_rotations_batch_over_any_leading_shape(ours, lecture) -> None
     batch = ours(angles)
     assert batch.shape == (2, 3, 3, 3)
     for index in np.ndindex(2, 3):
-        np.testing.assert_allclose(batch[index], lecture(angles[index]), rtol=0, atol=TOL)
+        np.testing.assert_allclose(batch[index], lecture(angles[index]), rtol=0, atol=ORACLE_TOL)
 
 
 # --- rot_axis ------------------------------------------------------------------------------------
 @pytest.mark.parametrize("angle", ANGLES)
 @pytest.mark.parametrize(("axis", "principal"), [((1, 0, 0), lecture_R_x), ((0, 1, 0), lecture_R_y), ((0, 0, 1), lecture_R_z)])
 def test_rot_axis_about_principal_axes_is_rot_x_y_z(axis, principal, angle: float) -> None:
-    np.testing.assert_allclose(tf.rot_axis(axis, angle), principal(angle), rtol=0, atol=TOL)
-    np.testing.assert_allclose(tf.rot_axis(-np.array(axis, dtype=float), angle), principal(-angle), rtol=0, atol=TOL)
+    np.testing.assert_allclose(tf.rot_axis(axis, angle), principal(angle), rtol=0, atol=ORACLE_TOL)
+    np.testing.assert_allclose(tf.rot_axis(-np.array(axis, dtype=float), angle), principal(-angle), rtol=0, atol=ORACLE_TOL)
 
 
 def test_rot_axis_about_random_axes_is_rodrigues_and_orthonormal() -> None:
     rng = np.random.default_rng(SEED)
     for axis, angle in zip(random_unit_vectors(N_RANDOM, rng), rng.uniform(-2 * math.pi, 2 * math.pi, N_RANDOM), strict=True):
         R = tf.rot_axis(axis, angle)
-        np.testing.assert_allclose(R, rodrigues(axis, angle), rtol=0, atol=TOL)
-        np.testing.assert_allclose(R.T @ R, np.eye(3), rtol=0, atol=TOL)
-        assert np.linalg.det(R) == pytest.approx(1.0, abs=TOL)
-        np.testing.assert_allclose(R @ axis, axis, rtol=0, atol=TOL)  # the axis is left in place
+        np.testing.assert_allclose(R, rodrigues(axis, angle), rtol=0, atol=ORACLE_TOL)
+        np.testing.assert_allclose(R.T @ R, np.eye(3), rtol=0, atol=ORACLE_TOL)
+        assert np.linalg.det(R) == pytest.approx(1.0, abs=ORACLE_TOL)
+        np.testing.assert_allclose(R @ axis, axis, rtol=0, atol=ORACLE_TOL)  # the axis is left in place
 
 
 def test_rot_axis_batches_over_angles() -> None:
@@ -130,7 +129,7 @@ def test_rot_axis_batches_over_angles() -> None:
     batch = tf.rot_axis(axis, angles)
     assert batch.shape == (4, 5, 3, 3)
     for index in np.ndindex(4, 5):
-        np.testing.assert_allclose(batch[index], rodrigues(axis, angles[index]), rtol=0, atol=TOL)
+        np.testing.assert_allclose(batch[index], rodrigues(axis, angles[index]), rtol=0, atol=ORACLE_TOL)
 
 
 # --- roll, pitch, yaw ----------------------------------------------------------------------------
@@ -138,13 +137,13 @@ def test_from_rpy_is_rz_ry_rx_written_out() -> None:
     rng = np.random.default_rng(SEED)
     for roll, pitch, yaw in rng.uniform(-math.pi, math.pi, size=(N_RANDOM, 3)):
         expected = rpy_written_out(roll, pitch, yaw)
-        np.testing.assert_allclose(tf.from_rpy([roll, pitch, yaw]), expected, rtol=0, atol=TOL)
-        np.testing.assert_allclose(expected, lecture_R_z(yaw) @ lecture_R_y(pitch) @ lecture_R_x(roll), rtol=0, atol=TOL)
+        np.testing.assert_allclose(tf.from_rpy([roll, pitch, yaw]), expected, rtol=0, atol=ORACLE_TOL)
+        np.testing.assert_allclose(expected, lecture_R_z(yaw) @ lecture_R_y(pitch) @ lecture_R_x(roll), rtol=0, atol=ORACLE_TOL)
 
 
 def test_from_xyz_rpy_is_a_homogeneous_transform() -> None:
     T = tf.from_xyz_rpy([0.1, -2.0, 3.5], [0.4, -0.5, 0.6])
-    np.testing.assert_allclose(T[:3, :3], rpy_written_out(0.4, -0.5, 0.6), rtol=0, atol=TOL)
+    np.testing.assert_allclose(T[:3, :3], rpy_written_out(0.4, -0.5, 0.6), rtol=0, atol=ORACLE_TOL)
     np.testing.assert_array_equal(T[:3, 3], [0.1, -2.0, 3.5])
     np.testing.assert_array_equal(T[3], [0, 0, 0, 1])
 
@@ -171,7 +170,7 @@ def test_as_rpy_at_and_near_gimbal_lock_gives_the_same_rotation(pitch: float, di
         R = rpy_written_out(roll, pitch, yaw, exact)
         rpy = tf.as_rpy(R)
         assert -math.pi / 2 <= rpy[1] <= math.pi / 2
-        np.testing.assert_allclose(rpy_written_out(*rpy), R, rtol=0, atol=TOL)
+        np.testing.assert_allclose(rpy_written_out(*rpy), R, rtol=0, atol=ORACLE_TOL)
 
 
 # --- quaternions ---------------------------------------------------------------------------------
@@ -187,7 +186,7 @@ def test_as_rpy_at_and_near_gimbal_lock_gives_the_same_rotation(pitch: float, di
     ],
 )
 def test_as_quaternion_wxyz_known_values(R: np.ndarray, quat_wxyz) -> None:
-    np.testing.assert_allclose(tf.as_quaternion_wxyz(R), quat_wxyz, rtol=0, atol=TOL)
+    np.testing.assert_allclose(tf.as_quaternion_wxyz(R), quat_wxyz, rtol=0, atol=ORACLE_TOL)
 
 
 def test_as_quaternion_wxyz_round_trips_with_w_non_negative() -> None:
@@ -195,8 +194,8 @@ def test_as_quaternion_wxyz_round_trips_with_w_non_negative() -> None:
         q = tf.as_quaternion_wxyz(R)
         assert q.shape == (4,)
         assert q[0] >= 0.0
-        assert np.linalg.norm(q) == pytest.approx(1.0, abs=TOL)
-        np.testing.assert_allclose(quaternion_to_matrix(q), R, rtol=0, atol=TOL)
+        assert np.linalg.norm(q) == pytest.approx(1.0, abs=ORACLE_TOL)
+        np.testing.assert_allclose(quaternion_to_matrix(q), R, rtol=0, atol=ORACLE_TOL)
 
 
 def test_as_quaternion_wxyz_batches() -> None:

@@ -314,7 +314,7 @@ def test_xacro_marks_in_comments_are_quiet_but_cannot_hide_one_outside(marked: s
 
 # --- bounded work on hostile text -----------------------------------------------------------------
 def test_a_30000_digit_number_is_refused_at_once() -> None:
-    """The number grammar is unambiguous: '111...1x' cannot backtrack quadratically (it took 32 s)."""
+    """The number grammar is unambiguous: '111...1x' cannot backtrack quadratically (the old time: docs/performance.md)."""
     text = PLANAR.replace('<origin xyz="1.0 0 0" rpy="0 0 0"/>', f'<origin xyz="{"1" * 30_000}x 0 0"/>', 1)
     with pytest.raises(kinfk.InvalidRobotError) as info:
         kinfk.load_string(text)

@@ -12,12 +12,11 @@ import pytest
 
 import kinfk
 
-from conftest import ROBOTS, SEED
+from conftest import ORACLE_TOL, ROBOTS, SEED
 
 FILE = "bad.urdf"
 HERE = "<!-- HERE -->"
 J = "joint 'j'"
-TOL = 1e-12
 CANARY = "kinfk-canary-3f9a1c"  # content of a local file that must never surface in an error
 ATTRS = {
     "origin": {"xyz": "0 0 0", "rpy": "0 0 0"},
@@ -185,7 +184,7 @@ def test_inverted_limits_load_as_no_limit_with_a_warning() -> None:
     assert (w.code, w.severity, w.location.line, w.location.element) == ("limit-inverted", "warning", marked_line(text), J)
     assert "lower 1.0 > upper -1.0" in w.message and "no limit" in w.message
     assert [b.tolist() for b in robot.limits] == [[-math.inf], [math.inf]]
-    np.testing.assert_allclose(robot.fk([2.5])["b"][:3, 3], [2.5, 0.0, 0.0], rtol=0, atol=TOL)  # x axis, 2.5 m
+    np.testing.assert_allclose(robot.fk([2.5])["b"][:3, 3], [2.5, 0.0, 0.0], rtol=0, atol=ORACLE_TOL)  # x axis, 2.5 m
 
 
 def test_a_limit_without_bounds_is_locked_at_zero_as_urdfdom_reads_it() -> None:
@@ -240,7 +239,7 @@ def test_mimic_of_a_mimic_defined_before_its_leader_follows_the_leader() -> None
     for q in (0.0, 0.7, -1.3):
         Ts, expected = followed.fk([q]), by_hand.fk([q, m1 * q + o1, m2 * (m1 * q + o1) + o2])
         for link in "abcd":
-            np.testing.assert_allclose(Ts[link], expected[link], rtol=0, atol=TOL)
+            np.testing.assert_allclose(Ts[link], expected[link], rtol=0, atol=ORACLE_TOL)
 
 
 # --- XML syntax, encodings and security ----------------------------------------------------------
@@ -341,9 +340,9 @@ def test_extra_tags_comments_bom_tabs_and_scientific_notation_are_accepted() -> 
     for data in (text, "\ufeff" + text, bom + text.encode(), bom + b'<?xml version="1.0" encoding="UTF-8"?>\n' + text.encode()):
         robot = kinfk.load_string(data, file=FILE)
         assert (robot.link_names, robot.joint_names) == (("a", "b"), ("j",))
-        np.testing.assert_allclose(robot.joint("j").origin[:3, 3], [0.1, -2.5, 3.0], rtol=0, atol=TOL)
+        np.testing.assert_allclose(robot.joint("j").origin[:3, 3], [0.1, -2.5, 3.0], rtol=0, atol=ORACLE_TOL)
         c, s = math.cos(0.15), math.sin(0.15)
-        np.testing.assert_allclose(robot.fk([0.0])["b"][:2, :2], [[c, -s], [s, c]], rtol=0, atol=TOL)
+        np.testing.assert_allclose(robot.fk([0.0])["b"][:2, :2], [[c, -s], [s, c]], rtol=0, atol=ORACLE_TOL)
 
 
 def test_a_non_unit_axis_is_normalised_and_a_fixed_joint_may_have_a_zero_one() -> None:
@@ -356,16 +355,16 @@ def test_a_non_unit_axis_is_normalised_and_a_fixed_joint_may_have_a_zero_one() -
     assert [robot.joint(n).motion for n in ("z", "tilted", "slide")] == [kinfk.Motion.R_Z, kinfk.Motion.R_AXIS, kinfk.Motion.T_Y]
     u = np.array([1.0, 1.0, 0.0]) / math.sqrt(2)
     np.testing.assert_allclose(
-        [robot.joint(n).axis for n in ("z", "tilted", "slide")], [[0, 0, 1], u, [0, -1, 0]], rtol=0, atol=TOL
+        [robot.joint(n).axis for n in ("z", "tilted", "slide")], [[0, 0, 1], u, [0, -1, 0]], rtol=0, atol=ORACLE_TOL
     )
     a, b, t = 0.4, -1.1, 0.3
     K = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
     R_z = np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1]])
     R_u = np.eye(3) + math.sin(b) * K + (1 - math.cos(b)) * K @ K  # Rodrigues about the unit axis
     Ts = robot.fk([a, b, t])
-    np.testing.assert_allclose(Ts["b"][:3, :3], R_z, rtol=0, atol=TOL)
-    np.testing.assert_allclose(Ts["c"][:3, :3], R_z @ R_u, rtol=0, atol=TOL)
-    np.testing.assert_allclose(Ts["d"][:3, 3], R_z @ R_u @ [0, -t, 0], rtol=0, atol=TOL)
+    np.testing.assert_allclose(Ts["b"][:3, :3], R_z, rtol=0, atol=ORACLE_TOL)
+    np.testing.assert_allclose(Ts["c"][:3, :3], R_z @ R_u, rtol=0, atol=ORACLE_TOL)
+    np.testing.assert_allclose(Ts["d"][:3, 3], R_z @ R_u @ [0, -t, 0], rtol=0, atol=ORACLE_TOL)
     np.testing.assert_array_equal(Ts["e"], Ts["d"])
 
 

@@ -18,7 +18,7 @@ import pytest
 import kinfk
 from kinfk.cli import main
 
-from conftest import REPO, SEED
+from conftest import ORACLE_TOL, REPO, SEED
 
 XACRO_DIR = REPO / "tests" / "xacro"
 PACKAGE = "kinfk_arm_description"
@@ -33,7 +33,6 @@ MISSING_FILE = "no_such_materials.xacro"  # what MISSING_INCLUDE includes
 LEFT = {"prefix": "left_"}
 NO_TOOL = {"tool": "false"}
 TOOL_LINK = "tool0"
-HAND_TOL = 1e-12  # hand-written decimals (0.225, 1.5707963267948966) vs xacro's arithmetic (0.75*0.3, pi/2)
 N_CONFIGS = 25
 BLUE_BY_HAND = (0.1, 0.3, 0.8, 1.0)  # kinfk_blue in materials.xacro
 BLUE_ELSEWHERE = (0.9, 0.1, 0.1, 1.0)  # kinfk_blue in a second copy of the package
@@ -60,15 +59,15 @@ def assert_same_robot(robot: kinfk.Robot, by_hand: kinfk.Robot) -> None:
     assert robot.link_names == by_hand.link_names
     assert robot.root == by_hand.root
     for mine, theirs in zip(robot.limits, by_hand.limits, strict=True):
-        np.testing.assert_allclose(mine, theirs, rtol=0, atol=HAND_TOL)
+        np.testing.assert_allclose(mine, theirs, rtol=0, atol=ORACLE_TOL)
     # the included materials.xacro (compared per material: pytest.approx takes no nested dicts)
     assert robot.model.materials.keys() == by_hand.model.materials.keys()
     for name, material in by_hand.model.materials.items():
-        assert robot.model.materials[name].rgba == pytest.approx(material.rgba, abs=HAND_TOL), name
+        assert robot.model.materials[name].rgba == pytest.approx(material.rgba, abs=ORACLE_TOL), name
     q = configurations(by_hand)
     poses, expected = robot.fk(q), by_hand.fk(q)
     for link in by_hand.link_names:
-        np.testing.assert_allclose(poses[link], expected[link], rtol=0, atol=HAND_TOL, err_msg=link)
+        np.testing.assert_allclose(poses[link], expected[link], rtol=0, atol=ORACLE_TOL, err_msg=link)
 
 
 @pytest.fixture
@@ -112,7 +111,7 @@ def test_if_block_follows_its_argument(no_package_paths: None) -> None:
     assert robot.joint_names == by_hand.joint_names  # the tool joint is fixed
     q = configurations(by_hand)
     for link in robot.link_names:
-        np.testing.assert_allclose(robot.fk(q)[link], by_hand.fk(q)[link], rtol=0, atol=HAND_TOL, err_msg=link)
+        np.testing.assert_allclose(robot.fk(q)[link], by_hand.fk(q)[link], rtol=0, atol=ORACLE_TOL, err_msg=link)
 
 
 def test_packages_mapping_comes_before_the_folder_above(tmp_path: Path, no_package_paths: None) -> None:
@@ -230,7 +229,7 @@ def test_pose_with_xacro_arg_equals_the_library(capsys: pytest.CaptureFixture[st
     for link, record in out["poses"].items():
         matrix = np.array(record["matrix"])
         assert np.array_equal(matrix, expected_robot.fk(q)[link]), link  # printed at full precision
-        np.testing.assert_allclose(matrix, by_hand.fk(q)[link], rtol=0, atol=HAND_TOL, err_msg=link)
+        np.testing.assert_allclose(matrix, by_hand.fk(q)[link], rtol=0, atol=ORACLE_TOL, err_msg=link)
 
 
 def test_pose_with_xacro_arg_through_a_subprocess() -> None:
@@ -238,7 +237,7 @@ def test_pose_with_xacro_arg_through_a_subprocess() -> None:
     result = run_cli("pose", str(ARM), "--xacro-arg", "prefix:=left_", "--link", link, "--json")
     assert result.returncode == 0, result.stderr
     matrix = np.array(json.loads(result.stdout)["poses"][link]["matrix"])
-    np.testing.assert_allclose(matrix, kinfk.load(LEFT_BY_HAND).fk(np.zeros(3))[link], rtol=0, atol=HAND_TOL)
+    np.testing.assert_allclose(matrix, kinfk.load(LEFT_BY_HAND).fk(np.zeros(3))[link], rtol=0, atol=ORACLE_TOL)
 
 
 def test_check_xacro_has_no_findings(capsys: pytest.CaptureFixture[str]) -> None:

@@ -72,16 +72,16 @@ def entity_bomb(refs: int) -> str:
 
 BIG = '<xacro:property name="big" value="${\'x\' * 10**6}"/>'
 ATTACKS: dict[str, dict[str, str]] = {
-    # name: the files, robot.urdf.xacro first; each comment: what the old code did (peak RSS)
-    "doubling-4-byte": {"robot.urdf.xacro": doubling(CLEF)},  # 2.1 GB, 24 s
-    "doubling-3-byte": {"robot.urdf.xacro": doubling("\u20ac")},  # 1.1 GB
-    "join-of-many": {"robot.urdf.xacro": robot(BIG + '<link name="' + "${big}" * 2000 + '"/>')},  # 1.9 GB
+    # name: the files, robot.urdf.xacro first; what the old code did (peak RSS, time): docs/performance.md
+    "doubling-4-byte": {"robot.urdf.xacro": doubling(CLEF)},
+    "doubling-3-byte": {"robot.urdf.xacro": doubling("\u20ac")},
+    "join-of-many": {"robot.urdf.xacro": robot(BIG + '<link name="' + "${big}" * 2000 + '"/>')},
     "f-string-join": {
         "robot.urdf.xacro": robot(
             '<xacro:arg name="a" default="${\'x\' * 500000}"/>' + "<link name=\"$(eval f'" + "{a}" * 2000 + "')\"/>"
         )
-    },  # 1.0 GB
-    "str-of-big-ints": {"robot.urdf.xacro": robot('<link name="${len(str([2**4999] * 499000))}"/>')},  # 0.76 GB, 21 s
+    },
+    "str-of-big-ints": {"robot.urdf.xacro": robot('<link name="${len(str([2**4999] * 499000))}"/>')},
     "fatal-join": {"robot.urdf.xacro": robot(BIG + '<link name="${xacro.fatal(' + "big," * 2000 + 'big)}"/>')},  # killed
     "substitution-replace": {  # xacro replaces each $(arg a) with the argument, once for each $( of the text
         "robot.urdf.xacro": robot(
@@ -89,25 +89,25 @@ ATTACKS: dict[str, dict[str, str]] = {
             "<xacro:property name=\"cmds\" value=\"${('arg a) $' + '(') * 20000}arg a\"/>"
             '<link name="$(${cmds})"/>'
         )
-    },  # 1.9 GB, then the timeout
+    },  # then the timeout
     "shared-value-urdf": {  # 256 links share one 4 MB name: a 1 GB URDF from 0.7 kB
         "robot.urdf.xacro": robot(
             f'<xacro:property name="big" value="${{\'{CLEF}\' * 10**6}}"/>' + macro_tree(8, '<link name="${big}"/>')
         )
-    },  # 2.0 GB
+    },
     "comment-copies": {  # 8,100 copies of a 40 kB comment: a 324 MB URDF from 42 kB
         "robot.urdf.xacro": robot(
             f'<xacro:macro name="m2"><!--{CLEF * 10000}--><g/></xacro:macro>'
             '<xacro:macro name="m1">' + "<xacro:m2/>" * 90 + "</xacro:macro>"
             '<xacro:macro name="m0">' + "<xacro:m1/>" * 90 + "</xacro:macro><xacro:m0/>"
         )
-    },  # 0.72 GB
-    "block-copies": {"robot.urdf.xacro": block_doubling()},  # 0.43 GB when the 10 s deadline stopped it
+    },
+    "block-copies": {"robot.urdf.xacro": block_doubling()},  # until the deadline stopped it
     "yaml-objects": {  # a 4 MB yaml file loaded 64 times: 300 bytes of objects for each of its bytes
         "robot.urdf.xacro": robot(macro_tree(6, "<link name=\"${len(xacro.load_yaml('table.yaml'))}\"/>")),
         "table.yaml": "[" + "0," * 2_000_000 + "0]\n",
-    },  # 0.64 GB, then the timeout (PyYAML never looked at the deadline)
-    "doctype-entities": {"robot.urdf.xacro": entity_bomb(4_000_000)},  # 12 MB: 1.1 GB, expat out of memory
+    },  # then the timeout (PyYAML never looked at the deadline)
+    "doctype-entities": {"robot.urdf.xacro": entity_bomb(4_000_000)},  # 12 MB: expat out of memory
 }
 
 
@@ -357,7 +357,8 @@ def test_a_long_expansion_stops_at_the_given_deadline(tmp_path: Path) -> None:
 
 def test_an_include_of_200000_siblings_is_linear(tmp_path: Path) -> None:
     """xacro moves an included file's nodes one insertBefore at a time, each a scan of the
-    siblings: 50,000 took 25 s, 200,000 over 90 s. The sandbox splices them in one slice."""
+    siblings, quadratic in their number (the old times: docs/performance.md). The sandbox splices
+    them in one slice."""
     (tmp_path / "many.xacro").write_text(robot('<link name="x"/>' + "<c/>" * 200_000))
     path = plant(tmp_path, {"robot.urdf.xacro": robot('<xacro:include filename="many.xacro"/>')})
     run = run_capped(["tree", str(path)], tmp_path)  # killed at BOMB_TIMEOUT_S

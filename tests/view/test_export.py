@@ -16,12 +16,11 @@ import kinfk
 from kinfk.cli import main
 from kinfk.parts.export import CYLINDER_SECTIONS, FORMATS, scene_bytes
 
-from conftest import ROBOTS, SEED, erd_share, one_line, run_cli
+from conftest import FLOAT32_TOL, ROBOTS, SEED, erd_share, one_line, run_cli
 
 PRIMITIVE_ROBOTS = sorted(ROBOTS.glob("*.urdf"))
 CURVED_TOL = 0.01  # of the radius: an icosphere (642 vertices) and a 48-gon rim lie inside their shape by less
 assert 1 - np.cos(np.pi / CYLINDER_SECTIONS) < CURVED_TOL
-EXACT_TOL = 1e-6  # metres: float32 vertices of a metre-sized robot
 
 
 def _random_q(robot: kinfk.Robot, rng: np.random.Generator) -> np.ndarray:
@@ -74,9 +73,9 @@ def test_scene_bounds_are_the_posed_shapes_bounds(urdf: Path, collision: bool) -
         q = _random_q(robot, rng)
         low, high, radius = _exact_bounds(robot, q, collision)
         bounds = robot.scene(q, collision).bounds
-        tol = EXACT_TOL + CURVED_TOL * radius
-        assert np.all(bounds[0] >= low - EXACT_TOL) and np.all(bounds[0] <= low + tol), (bounds[0], low)
-        assert np.all(bounds[1] <= high + EXACT_TOL) and np.all(bounds[1] >= high - tol), (bounds[1], high)
+        tol = FLOAT32_TOL + CURVED_TOL * radius
+        assert np.all(bounds[0] >= low - FLOAT32_TOL) and np.all(bounds[0] <= low + tol), (bounds[0], low)
+        assert np.all(bounds[1] <= high + FLOAT32_TOL) and np.all(bounds[1] >= high - tol), (bounds[1], high)
 
 
 def _mesh_bounds(robot: kinfk.Robot, q: np.ndarray) -> np.ndarray:
@@ -103,7 +102,7 @@ def test_mesh_robot_scene_bounds_are_its_scaled_posed_mesh_files() -> None:
         q = _random_q(robot, rng)
         scene = robot.scene(q)
         assert len(scene.graph.nodes_geometry) == sum(len(link.visuals) for link in robot.model.links)
-        np.testing.assert_allclose(scene.bounds, _mesh_bounds(robot, q), atol=EXACT_TOL)
+        np.testing.assert_allclose(scene.bounds, _mesh_bounds(robot, q), atol=FLOAT32_TOL)
 
 
 def _world_vertices(scene: trimesh.Scene) -> dict[str, np.ndarray]:
@@ -123,7 +122,7 @@ def test_a_glb_read_back_has_the_scene_s_nodes_vertices_and_colours() -> None:
     ours, theirs = _world_vertices(scene), _world_vertices(back)
     assert set(theirs) == set(ours) and "panda_link4/visual/0" in ours
     for node, vertices in ours.items():
-        np.testing.assert_allclose(theirs[node], vertices.astype(np.float32), atol=EXACT_TOL, err_msg=node)
+        np.testing.assert_allclose(theirs[node], vertices.astype(np.float32), atol=FLOAT32_TOL, err_msg=node)
 
 
 def test_shape_colours_are_the_urdf_materials() -> None:
@@ -141,7 +140,7 @@ def test_other_formats_are_written_and_read_back_with_the_same_triangles(suffix:
     scene = robot.scene(robot.configuration({"elbow_joint": 1.0}))
     back = trimesh.load(io.BytesIO(scene_bytes(scene, suffix)), file_type=suffix[1:], force="mesh", process=False)
     assert len(back.faces) == sum(len(scene.geometry[scene.graph[n][1]].faces) for n in scene.graph.nodes_geometry)
-    np.testing.assert_allclose(back.bounds, scene.bounds, atol=EXACT_TOL)
+    np.testing.assert_allclose(back.bounds, scene.bounds, atol=FLOAT32_TOL)
 
 
 TWO_LINKS = """<robot name="two">
@@ -181,7 +180,7 @@ def test_an_unreadable_mesh_is_one_warning_naming_it_and_the_rest_is_in_the_scen
         scene = robot.scene([0.5])
     said = [str(w.message) for w in caught if mesh in str(w.message)]
     assert len(said) == 1 and "link 'b'" in said[0], [str(w.message) for w in caught]
-    np.testing.assert_allclose(scene.bounds, [[-0.5, -1.0, -1.5], [10.5, 1.0, 1.5]], atol=EXACT_TOL)
+    np.testing.assert_allclose(scene.bounds, [[-0.5, -1.0, -1.5], [10.5, 1.0, 1.5]], atol=FLOAT32_TOL)
 
 
 def test_a_batch_is_refused() -> None:
@@ -200,7 +199,7 @@ def test_cli_export_writes_the_scene_of_robot_scene(tmp_path: Path, capsys: pyte
     robot = kinfk.load(ROBOTS / "ur5.urdf")
     expected = robot.scene(robot.configuration({"elbow_joint": np.pi / 2}))
     back = trimesh.load(out, force="scene", process=False)
-    np.testing.assert_allclose(back.bounds, expected.bounds, atol=EXACT_TOL)
+    np.testing.assert_allclose(back.bounds, expected.bounds, atol=FLOAT32_TOL)
     assert set(back.graph.nodes_geometry) == set(expected.graph.nodes_geometry)
     _no_partials(tmp_path)
 
@@ -225,7 +224,7 @@ def test_cli_trajectory_writes_one_file_per_row(tmp_path: Path, capsys: pytest.C
     assert [p.name for p in written] == [f"ur5_{k:03d}.obj" for k in range(len(rows))]
     robot = kinfk.load(ROBOTS / "ur5.urdf")
     for q, path in zip(rows, written, strict=True):
-        np.testing.assert_allclose(trimesh.load(path, force="mesh").bounds, robot.scene(q).bounds, atol=EXACT_TOL)
+        np.testing.assert_allclose(trimesh.load(path, force="mesh").bounds, robot.scene(q).bounds, atol=FLOAT32_TOL)
 
 
 @pytest.mark.parametrize(
@@ -261,6 +260,6 @@ def test_export_in_a_real_process(tmp_path: Path) -> None:
     (name,) = robot.floating_joints
     lifted = np.eye(4)
     lifted[2, 3] = 1.0
-    np.testing.assert_allclose(back.bounds, robot.scene(np.zeros(robot.dof), floating={name: lifted}).bounds, atol=EXACT_TOL)
+    np.testing.assert_allclose(back.bounds, robot.scene(np.zeros(robot.dof), floating={name: lifted}).bounds, atol=FLOAT32_TOL)
     help_text = run_cli("export", "--help").stdout
     assert "--trajectory" in help_text and "no glTF animations" in help_text

@@ -22,12 +22,10 @@ import numpy as np
 import pytest
 import trimesh
 
-from conftest import REPO, SEED
+from conftest import FLOAT32_TOL, ORACLE_TOL, REPO, SEED
 
 yourdfpy = pytest.importorskip("yourdfpy")
 
-POSE_TOL = 1e-9  # a transform JSON carries in full, product of a few 4x4s
-GLB_TOL = 1e-6  # glTF stores node matrices and vertices as float32
 MESH_SCALE = (0.5, 0.25, 2.0)
 BOX_RGBA = (0.2, 0.4, 0.6, 1.0)
 
@@ -150,7 +148,7 @@ def test_robot_scene_without_meshcat_places_each_element_where_yourdfpy_does(tmp
         expected = _expected(urdf, q, collision)
         assert set(report["nodes"]) == set(expected) and len(expected) == (3 if collision else 4)
         for node, T in expected.items():
-            np.testing.assert_allclose(report["nodes"][node], T, atol=POSE_TOL, err_msg=f"{node} at {q}")
+            np.testing.assert_allclose(report["nodes"][node], T, atol=ORACLE_TOL, err_msg=f"{node} at {q}")
 
 
 def test_cli_export_without_meshcat_writes_the_posed_glb(tmp_path: Path) -> None:
@@ -165,11 +163,11 @@ def test_cli_export_without_meshcat_writes_the_posed_glb(tmp_path: Path) -> None
     expected = _expected(urdf, q, collision=False)
     assert set(back.graph.nodes_geometry) == set(expected)
     for node, T in expected.items():
-        np.testing.assert_allclose(back.graph[node][0], T, atol=GLB_TOL, err_msg=node)
+        np.testing.assert_allclose(back.graph[node][0], T, atol=FLOAT32_TOL, err_msg=node)
     # the mesh: the STL's own corners times the URDF's scale, in the mesh's frame
     mesh = back.geometry[back.graph["upper/visual/1"][1]]
     corners = np.unique(w.cube_triangles().reshape(-1, 3), axis=0) * MESH_SCALE
-    np.testing.assert_allclose(np.unique(np.asarray(mesh.vertices), axis=0), corners, atol=GLB_TOL)
+    np.testing.assert_allclose(np.unique(np.asarray(mesh.vertices), axis=0), corners, atol=FLOAT32_TOL)
     # the box: the URDF material's colour, 8 bits a channel
     box = back.geometry[back.graph["base/visual/0"][1]]
     np.testing.assert_allclose(np.asarray(box.visual.material.baseColorFactor) / 255, BOX_RGBA, atol=0.5 / 255)

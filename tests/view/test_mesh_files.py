@@ -18,6 +18,8 @@ import trimesh
 
 from kinfk.parts.mesh_files import DEFAULT_RGB8, MeshArrays, load_mesh
 
+from conftest import SEED
+
 KD = (0.2, 0.4, 0.6)
 KD8 = np.round(np.array(KD) * 255)  # trimesh holds MTL colours as uint8
 ONE = (1.0, 1.0, 1.0)
@@ -281,7 +283,7 @@ def test_a_mesh_that_is_no_regular_file_is_not_opened(tmp_path: Path) -> None:
 def test_merge_keeps_every_distinct_corner_once() -> None:
     from kinfk.parts.mesh_files import _merge
 
-    rng = np.random.default_rng(20261215)
+    rng = np.random.default_rng(SEED)
     pool = rng.normal(size=(50, 6))
     rows = pool[rng.integers(0, 50, size=3 * 400)]
     vertices, faces = _merge(rows, 3)

@@ -12,6 +12,8 @@ import umsgpack
 
 from kinfk.view.mesh_geometry import MeshGeometry
 
+from conftest import SEED
+
 # meshcat's msgpack extension codes, as its page (msgpack-lite) unpacks them
 TYPED = {
     0x12: ("Uint8Array", np.uint8),
@@ -43,7 +45,7 @@ def _array(attribute: dict[str, Any]) -> np.ndarray:
     return np.frombuffer(ext.data, dtype=dtype).reshape(-1, attribute["itemSize"])
 
 
-def _grid(n: int, seed: int = 7) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _grid(n: int, seed: int = SEED) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     rng = np.random.default_rng(seed)
     vertices = rng.normal(size=(n, 3))
     faces = np.stack([np.arange(n - 2), np.arange(1, n - 1), np.arange(2, n)], axis=1)

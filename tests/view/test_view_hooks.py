@@ -32,9 +32,8 @@ from kinfk.view import Viewer
 from kinfk.view import viewer as viewer_module
 from kinfk.view.scene import link_parts
 
-from conftest import REPO, ROBOTS, SEED, erd_share
+from conftest import PAGE_TOL, REPO, ROBOTS, SEED, erd_share
 
-PAGE_TOL = 1e-9
 GRIPPER = ROBOTS / "gripper.urdf"
 PANDA = "example-robot-data/robots/panda_description/urdf/panda.urdf"
 MIN_HEIGHT = 0.65  # of the view's height the robot must span in the first view

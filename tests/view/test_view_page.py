@@ -37,9 +37,8 @@ from kinfk.cli.messages import fmt
 from kinfk.view import Viewer
 from kinfk.view import page as page_module
 
-from conftest import REPO, ROBOTS, SEED, erd_share
+from conftest import PAGE_TOL, REPO, ROBOTS, SEED, erd_share
 
-PAGE_TOL = 1e-9  # the page evaluates the chain in float64: max |page - Robot.fk| over every matrix entry
 Q_TOL = 1e-12  # a slider's value (degrees, millimetres, as the page reads it back) against the one set
 ROBOTS_SHOWN = {
     "gripper": ROBOTS / "gripper.urdf",  # mimic joints, a mimic of a mimic, prismatic fingers

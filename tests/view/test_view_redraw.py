@@ -1,5 +1,5 @@
-"""Viewer.set_robot sends again only what changed (a URDF edit must not resend every mesh: --watch
-redraws a Panda within a second), and deletes what the new robot no longer has."""
+"""Viewer.set_robot sends again only what changed (a URDF edit must not resend every mesh, so
+--watch redraws a Panda quickly), and deletes what the new robot no longer has."""
 
 from __future__ import annotations
 

@@ -4,13 +4,9 @@ One browser for the module (tests/browser.py launches it offline with the flags 
 notes); each test opens its own page and closes its own servers. Every network connection stays on
 127.0.0.1: the pages load from the viewer's loopback server or from file://.
 
-Measured on the development machine (for the record, never asserted): Viewer() to a fully drawn
-page (meshes in the scene, poses equal to FK, two frames rendered) about 1.0-1.1 s for the UR5, most
-of it the page loading meshcat's 0.85 MB main.min.js and opening its websocket, and 3.3-3.8 s for the
-Panda with its meshes (update() reading the .dae files with trimesh about 1 s, the page decoding
-15 MB of geometry about 2 s). With the page connected, update() on the Panda runs at about 220
-calls/s (13 set_transform messages each), while SwiftShader's page applies only about 50-70 poses/s:
-a burst of updates reaches the screen seconds later.
+How long a page takes to draw, and how fast updates reach it, was measured once and is never
+asserted: docs/performance.md ("Measured once"). A burst of updates reaches the screen seconds
+later: SwiftShader's page applies poses more slowly than update() sends them.
 """
 
 from __future__ import annotations
@@ -49,11 +45,10 @@ import kinfk
 from kinfk.cli import main
 from kinfk.view import Viewer
 
-from conftest import ROBOTS, SEED, erd_share, serve_view
+from conftest import FLOAT32_TOL, ROBOTS, SEED, erd_share, serve_view
 
 UR5 = ROBOTS / "ur5.urdf"
 PANDA = "example-robot-data/robots/panda_description/urdf/panda.urdf"
-BROWSER_TOL = 1e-6  # three.js matrices are float64, animation keyframes float32 (about 1e-7 off)
 MIN_CHANGED = 0.005  # fraction of pixels that must change when the robot moves or disappears
 LOOPBACK = {"127.0.0.1", "::1"}
 PROCESS_TIMEOUT_S = 10
@@ -82,7 +77,7 @@ def show(page: Page, viewer: Viewer, poses: dict[str, np.ndarray]) -> None:
     next_frames(page)
 
 
-def assert_poses_equal(page: Page, expected: dict[str, np.ndarray], tol: float = BROWSER_TOL) -> None:
+def assert_poses_equal(page: Page, expected: dict[str, np.ndarray], tol: float = FLOAT32_TOL) -> None:
     actual = scene_poses(page, list(expected))
     errors = {link: float(np.abs(actual[link] - T).max()) for link, T in expected.items()}
     assert max(errors.values()) <= tol, f"page vs Robot.fk, max abs difference per link: {errors}"
@@ -100,7 +95,7 @@ def listening(process: psutil.Process) -> set[tuple[str, int]]:
 
 def ports_still_listening(process: psutil.Process, ports: set[int]) -> set[int]:
     """Those of ``ports`` ``process`` still listens on, waiting up to RELEASE_S for them to go: ZeroMQ
-    closes a socket in its own I/O thread, 5-90 ms after Viewer.close() has returned."""
+    closes a socket in its own I/O thread, a little after Viewer.close() has returned."""
     deadline = time.monotonic() + RELEASE_S
     while (still := ports & {port for _, port in listening(process)}) and time.monotonic() < deadline:
         time.sleep(0.01)
@@ -325,7 +320,7 @@ def test_trajectory_slider_shows_the_library_frames(page: Page, ur5: kinfk.Robot
 def panda_shown(chromium: Browser, panda: kinfk.Robot) -> Iterator[tuple[Viewer, Page]]:
     """The Panda with its meshes in one page, shared by the tests below (loading it takes seconds).
 
-    Viewer() to fully drawn here: about 3.3-3.8 s (see the module docstring).
+    Viewer() to fully drawn: seconds (docs/performance.md).
     """
     context = chromium.new_context(viewport=VIEWPORT)
     context.set_default_timeout(WAIT_MS)

@@ -31,7 +31,7 @@ from conftest import ROBOTS, one_line, serve_view
 
 UR5 = ROBOTS / "ur5.urdf"
 TIMEOUT_S = 10  # for a socket answer or a process to end; a time-out is a failure, never a pass
-RELEASE_S = 2.0  # ZeroMQ closes its sockets in its own I/O thread, 5-90 ms after close() returns
+RELEASE_S = 2.0  # ZeroMQ closes its sockets in its own I/O thread, a little after close() returns
 FD_SLACK = 3  # fds allowed to differ after ten open/close cycles (a leak of one per cycle is 10)
 WS_UPGRADE = (
     "Upgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n"
