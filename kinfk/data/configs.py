@@ -31,7 +31,7 @@ if TYPE_CHECKING:
     from ..robot import Robot
 
 CHUNK_ROWS = 16_384
-NUMBER = NUMBER_TEXT  # a CSV's number is kinfk.numbers' (tests/test_batch_failures.py holds it to the URDF reader's)
+NUMBER = NUMBER_TEXT  # a CSV's number is kinfk.numbers' (tests/cli/test_batch_failures.py holds it to the URDF reader's)
 CONFIG_FORMATS = (".csv", ".npy")
 
 

@@ -19,9 +19,9 @@ from ..errors import Finding, Location, URDFSyntaxError
 from ..numbers import NUMBERS  # the one number grammar (a number list found in the raw text)
 from .findings import Repeats
 
-# Far above any real URDF (the largest of example-robot-data is 210 kB; tests/test_big_trees.py reads a
+# Far above any real URDF (the largest of example-robot-data is 210 kB; tests/oracles/test_big_trees.py reads a
 # 35 MB tree of 200,000 links). Reading a file peaks at about 50 bytes of memory per byte of it, almost
-# all of it libxml2's tree (an element and a text node for each "<x/> "; tests/test_linear_time.py holds
+# all of it libxml2's tree (an element and a text node for each "<x/> "; tests/oracles/test_linear_time.py holds
 # it under 64), so one file stays under 4 GiB.
 MAX_FILE_BYTES = 64 * 1024 * 1024
 _XML_OPTIONS = dict(
