@@ -12,7 +12,8 @@ import numpy as np
 from lxml import etree
 
 from ..model import JOINT_TYPES, Joint, Limit, Mimic
-from .document import Reader, children_by_tag, length_text, not_unit
+from ..numbers import not_unit
+from .document import Reader, children_by_tag, length_text
 
 _X_AXIS = np.array([1.0, 0.0, 0.0])  # URDF's default axis; shared read-only (Joint copies its arrays)
 _X_AXIS.setflags(write=False)
@@ -55,7 +56,7 @@ def read_joint(reader: Reader, el: etree._Element) -> Joint | None:
 
 
 def _joint_type(reader: Reader, el: etree._Element, what: str) -> str | None:
-    jtype = el.get("type")
+    jtype: str | None = el.get("type")  # lxml is untyped
     if jtype is None:
         reader.report("joint-type-missing", el, what, "joint has no type", f"expected one of {', '.join(JOINT_TYPES)}")
     elif jtype not in JOINT_TYPES:
@@ -91,7 +92,8 @@ def _link_ref(reader: Reader, el: etree._Element, sub: etree._Element | None, wh
             f'expected <{tag} link="..."/>',
         )
         return None
-    return sub.get("link")
+    link: str | None = sub.get("link")
+    return link
 
 
 def _axis(reader: Reader, el: etree._Element | None, what: str, jtype: str | None) -> np.ndarray | None:

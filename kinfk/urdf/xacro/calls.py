@@ -8,7 +8,7 @@ import ast
 import math
 import operator
 from collections.abc import Callable, Iterable, Iterator, Mapping
-from typing import Any
+from typing import Any, cast
 
 from .budget import MAX_INT_BITS, MAX_ITEMS, MAX_WIDTH, Budget, Refused
 from .eval import precheck
@@ -75,7 +75,7 @@ def bounded(evaluator_check: Callable[[object], object], budget: Budget) -> dict
         return math.perm(n, k)
 
     def lcm(*integers: int) -> int:
-        return fold(integers, 1, math.lcm, ast.Mult)
+        return cast(int, fold(integers, 1, math.lcm, ast.Mult))
 
     return {"range": range_, "round": round_, "sum": sum_, "map": map_, "filter": filter_, "prod": prod,
             "factorial": factorial, "comb": comb, "perm": perm, "lcm": lcm}  # fmt: skip
