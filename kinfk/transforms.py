@@ -51,7 +51,8 @@ def rot_axis(axis: ArrayLike, angle_rad: ArrayLike) -> Array:
     c, s = np.cos(angle_rad), np.sin(angle_rad)
     c, s = np.asarray(c)[..., None, None], np.asarray(s)[..., None, None]
     K = np.array([[0.0, -u[2], u[1]], [u[2], 0.0, -u[0]], [-u[1], u[0], 0.0]])
-    return np.eye(3) * c + s * K + (1.0 - c) * np.outer(u, u)
+    R: Array = np.eye(3) * c + s * K + (1.0 - c) * np.outer(u, u)
+    return R
 
 
 def _rpy_rows(roll: float, pitch: float, yaw: float) -> list[list[float]]:
@@ -136,7 +137,8 @@ def as_quaternion_wxyz(R: ArrayLike) -> Array:
         -1,
     )
     q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    return np.where(q[..., :1] < 0, -q, q)
+    quat_wxyz: Array = np.where(q[..., :1] < 0, -q, q)
+    return quat_wxyz
 
 
 def inverse(T: ArrayLike) -> Array:

@@ -228,7 +228,8 @@ def _normals(mesh: trimesh.Trimesh, vertices: np.ndarray) -> np.ndarray:
     if normals.shape != vertices.shape or not np.isfinite(normals).all():
         normals = np.zeros_like(vertices)
     length = np.linalg.norm(normals, axis=1, keepdims=True)
-    return np.divide(normals, length, out=np.zeros_like(normals), where=length > 0)
+    unit: np.ndarray = np.divide(normals, length, out=np.zeros_like(normals), where=length > 0)
+    return unit
 
 
 def _vertex_colors(mesh: trimesh.Trimesh, faces: np.ndarray, keep: np.ndarray) -> np.ndarray | None:
@@ -260,7 +261,8 @@ def _texture_colors(visual: Any, n: int, faces: np.ndarray) -> np.ndarray | None
         if uv is not None and np.shape(uv) == (n, 2) and np.isfinite(uv).all():
             sampled = np.asarray(trimesh.visual.color.uv_to_color(np.asarray(uv, dtype=float), image))[:, :3]
             per_vertex = np.round(sampled * tint).astype(np.uint8)
-            return per_vertex[faces]
+            per_corner: np.ndarray = per_vertex[faces]
+            return per_corner
         mean = np.asarray(image.convert("RGB"), dtype=float).reshape(-1, 3).mean(axis=0)
         return _tile(np.round(mean * tint), faces)
     return None if factor is None else _tile(np.round(factor * 255), faces)

@@ -67,7 +67,8 @@ class MeshGeometry(mg.TriangularMeshGeometry):
     def quantized(self) -> np.ndarray:
         """(n, 3) uint16 positions over the box, as sent."""
         low, size = self._box()
-        return np.round((self.vertices - low) / size * _UINT16_MAX).astype(np.uint16)
+        positions: np.ndarray = np.round((self.vertices - low) / size * _UINT16_MAX).astype(np.uint16)  # meshcat is untyped
+        return positions
 
     def lower(self, object_data: Any) -> dict[str, Any]:
         attributes = {"position": _attribute(self.quantized(), "Uint16Array", _EXT_UINT16, normalized=True)}
