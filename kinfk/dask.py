@@ -29,6 +29,7 @@ import dask.array as da
 import dask.dataframe as dd
 import numpy as np
 import pandas as pd
+from dask.delayed import delayed
 
 from .data import layout, pose_columns, pose_file, pose_values, states
 from .data.files import remove_stale_partials
@@ -117,7 +118,7 @@ def _links(robot: Robot, links: Iterable[str]) -> tuple[str, ...]:
 def _shipped(robot: Robot) -> Any:
     """The robot as one graph key: every task that takes it depends on that key, so each worker
     receives it (pickled by its model) once, not once a partition."""
-    return dask.delayed(robot, name=f"kinfk-robot-{dask.base.tokenize(robot.model)}")
+    return delayed(robot, name=f"kinfk-robot-{dask.base.tokenize(robot.model)}")
 
 
 def _fk_array(q: da.Array, robot: Robot, links: tuple[str, ...], threads: int) -> da.Array:
@@ -127,11 +128,12 @@ def _fk_array(q: da.Array, robot: Robot, links: tuple[str, ...], threads: int) -
         raise ConfigurationError(f"a Dask array of dtype {q.dtype}; expected real numbers")
     if len(q.chunks[1]) > 1:
         q = q.rechunk({1: -1})  # a block must hold whole joint vectors
-    return da.map_blocks(
+    poses: da.Array = da.map_blocks(
         _array_block, q, _shipped(robot), links, threads,
         dtype=np.float64, chunks=(q.chunks[0], (len(links),), (4,), (4,)), drop_axis=1, new_axis=[1, 2, 3],
         meta=np.empty((0, 0, 0, 0)),
     )  # fmt: skip
+    return poses
 
 
 def _array_block(q: np.ndarray, robot: Robot, links: tuple[str, ...], threads: int) -> np.ndarray:
@@ -156,7 +158,8 @@ def _fk_frame(
     layout([str(c) for c in frame.columns], robot, state_column=state_column, state_order=state_order, where="the Dask DataFrame")
     meta = pd.concat([frame._meta, pd.DataFrame({name: np.empty(0) for name in names}, index=frame._meta.index)], axis=1)
     options = {"state_column": state_column, "state_order": state_order, "matrix": matrix, "quat": quat, "threads": threads}
-    return frame.map_partitions(_frame_partition, _shipped(robot), links, meta=meta, **options)
+    posed: dd.DataFrame = frame.map_partitions(_frame_partition, _shipped(robot), links, meta=meta, **options)
+    return posed
 
 
 def _frame_partition(
@@ -249,7 +252,7 @@ def pose_files(
     }  # fmt: skip
     robot_key = _shipped(robot)
     tasks = [
-        dask.delayed(_pose_one, pure=False)(robot_key, str(source), str(target), threads, options)
+        delayed(_pose_one, pure=False)(robot_key, str(source), str(target), threads, options)
         for source, target in zip(sources, outputs, strict=True)
     ]
     try:
