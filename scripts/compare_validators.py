@@ -337,10 +337,11 @@ def corpus_counts(tmp: pathlib.Path) -> str:
     from test_mutation_corpus import BLOCKING_ALLOWED, URDFDOM3_DIFFERS
 
     variants = mutation_corpus.corpus()
-    judged = mutation_judges.judge(variants, tmp, with_urdfdom3=not mutation_judges.urdfdom3_available())
+    skipped = mutation_judges.urdfdom3_available()  # why urdfdom 3 is not judged; empty when it is
+    judged = mutation_judges.judge(variants, tmp, with_urdfdom3=not skipped)
     import pinocchio
 
-    third = "" if mutation_judges.urdfdom3_available() else f", check_urdf {_dpkg_version('liburdfdom-tools')} (apt, urdfdom 3)"
+    third = "" if skipped else f", check_urdf {_dpkg_version('liburdfdom-tools')} (apt, urdfdom 3)"
     measured = (
         f"Measured with kinfk {kinfk.__version__}, pinocchio {pinocchio.__version__} (urdfdom 6 inside){third}; "
         f"corpus seed {mutation_corpus.SEED}, {len(variants):,} variants."

@@ -22,7 +22,6 @@ from typing import IO, TYPE_CHECKING
 import numpy as np
 
 from ..errors import ConfigurationError, InputFileError
-from ..numbers import NUMBER_TEXT
 from . import npy
 from .csv_header import read_header
 from .csv_rows import parse_rows
@@ -31,7 +30,6 @@ if TYPE_CHECKING:
     from ..robot import Robot
 
 CHUNK_ROWS = 16_384
-NUMBER = NUMBER_TEXT  # a CSV's number is kinfk.numbers' (tests/cli/test_batch_failures.py holds it to the URDF reader's)
 CONFIG_FORMATS = (".csv", ".npy")
 
 

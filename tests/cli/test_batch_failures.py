@@ -29,7 +29,7 @@ import pytest
 
 import kinfk.cli
 from kinfk.cli import main, output
-from kinfk.data import configs as config_source
+from kinfk.numbers import NUMBER_TEXT
 from kinfk.urdf.safexml import NUMBERS
 
 from conftest import REPO, ROBOTS, one_line
@@ -174,7 +174,7 @@ SAMPLES = [
 @pytest.mark.parametrize("text", SAMPLES)
 def test_number_grammar_is_the_urdf_readers(text: str) -> None:
     urdf_takes = bool(NUMBERS.fullmatch(text)) and len(text.split()) == 1
-    assert bool(config_source.NUMBER.fullmatch(text)) == urdf_takes
+    assert bool(NUMBER_TEXT.fullmatch(text)) == urdf_takes
 
 
 @pytest.mark.parametrize("value", ["1_0", "\u0663", "\uff11deg", "0x1", "1e", "30 degrees"])

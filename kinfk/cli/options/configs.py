@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import os
+from collections.abc import Sequence
 
 from ...data.configs import ConfigSource
 from ...data.configs import read_configs as read_config_file
@@ -37,11 +38,17 @@ def read_configs(
     not_in_q = {j.name: why_not_in_q(robot, j.name) for j in robot.joints if j.name not in independent}
     source = read_config_file(path, robot, strict_columns=strict_columns, all_degrees=all_degrees, not_in_q=not_in_q)
     if source.extra_names:
-        names = ", ".join(f'"{n}"' if not n or n != n.strip() or "," in n else n for n in source.extra_names)
-        note(f"columns of {path} that are not joints, {extra_use}: {names} (--strict-columns refuses them)")
+        note(
+            f"columns of {path} that are not joints, {extra_use}: {_column_list(source.extra_names)} (--strict-columns refuses them)"
+        )
     if source.missing:
         note(f"joints not in {path} sit at 0: {', '.join(source.missing)}")
     return source
+
+
+def _column_list(names: Sequence[str]) -> str:
+    """Column names for a note, quoted where a bare name would mislead (empty, padded, holding a comma)."""
+    return ", ".join(f'"{n}"' if not n or n != n.strip() or "," in n else n for n in names)
 
 
 def is_parquet(path: str) -> bool:
@@ -82,8 +89,9 @@ def parquet_jobs(
     for (copied, missing), sources in said.items():
         where = sources[0] if len(sources) == 1 else configs if len(said) == 1 else f"{sources[0]} (and {len(sources) - 1} more)"
         if copied:
-            names = ", ".join(f'"{n}"' if not n or n != n.strip() or "," in n else n for n in copied)
-            note(f"columns of {where} that are not joints, copied to the output: {names} (--strict-columns refuses them)")
+            note(
+                f"columns of {where} that are not joints, copied to the output: {_column_list(copied)} (--strict-columns refuses them)"
+            )
         if missing:
             note(f"joints not in {where} sit at 0: {', '.join(missing)}")
     return jobs
