@@ -60,7 +60,7 @@ class Robot(RobotBase):
         self._kernel_name, self._threads = choice.kernel(kernel), choice.threads(threads)
         self._program = compile_program(model, kernel=self._kernel_name)
         self._solve_lean = self._program.kernel.solve_lean  # fk's lean path, with the next two
-        self._dof, self._link_names = len(model.joint_names), self._program.link_names
+        self._dof = len(model.joint_names)
         self._paths: dict[frozenset[str], Program] = {}
         self._selections: dict[tuple[str, ...], tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]] = {}
         self._position = {name: k for k, name in enumerate(self._program.link_names)}

@@ -25,13 +25,12 @@ if TYPE_CHECKING:
 class RobotBase:
     """The names, joints, links and limits of ``model`` (see :class:`kinfk.Robot`)."""
 
-    _link_names: tuple[str, ...]  # every link, root first, in the solver's order (set by Robot)
-
     def __init__(self, model: RobotModel) -> None:
         self.model = model
         self._joint_by_name = {j.name: j for j in model.joints}
         self._joint_set = frozenset(model.joint_names)
         self._link_by_name = {link.name: link for link in model.links}
+        self._link_names = (model.root, *(j.child for j in model.joints))  # the solver's order: the tree's
 
     # --- what the robot is -------------------------------------------------------------------
     @property

@@ -13,14 +13,10 @@ from __future__ import annotations
 import functools
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from ..model import Collision, Geometry, Link, Material, RobotModel, Visual
 from ..urdf import meshes
 from .part import COLLISION_RGBA, DEFAULT_RGBA, Part, Shape, Triangles
-
-if TYPE_CHECKING:
-    from .mesh_files import MeshArrays
 
 RGBA = tuple[float, float, float, float]
 
@@ -93,20 +89,21 @@ def _geometry(
     if isinstance(made, str):
         warn.append(f"{urdf_file}:{geometry.line}: link '{link}': mesh {resolution.path}: {made}; not drawn")
         return None
-    triangles, arrays = made
-    if arrays.colors is not None:
+    triangles, color = made
+    if triangles.colors_rgb8 is not None:
         return triangles, (1.0, 1.0, 1.0, rgba[3])
-    if arrays.color is None:
+    if color is None:
         return triangles, rgba
-    red, green, blue = (float(c) for c in arrays.color)
+    red, green, blue = color
     return triangles, (red, green, blue, rgba[3])  # the file's own colour wins, the URDF's alpha stays
 
 
 def mesh_triangles(
     path: Path, scale: tuple[float, float, float], folders: meshes.Folders | None = None
-) -> tuple[Triangles, MeshArrays] | str:
+) -> tuple[Triangles, tuple[float, float, float] | None] | str:
     """The triangles of the mesh file ``path`` at ``scale`` (with the file's colours as
-    :func:`kinfk.parts.mesh_files.load_mesh` read them), one object for every element naming the
+    :func:`kinfk.parts.mesh_files.load_mesh` read them) and the file's one colour (None: none, or
+    one per vertex), one object for every element naming the
     same file at the same scale (read once; read again when the file changes on disk), or a
     one-line reason it cannot be drawn. ``folders``: where the files it names may be read from."""
     from .mesh_files import one_line  # trimesh: only once a mesh is read
@@ -122,11 +119,13 @@ def mesh_triangles(
 @functools.lru_cache(maxsize=64)
 def _cached_triangles(
     key: tuple[str, int, int, int, tuple[float, ...]], folders: meshes.Folders | None
-) -> tuple[Triangles, MeshArrays] | str:
+) -> tuple[Triangles, tuple[float, float, float] | None] | str:
     from .mesh_files import load_mesh
 
     path, scale = Path(key[0]), key[4]
     arrays = load_mesh(path, (scale[0], scale[1], scale[2]), folders)
     if isinstance(arrays, str):
         return arrays
-    return Triangles(arrays.vertices, arrays.faces, arrays.colors, arrays.flat), arrays
+    color = None if arrays.color is None else (float(arrays.color[0]), float(arrays.color[1]), float(arrays.color[2]))
+    # only the Triangles' read-only copies are cached, not the loader's arrays beside them
+    return Triangles(arrays.vertices, arrays.faces, arrays.colors, arrays.flat), color

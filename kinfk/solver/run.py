@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import transforms
 from ..errors import ConfigurationError
-from .program import Program
+from .program import Program, identity_motions
 
 if TYPE_CHECKING:
     from numpy.typing import NDArray
@@ -25,7 +25,6 @@ if TYPE_CHECKING:
 
 
 THREADED_FROM = 4096  # configurations; below this one thread is faster than starting more
-_NO_FREE = np.zeros((1, 1, 4, 4))
 
 
 class _OpenMPPool:
@@ -102,9 +101,8 @@ def run_jacobian(
 def _motions(program: Program, n: int, free: Mapping[str, Array] | None) -> Array:
     """The kernel's free-joint motions (N, F, 4, 4): a free joint not in ``free`` at identity."""
     if not program.free_joints:
-        return _NO_FREE
-    motions = np.zeros((n, len(program.free_joints), 4, 4))
-    motions[:] = np.eye(4)
+        return identity_motions(0)
+    motions = np.repeat(identity_motions(len(program.free_joints)), n, axis=0)  # a writable copy
     for f, joint in enumerate(program.free_joints):
         if free and joint.name in free:
             motions[:, f] = transforms.free_motion(joint.type, joint.axis, free[joint.name])
