@@ -101,16 +101,14 @@ def read_xml(data: bytes, file: str) -> tuple[etree._Element, list[Finding]]:
         version = declared.group(3).decode("ascii", "replace")
         warn("xml-declaration", 1, f'XML declaration says version="{version}"', 'write <?xml version="1.0"?>; it is read as 1.0')
         data = data[: declared.start(3)] + b"1.0" + data[declared.end(3) :]
+    padding = _trailing_nuls(data)  # only NUL bytes (and whitespace) after the document: read as urdfdom does
     try:
-        root, undeclared = _parse(data, prolog_end)
-    except _RefusedError as refused:
-        padding = _trailing_nuls(data)
-        if padding is None:
-            raise _syntax_error(data, file, refused) from None
-        try:  # only NUL bytes (and whitespace) after the document: read it as urdfdom does
-            root, undeclared = _parse(data[:padding], prolog_end)
-        except _RefusedError:
-            raise _syntax_error(data, file, refused) from None  # broken before the NULs too
+        root, undeclared = _parse(data if padding is None else data[:padding], prolog_end)
+    except _RefusedError as refused:  # with padding, broken before the NULs too: what libxml2 says of the whole file
+        raise _syntax_error(data, file, refused if padding is None else _refusal(data, prolog_end)) from None
+    except ValueError as err:  # e.g. an encoding declaration lxml cannot honour
+        raise refuse("xml-invalid", 0, f"not readable XML: {err}") from None
+    if padding is not None:
         count = data.count(b"\x00", padding)
         warn(
             "xml-trailing-nul",
@@ -119,8 +117,6 @@ def read_xml(data: bytes, file: str) -> tuple[etree._Element, list[Finding]]:
             f"remove {'them' if count > 1 else 'it'}: XML holds no NUL bytes (libxml2 refuses the file; urdfdom stops at the first)",
         )
         data = data[:padding]
-    except ValueError as err:  # e.g. an encoding declaration lxml cannot honour
-        raise refuse("xml-invalid", 0, f"not readable XML: {err}") from None
     doc = root.getroottree()
     if doc.docinfo.doctype or doc.docinfo.internalDTD is not None:  # e.g. a UTF-16 file the scan cannot read
         raise refuse("xml-doctype", 1, "<!DOCTYPE> is not allowed in URDF (DTDs and entities are refused)", "remove it")
@@ -265,6 +261,15 @@ def _trailing_nuls(data: bytes) -> int | None:
     if first < 0 or data[first:].strip(b" \t\r\n\x00"):
         return None
     return first
+
+
+def _refusal(data: bytes, prolog_end: int | None) -> _RefusedError:
+    """Why libxml2 refuses ``data``, a file holding a NUL byte (never XML)."""
+    try:
+        _parse(data, prolog_end)
+    except _RefusedError as refused:
+        return refused
+    raise AssertionError("libxml2 read a NUL byte")
 
 
 def _syntax_error(data: bytes, file: str, refused: _RefusedError) -> URDFSyntaxError:
