@@ -19,7 +19,6 @@ import trimesh
 
 from .. import parts, transforms
 from ..model import Link, RobotModel
-from ..parts.part import DEFAULT_RGBA as DEFAULT_RGBA
 from ..parts.part import box_corners as box_corners
 from ..urdf import meshes
 from .mesh_geometry import MeshGeometry

@@ -15,6 +15,7 @@ import pytest
 
 import kinfk
 from kinfk.parts import mesh_files
+from kinfk.parts.part import DEFAULT_RGBA
 from kinfk.view import scene
 from kinfk.view.mesh_geometry import MeshGeometry
 
@@ -85,7 +86,7 @@ def test_flat_meshes_are_drawn_flat_and_urdf_colour_applies_without_file_colours
     w.stl_binary(tmp_path / "meshes" / "cube.stl", w.cube_triangles())
     (mesh,) = _parts(_robot(tmp_path, "cube.stl"), [])["arm"]
     assert isinstance(mesh.material, mg.MeshPhongMaterial) and mesh.material.properties["flatShading"] is True
-    assert mesh.material.color == sum(round(c * 255) << s for c, s in zip(scene.DEFAULT_RGBA[:3], (16, 8, 0), strict=True))
+    assert mesh.material.color == sum(round(c * 255) << s for c, s in zip(DEFAULT_RGBA[:3], (16, 8, 0), strict=True))
 
 
 def test_a_mesh_file_named_twice_is_one_geometry(tmp_path: Path) -> None:
