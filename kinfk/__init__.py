@@ -3,7 +3,8 @@
 ``T_root_child = T_root_parent @ C_i @ M_i(phi_i)`` accumulated over the tree, batched.
 
 The public API is exactly what this module re-exports (``__all__``): :func:`load`,
-:func:`load_string`, :func:`from_yourdfpy` and :func:`find_robot` to get a :class:`Robot`, its :class:`Poses`, the
+:func:`load_string`, :func:`from_yourdfpy` and :func:`find_robot` to get a :class:`Robot`, its :class:`Poses`,
+:class:`ReadOptions` (how a file is read, for the viewer and the scene), the
 frozen model values it is made of (and the ``Literal`` types of their fields), :func:`check_file` and the errors. The browser view is the
 subpackage :mod:`kinfk.view` (``kinfk.view.Viewer``), imported on first access, so ``import
 kinfk`` never loads meshcat or trimesh; :func:`check_file` is imported on first use as well (the
@@ -43,6 +44,7 @@ from .model import Visual as Visual
 from .poses import Poses as Poses
 from .robot import Robot as Robot
 from .urdf import find_robot as find_robot
+from .urdf.read_options import ReadOptions as ReadOptions
 
 if TYPE_CHECKING:  # what __getattr__ below provides, spelled out for type checkers
     from . import check as check
@@ -72,6 +74,7 @@ __all__ = [
     "Motion",
     "OutputError",
     "Poses",
+    "ReadOptions",
     "Robot",
     "RobotModel",
     "Severity",

@@ -10,7 +10,7 @@ from typing import Any
 from . import urdf
 from .errors import ArgumentError
 from .robot import Robot
-from .urdf.packages import PackageSearch
+from .urdf.read_options import ReadOptions
 
 
 def load(
@@ -62,8 +62,11 @@ def load(
         ArgumentError: ``xacro_args`` names an argument the file does not declare, a
             ``package_dirs`` entry is not a folder, or ``kernel`` or ``threads`` is not as described.
     """
-    search = PackageSearch(packages, package_dirs)  # one crawl for every $(find) of the expansion
-    model = urdf.load(path, xacro_args, search, strict, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env)
+    options = ReadOptions.of(
+        xacro_args=xacro_args, packages=packages, package_dirs=package_dirs,
+        xacro=xacro, trust_xacro=trust_xacro, xacro_env=xacro_env,
+    )  # fmt: skip
+    model = urdf.load(path, options, strict)
     return Robot(model, kernel=kernel, threads=threads)
 
 

@@ -18,8 +18,9 @@ text columns refused); meshes are read by trimesh in their formats' own grammars
 
 Every pattern here is unambiguous: each character of a text has one place to go in it, so a match
 that fails backtracks over each character at most once and takes time linear in the text. The CLI
-once had ``[0-9]+\\.?[0-9]*``, which splits a run of n digits in n ways: a 20 kB cell of digits
-ending in a letter took 30-40 s to refuse (tests/oracles/test_number_grammar.py feeds every path 1 MB).
+once had ``[0-9]+\\.?[0-9]*``, which splits a run of n digits in n ways, so a long cell of digits
+ending in a letter took time growing with the square to refuse (docs/performance.md, "Measured
+once"; tests/oracles/test_number_grammar.py feeds every path 1 MB).
 The letters of inf and nan are spelt out as ASCII classes, not matched under ``re.IGNORECASE``:
 Unicode case folding matches the dotless and dotted i (``ınf``, ``İnf``), which ``float()`` then
 refuses with a ValueError instead of a finding.

@@ -29,6 +29,7 @@ if TYPE_CHECKING:
     from numpy.typing import ArrayLike, NDArray
 
     from .typing import Array, Configuration, FreeValues
+    from .urdf.read_options import ReadOptions
 
 
 _ORIGIN = np.zeros(3)  # jacobian's default point: the link's origin
@@ -219,7 +220,13 @@ class Robot(RobotBase):
         return transforms.inverse(T_root_a) @ T_root_b
 
     def scene(
-        self, q: Configuration, collision: bool = False, *, floating: FreeValues = None, planar: FreeValues = None
+        self,
+        q: Configuration,
+        collision: bool = False,
+        *,
+        floating: FreeValues = None,
+        planar: FreeValues = None,
+        options: ReadOptions | None = None,
     ) -> trimesh.Scene:
         """The robot posed at ``q`` as a ``trimesh.Scene``: one node per visual (``LINK/visual/0``,
         ...; ``collision``: per collision, ``LINK/collision/0``) at ``T_root_link @ T_link_visual``,
@@ -228,6 +235,9 @@ class Robot(RobotBase):
         Args:
             q: one configuration, (dof,) or a mapping, as for :meth:`fk`; ``floating`` and ``planar`` too.
             collision: the collision geometry instead of the visual.
+            options: where mesh files are looked for and may be read from (the packages,
+                package_dirs, mesh_dirs and trust_meshes of a :class:`~kinfk.ReadOptions`; None:
+                the robot's own tree and its packages' folders only).
 
         Returns:
             the scene (``scene.export("posed.glb")`` writes it; see :func:`kinfk.parts.export.posed_scene`).
@@ -238,7 +248,7 @@ class Robot(RobotBase):
         """
         from .parts.export import posed_scene  # lazily: it loads trimesh (not meshcat: no view)
 
-        return posed_scene(self, q, collision, floating=floating, planar=planar)
+        return posed_scene(self, q, collision, floating=floating, planar=planar, options=options)
 
     def _lean(self, q: Configuration) -> Array | None:
         """``q`` when it is one C-contiguous float64 configuration (the call kept lean), else None."""

@@ -148,7 +148,7 @@ def on_disk(file: str) -> tuple[int, int]:
     for link in model.links:
         for visual in link.visuals:
             if visual.geometry.kind == "mesh" and visual.geometry.filename is not None:
-                path = meshes.resolve(visual.geometry.filename, model.file, {}).path
+                path = meshes.resolve(visual.geometry.filename, model.file).path
                 if path is not None and path.is_file():
                     found.add(path.resolve())
     return sum(path.stat().st_size for path in found), sum(len(link.visuals) for link in model.links)

@@ -21,6 +21,7 @@ from ..model import Geometry, Link, RobotModel
 from ..urdf import meshes
 from ..urdf.findings import Findings
 from ..urdf.packages import PackageSearch
+from ..urdf.read_options import ReadOptions
 from ..urdf.xacro.budget import DEADLINE_S
 from . import suppress
 
@@ -78,24 +79,33 @@ def check_file(
         ArgumentError: ``xacro_args`` names an argument the file does not declare (a mistake in
             the call, not in the file), or a ``package_dirs`` or ``mesh_dirs`` entry is not a folder.
     """
-    packages = PackageSearch(packages, package_dirs)  # one crawl for the file's $(find)s and meshes
-    access = meshes.mesh_access(mesh_dirs, trust_meshes)
+    options = ReadOptions.of(
+        xacro_args=xacro_args, packages=packages, package_dirs=package_dirs, xacro=xacro,
+        trust_xacro=trust_xacro, xacro_env=xacro_env, mesh_dirs=mesh_dirs, trust_meshes=trust_meshes,
+    )  # fmt: skip
+    return check_path(path, options, inline=inline, deadline=deadline)
+
+
+def check_path(
+    path: str | os.PathLike[str], options: ReadOptions, *, inline: bool = True, deadline: float | None = None
+) -> list[Finding]:
+    """:func:`check_file` of the file at ``path`` read as ``options`` say (the command line's
+    :class:`~kinfk.urdf.read_options.ReadOptions`, made once for every file of a run)."""
+    where = options.search()  # one crawl for the file's $(find)s and meshes
     name = os.fspath(path)
     if deadline is not None and time.monotonic() >= deadline:
         return [_over_budget(name, "the run's time budget ran out before it")]
     # The run's deadline stops an expansion only when it comes before the expansion's own limit.
     shared = deadline if deadline is not None and deadline < time.monotonic() + DEADLINE_S else None
     try:
-        data, label = urdf.read_robot_file(
-            name, xacro_args, packages, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env, deadline=shared
-        )
+        data, label = urdf.read_robot_file(name, options, where, deadline=shared)
     except InputFileError as err:
         return [finding("file-unreadable", Location(name, 0, ""), err.reason)]
     except InvalidRobotError as err:
         if shared is not None and time.monotonic() >= shared and [f.code for f in err.findings] == ["xacro-error"]:
             return [_over_budget(name, "the run's time budget ran out while xacro expanded it")]
         return list(err.findings)
-    return _check_data(data, label, name, packages, inline, access)
+    return _check_data(data, label, name, where, inline, options.mesh_access)
 
 
 def run_deadline(total_bytes: int, seconds: float | None = None) -> float:
@@ -117,25 +127,10 @@ def _over_budget(name: str, why: str) -> Finding:
     )
 
 
-def load_and_check(
-    path: str | os.PathLike[str],
-    packages: Mapping[str, str] | None = None,
-    xacro_args: Mapping[str, str] | None = None,
-    xacro: bool | None = None,
-    *,
-    trust_xacro: bool = False,
-    xacro_env: Collection[str] = (),
-    package_dirs: Iterable[str | os.PathLike[str]] = (),
-    mesh_dirs: Iterable[str | os.PathLike[str]] = (),
-    trust_meshes: bool = False,
-) -> tuple[RobotModel, list[Finding]]:
+def load_and_check(path: str | os.PathLike[str], options: ReadOptions) -> tuple[RobotModel, list[Finding]]:
     """The robot file's model as :func:`kinfk.load` reads it and its findings as :func:`check_file`
-    gives them, from one read (and one xacro expansion) of the file: what ``kinfk view --watch``
-    needs after every save.
-
-    Args:
-        path, packages, xacro_args, xacro, trust_xacro, xacro_env, package_dirs, mesh_dirs,
-            trust_meshes: as for :func:`check_file`.
+    gives them, both read as ``options`` say, from one read (and one xacro expansion) of the file:
+    what ``kinfk view --watch`` needs after every save.
 
     Returns:
         ``(model, findings)``: the model (``kinfk.Robot(model)`` is the robot ``kinfk.load`` gives)
@@ -144,51 +139,51 @@ def load_and_check(
     Raises:
         InputFileError, InvalidRobotError, ArgumentError: as :func:`kinfk.load`.
     """
-    packages = PackageSearch(packages, package_dirs)
-    access = meshes.mesh_access(mesh_dirs, trust_meshes)
+    where = options.search()
     name = os.fspath(path)
-    data, label = urdf.read_robot_file(name, xacro_args, packages, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env)
-    return urdf.parse(data, label), _check_data(data, label, name, packages, access=access)
+    data, label = urdf.read_robot_file(name, options, where)
+    return urdf.parse(data, label), _check_data(data, label, name, where, access=options.mesh_access)
 
 
 def check_text(
     data: bytes | str,
     label: str = "<stdin>",
-    packages: Mapping[str, str] | None = None,
+    options: ReadOptions | None = None,
     *,
     inline: bool = True,
-    mesh_dirs: Iterable[str | os.PathLike[str]] = (),
-    trust_meshes: bool = False,
     deadline: float | None = None,
 ) -> list[Finding]:
     """Every finding for URDF text (say, read from stdin), as :func:`check_file` gives them for a
     file named ``label``: findings name it, and relative mesh paths (and packages "above the
     URDF") are resolved from its folder, for ``<stdin>`` the working directory. xacro is not
-    expanded: run xacro first (``xacro robot.xacro | kinfk check -``); ``inline``, ``mesh_dirs``,
-    ``trust_meshes`` and ``deadline`` as for :func:`check_file`."""
+    expanded: run xacro first (``xacro robot.xacro | kinfk check -``). ``options``: where
+    packages and meshes are looked for (:class:`~kinfk.urdf.read_options.ReadOptions`, its xacro
+    fields unused; None: the defaults); ``inline`` and ``deadline`` as for :func:`check_file`."""
     if deadline is not None and time.monotonic() >= deadline:
         return [_over_budget(label, "the run's time budget ran out before it")]
+    options = ReadOptions() if options is None else options
     raw = data.encode("utf-8") if isinstance(data, str) else data
-    return _check_data(raw, label, label, packages, inline, meshes.mesh_access(mesh_dirs, trust_meshes))
+    return _check_data(raw, label, label, options.search(), inline, options.mesh_access)
 
 
 def _check_data(
     data: bytes,
     label: str,
     path: str,
-    packages: Mapping[str, str] | None,
+    where: PackageSearch,
     inline: bool = True,
     access: meshes.MeshAccess | None = None,
 ) -> list[Finding]:
-    """The findings of URDF ``data`` named ``label`` (meshes resolved from ``path``, and named by
-    it), after the file's own suppression comments (none read when not ``inline``)."""
+    """The findings of URDF ``data`` named ``label`` (meshes resolved from ``path``, packages by
+    the search ``where``, and named by it), after the file's own suppression comments (none read
+    when not ``inline``)."""
     analysis = urdf.analyse(data, label)
-    found = list(analysis.findings) + mesh_findings(path, analysis.links, {} if packages is None else packages, access)
+    found = list(analysis.findings) + mesh_findings(path, analysis.links, where, access)
     return suppress.apply(sorted(found, key=lambda f: f.location.line), data, label, inline=inline)
 
 
 def mesh_findings(
-    urdf_file: str, links: tuple[Link, ...], packages: Mapping[str, str], access: meshes.MeshAccess | None = None
+    urdf_file: str, links: tuple[Link, ...], search: PackageSearch, access: meshes.MeshAccess | None = None
 ) -> list[Finding]:
     """Findings for every mesh a link's visuals or collisions name (each file checked once), read
     only in the folders ``access`` allows (:func:`kinfk.urdf.meshes.folders`). The meshes of one
@@ -202,7 +197,7 @@ def mesh_findings(
             if geometry.kind != "mesh" or geometry.filename is None:
                 continue
             if geometry.filename not in verdicts:
-                verdicts[geometry.filename] = _verdict(geometry, urdf_file, packages, access)
+                verdicts[geometry.filename] = _verdict(geometry, urdf_file, search, access)
             verdict = verdicts[geometry.filename]
             if verdict is not None:
                 code, message, hint, cause = verdict
@@ -211,12 +206,12 @@ def mesh_findings(
 
 
 def _verdict(
-    geometry: Geometry, urdf_file: str, packages: Mapping[str, str], access: meshes.MeshAccess | None
+    geometry: Geometry, urdf_file: str, search: PackageSearch, access: meshes.MeshAccess | None
 ) -> tuple[str, str, str, object] | None:
     """``(code, message, hint, cause)`` for a mesh that is not fine; ``cause`` is shared by the
     meshes that fail for one reason (None: a reason of its own)."""
     uri = geometry.filename or ""
-    resolution = meshes.resolve(uri, urdf_file, packages, access)
+    resolution = meshes.resolve(uri, urdf_file, search, access)
     if resolution.refused:  # the same words whether or not the file exists: nothing looked
         where = f"they are read below {resolution.folders} and the package folders package:// names resolve to"
         return (

@@ -89,8 +89,8 @@ class _Stdout:
     def __init__(self, stream: Any) -> None:
         self._stream = stream
 
-    # try/except written out in both: a context manager would cost each write 2 µs (pose --all
-    # prints a line at a time)
+    # try/except written out in both: a context manager would cost each write more than the write
+    # (pose --all prints a line at a time)
     def write(self, text: str) -> int:
         try:
             return int(self._stream.write(text))

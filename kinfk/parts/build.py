@@ -11,11 +11,12 @@ drawn is one line in ``warn``; the rest of the robot draws.
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 
 from ..model import Collision, Geometry, Link, Material, RobotModel, Visual
 from ..urdf import meshes
+from ..urdf.packages import PackageSearch
 from .part import COLLISION_RGBA, DEFAULT_RGBA, Part, Shape, Triangles
 
 RGBA = tuple[float, float, float, float]
@@ -25,7 +26,7 @@ def link_parts(
     model: RobotModel,
     link: Link,
     collision: bool,
-    packages: Mapping[str, str],
+    search: PackageSearch,
     warn: list[str],
     access: meshes.MeshAccess | None = None,
 ) -> list[Part]:
@@ -36,7 +37,7 @@ def link_parts(
         model: the robot the link belongs to (its file, for mesh paths; its named materials).
         link: one of ``model.links``.
         collision: the ``<collision>`` elements instead of the ``<visual>`` ones.
-        packages: ``package://`` name -> folder, or a :class:`~kinfk.urdf.packages.PackageSearch`.
+        search: the package search for ``package://`` names (:meth:`kinfk.urdf.read_options.ReadOptions.search`).
         warn: where a mesh that cannot be drawn goes.
         access: the folders mesh files may be read from besides the robot's (None: only the robot's).
     """
@@ -45,7 +46,7 @@ def link_parts(
     parts = []
     for i, item in enumerate(items):
         rgba = _rgba(model, item.material) if isinstance(item, Visual) else COLLISION_RGBA
-        made = _geometry(model.file, link.name, item.geometry, rgba, packages, access, warn)
+        made = _geometry(model.file, link.name, item.geometry, rgba, search, access, warn)
         if made is not None:
             geometry, color = made
             parts.append(Part(f"{kind}_{i}", geometry, color, item.origin))
@@ -66,14 +67,14 @@ def _geometry(
     link: str,
     geometry: Geometry,
     rgba: RGBA,
-    packages: Mapping[str, str],
+    search: PackageSearch,
     access: meshes.MeshAccess | None,
     warn: list[str],
 ) -> tuple[Shape | Triangles, RGBA] | None:
     if geometry.kind in ("box", "sphere", "cylinder", "capsule"):
         return Shape(geometry.kind, tuple(float(s) for s in geometry.size)), rgba
     assert geometry.kind == "mesh" and geometry.filename is not None
-    resolution = meshes.resolve(geometry.filename, urdf_file, packages, access)
+    resolution = meshes.resolve(geometry.filename, urdf_file, search, access)
     where = f"{urdf_file}:{geometry.line}: link '{link}': mesh '{geometry.filename}'"
     if resolution.refused:  # as check says it: the same whether or not the file exists
         warn.append(f"{where} is outside the folders kinfk reads meshes from ({meshes.TRUST_HINT}); not drawn")

@@ -13,17 +13,15 @@ one file per configuration (``kinfk export --trajectory``).
 
 from __future__ import annotations
 
-import os
 import warnings
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import trimesh
 
 from ..errors import ConfigurationError
-from ..urdf.meshes import mesh_access
-from ..urdf.packages import PackageSearch
+from ..urdf.read_options import ReadOptions
 from .build import link_parts
 from .part import Part, Triangles
 
@@ -44,10 +42,8 @@ def posed_scene(
     *,
     floating: Mapping[str, ArrayLike] | None = None,
     planar: Mapping[str, ArrayLike] | None = None,
-    packages: Mapping[str, str] | None = None,
+    options: ReadOptions | None = None,
     warn: list[str] | None = None,
-    mesh_dirs: Iterable[str | os.PathLike[str]] = (),
-    trust_meshes: bool = False,
 ) -> trimesh.Scene:
     """The robot's visual (``collision``: collision) geometry at one configuration, with colours.
 
@@ -56,14 +52,13 @@ def posed_scene(
         q: one configuration, (dof,) or a mapping, as for :meth:`kinfk.Robot.fk`; ``floating`` and
             ``planar`` too.
         collision: the ``<collision>`` geometry instead of the ``<visual>`` one.
-        packages: ``package://`` name -> folder for mesh files, as for :func:`kinfk.load`; the
-            usual search (above the URDF, ``ROS_PACKAGE_PATH``, installed descriptions) follows.
+        options: where mesh files are looked for and may be read from (``packages``,
+            ``package_dirs``, ``mesh_dirs``, ``trust_meshes`` of a
+            :class:`~kinfk.urdf.read_options.ReadOptions`; None: the defaults: a mesh is read
+            only below the robot's own tree and its packages' folders, :mod:`kinfk.urdf.meshes`,
+            one outside them is a warning and left out).
         warn: where a mesh that cannot be read or found goes, one line each naming the file; None:
             a ``UserWarning`` each. The rest of the robot is in the scene either way.
-        mesh_dirs: folders mesh files may also be read from (``--mesh-dir``): by default a mesh is
-            read only below the robot's own tree and its packages' folders (:mod:`kinfk.urdf.meshes`),
-            one outside them is a warning and left out.
-        trust_meshes: read a mesh file wherever it is (``--trust-meshes``), for a robot you trust.
 
     Returns:
         a ``trimesh.Scene`` in the root frame (metres): one node ``LINK/visual/i`` per visual (i its
@@ -72,14 +67,13 @@ def posed_scene(
     Raises:
         ConfigurationError: ``q`` is a batch, or as for :meth:`kinfk.Robot.fk`.
         UnknownNameError: as for :meth:`kinfk.Robot.fk`.
-        ArgumentError: a ``mesh_dirs`` entry is not a folder.
     """
-    access = mesh_access(mesh_dirs, trust_meshes)
+    options = ReadOptions() if options is None else options
     poses = robot.fk(q, floating=floating, planar=planar)
     if poses.array.ndim != 3:
         raise ConfigurationError(f"a scene is one configuration, shape ({robot.dof},); got a batch of {len(poses.array)}")
     said: list[str] = [] if warn is None else warn
-    search = packages if isinstance(packages, PackageSearch) else PackageSearch(packages)
+    search, access = options.search(), options.mesh_access
     scene = trimesh.Scene()
     kind = "collision" if collision else "visual"
     for link in robot.model.links:

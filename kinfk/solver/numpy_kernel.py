@@ -246,8 +246,8 @@ def _write_all(frames: Array, rows: Array) -> None:
 
 def _transpose_into(rows: Array, out: Array) -> None:
     """out (n, L, 4, 4) <- rows (16 L, n), i.e. out.reshape(n, 16 L) = rows.T, a block of
-    COPIED_ROWS rows at a time: one transposed copy of the whole pass strides across memory
-    (Talos, 60 links: 6 µs a configuration, against 1.2 µs in blocks)."""
+    COPIED_ROWS rows at a time: one transposed copy of the whole pass strides across memory, blocks
+    stay in cache."""
     assert out.flags.c_contiguous, "out must be C-contiguous (as the compiled kernel's is)"
     flat = out.reshape(out.shape[0], -1)  # a view
     for start in range(0, rows.shape[0], COPIED_ROWS):

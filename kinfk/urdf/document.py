@@ -303,7 +303,7 @@ def children_by_tag(el: etree._Element) -> dict[str, etree._Element]:
 def may_hold_xacro(data: bytes, root: etree._Element) -> bool:
     """Whether the raw text has any of xacro's marks (a cheap test that spares the full scan) where
     they can reach the tree ``root`` parsed from it: marks only in comments, as xacro leaves them in
-    the URDFs it generates (62 of 73 such files among 1,800 real ones; Talos's scan took 1 ms), cannot."""
+    the URDFs it generates (most generated files among the real ones swept), cannot."""
     marks = b"$" in data and (b"${" in data or b"$(" in data)  # memchr first: "${" alone is a slow search
     if not (marks or b"xacro:" in data):  # not xmlns:xacro=, which generated URDFs keep
         return False
@@ -323,7 +323,7 @@ def _marks_only_in_comments(data: bytes, root: etree._Element) -> bool:
     character reference that could make a '$'), only comments hold "<!--" (no CDATA section, no
     processing instruction but the XML declaration), every "${" and "$(" is inside a comment, and
     no element in a namespace has "xacro" in its tag. When in doubt it says False (the full scan runs).
-    Single-byte tests come first: a two-byte search of 110 kB takes 0.1 ms, memchr a hundredth of it."""
+    Single-byte tests come first: they run as memchr, a two-byte search does not."""
     if not data.isascii() or b"\x00" in data:
         return False
     if (b"&" in data and b"&#" in data) or (b"[" in data and b"<![" in data):

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,7 +25,7 @@ from lxml import etree
 
 from ..errors import KinfkError, Location
 from .meshes import TRUST_HINT, MeshAccess, file_uri_host, resolve
-from .packages import search
+from .packages import PackageSearch
 from .safexml import read_xml
 
 # why these two: the only file names kinfk's readers take (kinfk.urdf.link); a <mesh> inside a
@@ -67,14 +66,15 @@ def absolute_mesh_paths(
     data: bytes,
     urdf_file: str,
     label: str,
-    packages: Mapping[str, str] | None = None,
+    where: PackageSearch | None = None,
     *,
     access: MeshAccess | None = None,
     keep: bool = False,
 ) -> Rewritten:
     """``data`` (URDF bytes) with every relative or ``package://`` mesh and texture name replaced
     by the absolute ``file://`` URI of the file it resolves to, relative names resolved from
-    ``urdf_file``'s folder; ``label`` names the text in messages. ``access``: the folders allowed
+    ``urdf_file``'s folder (packages looked for by the search ``where``; None: no ``--package``
+    nor ``--package-dir``); ``label`` names the text in messages. ``access``: the folders allowed
     besides the robot's (:class:`~kinfk.urdf.meshes.MeshAccess`; None: the robot's only).
 
     Raises:
@@ -89,7 +89,7 @@ def absolute_mesh_paths(
         raise MeshPathError(
             Location(label, 0, ""), "", "its elements cannot be located in its text", "save it as UTF-8 and try again"
         )
-    where = search(packages)
+    where = PackageSearch() if where is None else where
     edits: list[tuple[int, int, bytes]] = []
     kept: list[MeshPathError] = []
     for element, tag in zip(elements, tags, strict=True):
@@ -117,7 +117,7 @@ def absolute_mesh_paths(
     return Rewritten(bytes(out), len(edits), tuple(kept))
 
 
-def _resolved(uri: str, urdf_file: str, where: Mapping[str, str], access: MeshAccess | None, location: Location) -> Path:
+def _resolved(uri: str, urdf_file: str, where: PackageSearch, access: MeshAccess | None, location: Location) -> Path:
     resolution = resolve(uri, urdf_file, where, access)
     if resolution.refused:  # said before anything is looked for: the same whether or not it exists
         reason = f"outside the folders kinfk reads meshes from ({resolution.folders}; no hidden file or folder)"

@@ -33,13 +33,11 @@ import errno
 import os
 import stat
 import urllib.parse
-from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import BinaryIO
 
-from ..errors import ArgumentError
-from .packages import PackageSearch, real_path, search
+from .packages import PackageSearch, real_path
 
 # Formats trimesh loads (a subset of trimesh.available_formats(); tests hold it to that).
 MESH_FORMATS = ("stl", "dae", "obj", "ply", "off", "glb", "gltf", "3mf")
@@ -54,27 +52,10 @@ LFS_REASON = "a Git LFS pointer, not the mesh: run `git lfs pull`"
 class MeshAccess:
     """What the user allows besides the robot's tree and its packages: the folders ``dirs``
     (``--mesh-dir``, ``mesh_dirs=``; resolved) and, with ``trust`` (``--trust-meshes``,
-    ``trust_meshes=True``), any path at all. Made by :func:`mesh_access`."""
+    ``trust_meshes=True``), any path at all: :attr:`kinfk.urdf.read_options.ReadOptions.mesh_access`."""
 
     dirs: tuple[Path, ...] = ()
     trust: bool = False
-
-
-def mesh_access(mesh_dirs: Iterable[str | os.PathLike[str]] = (), trust_meshes: bool = False) -> MeshAccess:
-    """The :class:`MeshAccess` of ``mesh_dirs=`` and ``trust_meshes=``.
-
-    Raises:
-        ArgumentError: an entry of ``mesh_dirs`` is not a folder, or ``mesh_dirs`` is one string.
-    """
-    if isinstance(mesh_dirs, (str, bytes, os.PathLike)):
-        raise ArgumentError(f"mesh_dirs={os.fsdecode(mesh_dirs)!r}: expected a list of folders, e.g. [{mesh_dirs!r}]")
-    dirs = []
-    for folder in mesh_dirs:
-        path = Path(os.fspath(folder)).expanduser()
-        if not os.path.isdir(path):
-            raise ArgumentError(f"--mesh-dir {path}: not a folder (mesh_dirs= takes folders mesh files may be read from)")
-        dirs.append(path.resolve())
-    return MeshAccess(tuple(dict.fromkeys(dirs)), bool(trust_meshes))
 
 
 @dataclass(frozen=True)
@@ -102,15 +83,14 @@ class Folders:
         return "any folder (--trust-meshes)" if self.anywhere else ", ".join(map(str, self.roots))
 
 
-def folders(base: Path, packages: Mapping[str, str] | None, access: MeshAccess | None) -> Folders:
+def folders(base: Path, where: PackageSearch, access: MeshAccess | None) -> Folders:
     """The :class:`Folders` of every mesh of a robot file in the resolved folder ``base``: its tree,
-    the ``--package`` and ``--package-dir`` folders of ``packages``, and ``access``'s folders (a
-    ``package://`` mesh adds its package's folder)."""
+    the ``--package`` and ``--package-dir`` folders of the search ``where``, and ``access``'s
+    folders (a ``package://`` mesh adds its package's folder)."""
     access = access or MeshAccess()
     if access.trust:
         return Folders((), anywhere=True)
-    where = search(packages)
-    named = [Path(p).expanduser() for p in where.values()]
+    named = [Path(p).expanduser() for p in where.named.values()]
     found = [where.real(p) for p in (where.tree(base), *named, *where.package_dirs)]
     return Folders(tuple(dict.fromkeys([*(p for p in found if p is not None), *access.dirs])))
 
@@ -141,14 +121,14 @@ class Resolution:
 def resolve(
     uri: str,
     urdf_file: str | os.PathLike[str],
-    packages: Mapping[str, str] | None = None,
+    where: PackageSearch | None = None,
     access: MeshAccess | None = None,
 ) -> Resolution:
-    """Resolve a URDF ``filename`` against the URDF at ``urdf_file``; ``packages`` is name -> folder
-    or a :class:`~kinfk.urdf.packages.PackageSearch` (which also crawls its ``package_dirs``);
-    ``access`` adds folders or lifts the limit (None: the robot's folders only)."""
+    """Resolve a URDF ``filename`` against the URDF at ``urdf_file``; ``where`` is the package
+    search (:meth:`kinfk.urdf.read_options.ReadOptions.search`; None: no ``--package`` nor
+    ``--package-dir``); ``access`` adds folders or lifts the limit (None: the robot's folders only)."""
     base = Path(urdf_file).resolve().parent
-    where = search(packages)
+    where = PackageSearch() if where is None else where
     allowed = folders(base, where, access)  # base: the file resolved once per mesh, not twice
     if uri.startswith("package://"):
         # 'package:///NAME/rest' (an extra slash, as some exporters write) means NAME, as pinocchio reads it

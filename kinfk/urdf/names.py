@@ -22,6 +22,7 @@ from pathlib import Path
 from ..errors import ArgumentError, UnknownNameError
 from . import packages
 from .packages import IGNORE_MARKERS, PackageSearch, listing, unset_paths
+from .read_options import ReadOptions
 
 SUFFIXES = (".urdf.xacro", ".urdf")  # a bare .xacro is usually a fragment (materials, macros)
 _MAX_DEPTH = 6  # description packages keep their files a few folders down (robots/NAME/urdf/x.urdf)
@@ -154,7 +155,7 @@ def find_robot(name: str, *, package_dirs: Iterable[str | os.PathLike[str]] = ()
         ArgumentError: the name is ambiguous; the message lists the full names to choose from.
             Also: a ``package_dirs`` entry is not a folder.
     """
-    search = PackageSearch(None, package_dirs)
+    search = ReadOptions.of(package_dirs=package_dirs).search()
     known = descriptions(search)
     matches = [d for d in known if name in d.names]
     if len(matches) == 1:

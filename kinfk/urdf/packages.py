@@ -32,8 +32,9 @@ and is not descended further; a folder holding ``CATKIN_IGNORE``, ``COLCON_IGNOR
 regular file of at most :data:`MAX_MANIFEST_BYTES`; a package whose ``package.xml`` cannot be read
 is known by its folder's name alone.
 
-A :class:`PackageSearch` keeps what it crawled and read; one is made per call (``kinfk.load``,
-``check_file``, a viewer drawing the robot), so the next call sees the files as they are then.
+A :class:`PackageSearch` keeps what it crawled and read; one is made per read (``kinfk.load``,
+``check_file``, a viewer drawing the robot: :meth:`kinfk.urdf.read_options.ReadOptions.search`),
+so the next read sees the files as they are then.
 """
 
 from __future__ import annotations
@@ -45,8 +46,9 @@ from collections import deque
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from types import MappingProxyType
 
-from ..errors import ArgumentError, CloseMatches, URDFSyntaxError
+from ..errors import CloseMatches, URDFSyntaxError
 from .package_paths import ament_shares as ament_shares
 from .package_paths import installed_shares as installed_shares
 from .package_paths import python_package
@@ -92,43 +94,26 @@ class Crawl:
         return f"{self.root} [{count} package{'' if count == 1 else 's'}{stopped}]"
 
 
-class PackageSearch(Mapping[str, str]):
-    """The folders named explicitly (name -> folder, as ``packages=`` is) and the folders to crawl
-    (``package_dirs``), with what the search has crawled and read so far.
-
-    It is the ``packages`` mapping the readers hand on, so the folders to crawl travel with it.
-
-    Raises:
-        ArgumentError: a ``package_dirs`` entry is not a folder, or ``package_dirs`` is one string.
+class PackageSearch:
+    """One search for packages: the folders named explicitly (``named``: name -> folder, from
+    ``--package``) and the folders to crawl (``package_dirs``, checked by
+    :class:`~kinfk.urdf.read_options.ReadOptions`), with what it has crawled and read so far.
+    Made by :meth:`ReadOptions.search <kinfk.urdf.read_options.ReadOptions.search>`, one per read.
     """
 
-    def __init__(self, packages: Mapping[str, str] | None = None, package_dirs: Iterable[str | os.PathLike[str]] = ()) -> None:
-        if isinstance(package_dirs, (str, bytes, os.PathLike)):
-            raise ArgumentError(
-                f"package_dirs={os.fsdecode(package_dirs)!r}: expected a list of folders, e.g. [{package_dirs!r}]"
-            )
-        dirs = [*(packages.package_dirs if isinstance(packages, PackageSearch) else ())]
-        for folder in package_dirs:
-            path = Path(os.fspath(folder)).expanduser()
-            if not path.is_dir():
-                raise ArgumentError(f"--package-dir {path}: not a folder (package_dirs= takes folders to crawl for packages)")
-            dirs.append(path)
-        self._named = {str(k): str(v) for k, v in (packages or {}).items()}
-        self.package_dirs: tuple[Path, ...] = tuple(dict.fromkeys(dirs))
+    def __init__(self, named: Mapping[str, str] | None = None, package_dirs: Iterable[Path] = ()) -> None:
+        self._named = {str(k): str(v) for k, v in (named or {}).items()}
+        self.package_dirs: tuple[Path, ...] = tuple(dict.fromkeys(package_dirs))
         self._crawls: dict[Path, Crawl] = {}
         self._held: dict[Path, tuple[Package, ...]] = {}
         self._manifests: dict[Path, str | None] = {}
         self._trees: dict[Path, Path] = {}
         self._real: dict[Path, Path | None] = {}
 
-    def __getitem__(self, name: str) -> str:
-        return self._named[name]
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self._named)
-
-    def __len__(self) -> int:
-        return len(self._named)
+    @property
+    def named(self) -> Mapping[str, str]:
+        """The folders named explicitly, name -> folder as given (``--package NAME=PATH``)."""
+        return MappingProxyType(self._named)
 
     def roots(self, name: str, base: Path) -> Iterator[Path]:
         """Folders of package ``name`` for a file in folder ``base``, in the documented order
@@ -292,11 +277,6 @@ def _kept(entry: Path, tree: Path) -> bool:
 def is_package_name(name: str) -> bool:
     """Whether ``name`` can be a package's folder: :data:`PACKAGE_NAME`, at most :data:`MAX_NAME_BYTES` bytes."""
     return len(name) <= MAX_NAME_BYTES and PACKAGE_NAME.fullmatch(name) is not None  # ASCII: one byte a character
-
-
-def search(packages: Mapping[str, str] | None) -> PackageSearch:
-    """``packages`` itself when it is a :class:`PackageSearch`, else a new search for it."""
-    return packages if isinstance(packages, PackageSearch) else PackageSearch(packages)
 
 
 def crawl(root: Path, name_of: Callable[[Path], str | None] | None = None) -> Crawl:

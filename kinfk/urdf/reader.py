@@ -11,7 +11,6 @@ import dataclasses
 import os
 import re
 import stat
-from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 
 from lxml import etree
@@ -23,6 +22,8 @@ from .document import Reader, may_hold_xacro
 from .joint import read_joint
 from .link import read_link, read_material
 from .meshes import file_uri_host, file_uri_path
+from .packages import PackageSearch
+from .read_options import ReadOptions
 from .safexml import MAX_FILE_BYTES, read_xml
 from .tree import build_model
 from .vocabulary import check_vocabulary
@@ -57,8 +58,8 @@ def read_file(path: str | os.PathLike[str]) -> bytes:
             raise InputFileError(name, f"is not a regular file (a {_file_kind(info.st_mode)}); expected a URDF file")
         if info.st_size <= MAX_FILE_BYTES:
             with open(fd, "rb", closefd=False) as file:
-                # The size first: read(MAX_FILE_BYTES + 1) alone allocates the whole limit each time (Talos's
-                # 110 kB took 0.1-0.4 ms to read, now 0.01). Bounded even if the file grows meanwhile.
+                # The size first: read(MAX_FILE_BYTES + 1) alone allocates the whole limit each time.
+                # Bounded even if the file grows meanwhile.
                 data = file.read(info.st_size + 1)
                 if len(data) > info.st_size:
                     data += file.read(MAX_FILE_BYTES + 1 - len(data))
@@ -85,45 +86,39 @@ def _file_kind(mode: int) -> str:
     return next((kind for test, kind in kinds if test(mode)), "special file")
 
 
-def load(
-    path: str | os.PathLike[str],
-    xacro_args: Mapping[str, str] | None = None,
-    packages: Mapping[str, str] | None = None,
-    strict: bool = False,
-    xacro: bool | None = None,
-    *,
-    trust_xacro: bool = False,
-    xacro_env: Collection[str] = (),
-) -> RobotModel:
-    """Read and validate the robot file at ``path`` (a ``.xacro`` file, or any with ``xacro=True``,
-    is expanded first); see :func:`parse` for what is refused."""
-    data, label = read_robot_file(path, xacro_args, packages, xacro, trust_xacro=trust_xacro, xacro_env=xacro_env)
+def load(path: str | os.PathLike[str], options: ReadOptions | None = None, strict: bool = False) -> RobotModel:
+    """Read and validate the robot file at ``path``, read as ``options`` say (a ``.xacro`` file, or
+    any with ``options.xacro``, is expanded first); see :func:`parse` for what is refused."""
+    data, label = read_robot_file(path, options)
     return parse(data, label, strict)
 
 
 def read_robot_file(
     path: str | os.PathLike[str],
-    xacro_args: Mapping[str, str] | None = None,
-    packages: Mapping[str, str] | None = None,
-    xacro: bool | None = None,
+    options: ReadOptions | None = None,
+    where: PackageSearch | None = None,
     *,
-    trust_xacro: bool = False,
-    xacro_env: Collection[str] = (),
+    data: bytes | None = None,
     deadline: float | None = None,
 ) -> tuple[bytes, str]:
     """URDF bytes of a robot file and the name messages use for them: the path itself, or for a
-    ``.xacro`` file (or any file with ``xacro=True``) ``PATH#expanded``, since line numbers then
-    count in xacro's output. ``xacro=False`` reads even a ``.xacro`` file as URDF. xacro runs
-    sandboxed (see :mod:`kinfk.urdf.xacro.files`) unless ``trust_xacro``; ``$(env NAME)`` reads only
-    the variables in ``xacro_env``; ``deadline`` (absolute :func:`time.monotonic`) replaces its
-    per-file time limit."""
+    file xacro expands (:meth:`ReadOptions.expands`) ``PATH#expanded``, since line numbers then
+    count in xacro's output. xacro runs sandboxed (see :mod:`kinfk.urdf.xacro.files`) unless
+    ``options.trust_xacro``; ``where`` is the package search to use (None: a new one of
+    ``options``; a caller that resolves meshes next hands its own, crawled once); ``data``: the
+    file's content read elsewhere (stdin, ``path`` then its label: a xacro file's includes are
+    relative to the working directory); ``deadline`` (absolute :func:`time.monotonic`) replaces
+    the expansion's per-file time limit."""
+    options = ReadOptions() if options is None else options
     name = os.fspath(path)
-    if not (name.endswith(".xacro") if xacro is None else xacro):
-        return read_file(name), name
+    if not options.expands(name):
+        return (read_file(name) if data is None else data), name
     from .xacro.files import expand  # the xacro machinery (and its sandbox) loads only for xacro files
 
-    read_file(name)  # the same one-line errors for a missing or unreadable file
-    text = expand(name, xacro_args, packages, trust=trust_xacro, env=xacro_env, deadline=deadline)
+    if data is None:
+        read_file(name)  # the same one-line errors for a missing or unreadable file
+    where = options.search() if where is None else where
+    text = expand(name, options.xacro_args, where, trust=options.trust_xacro, env=options.xacro_env, data=data, deadline=deadline)
     return text, f"{name}#expanded"
 
 

@@ -37,7 +37,7 @@ _ROOT_NAME = re.compile(rb"<[^ \t\r\n/>]+")
 # first; a value holds neither its quote nor '<'), the attribute's name just before the '='. The
 # run before the first TAB, CR or LF is taken atomically ("(?=(X*))\2", possessive X*+ before
 # Python 3.11): a value without one then fails at its quote at once instead of backtracking over
-# every character (Talos's 110 kB: 0.58 -> 0.28 ms).
+# every character.
 _WHITESPACE_VALUE = re.compile(
     rb"""=[ \t\r\n]*(?:"((?=([^"<\t\r\n]*))\2[\t\r\n][^"<]*)"|'((?=([^'<\t\r\n]*))\4[\t\r\n][^'<]*)')"""
 )

@@ -10,7 +10,6 @@ them. Only :mod:`kinfk.view.viewer` imports this module.
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import meshcat.geometry as mg
@@ -21,6 +20,7 @@ from .. import parts, transforms
 from ..model import Link, RobotModel
 from ..parts.part import box_corners as box_corners
 from ..urdf import meshes
+from ..urdf.packages import PackageSearch
 from .mesh_geometry import MeshGeometry
 
 # three.js cylinders run along y; URDF cylinders and capsules along z.
@@ -76,13 +76,13 @@ def link_parts(
     model: RobotModel,
     link: Link,
     collision: bool,
-    packages: Mapping[str, str],
+    where: PackageSearch,
     warn: list[str],
     access: meshes.MeshAccess | None = None,
 ) -> list[Part]:
     """Drawables of ``link``'s visuals (or collisions); problems go to ``warn`` as one-line messages.
-    ``access``: the folders mesh files may be read from besides the robot's (None: only the robot's)."""
-    return [meshcat_part(part) for part in parts.link_parts(model, link, collision, packages, warn, access)]
+    ``where``: the package search; ``access``: the folders mesh files may be read from besides the robot's (None: only the robot's)."""
+    return [meshcat_part(part) for part in parts.link_parts(model, link, collision, where, warn, access)]
 
 
 def meshcat_part(part: parts.Part) -> Part:

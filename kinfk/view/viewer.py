@@ -17,8 +17,7 @@ from __future__ import annotations
 import contextlib
 import html
 import io
-import os
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import meshcat
@@ -30,8 +29,7 @@ import numpy as np
 from .. import transforms
 from ..errors import ConfigurationError
 from ..robot import Robot
-from ..urdf.meshes import mesh_access
-from ..urdf.packages import PackageSearch
+from ..urdf.read_options import ReadOptions
 from . import page
 from .mesh_geometry import MeshGeometry
 from .scene import Part, lambert, link_parts
@@ -65,11 +63,10 @@ class Viewer:
             the next free one).
         collision: draw collision geometry instead of visuals.
         frames: draw an axis triad at every link frame and each joint's axis as an arrow.
-        packages: ``package://`` name -> folder, as for ``kinfk check --package``.
-        package_dirs: folders to crawl for packages, as for :func:`kinfk.load` (``--package-dir``).
-        mesh_dirs: folders mesh files may also be read from (``--mesh-dir``; by default only the
-            robot's own tree and its packages' folders are: :mod:`kinfk.urdf.meshes`).
-        trust_meshes: read a mesh file wherever it is (``--trust-meshes``), for a robot you trust.
+        options: where mesh files are looked for and may be read from: the ``packages``,
+            ``package_dirs``, ``mesh_dirs`` and ``trust_meshes`` of a :class:`kinfk.ReadOptions`
+            (``ReadOptions.of(package_dirs=["src"])``; None: the defaults, only the robot's own
+            tree and its packages' folders: :mod:`kinfk.urdf.meshes`).
     """
 
     def __init__(
@@ -80,13 +77,9 @@ class Viewer:
         port: int | None = None,
         collision: bool = False,
         frames: bool = False,
-        packages: Mapping[str, str] | None = None,
-        package_dirs: Iterable[str | os.PathLike[str]] = (),
-        mesh_dirs: Iterable[str | os.PathLike[str]] = (),
-        trust_meshes: bool = False,
+        options: ReadOptions | None = None,
     ) -> None:
-        packages = PackageSearch(packages, package_dirs)  # refuses a package_dirs entry before a server starts
-        access = mesh_access(mesh_dirs, trust_meshes)  # and a mesh_dirs one
+        options = ReadOptions() if options is None else options
         self.robot = robot
         self.warnings: list[str] = []
         self._server = Server(host, port)
@@ -97,7 +90,7 @@ class Viewer:
             self._server.close()
             raise
         self._vis = meshcat.Visualizer(window=window)
-        self._options = (collision, frames, packages, access)
+        self._options = (collision, frames, options)
         self._drawn = False
         self._sent: dict[tuple[str, str], object] = {}  # (link, part) scene path -> what is drawn there
         self._generation = 0  # counts the robots drawn; the page matches q to its chain by it
@@ -120,8 +113,8 @@ class Viewer:
         without sending its meshes again."""
         if self._drawn:
             return
-        collision, frames, packages, access = self._options
-        search = PackageSearch(packages)  # crawled afresh for each drawing: the files may have changed
+        collision, frames, options = self._options
+        search, access = options.search(), options.mesh_access  # a new search: the files may have changed
         if not self._sent:
             self._vis[ROOT].delete()
         wanted: dict[tuple[str, str], tuple[Part | None, object]] = {}

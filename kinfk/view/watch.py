@@ -16,11 +16,12 @@ from __future__ import annotations
 import os
 import threading
 import time
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable
 from pathlib import Path
 
 from ..model import RobotModel
 from ..urdf import meshes
+from ..urdf.packages import PackageSearch
 
 POLL_S = 0.2  # between looks while nothing changes
 SETTLE_S = 0.1  # a change counts once the files stay as they are this long
@@ -42,7 +43,7 @@ def stamp(path: Path) -> Stamp | None:
 def robot_files(
     file: str | os.PathLike[str],
     model: RobotModel | None,
-    packages: Mapping[str, str] | None = None,
+    where: PackageSearch | None = None,
     read: Iterable[Path] = (),
 ) -> tuple[Path, ...]:
     """The files a load of the robot file ``file`` depends on, each once, in this order: the file,
@@ -57,7 +58,7 @@ def robot_files(
         if geometry.kind == "mesh" and geometry.filename
     }
     for uri in uris:
-        resolution = meshes.resolve(uri, file, packages)
+        resolution = meshes.resolve(uri, file, where)
         files.extend([resolution.path] if resolution.path is not None else [Path(p) for p in resolution.looked])
     return tuple(dict.fromkeys(Path(os.path.abspath(f)) for f in files))
 

@@ -27,6 +27,7 @@ from kinfk.parts.mesh_resolver import ConfinedResolver
 from kinfk.urdf import meshes
 from kinfk.urdf.expanded import absolute_mesh_paths
 from kinfk.urdf.meshes import Folders, resolve
+from kinfk.urdf.packages import PackageSearch
 from kinfk.view.scene import link_parts
 
 from conftest import CHECK_URDF_3, write
@@ -135,7 +136,7 @@ def test_the_viewer_draws_it(checkout: Path) -> None:
     path = write(checkout / "urdf" / "r.urdf", robot("file://meshes/link.stl"))
     model = kinfk.load(path).model
     warn: list[str] = []
-    assert len(link_parts(model, model.links[0], False, {}, warn)) == 1
+    assert len(link_parts(model, model.links[0], False, PackageSearch(), warn)) == 1
     assert warn == []
 
 
@@ -169,7 +170,7 @@ def test_an_absolute_file_uri_out_of_the_tree_is_outside(checkout: Path, uri: st
     assert "mesh-outside" in codes(check_file(path))
     model = kinfk.load(path).model
     warn: list[str] = []
-    assert link_parts(model, model.links[0], False, {}, warn) == []
+    assert link_parts(model, model.links[0], False, PackageSearch(), warn) == []
     assert len(warn) == 1 and "outside the folders kinfk reads meshes from" in warn[0]
 
 

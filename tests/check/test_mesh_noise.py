@@ -12,6 +12,7 @@ import pytest
 import kinfk
 from kinfk.check import check_file
 from kinfk.parts.mesh_files import load_mesh
+from kinfk.urdf.packages import PackageSearch
 from kinfk.view.scene import link_parts
 
 from conftest import write
@@ -84,6 +85,6 @@ def test_the_viewer_says_a_mesh_is_a_git_lfs_pointer(tree: Path) -> None:
     path = write(tree / "r.urdf", robot("meshes/link.obj"))
     model = kinfk.load(path).model
     warn: list[str] = []
-    assert link_parts(model, model.links[0], False, {}, warn) == []
+    assert link_parts(model, model.links[0], False, PackageSearch(), warn) == []
     (line,) = warn
     assert line.startswith(f"{path}:3: link 'base': mesh ") and LFS_WORDS in line

@@ -18,6 +18,7 @@ from lxml import etree
 import kinfk
 from kinfk.cli import main
 from kinfk.urdf import meshes
+from kinfk.urdf.read_options import ReadOptions
 from kinfk.urdf.reader import read_robot_file
 
 from conftest import ORACLE_TOL, REPO, SEED, one_line, pinocchio_poses, run_cli
@@ -91,7 +92,7 @@ def installed_xacro_robots() -> list[Path]:
 def test_output_is_the_text_kinfk_reads(xacro_args: tuple[str, ...], tmp_path: Path) -> None:
     out = tmp_path / "arm.urdf"
     assert expand(ARM, *xacro_args, "-o", out) == 0
-    expected, _ = read_robot_file(ARM, dict(a.split(":=") for a in xacro_args))
+    expected, _ = read_robot_file(ARM, ReadOptions.of(xacro_args=dict(a.split(":=") for a in xacro_args)))
     assert out.read_bytes() == expected
     assert b"<!--" in expected and b"xacro:" not in expected  # xacro's comments kept, its markup gone
     assert_same_model(kinfk.load(out), kinfk.load(ARM, xacro_args=dict(a.split(":=") for a in xacro_args)))
@@ -180,7 +181,7 @@ def test_absolute_paths_change_only_the_names(tmp_path: Path) -> None:
     robot, reference = kinfk.load(out), kinfk.load(ARM)
     assert same(robot.model.joints, reference.model.joints)
     # OUT's meshes are outside OUT's own tree: read with the folder they are in named (issue 22)
-    access = meshes.mesh_access([TOOL_STL.parent])
+    access = ReadOptions.of(mesh_dirs=[TOOL_STL.parent]).mesh_access
     for mine, theirs in zip(robot.model.links, reference.model.links, strict=True):
         for a, b in zip([*mine.visuals, *mine.collisions], [*theirs.visuals, *theirs.collisions], strict=True):
             if b.geometry.filename is not None:

@@ -24,7 +24,8 @@ from kinfk.check import check_file
 from kinfk.cli import main
 from kinfk.urdf import packages
 from kinfk.urdf.meshes import resolve
-from kinfk.urdf.packages import PackageSearch, robot_tree
+from kinfk.urdf.packages import robot_tree
+from kinfk.urdf.read_options import ReadOptions
 
 from conftest import write
 
@@ -210,7 +211,7 @@ def test_a_folder_the_user_names_is_found(outer: Path, monkeypatch: pytest.Monke
     path = robot_in(outer, '<xacro:include filename="$(find outer)/secret.xacro"/>')
     assert kinfk.load(path, **kwargs).link_names == (CANARY,)  # type: ignore[arg-type]
     urdf = write(outer / "checkout" / "urdf" / "r.urdf", '<robot name="r"><link name="a"/></robot>')
-    where = PackageSearch(kwargs.get("packages"), kwargs.get("package_dirs", ()))  # type: ignore[arg-type]
+    where = ReadOptions.of(**kwargs).search()  # type: ignore[arg-type]
     found = resolve("package://outer/meshes/secret.stl", urdf, where).path
     assert found is not None and found.resolve() == (outer / "meshes" / "secret.stl").resolve()
 

@@ -31,7 +31,8 @@ import kinfk
 from kinfk.check import check_file
 from kinfk.cli import main
 from kinfk.urdf import meshes
-from kinfk.urdf.meshes import mesh_access, resolve
+from kinfk.urdf.meshes import resolve
+from kinfk.urdf.read_options import ReadOptions
 
 SECRET_XYZ = (1234.5, 2345.25, 3456.125)  # the secret triangle's first corner: exact in float32
 SECRET_RGB = (0.123, 0.456, 0.789)  # the secret .mtl's Kd
@@ -222,12 +223,12 @@ def test_the_python_api_takes_mesh_dirs_and_trust_meshes(layout: Path) -> None:
     robot = kinfk.load(urdf(layout / "checkout" / "urdf" / "robot.urdf", spellings(layout)["absolute"]))
     warn: list[str] = []
     assert len(posed_scene(robot, [], warn=warn).geometry) == 1 and len(warn) == 1
-    assert len(posed_scene(robot, [], trust_meshes=True).geometry) == 2
-    assert len(posed_scene(robot, [], mesh_dirs=[layout / "outside"]).geometry) == 2
+    assert len(posed_scene(robot, [], options=ReadOptions.of(trust_meshes=True)).geometry) == 2
+    assert len(posed_scene(robot, [], options=ReadOptions.of(mesh_dirs=[layout / "outside"])).geometry) == 2
     with pytest.raises(kinfk.ArgumentError, match="not a folder"):
-        posed_scene(robot, [], mesh_dirs=[layout / "nowhere"])
+        posed_scene(robot, [], options=ReadOptions.of(mesh_dirs=[layout / "nowhere"]))
     with pytest.raises(kinfk.ArgumentError, match="expected a list of folders"):
-        mesh_access(str(layout))  # type: ignore[arg-type]
+        ReadOptions.of(mesh_dirs=str(layout))
 
 
 def test_a_mesh_dir_that_is_no_folder_is_usage(layout: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -415,7 +416,7 @@ def test_a_mesh_that_cannot_be_opened_is_unreadable(
 def test_resolve_reports_refusals_and_errors_without_raising(layout: Path) -> None:
     robot = urdf(layout / "checkout" / "urdf" / "robot.urdf")
     assert resolve("file:///a%00b.stl", robot).refused  # a NUL: no file is named that
-    assert resolve("file:///a%00b.stl", robot, access=mesh_access(trust_meshes=True)).error
+    assert resolve("file:///a%00b.stl", robot, access=ReadOptions(trust_meshes=True).mesh_access).error
     long = resolve("package://pkg/" + "y" * 300 + ".stl", robot)
     assert (long.path, long.error) == (None, "File name too long")
     assert meshes.Folders((), anywhere=True).admits(Path("/etc/passwd"))

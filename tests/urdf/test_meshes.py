@@ -17,6 +17,7 @@ import trimesh
 from lxml import etree
 
 from kinfk.urdf.meshes import MESH_FORMATS, Resolution, resolve, sniff
+from kinfk.urdf.packages import PackageSearch
 
 from conftest import REPO, erd_share, erd_urdfs
 
@@ -61,7 +62,7 @@ def found(resolution: Resolution, expected: pathlib.Path) -> None:
 def test_package_option(tmp_path: pathlib.Path) -> None:
     pkg = package(tmp_path / "somewhere" / "checkout")  # not named PKG: only the option can find it
     robot = urdf_at(tmp_path / "robot" / "r.urdf")
-    found(resolve(URI, robot, {PKG: str(pkg)}), pkg / MESH)
+    found(resolve(URI, robot, PackageSearch({PKG: str(pkg)})), pkg / MESH)
 
 
 def test_folder_named_like_the_package_above_the_urdf(tmp_path: pathlib.Path) -> None:
@@ -122,7 +123,7 @@ def test_package_option_wins_over_ros_package_path(tmp_path: pathlib.Path, monke
     ros = package(tmp_path / "ros" / PKG)
     monkeypatch.setenv("ROS_PACKAGE_PATH", str(ros.parent))
     robot = urdf_at(tmp_path / "robot" / "r.urdf")
-    found(resolve(URI, robot, {PKG: str(option)}), option / MESH)
+    found(resolve(URI, robot, PackageSearch({PKG: str(option)})), option / MESH)
     found(resolve(URI, robot), ros / MESH)  # and ROS_PACKAGE_PATH alone does find its copy
 
 
@@ -142,7 +143,7 @@ def test_package_without_the_file_lists_every_candidate(tmp_path: pathlib.Path, 
     ros.mkdir(parents=True)
     monkeypatch.setenv("ROS_PACKAGE_PATH", str(ros.parent))
     robot = urdf_at(tmp_path / "robot" / "r.urdf")
-    resolution = resolve(URI, robot, {PKG: str(option)})
+    resolution = resolve(URI, robot, PackageSearch({PKG: str(option)}))
     assert resolution.path is None
     assert resolution.package == PKG
     assert [pathlib.Path(p) for p in resolution.looked] == [option / MESH, ros / MESH]
@@ -150,7 +151,7 @@ def test_package_without_the_file_lists_every_candidate(tmp_path: pathlib.Path, 
 
 def test_package_that_exists_nowhere(tmp_path: pathlib.Path) -> None:
     robot = urdf_at(tmp_path / "robot" / "r.urdf")
-    resolution = resolve(f"package://{MISSING_PKG}/{MESH}", robot, {PKG: str(tmp_path)})
+    resolution = resolve(f"package://{MISSING_PKG}/{MESH}", robot, PackageSearch({PKG: str(tmp_path)}))
     uri = f"package://{MISSING_PKG}/{MESH}"
     assert (resolution.uri, resolution.path, resolution.looked, resolution.package) == (uri, None, (), MISSING_PKG)
     # where it looked: from the URDF's folder up, and that the package paths are not set (tests/urdf/test_packages.py)

@@ -22,6 +22,7 @@ from kinfk.cli import main
 from kinfk.urdf import packages
 from kinfk.urdf.meshes import resolve
 from kinfk.urdf.packages import MAX_DEPTH, PackageSearch, crawl, manifest_name
+from kinfk.urdf.read_options import ReadOptions
 
 from conftest import REPO, ROBOTS, one_line, write
 
@@ -214,8 +215,8 @@ def test_the_viewer_takes_package_dirs(src: Path, tmp_path: Path) -> None:
 
     robot = kinfk.load(urdf(tmp_path / "robot" / "r.urdf", f"package://{CLONE}/{MESH}"))
     with pytest.raises(kinfk.ArgumentError, match="not a folder"):
-        Viewer(robot, package_dirs=[tmp_path / "no_such_folder"])
-    with Viewer(robot, package_dirs=[src]) as viewer:
+        Viewer(robot, options=ReadOptions.of(package_dirs=[tmp_path / "no_such_folder"]))
+    with Viewer(robot, options=ReadOptions.of(package_dirs=[src])) as viewer:
         viewer.draw()
         assert viewer.warnings == []
     with Viewer(robot) as viewer:

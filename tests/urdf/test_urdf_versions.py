@@ -137,11 +137,12 @@ def test_a_quaternion_that_is_not_unit_is_normalised_with_its_length_said(tmp_pa
 
 def test_a_capsule_is_drawn_with_its_length_between_the_centres() -> None:
     """URDF's capsule length is the cylinder's, between the two half-sphere centres: 0.3 + 2 * 0.04."""
+    from kinfk.urdf.packages import PackageSearch
     from kinfk.view.scene import link_parts
 
     robot = kinfk.load(WRIST)
     warn: list[str] = []
-    (part,) = link_parts(robot.model, robot.link("upper_arm"), False, {}, warn)
+    (part,) = link_parts(robot.model, robot.link("upper_arm"), False, PackageSearch(), warn)
     vertices = np.asarray(part.geometry.vertices) @ part.T_link_part[:3, :3].T + part.T_link_part[:3, 3]
     np.testing.assert_allclose(vertices.min(axis=0), [-0.04, -0.04, 0.15 - 0.19], atol=1e-3)
     np.testing.assert_allclose(vertices.max(axis=0), [0.04, 0.04, 0.15 + 0.19], atol=1e-3)

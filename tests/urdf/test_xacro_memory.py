@@ -22,6 +22,7 @@ import pytest
 
 import kinfk
 from kinfk.cli import main
+from kinfk.urdf.packages import PackageSearch
 from kinfk.urdf.xacro.files import expand
 
 from conftest import REPO, SEED, kinfk_with_peak, one_line, peak_mb
@@ -197,7 +198,7 @@ def test_a_real_robot_expands_as_xacro_expands_it(monkeypatch: pytest.MonkeyPatc
     arm = package / "urdf" / "arm.urdf.xacro"
     monkeypatch.setattr(substitution_args, "_eval_find", lambda name: str(package))
     expected = xacro.process_file(str(arm)).toprettyxml(indent="  ")
-    assert expand(arm, packages={"kinfk_arm_description": str(package)}).decode("utf-8") == expected
+    assert expand(arm, search=PackageSearch({"kinfk_arm_description": str(package)})).decode("utf-8") == expected
 
 
 def test_non_ascii_text_expands_as_utf8(tmp_path: Path) -> None:

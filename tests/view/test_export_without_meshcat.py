@@ -1,13 +1,12 @@
-"""Robot.scene and ``kinfk export`` where meshcat cannot be imported (issue 24 item 4).
+"""Robot.scene and ``kinfk export`` where meshcat is not installed (issue 24 item 4).
 
-Each test runs a child Python whose first act is an import blocker: a ``sys.meta_path`` finder
-that raises ``ModuleNotFoundError`` for ``meshcat`` and its submodules, as an interpreter without
-meshcat installed does. (A real venv without meshcat is not cheap here: ``--system-site-packages``
-would still see the project venv's meshcat, and a venv of its own would install numpy, trimesh,
-lxml and the rest again, from the network.) The node transforms of the scene the child builds,
-and of the GLB it writes, are checked against yourdfpy's link poses composed with yourdfpy's own
-reading of each ``<visual>``/``<collision>`` origin; the mesh's vertices against the STL written
-here, and the colours against the URDF text.
+The tests run a child Python in a venv of their own that has every distribution of the project's
+venv but meshcat: the venv is made without pip (no network) and each entry of the project's
+site-packages except meshcat's is linked into its site-packages, so what the child imports is
+what an install without meshcat holds. The node transforms of the scene the child builds, and of
+the GLB it writes, are checked against yourdfpy's link poses composed with yourdfpy's own reading
+of each ``<visual>``/``<collision>`` origin; the mesh's vertices against the STL written here, and
+the colours against the URDF text.
 """
 
 from __future__ import annotations
@@ -15,6 +14,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import sysconfig
 from pathlib import Path
 
 import mesh_writers as w
@@ -29,23 +29,9 @@ yourdfpy = pytest.importorskip("yourdfpy")
 MESH_SCALE = (0.5, 0.25, 2.0)
 BOX_RGBA = (0.2, 0.4, 0.6, 1.0)
 
-BLOCKER = """\
-import importlib.abc
-import sys
-
-
-class NoMeshcat(importlib.abc.MetaPathFinder):
-    def find_spec(self, name, path=None, target=None):
-        if name == "meshcat" or name.startswith("meshcat."):
-            raise ModuleNotFoundError(f"No module named {name!r} (blocked by the test)", name=name)
-        return None
-
-
-sys.meta_path.insert(0, NoMeshcat())
-"""
-
 SCENE = """
 import json
+import sys
 
 import kinfk
 
@@ -58,6 +44,7 @@ print(json.dumps({"nodes": nodes, "meshcat_modules": loaded}))
 
 CLI = """
 import runpy
+import sys
 
 sys.argv = ["kinfk", *sys.argv[1:]]
 runpy.run_module("kinfk", run_name="__main__", alter_sys=True)
@@ -103,10 +90,30 @@ def _urdf(folder: Path) -> Path:
     return path
 
 
-def _child(code: str, *args: str) -> subprocess.CompletedProcess[str]:
-    """``code`` run after the meshcat blocker in a fresh interpreter, from the repository root
+@pytest.fixture(scope="module")
+def python(tmp_path_factory: pytest.TempPathFactory) -> str:
+    """The python of a venv holding the project venv's distributions, meshcat's left out."""
+    here = Path(sysconfig.get_paths()["purelib"])
+    if sys.prefix == sys.base_prefix:
+        pytest.skip("the suite runs outside a venv: no site-packages of its own to copy")
+    venv = tmp_path_factory.mktemp("no_meshcat") / "venv"
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True, timeout=120)
+    child = venv / "bin" / "python"
+    target = Path(subprocess.run(
+        [str(child), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+        capture_output=True, text=True, check=True, timeout=60,
+    ).stdout.strip())  # fmt: skip
+    for entry in here.iterdir():
+        if entry.name.lower().startswith("meshcat"):  # the package and its .dist-info
+            continue
+        (target / entry.name).symlink_to(entry)
+    return str(child)
+
+
+def _child(python: str, code: str, *args: str) -> subprocess.CompletedProcess[str]:
+    """``code`` run in a fresh interpreter of the venv without meshcat, from the repository root
     (so the kinfk under test is the one imported)."""
-    return subprocess.run([sys.executable, "-c", BLOCKER + code, *args], capture_output=True, text=True, cwd=REPO, timeout=300)
+    return subprocess.run([python, "-c", code, *args], capture_output=True, text=True, cwd=REPO, timeout=300)
 
 
 def _expected(urdf: Path, q: dict[str, float], collision: bool) -> dict[str, np.ndarray]:
@@ -131,17 +138,23 @@ def _configurations() -> list[dict[str, float]]:
     ]
 
 
-def test_the_blocker_stands_for_a_missing_meshcat() -> None:
-    # without this, the tests below would prove nothing: the viewer must fail as it does without meshcat
-    result = _child("import kinfk.view\n")
-    assert result.returncode != 0 and "ModuleNotFoundError" in result.stderr and "meshcat" in result.stderr
+def test_the_venv_has_no_meshcat_and_everything_else(python: str) -> None:
+    # without this, the tests below would prove nothing: meshcat is not installed there, the rest is
+    result = _child(python, "import importlib.metadata as m; m.distribution('meshcat')")
+    assert result.returncode != 0 and "PackageNotFoundError" in result.stderr
+    result = _child(python, "import kinfk.view")
+    assert result.returncode != 0 and "ModuleNotFoundError: No module named 'meshcat'" in result.stderr
+    result = _child(python, "import importlib.metadata as m; print(m.version('trimesh'), m.version('numpy'))")
+    assert result.returncode == 0 and len(result.stdout.split()) == 2, result.stderr
 
 
 @pytest.mark.parametrize("collision", [False, True], ids=["visual", "collision"])
-def test_robot_scene_without_meshcat_places_each_element_where_yourdfpy_does(tmp_path: Path, collision: bool) -> None:
+def test_robot_scene_without_meshcat_places_each_element_where_yourdfpy_does(
+    python: str, tmp_path: Path, collision: bool
+) -> None:
     urdf = _urdf(tmp_path)
     for q in _configurations():
-        result = _child(SCENE, str(urdf), json.dumps(q), "collision" if collision else "visual")
+        result = _child(python, SCENE, str(urdf), json.dumps(q), "collision" if collision else "visual")
         assert result.returncode == 0, result.stderr
         report = json.loads(result.stdout)
         assert report["meshcat_modules"] == []
@@ -151,12 +164,12 @@ def test_robot_scene_without_meshcat_places_each_element_where_yourdfpy_does(tmp
             np.testing.assert_allclose(report["nodes"][node], T, atol=ORACLE_TOL, err_msg=f"{node} at {q}")
 
 
-def test_cli_export_without_meshcat_writes_the_posed_glb(tmp_path: Path) -> None:
+def test_cli_export_without_meshcat_writes_the_posed_glb(python: str, tmp_path: Path) -> None:
     urdf = _urdf(tmp_path)
     q = _configurations()[1]
     out = tmp_path / "posed.glb"
     args = ["export", str(urdf), *(f"-q{name}={value!r}" for name, value in q.items()), "-o", str(out)]
-    result = _child(CLI, *args)
+    result = _child(python, CLI, *args)
     assert result.returncode == 0, result.stderr
     assert "meshcat" not in result.stderr
     back = trimesh.load(out, force="scene", process=False)

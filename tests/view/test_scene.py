@@ -16,6 +16,7 @@ import pytest
 import kinfk
 from kinfk.parts import mesh_files
 from kinfk.parts.part import DEFAULT_RGBA
+from kinfk.urdf.packages import PackageSearch
 from kinfk.view import scene
 from kinfk.view.mesh_geometry import MeshGeometry
 
@@ -46,7 +47,7 @@ def _robot(tmp_path: Path, mesh: str) -> kinfk.Robot:
 
 def _parts(robot: kinfk.Robot, warn: list[str]) -> dict[str, list[scene.Part]]:
     model = robot.model
-    return {link.name: scene.link_parts(model, link, False, {}, warn) for link in model.links}
+    return {link.name: scene.link_parts(model, link, False, PackageSearch(), warn) for link in model.links}
 
 
 def _assert_box(parts: list[scene.Part]) -> None:
@@ -201,7 +202,7 @@ def test_every_example_robot_data_robot_draws(urdf: Path) -> None:
     drawn = 0
     for collision in (False, True):
         for link in robot.model.links:
-            parts = scene.link_parts(robot.model, link, collision, {}, warn)
+            parts = scene.link_parts(robot.model, link, collision, PackageSearch(), warn)
             drawn += len(parts)
             for part in parts:
                 assert np.isfinite(part.corners_link).all()

@@ -28,6 +28,7 @@ from browser import (
 from playwright.sync_api import Browser, Frame, Page
 
 import kinfk
+from kinfk.urdf.packages import PackageSearch
 from kinfk.view import Viewer
 from kinfk.view import viewer as viewer_module
 from kinfk.view.scene import link_parts
@@ -83,7 +84,7 @@ def test_first_view_frames_the_robot_from_above_with_the_grid_under_it(wide_page
     lowest = min(
         float((part.corners_link @ poses[link.name][:3, :3].T + poses[link.name][:3, 3])[:, 2].min())
         for link in robot.model.links
-        for part in link_parts(robot.model, link, False, {}, [])
+        for part in link_parts(robot.model, link, False, PackageSearch(), [])
     )
     lowest = min(lowest, min(float(T[2, 3]) for T in poses.values()))
     assert grid_z == pytest.approx(min(0.0, lowest), abs=1e-9)

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 import kinfk
+from kinfk.urdf.packages import PackageSearch
 from kinfk.urdf.xacro.reads import recording
 from kinfk.view import watch as watch_module
 from kinfk.view.watch import Watch, robot_files, stamp
@@ -145,7 +146,7 @@ def test_the_meshes_of_visuals_and_collisions_are_watched(tmp_path: Path) -> Non
     base = aged(tmp_path / "urdf" / "meshes" / "base.stl", TRIANGLE_STL)
     arm = aged(package / "meshes" / "arm.stl", TRIANGLE_STL)
     robot = kinfk.load(urdf)
-    files = robot_files(urdf, robot.model, {"my_pkg": str(package)})
+    files = robot_files(urdf, robot.model, PackageSearch({"my_pkg": str(package)}))
     missing = tmp_path / "urdf" / "meshes" / "arm_collision.stl"  # not there yet: where it is looked for
     assert files == (urdf, base, arm, missing)
     watch = Watch(files)
@@ -174,7 +175,7 @@ def test_the_files_a_xacro_file_reads_are_watched(tmp_path: Path) -> None:
     packages = {"my_pkg": str(tmp_path / "my_pkg")}
     with recording() as read:
         robot = kinfk.load(top, packages=packages)
-    files = robot_files(top, robot.model, packages, read)
+    files = robot_files(top, robot.model, PackageSearch(packages), read)
     assert set(files) == {top, parts, sizes} and files[0] == top
     watch = Watch(files)
     sizes.write_text("base: 0.75\n")

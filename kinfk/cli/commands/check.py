@@ -11,15 +11,16 @@ from dataclasses import dataclass
 from ... import __version__
 from ...catalogue import RULES
 from ...check.config import ConfigFinder, parse_codes
-from ...check.engine import check_file, check_text, run_deadline
+from ...check.engine import check_path, check_text, run_deadline
 from ...check.files import macro_file, robot_files
 from ...check.report import FORMATS, render, summary
 from ...errors import Finding, KinfkError, printable
 from ...numbers import positive
+from ...urdf.read_options import ReadOptions
 from ...urdf.safexml import MAX_FILE_BYTES
 from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
 from ..messages import note, plural, shown
-from ..options.robot_file import add_mesh_arguments, add_robot_arguments, mesh_options, read_options, robot_file
+from ..options.robot_file import add_mesh_arguments, add_robot_arguments, read_options, robot_file
 
 EXITS = exit_codes(
     EXIT_OK,
@@ -139,13 +140,12 @@ def run(args: argparse.Namespace) -> int:
     select = parse_codes(args.select, "--select") if args.select is not None else None
     ignore = parse_codes(args.ignore, "--ignore", ignoring=True)
     configs = ConfigFinder(args.config, isolated=args.no_config)
-    targets, macro_files = _targets(args)
+    options = read_options(args)  # a --package-dir or --mesh-dir that is no folder: before any work
+    targets, macro_files = _targets(args, options)
     if args.show_files:
         for target in targets:
             print(printable(target.label, None))  # a file name is the pull request's choice
         return EXIT_OK
-    options = read_options(args)
-    mesh = mesh_options(args)
     stdin = _read_stdin() if any(t.stdin for t in targets) else b""
     deadline = run_deadline(_input_bytes(targets, macro_files) + len(stdin), args.time_budget)
     findings: list[Finding] = []
@@ -153,10 +153,10 @@ def run(args: argparse.Namespace) -> int:
     for target in targets:
         settings = configs.for_file(target.path).overridden(select, ignore, args.strict, inline=not args.no_inline)
         if target.stdin:
-            found = check_text(stdin, target.label, options["packages"], inline=settings.inline, **mesh, deadline=deadline)
+            found = check_text(stdin, target.label, options, inline=settings.inline, deadline=deadline)
         else:
             assert target.path is not None
-            found = check_file(target.path, **options, inline=settings.inline, **mesh, deadline=deadline)
+            found = check_path(target.path, options, inline=settings.inline, deadline=deadline)
         off = settings.ignored(target.path)
         kept = [f for f in found if settings.keeps(f, off)]
         failing = ("error", "warning") if settings.strict else ("error",)
@@ -169,7 +169,7 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_BAD_ROBOT if failed else EXIT_OK
 
 
-def _targets(args: argparse.Namespace) -> tuple[list[Target], list[str]]:
+def _targets(args: argparse.Namespace, options: ReadOptions) -> tuple[list[Target], list[str]]:
     """What the FILE arguments name, in order: files as given, a folder's robot files, stdin; and
     the macro files below the folders (not checked, but counted in the run's time budget)."""
     if args.files.count(STDIN) > 1:
@@ -195,7 +195,7 @@ def _targets(args: argparse.Namespace) -> tuple[list[Target], list[str]]:
         elif args.robots_only and macro_file(file):
             continue
         else:
-            path = _robot_file_or_path(file, args.package_dir)
+            path = _robot_file_or_path(file, options)
             targets.append(Target(path, path))
     return targets, macro_files
 
@@ -227,9 +227,9 @@ def _read_stdin() -> bytes:
     return sys.stdin.buffer.read(MAX_FILE_BYTES + 1)
 
 
-def _robot_file_or_path(file: str, package_dirs: list[str]) -> str:
+def _robot_file_or_path(file: str, options: ReadOptions) -> str:
     """A robot name becomes its file; anything else is checked as given (missing files are findings)."""
     try:
-        return robot_file(file, package_dirs)
+        return robot_file(file, options)
     except KinfkError:
         return file

@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 
 from ...urdf.expanded import MeshPathError, absolute_mesh_paths
-from ...urdf.meshes import mesh_access
 from ...urdf.reader import read_robot_file
 from ...urdf.safexml import read_xml
 from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
@@ -81,34 +80,19 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
 def run(args: argparse.Namespace) -> int:
     if args.keep_unresolved and not args.absolute_mesh_paths:
         raise UsageError("--keep-unresolved: only with --absolute-mesh-paths")
-    options = read_options(args)
-    access = mesh_access(args.mesh_dir, args.trust_meshes)  # a --mesh-dir that is no folder: before any work
+    options = read_options(args)  # a --package-dir or --mesh-dir that is no folder: before any work
     stdin = args.file == STDIN
-    file = STDIN_LABEL if stdin else robot_file(args.file, args.package_dir)
-    xacro = bool(args.xacro) if stdin or args.xacro is not None else file.endswith(".xacro")
-    if args.xacro_arg and not xacro:
+    file = STDIN_LABEL if stdin else robot_file(args.file, options)
+    if args.xacro_arg and not options.expands(file):
         names = ", ".join(dict.fromkeys(item.partition(":=")[0] for item in args.xacro_arg))
         note(f"{file} is read as URDF, not expanded with xacro: its xacro arguments are not used ({names}); --xacro expands it")
-    if stdin:
-        data, label = read_stdin(), STDIN_LABEL
-        if xacro:
-            from ...urdf.xacro.files import expand
-
-            data = expand(
-                STDIN_LABEL, options["xacro_args"], options["packages"],
-                trust=options["trust_xacro"], env=options["xacro_env"], data=data,
-            )  # fmt: skip
-            label = f"{STDIN_LABEL}#expanded"
-    else:
-        data, label = read_robot_file(
-            file, options["xacro_args"], options["packages"], args.xacro,
-            trust_xacro=options["trust_xacro"], xacro_env=options["xacro_env"],
-        )  # fmt: skip
+    where = options.search()  # one crawl for the $(find)s and the mesh paths
+    data, label = read_robot_file(file, options, where, data=read_stdin() if stdin else None)
     if not args.absolute_mesh_paths:  # (which reads it itself) what kinfk cannot read is refused, not copied
         read_xml(data, label)  # URDFSyntaxError: not XML, or a <!DOCTYPE> (a SYSTEM file:///etc/passwd)
     else:
         try:
-            rewritten = absolute_mesh_paths(data, file, label, options["packages"], access=access, keep=args.keep_unresolved)
+            rewritten = absolute_mesh_paths(data, file, label, where, access=options.mesh_access, keep=args.keep_unresolved)
         except MeshPathError as err:
             note(str(err))
             return EXIT_BAD_ROBOT

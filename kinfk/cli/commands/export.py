@@ -4,19 +4,19 @@ or one file per configuration of a trajectory."""
 from __future__ import annotations
 
 import argparse
-from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 
 from ...errors import OutputError
 from ...robot import Robot
+from ...urdf.read_options import ReadOptions
 from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
 from ..messages import note, plural
 from ..options.configs import add_strict_columns_option, is_parquet, read_configs
 from ..options.free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
 from ..options.joint_values import LimitCheck, add_q_options, configuration
-from ..options.robot_file import add_mesh_arguments, add_robot_arguments, load_robot, mesh_options, read_options
+from ..options.robot_file import add_mesh_arguments, add_robot_arguments, load_robot, read_options
 from ..output import atomic_output
 
 FORMATS = (".glb", ".gltf", ".obj", ".stl", ".ply")  # kinfk.parts.export.FORMATS, without importing trimesh for --help
@@ -87,13 +87,13 @@ def run(args: argparse.Namespace) -> int:
     if args.trajectory and args.q:
         raise UsageError("--trajectory and -q cannot be combined; put every joint value in the file")
     _format(args.output)  # before the robot is read
-    robot = load_robot(args)
+    options = read_options(args)
+    robot = load_robot(args, options)
     free = free_joints(robot, args)
-    packages = read_options(args)["packages"]
     _has_geometry(robot, args.collision)  # before any note: a robot with nothing to draw is one line
     if not args.trajectory:
         q = configuration(robot, args)
-        _write(robot, args, q, free, packages, args.output)
+        _write(robot, args, q, free, options, args.output)
         note_unset(robot, free)  # after: when nothing can be drawn, the error is the only line
         return EXIT_OK
     source = read_configs(args.trajectory, robot, strict_columns=args.strict_columns, all_degrees=args.deg)
@@ -114,7 +114,7 @@ def run(args: argparse.Namespace) -> int:
     except OSError as err:
         raise OutputError(str(folder), err.strerror or str(err)) from None
     for frame_q, name in zip(qs, names, strict=True):
-        _write(robot, args, frame_q, free, packages, name)
+        _write(robot, args, frame_q, free, options, name)
     note(f"wrote {plural(len(qs), 'file')}: {names[0]} .. {names[-1]}")
     return EXIT_OK
 
@@ -148,15 +148,12 @@ def _frame_names(pattern: str, frames: int) -> list[str]:
     return names
 
 
-def _write(robot: Robot, args: argparse.Namespace, q: object, free: FreeJoints, packages: Mapping[str, str], name: str) -> None:
+def _write(robot: Robot, args: argparse.Namespace, q: object, free: FreeJoints, options: ReadOptions, name: str) -> None:
     """The scene at ``q`` written to ``name`` (through a partial file); mesh warnings on stderr."""
     from ...parts.export import posed_scene, scene_bytes  # trimesh: only when a scene is built
 
     warn: list[str] = []
-    scene = posed_scene(
-        robot, q, args.collision, floating=free.floating, planar=free.planar, packages=packages, warn=warn,
-        **mesh_options(args),
-    )  # fmt: skip
+    scene = posed_scene(robot, q, args.collision, floating=free.floating, planar=free.planar, options=options, warn=warn)
     if not scene.geometry:  # trimesh refuses an empty scene (or writes an empty .gltf, .obj)
         kind = "collision" if args.collision else "visual"
         raise UsageError(

@@ -8,7 +8,7 @@ import sys
 
 from ...errors import UnknownNameError, printable
 from ...urdf.names import descriptions, looked, none_installed, shortest_name
-from ...urdf.packages import PackageSearch
+from ...urdf.read_options import ReadOptions
 from ..command import EXIT_OK, EXIT_USAGE, add_command, exit_codes
 
 
@@ -36,7 +36,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
 
 
 def run(args: argparse.Namespace) -> int:
-    search = PackageSearch(None, args.package_dir)
+    search = ReadOptions.of(package_dirs=args.package_dir).search()  # a --package-dir that is no folder: one error
     known = descriptions(search)
     everything = [(shortest_name(d, known), d) for d in known]
     rows = [(name, d) for name, d in everything if args.filter.lower() in name.lower()]

@@ -18,7 +18,7 @@ import numpy as np
 from ...errors import KinfkError, printable
 from ...numbers import positive, whole
 from ...robot import Robot
-from ...urdf.packages import PackageSearch
+from ...urdf.read_options import ReadOptions
 from ...urdf.xacro.reads import recording
 from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
 from ..messages import note, plural, shown
@@ -30,8 +30,6 @@ from ..options.robot_file import (
     add_mesh_arguments,
     add_robot_arguments,
     load_robot,
-    mesh_options,
-    parse_packages,
     read_options,
     robot_file,
 )
@@ -105,8 +103,8 @@ def run(args: argparse.Namespace) -> int:
         )  # fmt: skip
     if args.watch and args.file == STDIN:
         raise UsageError("--watch re-reads FILE when it changes on disk; stdin (-) is read once")
-    robot, watch = _load(args)
-    packages = parse_packages(args.package)
+    options = read_options(args)  # a --package-dir or --mesh-dir that is no folder: before any work
+    robot, watch = _load(args, options)
     if args.trajectory and args.q:
         raise UsageError("--trajectory and -q cannot be combined")
     free = free_joints(robot, args)  # a trajectory's every frame has them there
@@ -119,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
 
     viewer = Viewer(
         robot, host=args.host, port=port, collision=args.collision, frames=args.frames,
-        packages=packages, package_dirs=args.package_dir, **mesh_options(args),
+        options=options,
     )  # fmt: skip
     try:
         started = time.perf_counter()
@@ -141,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
             sent = time.perf_counter() - started
             print(f"{printable(robot.name)}: open {viewer.url}  (scene sent in {sent:.2f} s; Ctrl-C to stop)", flush=True)
             if watch is not None:
-                _follow(viewer, args, watch, stop)
+                _follow(viewer, args, options, watch, stop)
             while not stop.wait(0.5):  # (already set when --watch returns)
                 pass
         return EXIT_OK
@@ -149,37 +147,36 @@ def run(args: argparse.Namespace) -> int:
         viewer.close()
 
 
-def _load(args: argparse.Namespace) -> tuple[Robot, Watch | None]:
+def _load(args: argparse.Namespace, options: ReadOptions) -> tuple[Robot, Watch | None]:
     """The robot, and with ``--watch`` the files it was read from, as they were before reading
     (a save while it loads is a change)."""
     if not args.watch:
-        return load_robot(args), None
+        return load_robot(args, options), None
     from ...view.watch import Watch, robot_files
 
-    file = robot_file(args.file, args.package_dir)
+    file = robot_file(args.file, options)
     watch = Watch(robot_files(file, None))
     with recording() as read:
-        robot = load_robot(args)
-    watch.follow(robot_files(file, robot.model, PackageSearch(parse_packages(args.package), args.package_dir), read))
+        robot = load_robot(args, options)
+    watch.follow(robot_files(file, robot.model, options.search(), read))
     return robot, watch
 
 
-def _follow(viewer: Viewer, args: argparse.Namespace, watch: Watch, stop: threading.Event) -> None:
+def _follow(viewer: Viewer, args: argparse.Namespace, options: ReadOptions, watch: Watch, stop: threading.Event) -> None:
     """``--watch``: until ``stop`` is set, reload the robot file when a file it depends on changes, and
     redraw it with its findings (as kinfk check prints them), or show why it no longer loads, the
     last good robot staying on screen. Each reload is one line on stderr."""
-    from ...check.engine import check_file, load_and_check
+    from ...check.engine import check_path, load_and_check
     from ...check.report import line
     from ...view.watch import robot_files
 
-    file, options = robot_file(args.file, args.package_dir), read_options(args)
-    meshes = mesh_options(args)
-    viewer.show_findings([line(f) for f in check_file(file, **options, **meshes)])
+    file = robot_file(args.file, options)
+    viewer.show_findings([line(f) for f in check_path(file, options)])
     files = watch.paths
     while watch.wait(stop):
         with recording() as read:
             try:
-                model, found = load_and_check(file, **options, **meshes)  # one read (and xacro expansion) for both
+                model, found = load_and_check(file, options)  # one read (and xacro expansion) for both
             except KinfkError as err:
                 note(str(err))
                 viewer.show_error(str(err))
@@ -188,7 +185,7 @@ def _follow(viewer: Viewer, args: argparse.Namespace, watch: Watch, stop: thread
                 continue
         robot, lines = Robot(model), [line(f) for f in found]
         viewer.set_robot(robot, lines)  # clears a shown error
-        files = robot_files(file, robot.model, PackageSearch(options["packages"], options["package_dirs"]), read)
+        files = robot_files(file, robot.model, options.search(), read)
         watch.follow(files)
         note(f"reloaded {file} ({plural(len(lines), 'finding')})")
         for warning in viewer.warnings:

@@ -14,13 +14,12 @@ import argparse
 import os
 import re
 import sys
-from collections.abc import Mapping, Sequence
-from typing import TypedDict
+from collections.abc import Sequence
 
 from ...errors import InputFileError, UnknownNameError
-from ...loading import load, load_string
 from ...robot import Robot
-from ...urdf.packages import PackageSearch
+from ...urdf.read_options import ReadOptions
+from ...urdf.reader import parse, read_robot_file
 from ..command import UsageError
 from ..messages import note, plural
 
@@ -30,25 +29,6 @@ XACRO_ARG = re.compile(r"[A-Za-z_][A-Za-z0-9_]*:=.*", re.DOTALL)
 FILE_HELP = "'-' reads it from stdin (URDF; xacro with --xacro); NAME:=VALUE arguments after it set <xacro:arg> values"
 FILES_HELP = "NAME:=VALUE arguments among them set <xacro:arg> values, as with xacro itself"
 STDIN, STDIN_LABEL = "-", "<stdin>"
-
-
-class MeshOptions(TypedDict):
-    """The keyword arguments of :func:`kinfk.check.check_file`, ``posed_scene`` and ``Viewer`` that
-    say where mesh files may be read from (:mod:`kinfk.urdf.meshes`)."""
-
-    mesh_dirs: tuple[str, ...]
-    trust_meshes: bool
-
-
-class ReadOptions(TypedDict):
-    """The keyword arguments of :func:`kinfk.load` and :func:`kinfk.check.check_file` that the options give."""
-
-    xacro_args: dict[str, str]
-    packages: Mapping[str, str]
-    package_dirs: tuple[str, ...]
-    xacro: bool | None
-    trust_xacro: bool
-    xacro_env: tuple[str, ...]
 
 
 def add_robot_arguments(parser: argparse.ArgumentParser, several: bool = False) -> None:
@@ -125,11 +105,6 @@ def add_mesh_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def mesh_options(args: argparse.Namespace) -> MeshOptions:
-    """The options of :func:`add_mesh_arguments` as keyword arguments."""
-    return {"mesh_dirs": tuple(args.mesh_dir), "trust_meshes": args.trust_meshes}
-
-
 class _FilesAndXacroArgs(argparse.Action):
     """FILE... of ``several``: the NAME:=VALUE items among them are xacro arguments (``args.xacro_arg``)."""
 
@@ -152,16 +127,23 @@ def take_xacro_args(args: argparse.Namespace, extra: Sequence[str]) -> list[str]
 
 
 def read_options(args: argparse.Namespace) -> ReadOptions:
-    """The options of :func:`add_robot_arguments` as keyword arguments of ``load`` and ``check_file``."""
-    return {
-        "xacro_args": parse_xacro_args(args.xacro_arg),
-        # a search, so that what hands on only `packages` (check's stdin) keeps the folders to crawl
-        "packages": PackageSearch(parse_packages(args.package), args.package_dir),
-        "package_dirs": tuple(args.package_dir),
-        "xacro": args.xacro,
-        "trust_xacro": args.trust_xacro,
-        "xacro_env": tuple(args.xacro_env),
-    }
+    """The options of :func:`add_robot_arguments` (and :func:`add_mesh_arguments`, where the
+    subcommand has them) as the one value everything that reads the file is handed.
+
+    Raises:
+        UsageError: a ``--package`` or ``--xacro-arg`` is not NAME=PATH, NAME:=VALUE.
+        ArgumentError: a ``--package-dir`` or ``--mesh-dir`` is not a folder.
+    """
+    return ReadOptions.of(
+        xacro_args=parse_xacro_args(args.xacro_arg),
+        packages=parse_packages(args.package),
+        package_dirs=args.package_dir,
+        xacro=args.xacro,
+        trust_xacro=args.trust_xacro,
+        xacro_env=args.xacro_env,
+        mesh_dirs=getattr(args, "mesh_dir", ()),
+        trust_meshes=getattr(args, "trust_meshes", False),
+    )
 
 
 def parse_packages(items: Sequence[str]) -> dict[str, str]:
@@ -186,15 +168,15 @@ def parse_xacro_args(items: Sequence[str]) -> dict[str, str]:
     return values
 
 
-def robot_file(file: str, package_dirs: Sequence[str] = ()) -> str:
+def robot_file(file: str, options: ReadOptions) -> str:
     """``file`` if it exists, else the file of the installed robot description of that name (also
-    looked for in the packages of ``package_dirs``)."""
+    looked for in the packages of ``options.package_dirs``)."""
     if os.path.exists(file):
         return file
     from ...urdf.names import find_robot  # only names need the package search
 
     try:
-        return str(find_robot(file, package_dirs=package_dirs))
+        return str(find_robot(file, package_dirs=options.package_dirs))
     except UnknownNameError:
         if file.endswith((".urdf", ".xacro", ".xml")):  # meant as a file, not a name
             raise InputFileError(file, "no such file (nor an installed robot of that name; see kinfk robots)") from None
@@ -217,29 +199,17 @@ def read_stdin() -> bytes:
         raise InputFileError(STDIN_LABEL, f"cannot be read: {err.strerror or err}") from None
 
 
-def _load_stdin(args: argparse.Namespace) -> Robot:
-    """The robot on stdin: URDF, or with --xacro a xacro file expanded as if it sat in the working directory."""
-    data = read_stdin()
-    if not args.xacro:
-        return load_string(data, STDIN_LABEL)
-    from ... import urdf
-    from ...urdf.xacro.files import expand
-
-    options = read_options(args)
-    text = expand(
-        STDIN_LABEL, options["xacro_args"], options["packages"],
-        trust=options["trust_xacro"], env=options["xacro_env"], data=data,
-    )  # fmt: skip
-    return Robot(urdf.parse(text, f"{STDIN_LABEL}#expanded"))
-
-
-def load_robot(args: argparse.Namespace) -> Robot:
-    """The robot of ``args.file`` (a path, a robot name or ``-``: stdin), xacro expanded with
-    ``--xacro-arg``. Errors that leave the poses defined are said once on stderr, with where to see them."""
+def load_robot(args: argparse.Namespace, options: ReadOptions | None = None) -> Robot:
+    """The robot of ``args.file`` (a path, a robot name or ``-``: stdin, URDF, or with --xacro a
+    xacro file expanded as if it sat in the working directory), read as ``options`` (None:
+    :func:`read_options` of ``args``) say. Errors that leave the poses defined are said once on
+    stderr, with where to see them."""
+    options = read_options(args) if options is None else options
     stdin = args.file == STDIN
-    file = STDIN_LABEL if stdin else robot_file(args.file, args.package_dir)
-    robot = _load_stdin(args) if stdin else load(file, **read_options(args))
-    if args.xacro_arg and not (file.endswith(".xacro") if args.xacro is None else args.xacro):
+    file = STDIN_LABEL if stdin else robot_file(args.file, options)
+    data, label = read_robot_file(file, options, data=read_stdin() if stdin else None)
+    robot = Robot(parse(data, label))
+    if args.xacro_arg and not options.expands(file):
         names = ", ".join(dict.fromkeys(item.partition(":=")[0] for item in args.xacro_arg))
         note(f"{file} is read as URDF, not expanded with xacro: its xacro arguments are not used ({names}); --xacro expands it")
     errors = sum(f.severity == "error" for f in robot.findings)

@@ -28,7 +28,7 @@ from typing import Any, cast
 
 from ...catalogue import finding
 from ...errors import ArgumentError, Location, URDFSyntaxError
-from ..packages import PACKAGE_NAME, search
+from ..packages import PACKAGE_NAME, PackageSearch
 from ..safexml import MAX_FILE_BYTES
 from .budget import MAX_BYTES, MAX_ITEMS, Budget, Refused, text_size
 from .calls import REFUSED_PYTHON, bounded, math_functions, python_functions
@@ -43,14 +43,15 @@ TRUST_HINT = "--trust-xacro (trust_xacro=True) expands a file you trust with xac
 def expand(
     path: str | os.PathLike[str],
     args: Mapping[str, str] | None = None,
-    packages: Mapping[str, str] | None = None,
+    search: PackageSearch | None = None,
     *,
     trust: bool = False,
     env: Collection[str] = (),
     data: bytes | None = None,
     deadline: float | None = None,
 ) -> bytes:
-    """The URDF that xacro makes of ``path`` with ``args`` (``<xacro:arg>`` values); ``env`` names the
+    """The URDF that xacro makes of ``path`` with ``args`` (``<xacro:arg>`` values), ``$(find)``
+    resolved by the package search ``search`` (None: no ``--package`` nor ``--package-dir``); ``env`` names the
     environment variables ``$(env)`` may read, ``trust`` lifts the sandbox. ``data`` is the file's
     content read elsewhere (stdin: ``path`` then need not exist; its includes and the sandbox's
     folder are relative to ``path``'s folder). ``deadline``, an absolute :func:`time.monotonic` time,
@@ -62,16 +63,13 @@ def expand(
     given = _Arguments({k: str(v) for k, v in (args or {}).items()})
     budget = Budget(MAX_BYTES, deadline=deadline, output_bytes=MAX_FILE_BYTES)
     home = _home(Path(name))
+    search = PackageSearch() if search is None else search
     with (
         _TURNS,
-        _find_through(Path(name), {} if packages is None else packages) as found,
+        _find_through(Path(name), search) as found,
         contextlib.redirect_stderr(_Tail()) as noise,
     ):
-        sandbox = (
-            contextlib.nullcontext()
-            if trust
-            else _sandbox(xacro, budget, _Confinement(home, {} if packages is None else packages, found), env)
-        )
+        sandbox = contextlib.nullcontext() if trust else _sandbox(xacro, budget, _Confinement(home, search.named, found), env)
         counted = None if trust else budget
         try:  # noting: the files read, for view --watch; read: every file parsed, DOCTYPE refused
             with sandbox, _patched(xacro, **noting(xacro)), _patched(xacro, parse=read(xacro, counted)):
@@ -130,13 +128,12 @@ class _Arguments(dict[str, str]):
 
 
 @contextlib.contextmanager
-def _find_through(base: Path, packages: Mapping[str, str]) -> Iterator[list[Path]]:
+def _find_through(base: Path, where: PackageSearch) -> Iterator[list[Path]]:
     """Make xacro's ``$(find pkg)`` use kinfk's package resolver while expanding; yields the list
     of package folders found so far (files below them may be read)."""
     from xacro import substitution_args
 
     found: list[Path] = []
-    where = search(packages)  # one crawl of the package folders for every $(find) of the expansion
 
     def find(package: str) -> str:
         root = next(where.roots(package, base.resolve().parent), None)  # the first: no further search
