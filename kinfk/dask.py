@@ -31,8 +31,10 @@ import numpy as np
 import pandas as pd
 from dask.delayed import delayed
 
-from .data import layout, pose_columns, pose_file, pose_values, states
+from .data import pose_file, states
+from .data.columns import PoseColumns
 from .data.files import remove_stale_partials
+from .data.states import column_names
 from .errors import ArgumentError, ConfigurationError, InputFileError, KinfkError, OutputError
 from .robot import Robot
 
@@ -51,11 +53,12 @@ def fk(
     data: dd.DataFrame | da.Array,
     robot: Robot,
     *,
-    links: Iterable[str],
+    links: Iterable[str] | None = None,
     state_column: str | None = None,
     state_order: Sequence[str] | None = None,
     matrix: bool = False,
     quat: str = "wxyz",
+    columns: PoseColumns | None = None,
     threads: int = 1,
 ) -> dd.DataFrame | da.Array:
     """Poses ``T_root_link`` of ``links`` for every row of ``data``, lazily (nothing runs until computed).
@@ -72,6 +75,8 @@ def fk(
         matrix: pose columns ``LINK.m00 ... LINK.m33`` (row-major ``T_root_link``) instead of
             ``LINK.x LINK.y LINK.z`` (metres) and the quaternion (DataFrames only; arrays hold matrices).
         quat: the quaternion's column order, ``wxyz`` or ``xyzw`` (DataFrames only).
+        columns: ``links`` to ``quat`` as one :class:`kinfk.data.columns.PoseColumns` instead
+            (not both); its ``relative_to``, ``floating`` and ``planar`` must be unset.
         threads: kernel threads per task (batches of at least ``kinfk.solver.run.THREADED_FROM`` rows).
 
     Returns:
@@ -81,38 +86,56 @@ def fk(
 
     Raises:
         ArgumentError: ``data`` is neither, ``links`` is empty or repeats a link, ``threads`` is
-            not a positive integer, or an option that applies to DataFrames is given with an array.
+            not a positive integer, an option that applies to DataFrames is given with an array,
+            ``columns`` and its keywords are both given (or neither), or ``columns`` sets
+            ``relative_to``, ``floating`` or ``planar``.
         ConfigurationError: the frame's columns hold no joint values as asked (as
-            :func:`kinfk.data.states` reports), a pose column is already a column, or the array's
-            shape is not (N, dof); at compute time, a partition's values (naming the partition).
+            :func:`kinfk.data.states` reports), a pose column is already a column, ``quat`` is not
+            an order, or the array's shape is not (N, dof); at compute time, a partition's values
+            (naming the partition).
         UnknownNameError: ``links`` or ``state_order`` names what the robot does not have.
     """
-    wanted = _links(robot, links)
+    _robot(robot)
+    wanted = _distinct(
+        PoseColumns.build(
+            robot, columns, links=_one(links), state_column=state_column, state_order=state_order, matrix=matrix, quat=quat
+        )
+    )
+    if wanted.relative_to is not None or wanted.floating is not None or wanted.planar is not None:
+        raise ArgumentError(
+            "relative_to, floating and planar apply to pose_files; fk gives T_root_link with free joints at identity"
+        )
     if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
         raise ArgumentError(f"threads={threads!r}; expected a positive integer")
     if isinstance(data, da.Array):
-        if state_column is not None or state_order is not None or quat != "wxyz":
+        if wanted.state_column is not None or wanted.state_order is not None or wanted.quat != "wxyz":
             raise ArgumentError(
                 "state_column, state_order and quat apply to a Dask DataFrame; an array's rows are q in joint_names order"
             )
-        return _fk_array(data, robot, wanted, threads)
+        return _fk_array(data, robot, wanted.links, threads)
     if isinstance(data, dd.DataFrame):
-        return _fk_frame(data, robot, wanted, state_column, state_order, matrix, quat, threads)
+        return _fk_frame(data, robot, wanted, threads)
     raise ArgumentError(f"kinfk.dask.fk takes a Dask DataFrame or a Dask array of shape (N, dof); got {type(data).__name__}")
 
 
-def _links(robot: Robot, links: Iterable[str]) -> tuple[str, ...]:
+def _robot(robot: Robot) -> None:
     if not isinstance(robot, Robot):
         raise ArgumentError(f"robot must be a kinfk.Robot; got {type(robot).__name__}")
-    wanted = (links,) if isinstance(links, str) else tuple(links)
-    if not wanted:
+
+
+def _one(links: Iterable[str] | None) -> Iterable[str] | None:
+    """One link's name as a list of it (not of its letters)."""
+    return (links,) if isinstance(links, str) else links
+
+
+def _distinct(columns: PoseColumns) -> PoseColumns:
+    """``columns``, its links at least one and each once: a Dask DataFrame cannot hold a column twice."""
+    if not columns.links:
         raise ArgumentError("links is empty; name at least one link")
-    repeated = [link for k, link in enumerate(wanted) if link in wanted[:k]]
+    repeated = [link for k, link in enumerate(columns.links) if link in columns.links[:k]]
     if repeated:
         raise ArgumentError(f"links names '{repeated[0]}' twice; each pose column must be named once")
-    for link in wanted:
-        robot.link(link)  # UnknownNameError with close matches
-    return wanted
+    return columns
 
 
 def _shipped(robot: Robot) -> Any:
@@ -140,44 +163,30 @@ def _array_block(q: np.ndarray, robot: Robot, links: tuple[str, ...], threads: i
     return robot.with_settings(threads=threads).fk(np.ascontiguousarray(q, dtype=np.float64), links=links).array
 
 
-def _fk_frame(
-    frame: dd.DataFrame,
-    robot: Robot,
-    links: tuple[str, ...],
-    state_column: str | None,
-    state_order: Sequence[str] | None,
-    matrix: bool,
-    quat: str,
-    threads: int,
-) -> dd.DataFrame:
-    names = pose_columns(links, matrix=matrix, quat=quat)
+def _fk_frame(frame: dd.DataFrame, robot: Robot, columns: PoseColumns, threads: int) -> dd.DataFrame:
+    names = columns.names()
     taken = [name for name in names if name in frame.columns]
     if taken:
         raise ConfigurationError(f"the Dask DataFrame already has a column '{taken[0]}', a pose column; drop or rename it")
     # The columns are checked now, with the messages a partition would give later.
-    layout([str(c) for c in frame.columns], robot, state_column=state_column, state_order=state_order, where="the Dask DataFrame")
+    columns.layout([str(c) for c in frame.columns], robot, where="the Dask DataFrame")
     meta = pd.concat([frame._meta, pd.DataFrame({name: np.empty(0) for name in names}, index=frame._meta.index)], axis=1)
-    options = {"state_column": state_column, "state_order": state_order, "matrix": matrix, "quat": quat, "threads": threads}
-    posed: dd.DataFrame = frame.map_partitions(_frame_partition, _shipped(robot), links, meta=meta, **options)
+    posed: dd.DataFrame = frame.map_partitions(_frame_partition, _shipped(robot), meta=meta, columns=columns, threads=threads)
     return posed
 
 
 def _frame_partition(
     part: pd.DataFrame,
     robot: Robot,
-    links: tuple[str, ...],
     *,
-    state_column: str | None,
-    state_order: Sequence[str] | None,
-    matrix: bool,
-    quat: str,
+    columns: PoseColumns,
     threads: int,
     partition_info: dict[str, Any] | None = None,
 ) -> pd.DataFrame:
     where = f"partition {partition_info['number']}" if partition_info else "a partition"
-    q = states(part, robot, state_column=state_column, state_order=state_order, where=where)
-    poses = robot.with_settings(threads=threads).fk(q, links=links)
-    values = pose_values([poses[link] for link in links], links, matrix=matrix, quat=quat)
+    q = states(part, robot, plan=columns.layout(column_names(part), robot, where), where=where)
+    poses = robot.with_settings(threads=threads).fk(q, links=columns.links)
+    values = columns.values([poses[link] for link in columns.links])
     return pd.concat([part, pd.DataFrame(values, index=part.index)], axis=1)  # one concat: no fragmented frame
 
 
@@ -187,7 +196,7 @@ def pose_files(
     output_dir: str | Path,
     *,
     scheduler: str,
-    links: Iterable[str],
+    links: Iterable[str] | None = None,
     state_column: str | None = None,
     state_order: Sequence[str] | None = None,
     matrix: bool = False,
@@ -195,6 +204,7 @@ def pose_files(
     relative_to: str | None = None,
     floating: Mapping[str, ArrayLike] | None = None,
     planar: Mapping[str, ArrayLike] | None = None,
+    columns: PoseColumns | None = None,
     threads: int = 1,
     targets: Iterable[str | Path] | None = None,
 ) -> int:
@@ -213,21 +223,31 @@ def pose_files(
             and closed by this call, its workers' logs silenced; when the call is interrupted
             (Ctrl-C, SIGTERM), the partial files its workers were writing are removed.
         links, state_column, state_order, matrix, quat, relative_to, floating, planar: as
-            :func:`kinfk.data.pose_file` takes them.
+            :func:`kinfk.data.pose_file` takes them, checked before any task starts.
+        columns: those as one :class:`kinfk.data.columns.PoseColumns` instead (not both).
         threads: kernel threads per task.
         targets: the output files instead, one per input in order (``kinfk pose --dask`` keeps
             a folder's relative names); ``output_dir`` is then only checked not to be an input's.
 
     Raises:
         ArgumentError: no inputs, two inputs of one name, an output folder holding an input, a
-            scheduler that is not an address or ``local``, or one that cannot be reached.
+            scheduler that is not an address or ``local``, or one that cannot be reached;
+            ``links`` empty or repeating a link; ``columns`` and its keywords both given, or neither.
+        ConfigurationError: ``quat`` is not one of the orders.
+        UnknownNameError: a link or ``relative_to`` is not the robot's.
         KinfkError: the first file (in ``inputs`` order) whose task failed, raised once every task
             has finished (none is cut off mid-write): pose_file's own error (a ConfigurationError
             naming the file and row group, say); a KinfkError naming it when Dask gave up after
             its workers died; an InputFileError naming it for anything else.
     """
     sources = [Path(p) for p in ([inputs] if isinstance(inputs, (str, Path)) else inputs)]
-    wanted = _links(robot, links)
+    _robot(robot)
+    wanted = _distinct(
+        PoseColumns.build(
+            robot, columns, links=_one(links), state_column=state_column, state_order=state_order, matrix=matrix,
+            quat=quat, relative_to=relative_to, floating=floating, planar=planar,
+        )
+    )  # fmt: skip
     if not sources:
         raise ArgumentError("no input files")
     folder = Path(output_dir)
@@ -246,13 +266,9 @@ def pose_files(
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise OutputError(str(folder), err.strerror or str(err)) from None
-    options = {
-        "links": wanted, "state_column": state_column, "state_order": state_order, "matrix": matrix, "quat": quat,
-        "relative_to": relative_to, "floating": floating, "planar": planar,
-    }  # fmt: skip
     robot_key = _shipped(robot)
     tasks = [
-        delayed(_pose_one, pure=False)(robot_key, str(source), str(target), threads, options)
+        delayed(_pose_one, pure=False)(robot_key, str(source), str(target), threads, wanted)
         for source, target in zip(sources, outputs, strict=True)
     ]
     try:
@@ -274,11 +290,11 @@ def pose_files(
                 remove_stale_partials(target)
 
 
-def _pose_one(robot: Robot, source: str, target: str, threads: int, options: dict[str, Any]) -> int | KinfkError:
+def _pose_one(robot: Robot, source: str, target: str, threads: int, columns: PoseColumns) -> int | KinfkError:
     # A kinfk error is the task's result, not its exception: a failed task would have the worker
     # log a many-line "Compute Failed" of its own, and the one-line error is the caller's to give.
     try:
-        return int(pose_file(robot.with_settings(threads=threads), source, target, **options))
+        return int(pose_file(robot.with_settings(threads=threads), source, target, columns=columns))
     except KinfkError as err:
         return err
 

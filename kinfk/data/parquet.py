@@ -20,9 +20,9 @@ import numpy as np
 
 from ..errors import ConfigurationError, InputFileError, OutputError
 from .arrow import pyarrow
-from .columns import pose_columns, pose_units, pose_values, poses_in
+from .columns import PoseColumns, pose_units, poses_in
 from .files import partial_file
-from .states import Layout, layout, states
+from .states import Layout, states
 
 if TYPE_CHECKING:
     from numpy.typing import ArrayLike
@@ -66,22 +66,22 @@ def schema_metadata(
     }
 
 
-def output_schema(
-    source_schema: Any, plan: Layout, robot: Robot, links: Sequence[str], frame: str, *, matrix: bool, quat: str, where: str
-) -> Any:
+def output_schema(source_schema: Any, plan: Layout, robot: Robot, columns: PoseColumns, *, where: str) -> Any:
     """The pyarrow schema of the output: the copied fields, then the pose fields (see the module)."""
     pa = pyarrow()[0]
-    names = pose_columns(links, matrix=matrix, quat=quat)
+    names = columns.names()
     clash = sorted(set(names) & set(plan.copied))
     if clash:
         raise ConfigurationError(f"{where}: column '{clash[0]}' would clash with a pose column; rename it")
-    units = pose_units(matrix) * len(links)
+    frame = columns.frame(robot)
+    units = pose_units(columns.matrix) * len(columns.links)
     poses = [
         pa.field(name, pa.float64(), nullable=False, metadata={"unit": unit, "frame": frame})
         for name, unit in zip(names, units, strict=True)
     ]
     copied = [source_schema.field(name) for name in plan.copied]
-    return pa.schema(copied + poses, metadata=schema_metadata(robot, links, frame, matrix=matrix, quat=quat))
+    metadata = schema_metadata(robot, columns.links, frame, matrix=columns.matrix, quat=columns.quat)
+    return pa.schema(copied + poses, metadata=metadata)
 
 
 def open_parquet(source: str | os.PathLike[str]) -> Any:
@@ -145,7 +145,7 @@ def pose_file(
     source: str | os.PathLike[str],
     target: str | os.PathLike[str],
     *,
-    links: Sequence[str],
+    links: Sequence[str] | None = None,
     state_column: str | None = None,
     state_order: Sequence[str] | None = None,
     matrix: bool = False,
@@ -153,6 +153,7 @@ def pose_file(
     relative_to: str | None = None,
     floating: Mapping[str, ArrayLike] | None = None,
     planar: Mapping[str, ArrayLike] | None = None,
+    columns: PoseColumns | None = None,
     check: Callable[[np.ndarray], None] | None = None,
     progress: Callable[[int], None] | None = None,
 ) -> int:
@@ -163,6 +164,8 @@ def pose_file(
     joint values are read as :func:`kinfk.data.states` reads them; the other columns are copied
     in front. ``relative_to`` expresses the poses in that link's frame (default: the root's).
     ``floating`` and ``planar`` are as for :meth:`kinfk.Robot.fk` (one value for every row).
+    ``columns`` (a :class:`kinfk.data.columns.PoseColumns`) gives ``links`` to ``planar`` as one
+    value instead (not both).
     ``check(q)`` sees each row group's (n, dof) values before they are solved (a limit check),
     ``progress(n)`` the rows of each row group written. ``target`` appears only when complete
     (written as ``TARGET.kinfk-partial-PID``, removed on any error); its folder is created.
@@ -170,20 +173,24 @@ def pose_file(
     Raises:
         InputFileError: ``source`` is missing, not Parquet, or a row group cannot be read.
         ConfigurationError: a column is missing, not numbers, of the wrong list length, or holds
-            NaN, infinity or null (the message names the file, the row group and the column).
+            NaN, infinity or null (the message names the file, the row group and the column);
+            ``quat`` is not one of the orders.
         UnknownNameError: a link, ``relative_to`` or ``state_order`` name is not the robot's.
         OutputError: ``target`` cannot be written.
-        ArgumentError: pyarrow is not installed.
+        ArgumentError: pyarrow is not installed; ``columns`` and its keywords both given, or neither.
     """
     pa = pyarrow()[0]
-    links = [robot.link(name).name for name in links]
-    frame = robot.root if relative_to is None else robot.link(relative_to).name
+    columns = PoseColumns.build(
+        robot, columns, links=links, state_column=state_column, state_order=state_order, matrix=matrix, quat=quat,
+        relative_to=relative_to, floating=floating, planar=planar,
+    )  # fmt: skip
     path = os.fspath(source)
     reader = open_parquet(path)
     check_row_groups(reader, path)
-    plan = layout(reader.schema_arrow.names, robot, state_column=state_column, state_order=state_order, where=path)
-    schema = output_schema(reader.schema_arrow, plan, robot, links, frame, matrix=matrix, quat=quat, where=path)
+    plan = columns.layout(reader.schema_arrow.names, robot, where=path)
+    schema = output_schema(reader.schema_arrow, plan, robot, columns, where=path)
     names = [field.name for field in schema][len(plan.copied) :]
+    frame = columns.frame(robot)
     if os.path.exists(target) and os.path.samefile(path, target):
         raise OutputError(os.fspath(target), "is the input file; write the poses to another file")
     rows = 0
@@ -197,11 +204,10 @@ def pose_file(
                     q = states(table, robot, plan=plan, where=where)
                     if check is not None:
                         check(q)
-                    values = pose_values(
-                        poses_in(robot, q, links, frame, floating=floating, planar=planar), links, matrix=matrix, quat=quat
-                    )
-                    columns = [table.column(name) for name in plan.copied] + [pa.array(values[name]) for name in names]
-                    _write(writer, pa.Table.from_arrays(columns, schema=schema), target)
+                    Ts = poses_in(robot, q, columns.links, frame, floating=columns.floating, planar=columns.planar)
+                    values = columns.values(Ts)
+                    arrays = [table.column(name) for name in plan.copied] + [pa.array(values[name]) for name in names]
+                    _write(writer, pa.Table.from_arrays(arrays, schema=schema), target)
                 except MemoryError:  # numpy's or Arrow's: what a row group takes is a stated limit (README)
                     raise InputFileError(where, _no_memory(reader, group)) from None
                 rows += len(q)

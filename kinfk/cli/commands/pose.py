@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from ...data.columns import poses_in
+from ...data.columns import PoseColumns, poses_in
 from ...data.parquet import pose_file
 from ...errors import printable
 from ...robot import Robot
@@ -235,20 +235,20 @@ def _parquet(robot: Robot, args: argparse.Namespace, links: list[str], frame: st
     if order is not None and not args.state_column:
         raise UsageError("--state-order needs --state-column (named columns say their joints)")
     free = free_joints(robot, args)
-    jobs = parquet_jobs(args.configs, args.output, robot, args.state_column, order, args.strict_columns)
+    columns = PoseColumns.build(
+        robot, links=links, state_column=args.state_column, state_order=order, matrix=args.matrix,
+        quat=args.quat or "wxyz", relative_to=frame, floating=free.floating, planar=free.planar,
+    )  # fmt: skip
+    jobs = parquet_jobs(args.configs, args.output, robot, columns, args.strict_columns)
     note_unset(robot, free)
     if args.dask:
-        return _on_dask(robot, args, jobs, links, frame, order, free)
+        return _on_dask(robot, args, jobs, columns)
     limits = LimitCheck(robot, args.strict_limits)
     progress, close = _progress(sum(rows for _, _, rows in jobs))
     total = 0
     try:
         for source, target, _ in jobs:
-            total += pose_file(
-                robot, source, target, links=links, state_column=args.state_column, state_order=order,
-                matrix=args.matrix, quat=args.quat or "wxyz", relative_to=frame,
-                floating=free.floating, planar=free.planar, check=limits.check, progress=progress,
-            )  # fmt: skip
+            total += pose_file(robot, source, target, columns=columns, check=limits.check, progress=progress)
     finally:
         close()
     limits.report()
@@ -257,15 +257,7 @@ def _parquet(robot: Robot, args: argparse.Namespace, links: list[str], frame: st
     return EXIT_OK
 
 
-def _on_dask(
-    robot: Robot,
-    args: argparse.Namespace,
-    jobs: list[tuple[str, str, int]],
-    links: list[str],
-    frame: str,
-    order: list[str] | None,
-    free: FreeJoints,
-) -> int:
+def _on_dask(robot: Robot, args: argparse.Namespace, jobs: list[tuple[str, str, int]], columns: PoseColumns) -> int:
     """--dask: the same files, one Dask task each (:func:`kinfk.dask.pose_files`), written atomically."""
     if args.strict_limits:
         raise UsageError("--strict-limits: joint limits are not checked on Dask workers; drop it or --dask")
@@ -277,8 +269,9 @@ def _on_dask(
     note(f"joint limits are not checked with --dask; {plural(len(jobs), 'file')} on {args.dask}")
     total = on_dask.pose_files(
         robot, [source for source, _, _ in jobs], args.output, targets=[target for _, target, _ in jobs],
-        scheduler=args.dask, links=links, state_column=args.state_column, state_order=order, matrix=args.matrix,
-        quat=args.quat or "wxyz", relative_to=frame, floating=free.floating, planar=free.planar,
+        scheduler=args.dask, columns=columns,
     )  # fmt: skip
-    note(f"wrote {plural(total, 'configuration')} x {plural(len(links), 'link')} to {plural(len(jobs), 'file')} in {args.output}")
+    note(
+        f"wrote {plural(total, 'configuration')} x {plural(len(columns.links), 'link')} to {plural(len(jobs), 'file')} in {args.output}"
+    )
     return EXIT_OK

@@ -9,11 +9,11 @@ import argparse
 import os
 from collections.abc import Sequence
 
+from ...data.columns import PoseColumns
 from ...data.configs import ConfigSource
 from ...data.configs import read_configs as read_config_file
 from ...data.files import dataset_files
 from ...data.parquet import check_row_groups, open_parquet
-from ...data.states import layout
 from ...robot import Robot
 from ..command import UsageError
 from ..messages import note
@@ -59,10 +59,11 @@ def is_parquet(path: str) -> bool:
 
 
 def parquet_jobs(
-    configs: str, output: str | None, robot: Robot, state_column: str | None, state_order: list[str] | None, strict_columns: bool
+    configs: str, output: str | None, robot: Robot, columns: PoseColumns, strict_columns: bool
 ) -> list[tuple[str, str, int]]:
     """``(input, output, rows)`` of every Parquet file of ``configs`` (a file, a folder, a glob),
-    each file's columns checked for ``robot`` (a bad one is an error before anything is written);
+    each file's columns checked for ``robot`` as ``columns`` reads them (a bad one is an error
+    before anything is written);
     joints they leave at 0 and the columns they copy are said once on stderr, as for a CSV."""
     if output is None:
         raise UsageError("Parquet --configs needs -o OUT.parquet or -o FOLDER (Parquet is not printed)")
@@ -80,7 +81,7 @@ def parquet_jobs(
     for source, relative in files:
         reader = open_parquet(source)
         check_row_groups(reader, str(source))  # every file's row groups within the limit before any is written
-        plan = layout(reader.schema_arrow.names, robot, state_column=state_column, state_order=state_order, where=str(source))
+        plan = columns.layout(reader.schema_arrow.names, robot, where=str(source))
         if strict_columns and plan.copied:
             raise UsageError(f"{source}: columns that are not joints: {', '.join(plan.copied)} (--strict-columns)")
         said.setdefault((plan.copied, plan.missing), []).append(str(source))
