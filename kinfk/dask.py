@@ -129,12 +129,9 @@ def _one(links: Iterable[str] | None) -> Iterable[str] | None:
 
 
 def _distinct(columns: PoseColumns) -> PoseColumns:
-    """``columns``, its links at least one and each once: a Dask DataFrame cannot hold a column twice."""
+    """``columns``, its links at least one (each once: :class:`PoseColumns` refuses a link twice)."""
     if not columns.links:
         raise ArgumentError("links is empty; name at least one link")
-    repeated = [link for k, link in enumerate(columns.links) if link in columns.links[:k]]
-    if repeated:
-        raise ArgumentError(f"links names '{repeated[0]}' twice; each pose column must be named once")
     return columns
 
 

@@ -135,6 +135,9 @@ class PoseColumns:
     def __post_init__(self) -> None:
         # Tuples whatever sequence was given, so the value does not change with the caller's list.
         object.__setattr__(self, "links", tuple(self.links))
+        repeated = [link for k, link in enumerate(self.links) if link in self.links[:k]]
+        if repeated:  # a table cannot hold a column twice (a Parquet file so written cannot be read back)
+            raise ArgumentError(f"links names '{repeated[0]}' twice; each pose column must be named once")
         if self.state_order is not None:
             object.__setattr__(self, "state_order", tuple(self.state_order))
         _check_quat(self.quat)

@@ -534,3 +534,24 @@ def test_large_csv_batch_through_a_subprocess(tmp_path: Path) -> None:
     assert len(lines) == N_LARGE + 1
     last = np.array([float(v) for v in lines[-1].split(",")])
     assert np.array_equal(last, expected_rows(q[-1:], ".csv", ("tool",), PLANAR).reshape(-1))
+
+
+@pytest.mark.parametrize("output", ["", "csv", "parquet"])
+def test_a_link_named_twice_is_a_usage_error(
+    output: str, tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A table cannot hold a column twice: pyarrow cannot read back a Parquet file so written."""
+    monkeypatch.chdir(tmp_path)
+    ur5 = kinfk.load(ROBOTS / "ur5.urdf")
+    extra: list[str] = []
+    if output == "csv":
+        Path("q.csv").write_text(",".join(ur5.joint_names) + "\n" + ",".join("0" * ur5.dof) + "\n")
+        extra = ["--configs", "q.csv"]
+    elif output == "parquet":
+        pa, pq = pytest.importorskip("pyarrow"), pytest.importorskip("pyarrow.parquet")
+        pq.write_table(pa.table({name: [0.0] for name in ur5.joint_names}), "q.parquet")
+        extra = ["--configs", "q.parquet", "-o", "out.parquet"]
+    code = main(["pose", str(ROBOTS / "ur5.urdf"), "--link", "tool0", "--link", "wrist_3_link", "--link", "tool0", *extra])
+    captured = capsys.readouterr()
+    assert code == 2 and one_line(captured.err) and "--link tool0 is given twice" in captured.err
+    assert captured.out == "" and not Path("out.parquet").exists()

@@ -155,3 +155,11 @@ def test_pose_file_with_the_value_equals_pose_file_with_the_keywords(robot: kinf
     assert by_value.equals(by_keywords, check_metadata=True)
     T = robot.transform("shoulder_link", "tool0", q)  # T_shoulder_tool0
     assert np.array_equal(by_value.column("tool0.x").to_numpy(), T[:, 0, 3])
+
+
+def test_a_link_twice_is_refused_when_the_value_is_made(robot: kinfk.Robot, tmp_path: Path) -> None:
+    with pytest.raises(ArgumentError, match="links names 'tool0' twice"):
+        PoseColumns(links=("tool0", "wrist_3_link", "tool0"))
+    with pytest.raises(ArgumentError, match="links names 'tool0' twice"):
+        data.pose_file(robot, tmp_path / "nowhere.parquet", tmp_path / "out.parquet", links=["tool0", "tool0"])
+    assert not (tmp_path / "out.parquet").exists()

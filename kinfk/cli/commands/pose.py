@@ -117,6 +117,9 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
 def run(args: argparse.Namespace) -> int:
     robot = load_robot(args)
     links = list(robot.link_names) if args.all else [robot.link(n).name for n in args.link] or tips(robot)
+    twice = next((link for k, link in enumerate(links) if link in links[:k]), None)
+    if twice is not None:  # a table cannot hold a column twice (a Parquet file so written cannot be read)
+        raise UsageError(f"--link {printable(twice)} is given twice; name each link once")
     frame = robot.link(args.relative_to).name if args.relative_to else robot.root
     if args.configs and is_parquet(args.configs):
         return _parquet(robot, args, links, frame)
