@@ -32,6 +32,7 @@ from ..robot import Robot
 from ..urdf.read_options import ReadOptions
 from . import page
 from .mesh_geometry import MeshGeometry
+from .offline import OfflineWindow
 from .scene import Part, lambert, link_parts
 from .server import Server
 
@@ -63,10 +64,13 @@ class Viewer:
             the next free one).
         collision: draw collision geometry instead of visuals.
         frames: draw an axis triad at every link frame and each joint's axis as an arrow.
-        options: where mesh files are looked for and may be read from: the ``packages``,
-            ``package_dirs``, ``mesh_dirs`` and ``trust_meshes`` of a :class:`kinfk.ReadOptions`
-            (``ReadOptions.of(package_dirs=["src"])``; None: the defaults, only the robot's own
-            tree and its packages' folders: :mod:`kinfk.urdf.meshes`).
+        options: how the robot was read: where mesh files are looked for and may be read from
+            (the ``packages``, ``package_dirs``, ``mesh_dirs`` and ``trust_meshes`` of a
+            :class:`kinfk.ReadOptions`, e.g. ``ReadOptions.of(package_dirs=["src"])``; None: the
+            defaults, only the robot's own tree and its packages' folders: :mod:`kinfk.urdf.meshes`),
+            and what the page's ``kinfk pose`` command line repeats (xacro arguments, packages).
+        serve: False keeps the scene in this process and serves nothing (no port is bound, no
+            thread started): :meth:`static_html` is then the only page, and :attr:`url` an error.
     """
 
     def __init__(
@@ -78,17 +82,22 @@ class Viewer:
         collision: bool = False,
         frames: bool = False,
         options: ReadOptions | None = None,
+        serve: bool = True,
     ) -> None:
         options = ReadOptions() if options is None else options
         self.robot = robot
         self.warnings: list[str] = []
-        self._server = Server(host, port)
-        try:
-            with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL itself
-                window = _Window(self._server.zmq_url, start_server=False, server_args=[])
-        except BaseException:
-            self._server.close()
-            raise
+        self._server = Server(host, port) if serve else None
+        window: _Window | OfflineWindow
+        if self._server is None:
+            window = OfflineWindow()
+        else:
+            try:
+                with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL itself
+                    window = _Window(self._server.zmq_url, start_server=False, server_args=[])
+            except BaseException:
+                self._server.close()
+                raise
         self._vis = meshcat.Visualizer(window=window)
         self._options = (collision, frames, options)
         self._drawn = False
@@ -100,7 +109,13 @@ class Viewer:
 
     @property
     def url(self) -> str:
-        """The page showing the robot (on loopback unless another host was asked for)."""
+        """The page showing the robot (on loopback unless another host was asked for).
+
+        Raises:
+            ConfigurationError: the viewer serves no page (``serve=False``).
+        """
+        if self._server is None:
+            raise ConfigurationError("this Viewer serves no page (serve=False); static_html() is its page")
         return self._server.web_url
 
     def draw(self) -> None:
@@ -286,8 +301,8 @@ class Viewer:
         return HTML(self._iframe(static, height))
 
     def _repr_html_(self) -> str:
-        """Jupyter's inline view of a Viewer: the live page in an iframe."""
-        return self._iframe(False, NOTEBOOK_HEIGHT)
+        """Jupyter's inline view of a Viewer: the live page in an iframe (a snapshot when it serves none)."""
+        return self._iframe(self._server is None, NOTEBOOK_HEIGHT)
 
     def _iframe(self, static: bool, height: int) -> str:
         source = f'srcdoc="{html.escape(self.static_html())}"' if static else f'src="{html.escape(self.url)}"'
@@ -299,6 +314,8 @@ class Viewer:
 
     def close(self) -> None:
         """Stop the server; the page stops updating."""
+        if self._server is None:
+            return
         with contextlib.suppress(Exception):
             self._vis.window.zmq_socket.close(linger=0)  # Visualizer.close() raises in meshcat 0.3.2
         self._server.close()

@@ -117,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
 
     viewer = Viewer(
         robot, host=args.host, port=port, collision=args.collision, frames=args.frames,
-        options=options,
+        options=options, serve=not args.html,
     )  # fmt: skip
     try:
         started = time.perf_counter()
