@@ -4,12 +4,10 @@ A folder is walked depth first in name order (so the list is the same on every m
 yields:
 
 - every ``*.urdf``;
-- every ``*.xacro`` (``*.urdf.xacro`` included) that describes a robot: its root is ``<robot>``
-  and it has, at its top level (or inside ``xacro:if`` / ``xacro:unless`` there), a ``<link>``, a
-  ``<joint>`` or a macro call, or it includes other files and defines no macro. A file of macros,
-  properties or materials only is what a robot includes, not a robot (universal_robot's
-  ``ur5.urdf.xacro`` holds the macro its ``ur5_robot.urdf.xacro`` calls), and ``*.srdf.xacro`` is
-  MoveIt's. A ``.xacro`` file that is not well-formed XML counts, so that check reports why.
+- every ``*.xacro`` (``*.urdf.xacro`` included) that describes a robot, by the rule robot names
+  (``kinfk robots``) use too, :mod:`kinfk.urdf.robot_file`: not a file of macros, properties or
+  materials only (what a robot includes), nor MoveIt's ``*.srdf.xacro``. A ``.xacro`` file that
+  is not well-formed XML counts, so that check reports why.
 
 It skips hidden files and folders (``.git``, ``.venv``, an editor's ``.#robot.urdf``), virtual
 environments (a folder holding ``pyvenv.cfg`` or ``conda-meta``), ``node_modules``,
@@ -30,15 +28,13 @@ from __future__ import annotations
 
 import os
 import stat
-from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
-from lxml import etree
-
 from ..errors import ArgumentError
 from ..urdf.packages import tree_of
-from ..urdf.safexml import MAX_FILE_BYTES
+from ..urdf.robot_file import SUFFIXES
+from ..urdf.robot_file import macro_file as macro_file
 from .gitignore import Rules, folder_rules, start_rules
 
 MAX_DEPTH = 32
@@ -46,10 +42,6 @@ MAX_ENTRIES = 1_000_000
 MAX_RULE_WORK = 100_000_000  # steps reading and matching ignore patterns (a step: ~a microsecond)
 SKIPPED_FOLDERS = frozenset({"node_modules", "__pycache__"})
 FOLDER_MARKERS = ("pyvenv.cfg", "conda-meta", "COLCON_IGNORE", "CATKIN_IGNORE", "AMENT_IGNORE")
-XACRO_NAMESPACES = ("http://www.ros.org/wiki/xacro", "http://ros.org/wiki/xacro")
-# xacro elements that define rather than make robot parts; if/unless are looked into.
-_DEFINITIONS = frozenset({"macro", "property", "arg", "include", "eval-comment"})
-_SAFE = dict(resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False)
 
 
 @dataclass(frozen=True)
@@ -127,7 +119,7 @@ def robot_files(folder: str) -> Walk:
             if (info.st_dev, info.st_ino) in seen:
                 continue
             is_dir = stat.S_ISDIR(info.st_mode)
-            robot = stat.S_ISREG(info.st_mode) and name.endswith((".urdf", ".xacro"))
+            robot = stat.S_ISREG(info.st_mode) and name.endswith(SUFFIXES)
             # git takes a link for a file, even one to a folder
             if (is_dir or robot) and ignored(rules, name, is_dir and not link):
                 continue
@@ -151,55 +143,3 @@ def robot_files(folder: str) -> Walk:
 def _shown(folder: str, path: str) -> str:
     """``path`` as a user would write it: ``./robots/a.urdf`` is ``robots/a.urdf``."""
     return path[2:] if folder in (".", "./") and path.startswith("./") else path
-
-
-def macro_file(path: str) -> bool:
-    """Whether ``path`` is a ``.xacro`` file that is not a robot: MoveIt's ``*.srdf.xacro``, or one
-    of macros, properties or materials (:func:`describes_robot`)."""
-    if not path.endswith(".xacro") or not os.path.isfile(path):
-        return False
-    return path.endswith(".srdf.xacro") or not describes_robot(path)
-
-
-def describes_robot(path: str) -> bool:
-    """Whether the ``.xacro`` file at ``path`` is a robot rather than what one includes (see the
-    module's docstring); a file that cannot be read as XML counts as a robot."""
-    try:
-        if os.path.getsize(path) > MAX_FILE_BYTES:
-            return True  # check says so
-        parser = etree.XMLParser(remove_comments=True, remove_pis=True, **_SAFE)
-        root = etree.parse(path, parser).getroot()
-    except (etree.XMLSyntaxError, OSError, ValueError):
-        return True
-    if root.tag != "robot":
-        return False
-    includes = macros = False
-    for el in _top_level(root):
-        name, xacro = _name(el)
-        if name in ("link", "joint") and not xacro:
-            return True
-        if xacro and name not in _DEFINITIONS:
-            return True  # a macro call (or xacro:call, xacro:element)
-        includes |= xacro and name == "include"
-        macros |= xacro and name == "macro"
-    return includes and not macros
-
-
-def _top_level(parent: etree._Element) -> Iterator[etree._Element]:
-    """The elements below ``parent``, looking into ``xacro:if`` and ``xacro:unless``."""
-    for el in parent:
-        if isinstance(el.tag, str):
-            name, xacro = _name(el)
-            if xacro and name in ("if", "unless"):
-                yield from _top_level(el)
-            else:
-                yield el
-
-
-def _name(el: etree._Element) -> tuple[str, bool]:
-    """The local name of ``el`` and whether it is a xacro element."""
-    tag = str(el.tag)
-    if tag.startswith("{"):
-        uri, _, local = tag[1:].partition("}")
-        return local, uri in XACRO_NAMESPACES or el.prefix == "xacro"
-    return tag, False

@@ -6,9 +6,12 @@ tree (``cmeel.prefix/share`` in site-packages, as example-robot-data does), the 
 each ``ROS_PACKAGE_PATH`` entry finds and, as before crawling, each subfolder of such an entry or
 ``package_dirs`` folder, and every ``AMENT_PREFIX_PATH`` prefix's ``share``. A robot is named
 ``PACKAGE/STEM`` (``STEM`` is the file name without ``.urdf``/``.urdf.xacro``/``.xacro``), and by
-``STEM`` alone when that is unique. A crawled package is named by its package.xml ``<name>``, a
-share's by its folder, and each answers to the other name too: example-robot-data's files are
-``example-robot-data/...`` (its folder) and ``example_robot_descriptions/...`` (its package.xml).
+``STEM`` alone when that is unique. The robot files are those ``kinfk check DIR`` checks
+(:mod:`kinfk.urdf.robot_file`): every ``.urdf``, and every ``.xacro`` but files of macros,
+properties or materials only (what a robot includes) and MoveIt's ``.srdf.xacro``. A crawled
+package is named by its package.xml ``<name>``, a share's by its folder, and each answers to the
+other name too: example-robot-data's files are ``example-robot-data/...`` (its folder) and
+``example_robot_descriptions/...`` (its package.xml).
 A name that matches several files is refused with all of them listed.
 """
 
@@ -23,8 +26,9 @@ from ..errors import ArgumentError, UnknownNameError
 from . import packages
 from .packages import IGNORE_MARKERS, PackageSearch, listing, unset_paths
 from .read_options import ReadOptions
+from .robot_file import is_robot_file
 
-SUFFIXES = (".urdf.xacro", ".urdf")  # a bare .xacro is usually a fragment (materials, macros)
+SUFFIXES = (".urdf.xacro", ".urdf", ".xacro")  # stripped from a file name to make its STEM, longest first
 _MAX_DEPTH = 6  # description packages keep their files a few folders down (robots/NAME/urdf/x.urdf)
 GET_SOME = (
     "pip install example-robot-data installs dozens (panda, ur5_robot, talos_full_v2, solo12, ...), "
@@ -124,7 +128,7 @@ def _robot_files(package: Path) -> list[Path]:
     for root, dirs, names in os.walk(package):
         depth = len(Path(root).relative_to(package).parts)
         dirs[:] = sorted(d for d in dirs if not d.startswith(".")) if depth < _MAX_DEPTH else []
-        files += [Path(root) / n for n in sorted(names) if n.endswith(SUFFIXES)]
+        files += [Path(root) / n for n in sorted(names) if is_robot_file(os.path.join(root, n))]
     return files
 
 
@@ -142,7 +146,7 @@ def find_robot(name: str, *, package_dirs: Iterable[str | os.PathLike[str]] = ()
     ``ROS_PACKAGE_PATH`` and ``AMENT_PREFIX_PATH`` (this module's docstring); every call looks again.
 
     Args:
-        name: ``STEM`` (the file name without ``.urdf``/``.urdf.xacro``) when it is unique, or
+        name: ``STEM`` (the file name without ``.urdf``/``.urdf.xacro``/``.xacro``) when it is unique, or
             ``PACKAGE/STEM``, ``PACKAGE/RELATIVE`` or ``PACKAGE/FILE`` (as ``kinfk robots`` lists).
         package_dirs: folders to crawl for packages, as ``--package-dir``.
 

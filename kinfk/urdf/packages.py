@@ -182,7 +182,9 @@ class PackageSearch:
         places += [str(self.crawl(entry)) for entry in ros_package_path()]
         places += [str(share) for share in ament_shares() + installed_shares() if share.is_dir()]
         text = f"looked in {listing(places)}{unset_paths()}"
-        close = CloseMatches()(name, sorted(self._seen(base)), n=1, cutoff=0.75)
+        close = CloseMatches()(
+            name, sorted(self._seen(base) - {name}), n=1, cutoff=0.75
+        )  # not a --package NAME that is no folder
         return text + (f"; did you mean '{close[0]}'?" if close else "")
 
     def crawl(self, root: Path) -> Crawl:

@@ -29,8 +29,11 @@ class ReadOptions:
     Attributes:
         xacro_args: ``<xacro:arg>`` values, name -> value (``--xacro-arg NAME:=VALUE``).
         packages: package name -> folder for ``$(find NAME)`` and ``package://NAME``, looked at
-            first (``--package NAME=PATH``; :mod:`kinfk.urdf.packages` gives the whole order).
-        package_dirs: folders to crawl for packages, as ROS_PACKAGE_PATH is (``--package-dir``).
+            first (``--package NAME=PATH``; :mod:`kinfk.urdf.packages` gives the whole order);
+            made absolute (``~`` expanded; a relative folder is relative to the current folder,
+            not to the robot file: ``$(find NAME)`` then names the same folder from any file).
+        package_dirs: folders to crawl for packages, as ROS_PACKAGE_PATH is (``--package-dir``;
+            made absolute, as ``packages`` are).
         xacro: True expands a file of any name, False reads even a ``.xacro`` file as URDF, None
             expands the files whose name ends in ``.xacro``.
         trust_xacro: xacro's full behaviour (any Python, file or variable), for a file you trust.
@@ -59,7 +62,7 @@ class ReadOptions:
     def __post_init__(self) -> None:
         fix = object.__setattr__  # frozen: the normalised fields are set once, here
         fix(self, "xacro_args", MappingProxyType({str(k): str(v) for k, v in self.xacro_args.items()}))
-        fix(self, "packages", MappingProxyType({str(k): str(v) for k, v in self.packages.items()}))
+        fix(self, "packages", MappingProxyType({str(k): _absolute(v) for k, v in self.packages.items()}))
         fix(self, "package_dirs", _folders(self.package_dirs, "package_dirs", "--package-dir", "folders to crawl for packages"))
         fix(self, "mesh_dirs", _folders(self.mesh_dirs, "mesh_dirs", "--mesh-dir", "folders mesh files may be read from", True))
         fix(self, "xacro_env", tuple(str(name) for name in _listed(self.xacro_env, "xacro_env", "variable names")))
@@ -114,12 +117,19 @@ def _listed(given: Iterable[T], keyword: str, what: str) -> Iterable[T]:
     return given
 
 
+def _absolute(folder: str | os.PathLike[str]) -> str:
+    """``folder`` with ``~`` expanded, relative to the current folder made absolute (not resolved:
+    a symlinked workspace keeps its name in messages). Made once, here: xacro reads a relative
+    ``$(find NAME)`` against the including file's folder (``./a/b/urdf/a/b/...``)."""
+    return os.path.abspath(os.path.expanduser(os.fspath(folder)))
+
+
 def _folders(given: Iterable[Path], keyword: str, flag: str, what: str, resolve: bool = False) -> tuple[Path, ...]:
-    """``given`` as folders (``~`` expanded; resolved with ``resolve``), each once, in order."""
+    """``given`` as folders (``~`` expanded, made absolute; resolved with ``resolve``), each once, in order."""
     found = []
     for folder in _listed(given, keyword, "folders"):
         path = Path(os.fspath(folder)).expanduser()
         if not os.path.isdir(path):
             raise ArgumentError(f"{flag} {path}: not a folder ({keyword}= takes {what})")
-        found.append(path.resolve() if resolve else path)
+        found.append(path.resolve() if resolve else Path(_absolute(path)))
     return tuple(dict.fromkeys(found))
