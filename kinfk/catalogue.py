@@ -86,6 +86,10 @@ _RULES = [
     Rule("attribute-unknown", "warning", "attribute URDF does not define", "urdfdom and yourdfpy ignore it silently: a misspelt rpy loses a rotation"),
     Rule("element-unknown", "warning", "element URDF does not define", "urdfdom and yourdfpy ignore it silently: a misspelt <origin> loses an offset"),
     Rule("element-duplicate", "warning", "element given twice", "urdfdom and yourdfpy read the first and ignore the second without a word"),
+    Rule("joint-attribute-unknown", "error", "joint attribute URDF does not define", "in a joint's <origin>, <axis>, <parent>, <child> or <mimic>: urdfdom and yourdfpy ignore it silently, and so does kinfk, so a misspelt xyz or rpy moves every link after the joint without a word; the file still loads"),
+    Rule("joint-element-unknown", "error", "joint element URDF does not define", "in a <joint> or its <origin>, <axis>, <parent>, <child> or <mimic>: urdfdom and yourdfpy ignore it silently, and so does kinfk, so a misspelt <origin> or <axis> loses an offset or turns the motion about x; the file still loads"),
+    Rule("joint-element-duplicate", "error", "joint <origin>, <axis>, <parent>, <child> or <mimic> given twice", "urdfdom and yourdfpy read the first and ignore the second without a word, and so does kinfk: which one the author meant is a guess, and the poses depend on it; the file still loads"),
+    Rule("joint-quat-ignored", "error", "joint quat_xyzw in a URDF 1.0 file", "urdfdom reads quat_xyzw from URDF 1.1 on: in an older file a joint's quaternion is ignored, and so kinfk reads it, so the poses are not what the quaternion says; the file still loads"),
     # --- names and the tree ------------------------------------------------------------------------
     Rule("link-duplicate", "error", "duplicate link name", "joints refer to links by name; two links with one name are ambiguous, and urdfdom refuses the file", "yes"),
     Rule("joint-duplicate", "error", "duplicate joint name", "joint values are given by name; two joints with one name are ambiguous, and urdfdom refuses the file", "yes"),
@@ -147,6 +151,9 @@ _RULES = [
 # fmt: on
 
 RULES: dict[str, Rule] = {rule.code: rule for rule in _RULES}
+# Errors that leave the poses defined but not what the file seems to say (urdfdom, and so kinfk,
+# ignores a part of a joint's kinematics): the subcommands that print poses name these first.
+POSE_RULES = frozenset(("joint-attribute-unknown", "joint-element-unknown", "joint-element-duplicate", "joint-quat-ignored"))
 # The rules no kinfk: ignore comment can silence, and why (docs/rules.md's last column).
 NOT_INLINE: dict[str, str] = {rule.code: rule.always or rule.inline for rule in _RULES if rule.always or rule.inline}
 

@@ -43,6 +43,7 @@ class Reader:
         self.xacro = xacro  # whether the text may hold xacro at all (else its scans are skipped)
         self.kinematic = False
         self.version = (1, 0)  # the <robot version> being read: URDF 1.1 and 1.2 add attributes
+        self.declared = "declares no version (1.0)"  # how messages say it
         self.features: dict[str, int] = {}
         self._valid: dict[tuple[str, int], tuple[float, ...]] = {}  # number texts read without a finding
         # C of each <origin xyz rpy> text pair read: files repeat rpy="0 0 0" xyz="0 0 0" hundreds of
@@ -222,7 +223,18 @@ class Reader:
             origin = self._origins[key] = transforms.from_xyz_rpy(xyz, rpy)
             origin.setflags(write=False)
             return origin
-        self.feature("quat_xyzw", el)
+        if self.version < (1, 1) and self.kinematic:  # a joint's: the poses are not what the file says
+            self.report(
+                "joint-quat-ignored",
+                el,
+                what,
+                f'<origin quat_xyzw="{el.get("quat_xyzw")}"> is ignored: the file {self.declared}, and urdfdom reads'
+                " quat_xyzw from URDF 1.1 on, so the joint's rotation is rpy's (kinfk reads it so too)",
+                '<robot version="1.1"> if the quaternion is meant, else remove it',
+                cause=("quat", el.get("quat_xyzw")),
+            )
+        else:
+            self.feature("quat_xyzw", el)
         if self.version < (1, 1):  # urdfdom reads quat_xyzw from version 1.1 on, and ignores it before
             rpy = self.floats(el, what, "rpy", 3, "0 0 0")
             return None if xyz is None or rpy is None else transforms.from_xyz_rpy(xyz, rpy)

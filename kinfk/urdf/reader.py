@@ -186,6 +186,8 @@ class _RobotReader(Reader):
             self.report("robot-name-empty", root, "<robot>", f"robot name is empty{said}", hint)
         version = self.read_version(root)
         self.version = version or (1, 0)
+        if root.get("version"):
+            self.declared = f'declares version="{root.get("version")}"'
         materials = self.materials(root)
         self.links = links = [read_link(self, el) for el in root if el.tag == "link"]
         joints = [read_joint(self, el) for el in root if el.tag == "joint"]
@@ -230,7 +232,7 @@ class _RobotReader(Reader):
         """A URDF 1.1/1.2 feature in a file that declares an older version (or none)."""
         if version is None:
             return
-        declared = f'declares version="{root.get("version")}"' if root.get("version") else "declares no version (1.0)"
+        declared = self.declared
         for feature, line in self.features.items():
             needed, effect = _FEATURES[feature]
             if version < needed:

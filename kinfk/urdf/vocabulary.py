@@ -2,9 +2,13 @@
 
 urdfdom and yourdfpy ignore an attribute or element they do not know, and read only the first of
 two ``<origin>`` elements, without a word: a misspelt ``rpY`` or a second origin silently changes
-the pose the author meant. :func:`check_vocabulary` makes each of those a warning (with the close
-match, for a misspelling). Extensions stay quiet: anything namespaced or prefixed
-(``<drake:joint>``, ``drake:acceleration=``) and the well-known extension elements below.
+the pose the author meant. :func:`check_vocabulary` makes each of those a finding (with the close
+match, for a misspelling): an error of its own rule (``joint-attribute-unknown``,
+``joint-element-unknown``, ``joint-element-duplicate``) where it is in what the poses are made of
+(a ``<joint>``'s children, its ``<origin>``, ``<axis>``, ``<parent>``, ``<child>`` and ``<mimic>``),
+a warning elsewhere (a link's, a visual's, a limit's, and ``<joint>``'s own attributes: a misspelt
+name or type is missing, an error already). Extensions stay quiet: anything namespaced
+or prefixed (``<drake:joint>``, ``drake:acceleration=``) and the well-known extension elements below.
 """
 
 from __future__ import annotations
@@ -46,6 +50,7 @@ _SPEC: dict[str, tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]] = {
     "texture": (("filename",), (), ()),
 }
 URDF = {tag: tuple(frozenset(names) for names in spec) for tag, spec in _SPEC.items()}
+POSE_PARTS = frozenset(("origin", "axis", "parent", "child", "mimic"))  # a joint's children the poses depend on
 # Extension elements that real descriptions carry and their own tools read (Gazebo, ROS control,
 # sensors, MuJoCo's and Drake's URDF extensions, PyBullet's contact and deformable elements, old
 # ROS self-collision tags); kinfk leaves them alone. Measured on 1,700 URDFs from PyPI packages.
@@ -65,10 +70,12 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
     ``<robot>``), and for every second occurrence of a child that counts once."""
     hints: dict[tuple[str, str], str] = {}  # (parent, name) -> its suggestion: files repeat a misspelling on every joint
     _check_attributes(reader, root, "<robot>", hints)
-    stack: list[tuple[etree._Element, str]] = [(root, "<robot>")]
+    stack: list[tuple[etree._Element, str, bool]] = [(root, "<robot>", False)]  # (element, owner, in a joint's pose part)
     while stack:
-        el, owner = stack.pop()
+        el, owner, posed = stack.pop()
         parent = el.tag
+        joint = parent == "joint"
+        posed = posed or joint  # an element below a joint, or in one of its pose parts, changes the poses
         children = URDF[parent][1]
         table = _CHILDREN[parent]
         first: dict[str, etree._Element] = {}  # of the children that count once (and a geometry's shape)
@@ -91,11 +98,12 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
                     continue
                 if known is None:
                     if not geometry and tag not in EXTENSIONS.get(parent, ()):  # an unknown shape is geometry-unknown
+                        code = "joint-element-unknown" if posed else "element-unknown"
                         hint = hints.get((parent, f"<{tag}>"))  # a repeated element: its hint is known
-                        if hint is None and reader.wants("element-unknown"):  # else it is only counted
+                        if hint is None and reader.wants(code):  # else it is only counted
                             hint = hints[(parent, f"<{tag}>")] = _suggest(tag, children, "element")
                         reader.report(
-                            "element-unknown",
+                            code,
                             sub,
                             owner,
                             f"<{parent}> has a child <{tag}> that URDF does not define; it is ignored",
@@ -107,7 +115,7 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
             elif known[1]:
                 if tag in first:
                     reader.report(
-                        "element-duplicate",
+                        "joint-element-duplicate" if joint and tag in POSE_PARTS else "element-duplicate",
                         sub,
                         owner,
                         f"<{parent}> has a second <{tag}>; the first (line {first[tag].sourceline}) is used, as urdfdom and yourdfpy read it",
@@ -117,10 +125,13 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
                 first[tag] = sub
             attributes, _, named = known
             inner = _owner(sub, owner) if named else owner
+            # <joint>'s own attributes are name and type: a misspelt one is missing, an error already,
+            # and another (Isaac Sim's dont_collapse) changes no pose, so it stays attribute-unknown
+            pose_part = joint and tag in POSE_PARTS
             if not attributes.issuperset(sub.keys()):  # inline: this runs for every element
-                _check_attributes(reader, sub, inner, hints)
+                _check_attributes(reader, sub, inner, hints, pose_part)
             if len(sub):  # leaves (origin, axis, ...) have nothing more to look at
-                stack.append((sub, inner))
+                stack.append((sub, inner, posed and (tag in POSE_PARTS)))
 
 
 _NAMED = frozenset(("link", "joint", "material"))
@@ -131,19 +142,23 @@ _CHILDREN = {
 }
 
 
-def _check_attributes(reader: Reader, el: etree._Element, owner: str, hints: dict[tuple[str, str], str]) -> None:
+def _check_attributes(
+    reader: Reader, el: etree._Element, owner: str, hints: dict[tuple[str, str], str], pose_part: bool = False
+) -> None:
     """One finding for the attributes of ``el`` URDF does not define (namespaced ones are extensions);
-    elements with the same unknown attributes are merged into one."""
+    elements with the same unknown attributes are merged into one. ``pose_part``: ``el`` is a
+    ``<joint>`` or one of its :data:`POSE_PARTS` (the finding is ``joint-attribute-unknown``)."""
     tag = el.tag
     attributes = URDF[tag][0]
     unknown = [a for a in el.keys() if a not in attributes and a[0] != "{"]
     if unknown:
         names = ", ".join(f"'{a}'" for a in unknown)
+        code = "joint-attribute-unknown" if pose_part else "attribute-unknown"
         hint = hints.get((tag, unknown[0]))
-        if hint is None and reader.wants("attribute-unknown"):  # else it is only counted
+        if hint is None and reader.wants(code):  # else it is only counted
             hint = hints[(tag, unknown[0])] = _suggest(unknown[0], attributes, "attribute")
         reader.report(
-            "attribute-unknown",
+            code,
             el,
             owner,
             f"<{tag}> has {'attributes' if len(unknown) > 1 else 'an attribute'} {names} that URDF does not define; ignored",

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- attribute-unknown: rpY, a misspelt rpy -->
+<!-- joint-attribute-unknown: rpY, a misspelt rpy -->
 <robot name="r">
   <link name="a"/>
   <link name="b"/>

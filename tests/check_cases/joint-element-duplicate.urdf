@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- element-duplicate: a second <origin> in a joint -->
+<!-- joint-element-duplicate: a second <origin> in a joint -->
 <robot name="r">
   <link name="a"/>
   <link name="b"/>

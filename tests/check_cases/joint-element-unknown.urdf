@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- element-unknown: <orign>, a misspelt <origin> -->
+<!-- joint-element-unknown: <orign>, a misspelt <origin> -->
 <robot name="r">
   <link name="a"/>
   <link name="b"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- urdf-version-feature: quat_xyzw (URDF 1.1) in a file that declares no version -->
+<!-- joint-quat-ignored: a joint's quat_xyzw (URDF 1.1) in a file that declares no version: ignored -->
 <robot name="r">
   <link name="a"/>
   <link name="b"/>

@@ -77,7 +77,7 @@ def test_whitespace_before_the_xml_declaration_loads_and_keeps_line_numbers(tmp_
     path = write(tmp_path, text)
     robot = kinfk.load(path)
     rpy_line = next(n for n, row in enumerate(text.splitlines(), start=1) if "rpY" in row)
-    assert codes(robot) == [("xml-declaration", 3), ("attribute-unknown", rpy_line)]
+    assert codes(robot) == [("xml-declaration", 3), ("joint-attribute-unknown", rpy_line)]
     assert_poses_equal_pinocchio(path, robot)
 
 
@@ -143,7 +143,7 @@ def test_text_that_is_not_xml_names_line_and_column(tmp_path: pathlib.Path) -> N
 
 
 # --- never silent ---------------------------------------------------------------------------------
-def test_a_misspelt_attribute_is_a_warning_on_its_line_and_the_pose_is_urdfdoms(tmp_path: pathlib.Path) -> None:
+def test_a_misspelt_joint_attribute_is_an_error_on_its_line_and_the_pose_is_urdfdoms(tmp_path: pathlib.Path) -> None:
     text = PLANAR.replace('<origin xyz="1.0 0 0" rpy="0 0 0"/>', '<origin xyz="1.0 0 0" rpY="0 0 1.57"/>', 1)
     assert text != PLANAR
     path = write(tmp_path, text)
@@ -151,8 +151,8 @@ def test_a_misspelt_attribute_is_a_warning_on_its_line_and_the_pose_is_urdfdoms(
     (finding,) = robot.findings
     line = next(n for n, row in enumerate(text.splitlines(), start=1) if "rpY" in row)
     assert (finding.code, finding.severity, finding.location.line, finding.location.element) == (
-        "attribute-unknown",
-        "warning",
+        "joint-attribute-unknown",
+        "error",
         line,
         "joint 'elbow'",
     )
@@ -160,7 +160,7 @@ def test_a_misspelt_attribute_is_a_warning_on_its_line_and_the_pose_is_urdfdoms(
     assert_poses_equal_pinocchio(path, robot)  # urdfdom ignores rpY: no rotation, and neither has kinfk
 
 
-def test_a_second_origin_is_a_warning_naming_the_one_used(tmp_path: pathlib.Path) -> None:
+def test_a_second_joint_origin_is_an_error_naming_the_one_used(tmp_path: pathlib.Path) -> None:
     first = '<origin xyz="1.0 0 0" rpy="0 0 0"/>'
     text = PLANAR.replace(first, first + '\n    <origin xyz="0 0 5" rpy="0 0 1.57"/>', 1)
     path = write(tmp_path, text)
@@ -168,7 +168,7 @@ def test_a_second_origin_is_a_warning_naming_the_one_used(tmp_path: pathlib.Path
     (finding,) = robot.findings
     rows = text.splitlines()
     first_line = next(n for n, row in enumerate(rows, start=1) if first in row)
-    assert (finding.code, finding.location.line) == ("element-duplicate", first_line + 1)
+    assert (finding.code, finding.severity, finding.location.line) == ("joint-element-duplicate", "error", first_line + 1)
     assert f"the first (line {first_line}) is used" in finding.message
     np.testing.assert_allclose(robot.joint("elbow").origin[:3, 3], [1.0, 0.0, 0.0])
     assert_poses_equal_pinocchio(path, robot)
@@ -178,7 +178,7 @@ def test_a_misspelt_child_element_suggests_the_right_one() -> None:
     text = PLANAR.replace('<axis xyz="0 0 1"/>', '<axsi xyz="0 0 1"/>', 1)
     robot = kinfk.load_string(text)
     (finding,) = robot.findings
-    assert (finding.code, finding.hint) == ("element-unknown", "did you mean 'axis'?")
+    assert (finding.code, finding.hint) == ("joint-element-unknown", "did you mean 'axis'?")
 
 
 def test_extensions_stay_quiet() -> None:
@@ -263,7 +263,8 @@ def test_pose_on_a_file_with_errors_that_do_not_block_says_so_once(tmp_path: pat
     result = run_cli("pose", str(path), "-q", "shoulder=0", "-q", "elbow=0")
     assert result.returncode == 0 and "tool" in result.stdout
     assert one_line(result.stderr)
-    assert result.stderr == f"kinfk: {path} has 2 errors (none blocks posing); kinfk check {path} lists them\n"
+    assert result.stderr.startswith(f"kinfk: {path}:") and " error mass-negative link 'tool'" in result.stderr
+    assert result.stderr.endswith(f"(the first of 2 errors; none blocks posing; kinfk check {path} lists them)\n")
     check = run_cli("check", str(path))
     assert check.returncode == 1
     assert {line.split()[2] for line in check.stdout.splitlines()[:-1]} == {"mass-negative", "inertia-missing"}

@@ -297,7 +297,9 @@ def test_the_command_line_names_the_error_count_in_one_line_and_goes_on(
 ) -> None:
     assert main([*command, str(tree)]) == 0
     err = capsys.readouterr().err
-    assert f"kinfk: {tree} has 2 errors (none blocks posing); kinfk check {tree} lists them\n" in err
+    (said,) = [line for line in err.splitlines() if "lists them" in line]  # one line, naming the first error
+    assert said.startswith(f"kinfk: {tree}:") and " error mimic-undefined " in said
+    assert said.endswith(f"(the first of 2 errors; none blocks posing; kinfk check {tree} lists them)")
     assert "Traceback" not in err
 
 

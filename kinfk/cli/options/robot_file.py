@@ -21,7 +21,7 @@ from ...robot import Robot
 from ...urdf.read_options import ReadOptions
 from ...urdf.reader import parse, read_robot_file
 from ..command import UsageError
-from ..messages import note, plural
+from ..messages import note
 
 # xacro's own positional form, ``xacro robot.urdf.xacro prefix:=left_``: a NAME:=VALUE after FILE
 # is an argument, not a file (a name that is not an identifier, say './a:=b', stays a file name).
@@ -202,8 +202,9 @@ def read_stdin() -> bytes:
 def load_robot(args: argparse.Namespace, options: ReadOptions | None = None) -> Robot:
     """The robot of ``args.file`` (a path, a robot name or ``-``: stdin, URDF, or with --xacro a
     xacro file expanded as if it sat in the working directory), read as ``options`` (None:
-    :func:`read_options` of ``args``) say. Errors that leave the poses defined are said once on
-    stderr, with where to see them."""
+    :func:`read_options` of ``args``) say. Errors that leave the poses defined are said on one
+    stderr line: the first of them (one of :data:`~kinfk.catalogue.POSE_RULES`, a pose that is not
+    what the file seems to say, first), how many there are and where to see them all."""
     options = read_options(args) if options is None else options
     stdin = args.file == STDIN
     file = STDIN_LABEL if stdin else robot_file(args.file, options)
@@ -212,12 +213,18 @@ def load_robot(args: argparse.Namespace, options: ReadOptions | None = None) -> 
     if args.xacro_arg and not options.expands(file):
         names = ", ".join(dict.fromkeys(item.partition(":=")[0] for item in args.xacro_arg))
         note(f"{file} is read as URDF, not expanded with xacro: its xacro arguments are not used ({names}); --xacro expands it")
-    errors = sum(f.severity == "error" for f in robot.findings)
+    errors = [f for f in robot.findings if f.severity == "error"]
     if errors:
+        from ...catalogue import POSE_RULES
+        from ...check.report import line
+
         flag = (" --xacro" if args.xacro else "") + (" --trust-xacro" if args.trust_xacro else "")
         how = (
             f"kinfk check - lists them, given {'the URDF xacro makes of it' if args.xacro else 'the same input'}"
             if stdin else f"kinfk check{flag} {file} lists them"
         )  # fmt: skip
-        note(f"{robot.model.file if stdin else file} has {plural(errors, 'error')} (none blocks posing); {how}")
+        first = next((f for f in errors if f.code in POSE_RULES), errors[0])
+        count = "the file's one error" if len(errors) == 1 else f"the first of {len(errors)} errors"
+        why = "it changes a pose, but blocks none" if first.code in POSE_RULES else "none blocks posing"
+        note(f"{line(first)} ({count}; {why}; {how})")
     return robot
