@@ -9,7 +9,7 @@
   const ELEVATION = (27 * Math.PI) / 180; // the first view: from above the robot's middle ...
   const AZIMUTH = (-40 * Math.PI) / 180; // ... and to its side (from +x towards -y)
   const FILL = 0.8; // of the view's height (and width) the robot's bounding box spans
-  const state = { viewer: null, chain: null, q: [], degrees: [], start: [], free: {}, Ts: [], pending: null, held: new Map(), framed: false };
+  const state = { viewer: null, chain: null, q: [], degrees: [], start: [], free: {}, Ts: [], pending: null, held: new Map(), framed: false, trajectory: null, playing: null };
 
   const el = (tag, props = {}, children = []) => {
     const node = Object.assign(document.createElement(tag), props);
@@ -30,11 +30,16 @@
   const command = el("textarea", { id: "kinfk-command", readOnly: true, rows: 3 });
   command.setAttribute("aria-label", "kinfk pose command line");
   const copy = el("button", { id: "kinfk-copy", type: "button", textContent: "Copy" });
+  const frameSlider = el("input", { id: "kinfk-frame-slider", type: "range", min: "0", max: "0", step: "1", value: "0" });
+  frameSlider.setAttribute("aria-label", "trajectory frame");
+  const frameShown = el("output", { id: "kinfk-frame-shown" });
+  const play = el("button", { id: "kinfk-play", type: "button", textContent: "Play" });
+  const trajectoryBox = el("section", { id: "kinfk-trajectory", hidden: true }, [el("label", { textContent: "Frame " }, [frameShown]), frameSlider, play]);
   const findingsTitle = el("h2", { textContent: "Findings" });
   const findings = el("ul", { id: "kinfk-findings" });
   const findingsBox = el("section", { id: "kinfk-findings-box", hidden: true }, [findingsTitle, findings]);
   panel.append(
-    title, error, joints, notes, el("p", { className: "kinfk-buttons" }, [reset, frameButton]),
+    title, error, trajectoryBox, joints, notes, el("p", { className: "kinfk-buttons" }, [reset, frameButton]),
     el("section", { id: "kinfk-readout" }, [el("label", {}, ["Pose of ", select]), pose, el("label", { className: "kinfk-command" }, ["Command ", copy, command])]),
     findingsBox,
   ); // prettier-ignore
@@ -120,6 +125,60 @@
     state.chain = chain;
     buildPanel(chain);
     if (state.pending && state.pending.generation === chain.generation) receiveQ(state.pending);
+    showTrajectory();
+  }
+
+  // A trajectory (Viewer.animate): its frames' q (and free joints' T_parent_child), played here by
+  // posing the chain at each frame, so the drawing, the sliders and the readout show one frame.
+  function receiveTrajectory(message) {
+    state.trajectory = message;
+    showTrajectory();
+  }
+
+  function showTrajectory() {
+    const trajectory = state.trajectory;
+    const shown = trajectory !== null && state.chain !== null && trajectory.generation === state.chain.generation;
+    trajectoryBox.hidden = !shown;
+    stop();
+    if (!shown) return;
+    frameSlider.max = String(trajectory.q.length - 1);
+    frameSlider.value = "0";
+    showFrame(0, false);
+  }
+
+  // Frame k of the trajectory: its label, and (with `pose`) the robot, sliders and readout there.
+  function showFrame(k, pose) {
+    const trajectory = state.trajectory;
+    frameShown.textContent = `${k} of 0-${trajectory.q.length - 1} (${(k / trajectory.fps).toFixed(2)} s)`;
+    if (!pose) return;
+    state.q = trajectory.q[k].slice();
+    state.degrees = state.q.map(() => undefined);
+    if (trajectory.free.length) state.free = trajectory.free[k];
+    apply();
+  }
+
+  function stop() {
+    if (state.playing !== null) cancelAnimationFrame(state.playing);
+    state.playing = null;
+    play.textContent = "Play";
+  }
+
+  // Play from the frame shown (from 0 at the end) at the trajectory's fps, once.
+  function start() {
+    const trajectory = state.trajectory, last = trajectory.q.length - 1;
+    const first = Number(frameSlider.value) >= last ? 0 : Number(frameSlider.value);
+    const began = performance.now();
+    play.textContent = "Pause";
+    const step = (now) => {
+      const k = Math.min(last, first + Math.floor(((now - began) / 1000) * trajectory.fps));
+      if (String(k) !== frameSlider.value || k === first) {
+        frameSlider.value = String(k);
+        showFrame(k, true);
+      }
+      state.playing = k < last ? requestAnimationFrame(step) : null;
+      if (state.playing === null) play.textContent = "Play";
+    };
+    state.playing = requestAnimationFrame(step);
   }
 
   // A configuration for the chain of the same generation (kept until that chain arrives). With
@@ -151,7 +210,7 @@
     error.hidden = message === null;
   }
 
-  const receivers = { chain: receiveChain, q: receiveQ, findings: receiveFindings, error: receiveError };
+  const receivers = { chain: receiveChain, q: receiveQ, trajectory: receiveTrajectory, findings: receiveFindings, error: receiveError };
   const handle = MeshCat.Viewer.prototype.handle_command;
   MeshCat.Viewer.prototype.handle_command = function (cmd) {
     if (typeof cmd.path === "string" && cmd.path.startsWith(PREFIX)) {
@@ -241,6 +300,11 @@
   }
 
   select.addEventListener("change", () => state.chain && showPose());
+  frameSlider.addEventListener("input", () => {
+    stop();
+    showFrame(Number(frameSlider.value), true);
+  });
+  play.addEventListener("click", () => (state.playing === null ? start() : stop()));
   reset.addEventListener("click", () => {
     if (!state.chain) return;
     state.q = state.start.slice();

@@ -21,7 +21,6 @@ from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import meshcat
-import meshcat.animation
 import meshcat.geometry as mg
 import meshcat.visualizer
 import numpy as np
@@ -106,6 +105,7 @@ class Viewer:
         self._q: dict[str, float] = {}  # the last configuration sent, by joint name
         self._start: dict[str, float] | None = None  # the first one: the page's Reset
         self._free: tuple[dict[str, Any], dict[str, Any]] = ({}, {})  # floating and planar values last given
+        self._playing = False  # a trajectory is on the page (animate)
 
     @property
     def url(self) -> str:
@@ -181,6 +181,9 @@ class Viewer:
             raise ConfigurationError("Viewer.update takes one configuration; use animate() for a sequence")
         self._free = (dict(floating or {}), dict(planar or {}))
         self._show(self._named(q), poses)
+        if self._playing:  # the page shows q now, not a frame of the trajectory
+            page.send(self._vis.window, "trajectory", None)
+            self._playing = False
 
     def _named(self, q: ArrayLike | Mapping[str, ArrayLike]) -> dict[str, float]:
         """``q`` (already accepted by Robot.fk) as joint name -> value."""
@@ -219,21 +222,27 @@ class Viewer:
         floating: Mapping[str, ArrayLike] | None = None,
         planar: Mapping[str, ArrayLike] | None = None,
     ) -> None:
-        """Send the sequence ``qs`` (N, dof) as one meshcat animation the user scrubs in the page;
-        the sliders show the first frame."""
+        """Send the sequence ``qs`` (N, dof) for the page to play at ``fps`` or step through with its
+        frame slider; the page opens at the first frame (the robot, its sliders and its readout),
+        which Reset returns to when it is the first configuration shown.
+
+        The page poses the chain at each frame itself (no meshcat animation: that one moved the
+        drawing but not the sliders, and ended on the last frame)."""
+        if not (np.isfinite(fps) and fps > 0):
+            raise ConfigurationError(f"fps {fps}: expected frames per second > 0, e.g. 30")
         qs = np.atleast_2d(np.asarray(qs, dtype=float))
         poses = self.robot.fk(qs, floating=floating, planar=planar)
         self.draw()
         frames = next(iter(poses.values())).shape[0]
-        animation = meshcat.animation.Animation(default_framerate=fps)
-        for i in range(frames):
-            with animation.at_frame(self._vis, i) as frame:
-                for link, Ts in poses.items():
-                    frame[ROOT][link].set_transform(Ts[i])
-        first = {link: Ts[0] for link, Ts in poses.items()}  # the static scene shows the first frame
-        self._free = ({}, {})  # the page holds free joints where the first frame has them
-        self._show(self._named(qs[0]), first)
-        self._vis.set_animation(animation, play=True, repetitions=1)  # meshcat's slider moves only started actions
+        free = [
+            {j.child: page.rows(transforms.inverse(poses[j.parent][i]) @ poses[j.child][i]) for j in self._free_joints()}
+            for i in range(frames)
+        ] if self._free_joints() else []  # fmt: skip
+        self._free = ({}, {})  # the page holds free joints where each frame has them
+        self._show(self._named(qs[0]), {link: Ts[0] for link, Ts in poses.items()})
+        message = {"generation": self._generation, "fps": float(fps), "q": qs.tolist(), "free": free}
+        page.send(self._vis.window, "trajectory", message)
+        self._playing = True
 
     def set_robot(self, robot: Robot, findings_text: Sequence[str] = ()) -> None:
         """Draw ``robot`` instead of the current one (same server, page and options), e.g. after its

@@ -9,6 +9,7 @@ are compared with Robot.fk.
 from __future__ import annotations
 
 import errno
+import shlex
 import socket
 import subprocess
 import sys
@@ -21,9 +22,10 @@ from browser import kinfk_poses, kinfk_q, scene_poses, wait_kinfk
 from playwright.sync_api import Page
 
 import kinfk
+from kinfk.cli import main
 from kinfk.view import Viewer
 
-from conftest import PAGE_TOL, REPO, ROBOTS
+from conftest import PAGE_TOL, REPO, ROBOTS, write
 
 UR5 = ROBOTS / "ur5.urdf"
 MESHCAT_PORT = 7000  # the port meshcat's bridge tries first
@@ -80,3 +82,36 @@ def test_a_viewer_that_serves_nothing_has_no_url() -> None:
         assert "kinfk-script" in viewer.static_html()
         with pytest.raises(kinfk.ConfigurationError, match="serves no page"):
             _ = viewer.url
+
+
+# --- a trajectory opens at its first frame -------------------------------------------------------
+FPS = 10.0
+
+
+def command_q(page: Page, robot: kinfk.Robot) -> np.ndarray:
+    """The configuration the Command box's ``-q NAME=VALUE`` words give (radians, metres)."""
+    from kinfk.cli.options.joint_values import parse_joint_values
+
+    words = shlex.split(page.get_by_label("kinfk pose command line").input_value())
+    items = [word.removeprefix("-q=") for k, word in enumerate(words) if word.startswith("-q=") or words[k - 1] == "-q"]
+    given = parse_joint_values(robot, items, all_degrees=False)
+    return np.array([given[name] for name in robot.joint_names])
+
+
+def test_a_trajectory_page_opens_at_frame_0_and_its_frame_slider_moves_everything(page: Page, tmp_path: Path) -> None:
+    robot = kinfk.load(UR5)
+    qs = np.linspace(np.zeros(robot.dof), np.linspace(0.5, 1.5, robot.dof), 12)  # frames far apart: the last is not the first
+    trajectory = write(
+        tmp_path / "qs.csv", "\n".join([",".join(robot.joint_names), *(",".join(repr(float(v)) for v in q) for q in qs)])
+    )
+    out = tmp_path / "trajectory.html"
+    assert main(["view", str(UR5), "--trajectory", str(trajectory), "--fps", str(FPS), "--html", str(out)]) == 0
+    page.goto(out.as_uri())
+    wait_kinfk(page, robot.model)
+    page.wait_for_timeout(1000 * len(qs) / FPS + 500)  # past the end of the old page's one play-through
+    assert_page_at(page, robot, qs[0])
+    np.testing.assert_allclose(command_q(page, robot), qs[0], rtol=0, atol=1e-9)
+    for frame in (7, len(qs) - 1):
+        page.get_by_role("slider", name="trajectory frame", exact=True).fill(str(frame))
+        assert_page_at(page, robot, qs[frame])
+        np.testing.assert_allclose(command_q(page, robot), qs[frame], rtol=0, atol=1e-9)

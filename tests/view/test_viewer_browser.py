@@ -290,28 +290,25 @@ def _animated(page: Page, robot: kinfk.Robot, viewer: Viewer) -> np.ndarray:
     viewer.animate(qs, fps=FPS)
     page.goto(viewer.url)
     wait_drawn(page, robot.model)
-    page.wait_for_function("(count) => viewer.animator.actions.length === count", arg=len(robot.link_names))
-    assert page.evaluate("() => viewer.animator.duration") == pytest.approx((FRAMES - 1) / FPS, abs=1e-6)
+    page.wait_for_function("(last) => document.getElementById('kinfk-frame-slider').max === String(last)", arg=FRAMES - 1)
     return qs
 
 
 def _scrub_and_compare(page: Page, robot: kinfk.Robot, qs: np.ndarray) -> None:
-    """Set the page's time slider (its onChange is Animator.seek) to two frames; compare with FK."""
+    """Move the page's frame slider (as a user's drag does) to two frames; compare with FK."""
     Ts = robot.fk(qs)
     seen = []
     for frame in SEEK_FRAMES:
-        page.evaluate("(t) => viewer.animator.time_scrubber.setValue(t)", frame / FPS)
+        page.get_by_role("slider", name="trajectory frame", exact=True).fill(str(frame))
         assert_poses_equal(page, {link: Ts[link][frame] for link in robot.link_names})
         seen.append(scene_poses(page, list(robot.link_names)))
     assert max(float(np.abs(seen[0][link] - seen[1][link]).max()) for link in robot.link_names) > 0.1
 
 
 def test_trajectory_slider_shows_the_library_frames(page: Page, ur5: kinfk.Robot) -> None:
-    # meshcat's Animator.seek() (the slider's onChange) moves only actions that were started, so the
-    # page must start the animation (it plays once on load); the user then pauses and scrubs.
     with Viewer(ur5) as viewer:
         qs = _animated(page, ur5, viewer)
-        page.evaluate("() => viewer.animator.pause()")
+        assert_poses_equal(page, {link: Ts[0] for link, Ts in ur5.fk(qs).items()})  # it opens at frame 0
         _scrub_and_compare(page, ur5, qs)
 
 
