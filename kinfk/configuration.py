@@ -5,7 +5,7 @@ checked and shaped for the solver. Every refusal is a :class:`~kinfk.Configurati
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -100,7 +100,8 @@ def batch(q: Configuration, joint_names: tuple[str, ...], known: frozenset[str],
         if missing:
             shown = ", ".join(repr(m) for m in missing[:10]) + (f" and {len(missing) - 10} more" if len(missing) > 10 else "")
             raise ConfigurationError(
-                f"q has no value for joint{'s' if len(missing) > 1 else ''} {shown}; a mapping must name every joint in joint_names"
+                f"q has no value for joint{'s' if len(missing) > 1 else ''} {shown}; a mapping must name every joint in "
+                "joint_names (robot.configuration(mapping) fills the rest with 0)"
             )
         columns = [_numbers(q[name], f"q['{name}']") for name in joint_names]
         if any(c.ndim > 1 for c in columns):
@@ -139,6 +140,40 @@ def partial(
         name = joint_names[int(np.nonzero(~np.isfinite(q).all(axis=0))[0][0])]
         raise ConfigurationError(f"q['{name}'] holds NaN or infinite values; expected finite numbers")
     return q[0] if single else q
+
+
+def reordered(q: ArrayLike, order: Iterable[str], joint_names: tuple[str, ...], joints: Mapping[str, Joint], robot: str) -> Array:
+    """``q`` whose last axis is in ``order`` (another tool's joint order), as a new array in
+    ``joint_names`` order (:meth:`kinfk.Robot.configuration_from`; ``joints``: every joint by
+    name, ``robot`` the robot's name for messages). Each name of ``joint_names`` must be in
+    ``order`` exactly once, and nothing else."""
+    if isinstance(order, (str, bytes)) or not isinstance(order, Iterable):
+        raise ConfigurationError(f"joint_names={order!r:.60}: expected a sequence of joint names, the order of q's columns")
+    names = [str(name) for name in order]
+    in_q = frozenset(joint_names)
+    at: dict[str, int] = {}
+    for i, name in enumerate(names):
+        if name in at:
+            raise ConfigurationError(f"joint_names names joint '{name}' twice (at {at[name]} and {i}); expected each joint once")
+        at[name] = i
+        joint = joints.get(name)
+        if joint is None:
+            raise UnknownNameError("joint", name, joint_names, robot)
+        if name not in in_q:  # a mimic follower, a fixed, floating or planar joint
+            kind = f"a mimic joint (it follows '{joint.mimic.joint}')" if joint.mimic else f"a {joint.type} joint"
+            raise ConfigurationError(f"joint_names[{i}] '{name}' is {kind}, not in robot.joint_names; leave its column out of q")
+    missing = [name for name in joint_names if name not in at]
+    if missing:
+        shown = ", ".join(repr(m) for m in missing[:10]) + (f" and {len(missing) - 10} more" if len(missing) > 10 else "")
+        raise ConfigurationError(
+            f"joint_names has no joint{'s' if len(missing) > 1 else ''} {shown}; expected every joint in robot.joint_names once"
+        )
+    array = _numbers(q, "q")
+    if array.ndim not in (1, 2) or array.shape[-1] != len(names):
+        raise ConfigurationError(
+            f"q has shape {array.shape}; expected ({len(names)},) or (N, {len(names)}), one column per name of joint_names"
+        )
+    return array[..., [at[name] for name in joint_names]]  # advanced indexing: a new array
 
 
 def _numbers(value: object, what: str) -> Array:

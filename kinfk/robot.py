@@ -122,7 +122,9 @@ class Robot(RobotBase):
 
         Args:
             q: joint values (radians, metres) in ``joint_names`` order, shape (dof,) or (N, dof);
-                or a mapping naming every joint in ``joint_names`` (scalars or shape (N,) arrays).
+                or a mapping naming every joint in ``joint_names`` (scalars or shape (N,) arrays;
+                :meth:`configuration` fills in the joints a mapping leaves out, and
+                :meth:`configuration_from` reorders a ``q`` in another tool's joint order).
             links: the links to return (default: all, in ``link_names`` order).
             floating: floating joint name -> ``T_parent_child`` motion, shape (4, 4) or (N, 4, 4);
                 floating joints not named sit at identity.
@@ -139,8 +141,9 @@ class Robot(RobotBase):
 
         Raises:
             ConfigurationError: ``q`` or a free joint's value has the wrong shape, is not finite
-                numbers, a mapping misses a joint, a floating value is not rigid or names a joint
-                of another type, batch sizes differ, or ``out`` is not as described.
+                numbers, a mapping misses a joint (the message names ``robot.configuration(mapping)``,
+                which fills in the rest), a floating value is not rigid or names a joint of another
+                type, batch sizes differ, or ``out`` is not as described.
             UnknownNameError: ``links``, ``q``, ``floating`` or ``planar`` names a link or joint
                 the robot does not have.
         """

@@ -6,7 +6,7 @@ the solver settings and forward kinematics); users meet it only as ``Robot``.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from functools import cached_property
 from typing import TYPE_CHECKING
 
@@ -84,7 +84,15 @@ class RobotBase:
 
     @cached_property
     def limits(self) -> tuple[Array, Array]:
-        """``(lower, upper)`` read-only arrays in ``joint_names`` order; -inf/inf for continuous joints."""
+        """``(lower, upper)``: two read-only float64 arrays of shape (dof,), in :attr:`joint_names`
+        order (the order of ``q``, so ``np.clip(q, *robot.limits)`` works), in radians for revolute
+        joints and metres for prismatic ones, ``lower[i] <= upper[i]``.
+
+        A joint with no bounds gives ``-inf`` and ``inf``: a continuous joint, a revolute or prismatic
+        joint without ``<limit>`` and one whose lower bound exceeds its upper (both reported in
+        :attr:`findings`). A ``<limit>`` that leaves out ``lower`` or ``upper`` gives 0 there, as urdfdom
+        reads it. Mimic, fixed, floating and planar joints are not in ``q`` and have no entry.
+        """
         lower = np.array([self._bound(n, 0) for n in self.joint_names], dtype=float)
         upper = np.array([self._bound(n, 1) for n in self.joint_names], dtype=float)
         lower.setflags(write=False)  # cached and shared by every caller: writing would change the robot
@@ -127,6 +135,35 @@ class RobotBase:
         if name not in self._link_by_name:
             raise UnknownNameError("link", name, self.link_names, self.name)
         return self._link_by_name[name]
+
+    def configuration_from(self, q: ArrayLike, joint_names: Iterable[str]) -> Array:
+        """``q`` given in another tool's joint order, in :attr:`joint_names` order.
+
+        pinocchio, MuJoCo or a dataset may order the same joints otherwise (pinocchio orders
+        Baxter's left arm before its right one, kinfk keeps the file's order): passing their ``q``
+        straight to :meth:`fk` gives poses of the wrong configuration, without an error.
+
+        >>> names = [n for n, j in zip(model.names[1:], model.joints[1:]) if j.nq == 1]  # pinocchio
+        >>> robot.fk(robot.configuration_from(q_pinocchio, names))
+
+        Args:
+            q: joint values (radians; metres for prismatic joints), shape (k,) or (N, k), one
+                column per name of ``joint_names``.
+            joint_names: the order of ``q``'s columns: every joint of :attr:`joint_names`, each
+                once, and no other (mimic followers, fixed, floating and planar joints are not
+                in ``q``: leave their columns out).
+
+        Returns:
+            a new array, shape (dof,) or (N, dof), in :attr:`joint_names` order.
+
+        Raises:
+            UnknownNameError: ``joint_names`` names a joint the robot does not have; the message
+                lists close matches.
+            ConfigurationError: ``joint_names`` names a joint twice, names a joint that is not in
+                :attr:`joint_names` (a mimic follower, a fixed, floating or planar joint) or
+                misses one; or ``q`` is not numbers of shape (k,) or (N, k).
+        """
+        return configuration.reordered(q, joint_names, self.joint_names, self._joint_by_name, self.name)
 
     def configuration(self, values: Mapping[str, ArrayLike] | None = None, default: float = 0.0) -> Array:
         """``q`` in :attr:`joint_names` order from a mapping that may leave joints out.

@@ -128,27 +128,29 @@ def test_every_relative_link_leads_somewhere(name: str) -> None:
 
 def test_the_datasets_page_runs_as_written(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Its Python writes a dataset, its commands pose it (one process, then --dask local), its
-    Dask snippet reads it back: every block as printed, in order, in a fresh folder."""
+    Dask snippet reads it back: every block as printed, in order, in a fresh folder. The Dask
+    snippet is saved as a script and run as one (``python script.py``, as a user would): Dask's
+    workers are processes that import it again (issue 25 item 5: without its ``__main__`` guard,
+    "Nanny failed to start")."""
     blocks = re.findall(r"```(python|sh)\n(.*?)```", page("docs/datasets.md"), re.S)
     assert [kind for kind, _ in blocks] == ["python", "sh", "python"]
     (tmp_path / "robots").symlink_to(REPO / "robots")
     monkeypatch.chdir(tmp_path)
-    namespace: dict[str, object] = {}
-    for kind, code in blocks:
-        if kind == "python":
-            exec(compile(code, "docs/datasets.md", "exec"), namespace)
-            continue
-        for line in code.strip().splitlines():
-            args = shlex.split(line)
-            assert args[0] == "kinfk"
-            done = subprocess.run([sys.executable, "-m", "kinfk", *args[1:]], capture_output=True, text=True, timeout=120)
-            assert done.returncode == 0, (line, done.stderr)
+    exec(compile(blocks[0][1], "docs/datasets.md", "exec"), {})
+    for line in blocks[1][1].strip().splitlines():
+        args = shlex.split(line)
+        assert args[0] == "kinfk"
+        done = subprocess.run([sys.executable, "-m", "kinfk", *args[1:]], capture_output=True, text=True, timeout=120)
+        assert done.returncode == 0, (line, done.stderr)
+    (tmp_path / "dask_poses.py").write_text(blocks[2][1])
+    script = subprocess.run([sys.executable, "dask_poses.py"], capture_output=True, text=True, timeout=300)
+    assert script.returncode == 0, script.stderr[-2000:]
     import pyarrow.parquet as pq
 
     written = sorted(p.name for p in (tmp_path / "poses").iterdir())
     assert written == [f"part-{k}.parquet" for k in range(4)]
-    column = [pq.read_table(tmp_path / "poses" / name).column("tool0.x").to_numpy() for name in written]
-    np.testing.assert_array_equal(np.asarray(namespace["tool_x"]), np.concatenate(column))
+    x = np.concatenate([pq.read_table(tmp_path / "poses" / name).column("tool0.x").to_numpy() for name in written])
+    assert script.stdout == f"{len(x)} rows, tool0.x from {x.min():.3f} to {x.max():.3f} m\n"  # what the CLI wrote
 
 
 def test_the_interop_page_runs_as_written(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
