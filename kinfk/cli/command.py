@@ -1,12 +1,15 @@
-"""What every subcommand is made of: its parser, the exit codes it ends with (and the sentence of its
-epilog that lists them), and :class:`UsageError`, the command line's own error."""
+"""What every subcommand is made of: its parser (:class:`Parser`), the exit codes it ends with (and
+the sentence of its epilog that lists them), and :class:`UsageError`, the command line's own error."""
 
 from __future__ import annotations
 
 import argparse
+import re
+import sys
 from collections.abc import Callable, Mapping
+from typing import Any, NoReturn
 
-from ..errors import KinfkError
+from ..errors import KinfkError, printable
 
 EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT = 0, 1, 2, 3
 EXIT_SIGNAL = 128  # stopped by a signal: 128 + its number, as shells report it
@@ -42,6 +45,30 @@ def exit_codes(*codes: int, meanings: Mapping[int, str] | None = None, stopped: 
 
 # The top-level --help's: every code main can return.
 EXIT_CODES = exit_codes(EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT, stopped=True)
+
+
+ARGPARSE_SHOWN = 300  # characters of argparse's own message shown (it may quote a value of 1 MB)
+
+
+class Parser(argparse.ArgumentParser):
+    """kinfk's parser and, as argparse makes every subparser of the parser's own class, each
+    subcommand's: a usage error is one line, ``kinfk: error: MESSAGE; see kinfk pose --help``,
+    exit code 2 (argparse's own prints its whole usage block first); and a value starting with ``-`` and
+    a digit is a value (``-q -1.2,0,0.5``, ``--point 0 0 -2e-3``), as Python 3.13's argparse reads
+    it (3.11 takes only ``-1`` and ``-1.5`` for negative numbers, anything else for an unknown option)."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"-\.?[0-9]")  # no kinfk option starts so
+
+    def error(self, message: str) -> NoReturn:
+        refuse(self.prog, message)
+
+
+def refuse(prog: str, message: str) -> NoReturn:
+    """Say argparse's ``message`` about command ``prog`` (``kinfk pose``) on one line; exit 2."""
+    print(f"kinfk: error: {printable(message, ARGPARSE_SHOWN)}; see {prog} --help", file=sys.stderr)
+    raise SystemExit(EXIT_USAGE)
 
 
 def add_command(

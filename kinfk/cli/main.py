@@ -17,7 +17,7 @@ from typing import Any
 from .. import __version__
 from ..errors import InvalidRobotError, KinfkError, OutputError, printable
 from ..solver import kernel_description
-from .command import EXIT_BAD_ROBOT, EXIT_CODES, EXIT_OK, EXIT_OUTPUT, EXIT_SIGNAL, EXIT_USAGE
+from .command import EXIT_BAD_ROBOT, EXIT_CODES, EXIT_OK, EXIT_OUTPUT, EXIT_SIGNAL, EXIT_USAGE, Parser, refuse
 
 STOP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))
 
@@ -40,7 +40,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         extra = take_xacro_args(args, extra)
         if extra:
-            parser.error(f"unrecognized arguments: {' '.join(extra)}")  # as parse_args says it
+            refuse(f"kinfk {args.command}", f"unrecognized arguments: {' '.join(extra)}")  # as parse_args says it
     stdout = sys.stdout
     try:
         with _stop_signals():
@@ -159,7 +159,7 @@ COMMANDS = {
 
 
 def _parser(argv: Sequence[str]) -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = Parser(  # and every subcommand's parser: add_subparsers makes them of the parser's class
         prog="kinfk",
         description="Forward kinematics of URDF robots: where is every link at joint values q?",
         epilog=f"{EXIT_CODES} Example: kinfk pose robots/ur5.urdf -q elbow_joint=90deg",
