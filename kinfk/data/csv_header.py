@@ -9,6 +9,9 @@ are always refused, since ignoring them would pose a configuration the file did 
   lower-cased names >= :data:`TYPO_RATIO`; a column close to a joint the header does hold
   (``elbow_joint_velocity`` next to ``elbow_joint``) is not a typo of it.
 - the name of a joint that is not in q (a mimic follower, a fixed, floating or planar joint).
+
+A first line of numbers only (``0,0.5,-1.2``, as a ROS log or ``np.savetxt`` writes) is a file
+without a header: said so, with the header it needs, rather than read as columns named ``0``.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from ..errors import CloseMatches, ConfigurationError, UnknownNameError
+from ..numbers import read_number
 
 TYPO_RATIO = 0.8  # 'elbw' ~ 'elbow' (0.89) and 'shoulder_pan' ~ 'shoulder_pan_joint' (0.8); 'index' ~ 'index_joint' (0.63) is not
 
@@ -68,6 +72,8 @@ def read_header(
         raise ConfigurationError(f"{path}:1: the header is not CSV ({err}); {expected_csv()}") from None
     columns = [c.strip() for c in row]
     expected = f"expected a header of joint names, e.g. {','.join(joint_names[:3])}"
+    if columns and all(read_number(c) is not None for c in columns):  # 0,0.5,-1.2: a row where the header should be
+        raise ConfigurationError(f"{path}:1: {_no_header(len(columns), joint_names, robot_name)}")
     if not text.strip() or (strict and any(not c for c in columns)):
         raise ConfigurationError(f"{path}:1: {expected}" + (" (--strict-columns: a column has no name)" if text.strip() else ""))
     index = {name: k for k, name in enumerate(joint_names)}
@@ -96,6 +102,15 @@ def read_header(
     if extra and not joints:
         raise ConfigurationError(f"{path}:1: no column of the header is a joint of robot '{robot_name}'; {expected}")
     return Header(len(columns), tuple(joints), tuple(positions), tuple(extra))
+
+
+def _no_header(width: int, joint_names: Sequence[str], robot_name: str) -> str:
+    """What to say of a first line of ``width`` numbers: the header it lacks, in joint_names order."""
+    names = ",".join(joint_names[:12]) + (",..." if len(joint_names) > 12 else "")
+    return (
+        f"no header: line 1 is {width} number{'s' if width != 1 else ''}; a CSV of configurations starts with a line"
+        f" naming the joint of each column, e.g. {names} (the {len(joint_names)} joints of robot '{robot_name}', in order)"
+    )
 
 
 def _refuse_typos(path: str, extra: list[tuple[int, str]], absent: list[str], robot_name: str) -> None:
