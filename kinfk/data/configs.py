@@ -70,6 +70,13 @@ class ConfigSource:
         self.all_degrees = all_degrees
         self._angular = np.array([name not in prismatic for name in self.joint_names], dtype=bool)  # per joint of q
         suffix = Path(path).suffix.lower()
+        if os.path.isdir(path):
+            holds = folder_holds(path)
+            example = next((files[0] for files in holds.values() if files), None)
+            raise ConfigurationError(
+                f"{path}: is a folder, holding {holding(holds)}; expected one .csv or .npy file of configurations"
+                + (f", e.g. {example}" if example else "")
+            )
         if suffix not in CONFIG_FORMATS:
             raise ConfigurationError(f"{path}: configurations must be .csv or .npy, not '{suffix or 'no extension'}'")
         if not os.path.isfile(path):
@@ -188,6 +195,31 @@ def read_configs(
         os.fspath(path), robot.joint_names, robot.name, prismatic=prismatic, not_in_q=not_in_q,
         strict_columns=strict_columns, all_degrees=all_degrees,
     )  # fmt: skip
+
+
+FOLDER_FORMATS = (*CONFIG_FORMATS, ".parquet")
+
+
+def folder_holds(path: str) -> dict[str, list[str]]:
+    """The files of folder ``path`` (below it too) that hold configurations: suffix -> their paths,
+    sorted, for each of :data:`FOLDER_FORMATS`; names starting with ``.`` or ``_`` are skipped, as a
+    Parquet dataset's reader skips them."""
+    found: dict[str, list[str]] = {suffix: [] for suffix in FOLDER_FORMATS}
+    for top, folders, files in os.walk(path):
+        folders[:] = [f for f in folders if not f.startswith((".", "_"))]
+        for name in files:
+            suffix = Path(name).suffix.lower()
+            if suffix in found and not name.startswith((".", "_")):
+                found[suffix].append(os.path.join(top, name))
+    return {suffix: sorted(files) for suffix, files in found.items()}
+
+
+def holding(holds: dict[str, list[str]]) -> str:
+    """``3 .csv files and 1 .npy file`` (what :func:`folder_holds` found), or ``no .csv, .npy or .parquet file``."""
+    counts = [f"{len(files)} {suffix} file{'s' if len(files) > 1 else ''}" for suffix, files in holds.items() if files]
+    if not counts:
+        return f"no {', '.join(FOLDER_FORMATS[:-1])} or {FOLDER_FORMATS[-1]} file"
+    return ", ".join(counts[:-1]) + " and " + counts[-1] if len(counts) > 1 else counts[0]
 
 
 def _not_in_q(robot: Robot, name: str) -> str:

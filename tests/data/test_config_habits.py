@@ -57,3 +57,28 @@ def test_a_long_robot_lists_twelve_joints(tmp_path: Path) -> None:
     path.write_text(",".join(["0"] * 20) + "\n")
     with pytest.raises(ConfigurationError, match=r"e\.g\. j0,j1,j2,j3,j4,j5,j6,j7,j8,j9,j10,j11,\.\.\. \(the 20 joints"):
         read_configs(path, robot)
+
+
+def test_a_folder_is_refused_saying_what_it_holds(ur5: kinfk.Robot, tmp_path: Path) -> None:
+    from kinfk.data.configs import folder_holds  # here: on code without it, the other tests still run
+
+    logs = tmp_path / "logs"
+    (logs / "run=2").mkdir(parents=True)
+    (logs / "_meta").mkdir()
+    for name in ("b.csv", "a.CSV", "run=2/q.npy", "run=2/t.parquet", "_meta/x.csv", ".x.csv", "_y.csv", "read.me"):
+        (logs / name).write_text("")
+    holds = folder_holds(str(logs))
+    assert holds == {
+        ".csv": [str(logs / "a.CSV"), str(logs / "b.csv")],
+        ".npy": [str(logs / "run=2" / "q.npy")],
+        ".parquet": [str(logs / "run=2" / "t.parquet")],
+    }
+    with pytest.raises(ConfigurationError) as err:
+        read_configs(logs, ur5)
+    assert str(err.value) == (
+        f"{logs}: is a folder, holding 2 .csv files, 1 .npy file and 1 .parquet file; expected one .csv or .npy"
+        f" file of configurations, e.g. {logs / 'a.CSV'}"
+    )
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(ConfigurationError, match=r"empty: is a folder, holding no \.csv, \.npy or \.parquet file; expected one"):
+        read_configs(tmp_path / "empty", ur5)

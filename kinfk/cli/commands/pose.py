@@ -19,7 +19,13 @@ from ...robot import Robot
 from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_OUTPUT, EXIT_USAGE, UsageError, add_command, exit_codes
 from ..describe import tips
 from ..messages import fmt, note, plural
-from ..options.configs import add_strict_columns_option, is_parquet, parquet_jobs, read_configs
+from ..options.configs import (
+    add_strict_columns_option,
+    is_parquet,
+    parquet_jobs,
+    read_configs,
+    refuse_folder_without_parquet,
+)
 from ..options.free_joints import FreeJoints, add_free_joint_options, free_joints, note_unset
 from ..options.joint_values import LimitCheck, add_q_options, configuration
 from ..options.orientation import Orientation, add_quat_option
@@ -122,6 +128,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--link {printable(twice)} is given twice; name each link once")
     frame = robot.link(args.relative_to).name if args.relative_to else robot.root
     if args.configs and is_parquet(args.configs):
+        refuse_folder_without_parquet(args.configs)  # before the Parquet options' own errors: a folder of CSV files
         return _parquet(robot, args, links, frame)
     if args.state_column or args.state_order or args.dask:
         flag = "state-column" if args.state_column else "state-order" if args.state_order else "dask"

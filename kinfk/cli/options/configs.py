@@ -10,7 +10,7 @@ import os
 from collections.abc import Sequence
 
 from ...data.columns import PoseColumns
-from ...data.configs import ConfigSource
+from ...data.configs import ConfigSource, folder_holds, holding
 from ...data.configs import read_configs as read_config_file
 from ...data.files import dataset_files
 from ...data.parquet import check_row_groups, open_parquet
@@ -58,6 +58,22 @@ def is_parquet(path: str) -> bool:
     return os.path.isdir(path) or path.lower().endswith(".parquet") or any(c in path for c in "*?[")
 
 
+def refuse_folder_without_parquet(path: str) -> None:
+    """``--configs DIR`` reads DIR's Parquet files: a folder holding none is refused, saying what it
+    holds (a folder of CSV logs is the likely one) and how to give them."""
+    if not os.path.isdir(path):
+        return
+    holds = folder_holds(path)
+    if holds[".parquet"]:
+        return
+    example = next((files[0] for files in holds.values() if files), None)
+    but = f" but {holding(holds)}: give one file at a time, e.g. --configs {example}" if example else ""
+    raise UsageError(
+        f"--configs {path}: a folder is read as a Parquet dataset (its *.parquet files, written to -o FOLDER),"
+        f" and it holds no Parquet files{but}"
+    )
+
+
 def parquet_jobs(
     configs: str, output: str | None, robot: Robot, columns: PoseColumns, strict_columns: bool
 ) -> list[tuple[str, str, int]]:
@@ -65,6 +81,7 @@ def parquet_jobs(
     each file's columns checked for ``robot`` as ``columns`` reads them (a bad one is an error
     before anything is written);
     joints they leave at 0 and the columns they copy are said once on stderr, as for a CSV."""
+    refuse_folder_without_parquet(configs)
     if output is None:
         raise UsageError("Parquet --configs needs -o OUT.parquet or -o FOLDER (Parquet is not printed)")
     files = dataset_files(configs)
