@@ -109,25 +109,29 @@ const kinfkMath = (() => {
     ].join("\n");
   }
 
-  // Python's shlex.quote.
-  const shellQuote = (s) => (s === "" ? "''" : /^[\w@%+=:,./-]+$/.test(s) ? s : "'" + s.replace(/'/g, "'\"'\"'") + "'");
-
-  // A joint value as -q takes it, giving back exactly `value` when kinfk parses it: degrees for
-  // angles when they do (kinfk multiplies by pi / 180 as math.radians does), else radians; metres.
-  function qText(joint, value, degrees) {
-    if (joint.type !== "prismatic") {
-      const shown = degrees !== undefined ? degrees : (value * 180) / Math.PI;
-      if (Number(String(shown)) * (Math.PI / 180) === value) return `${shown}deg`;
+  // A joint value as -q takes it, rounded as a person would type it: the shortest of 0 and the value
+  // at 1 to 17 significant digits (degrees for angles, kinfk multiplying by pi / 180 as math.radians
+  // does; metres) that kinfk reads back within Q_TOL of `value` (1e-9 rad or m: a pose within 1e-6
+  // for any chain shorter than a kilometre of links). 17 digits give `value` exactly.
+  const Q_TOL = 1e-9;
+  function qText(joint, value) {
+    if (Math.abs(value) <= Q_TOL) return "0";
+    const angle = joint.type !== "prismatic";
+    const shown = angle ? (value * 180) / Math.PI : value;
+    for (let digits = 1; digits <= 17; digits++) {
+      const text = String(Number(shown.toPrecision(digits)));
+      const read = angle ? Number(text) * (Math.PI / 180) : Number(text);
+      if (Math.abs(read - value) <= Q_TOL || digits === 17) return angle ? `${text}deg` : text;
     }
-    return String(value);
   }
 
-  // The `kinfk pose` command line printing `link` at configuration q (degrees: the values typed or slid).
-  function command(chain, q, link, degrees) {
-    const words = ["kinfk", "pose", chain.file, "--link", link];
-    chain.joints.forEach((joint, i) => words.push("-q", `${joint.name}=${qText(joint, q[i], degrees[i])}`));
-    return words.map(shellQuote).join(" ");
+  // The `kinfk pose` command line printing link k at configuration q: Python's quoted words
+  // (kinfk/view/command.py: the file and how it was read, `--link NAME`, `-q NAME`) and the values.
+  function command(chain, q, k) {
+    const words = [chain.command.head, chain.command.links[k]];
+    chain.joints.forEach((joint, i) => words.push(`${chain.command.joints[i]}=${qText(joint, q[i])}`));
+    return words.join(" ");
   }
 
-  return { identity, multiply, evaluate, rpy, quatWxyz, fixed6, fmt, poseText, shellQuote, command };
+  return { identity, multiply, evaluate, rpy, quatWxyz, fixed6, fmt, poseText, qText, command };
 })();

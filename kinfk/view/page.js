@@ -105,8 +105,8 @@
   function showPose() {
     const chain = state.chain;
     const k = Math.max(0, chain.links.findIndex((link) => link.name === select.value));
-    pose.textContent = kinfkMath.poseText(chain.links[k].name, chain.root, state.Ts[k]);
-    command.value = kinfkMath.command(chain, state.q, chain.links[k].name, state.degrees);
+    pose.textContent = kinfkMath.poseText(chain.links[k].shown, chain.root_shown, state.Ts[k]);
+    command.value = kinfkMath.command(chain, state.q, k);
   }
 
   // Pose every link at state.q in meshcat's scene, then the panel (`moved`: only that slider changed).

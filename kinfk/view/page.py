@@ -31,6 +31,8 @@ from meshcat.servers import zmqserver
 
 from ..errors import printable
 from ..robot import Robot
+from ..urdf.read_options import ReadOptions
+from . import command
 
 PAGE_ROOT = "kinfk-page"  # scene path of the messages to the page's script (never drawn)
 SCRIPTS = ("kinematics.js", "page.js")
@@ -72,6 +74,7 @@ def chain(
     generation: int,
     node_paths: Mapping[str, Sequence[str]],
     corners: Mapping[str, Sequence[np.ndarray]],
+    options: ReadOptions | None = None,
 ) -> dict[str, Any]:
     """The ``chain`` message: everything the page needs to pose ``robot`` itself.
 
@@ -82,6 +85,9 @@ def chain(
     (a mimic follower reads its leader's column; chains of mimics are folded there already);
     ``corners``: the bounding-box corners (k, 3) of its drawn parts in the link frame, flattened.
     ``joints``: one slider per name of ``robot.joint_names`` with its type and limits (None: unbounded).
+    ``command``: the quoted words of the ``kinfk pose`` command line (:mod:`kinfk.view.command`):
+    ``head`` (``kinfk pose FILE`` and how ``options`` read it), ``links`` (``--link NAME`` per link)
+    and ``joints`` (``-q NAME`` per joint, for the page to append ``=VALUE``).
     """
     model = robot.model
     position = {name: k for k, name in enumerate(robot.link_names)}
@@ -98,15 +104,22 @@ def chain(
         )
     for link in links:
         link["path"] = list(node_paths[link["name"]])
+        link["shown"] = printable(link["name"])  # as kinfk pose prints it in the readout
         link["corners"] = [float(v) for c in corners.get(link["name"], ()) for v in np.asarray(c, dtype=float).reshape(-1)]
     return {
         "generation": generation,
         "robot": robot.name,
         "file": printable(model.file),  # shown on the page; msgpack refuses a non-UTF-8 name's surrogates
         "root": robot.root,
+        "root_shown": printable(robot.root),
         "links": links,
         "joints": [_slider(robot, name) for name in robot.joint_names],
         "free": [{"name": j.name, "type": j.type} for j in robot.joints if _KINDS.get(j.type) is None],
+        "command": {
+            "head": command.head(model, ReadOptions() if options is None else options),
+            "links": command.names(robot.link_names, "--link"),
+            "joints": command.names(robot.joint_names, "-q"),
+        },
     }
 
 

@@ -159,7 +159,7 @@ class Viewer:
         self._sent = {path: key for path, (_, key) in wanted.items()}
         self._generation += 1
         paths = {name: self._vis[ROOT][name].path.entries for name in self.robot.link_names}
-        page.send(self._vis.window, "chain", page.chain(self.robot, self._generation, paths, corners))
+        page.send(self._vis.window, "chain", page.chain(self.robot, self._generation, paths, corners, options))
         self._drawn = True
 
     def update(

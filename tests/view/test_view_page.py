@@ -37,7 +37,7 @@ from kinfk.cli.messages import fmt
 from kinfk.view import Viewer
 from kinfk.view import page as page_module
 
-from conftest import PAGE_TOL, REPO, ROBOTS, SEED, erd_share
+from conftest import PAGE_TOL, PRINT_TOL, REPO, ROBOTS, SEED, erd_share
 
 Q_TOL = 1e-12  # a slider's value (degrees, millimetres, as the page reads it back) against the one set
 ROBOTS_SHOWN = {
@@ -253,7 +253,12 @@ def test_readout_and_its_command_line_are_kinfk_pose(
         assert words[:5] == ["kinfk", "pose", robot.model.file, "--link", link]
         capsys.readouterr()
         assert main(words[1:]) == 0
-        assert readout == capsys.readouterr().out.rstrip("\n")
+        printed = capsys.readouterr().out.rstrip("\n")
+        # the command's values are rounded to within 1e-9 of the page's (kinematics.js qText): a
+        # 6-decimal number may then end one digit apart
+        assert printed.splitlines()[0] == readout.splitlines()[0]
+        numbers = [[float(w) for line in text.splitlines()[1:] for w in line.split()[1:]] for text in (printed, readout)]
+        np.testing.assert_allclose(numbers[0], numbers[1], rtol=0, atol=PRINT_TOL + 1e-9)
         q_given = dict(word.split("=", 1) for word in words[6::2])
         assert list(q_given) == list(robot.joint_names)
 
