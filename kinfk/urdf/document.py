@@ -43,7 +43,7 @@ class Reader:
         self.xacro = xacro  # whether the text may hold xacro at all (else its scans are skipped)
         self.kinematic = False
         self.version = (1, 0)  # the <robot version> being read: URDF 1.1 and 1.2 add attributes
-        self.declared = "declares no version (1.0)"  # how messages say it
+        self.declared: str | None = "declares no version (1.0)"  # how messages say it; None: a version refused
         self.features: dict[str, int] = {}
         self._valid: dict[tuple[str, int], tuple[float, ...]] = {}  # number texts read without a finding
         # C of each <origin xyz rpy> text pair read: files repeat rpy="0 0 0" xyz="0 0 0" hundreds of
@@ -223,7 +223,7 @@ class Reader:
             origin = self._origins[key] = transforms.from_xyz_rpy(xyz, rpy)
             origin.setflags(write=False)
             return origin
-        if self.version < (1, 1) and self.kinematic:  # a joint's: the poses are not what the file says
+        if self.version < (1, 1) and self.kinematic and self.declared:  # a joint's: the poses are not what the file says
             self.report(
                 "joint-quat-ignored",
                 el,

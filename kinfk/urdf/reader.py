@@ -186,7 +186,9 @@ class _RobotReader(Reader):
             self.report("robot-name-empty", root, "<robot>", f"robot name is empty{said}", hint)
         version = self.read_version(root)
         self.version = version or (1, 0)
-        if root.get("version"):
+        if version is None:  # refused (robot-version): what it declares is not a version
+            self.declared = None
+        elif root.get("version"):
             self.declared = f'declares version="{root.get("version")}"'
         materials = self.materials(root)
         self.links = links = [read_link(self, el) for el in root if el.tag == "link"]
@@ -232,7 +234,7 @@ class _RobotReader(Reader):
         """A URDF 1.1/1.2 feature in a file that declares an older version (or none)."""
         if version is None:
             return
-        declared = self.declared
+        declared = self.declared or ""
         for feature, line in self.features.items():
             needed, effect = _FEATURES[feature]
             if version < needed:

@@ -85,9 +85,9 @@ def test_a_config_that_selects_nothing_still_fails_malformed_xml(run, tmp_path: 
 
 def test_a_config_that_selects_nothing_still_fails_a_blocking_error_but_drops_a_warning(run, tmp_path: pathlib.Path) -> None:
     robot = write(tmp_path / "robot.urdf", ZERO_AXIS_URDF.replace('xyz="0 0 0"', 'xyz="0 0 0" rpy="0 0 0" note="x"'))
-    assert run(robot)[:2] == (1, ["attribute-unknown", "axis-zero"])
+    assert run(robot)[:2] == (1, ["joint-attribute-unknown", "axis-zero"])
     write(tmp_path / "kinfk.toml", "select = []\n")
-    assert run("--strict", robot)[:2] == (1, ["axis-zero"])  # the warning goes, the blocking error stays
+    assert run("--strict", robot)[:2] == (1, ["axis-zero"])  # the non-blocking error goes, the blocking one stays
 
 
 def test_a_doctype_and_a_file_too_large_are_reported_whatever_is_selected(run, tmp_path: pathlib.Path) -> None:

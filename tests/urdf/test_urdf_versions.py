@@ -49,7 +49,10 @@ def test_poses_equal_pinocchio_for_each_version(version: str | None, tmp_path: p
             "<capsule>",
             "<limit> acceleration, deceleration or jerk",
         }
-        assert all(f.severity == "warning" for f in features)
+        assert all(f.severity == "warning" for f in features)  # the visual's quaternion: no pose depends on it
+        ignored = [f for f in robot.findings if f.code == "joint-quat-ignored"]  # the joints': the poses do
+        assert sorted(f.location.line for f in ignored) == [22, 30, 38, 45]
+        assert all(f.severity == "error" and not f.blocking for f in ignored)
 
 
 def line_of(path: pathlib.Path, text: str) -> int:
