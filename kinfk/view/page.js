@@ -82,9 +82,12 @@
     notes.textContent = free.length ? `No slider for ${free.join(", ")}: held where Python set it; kinfk pose sets it at identity.` : "";
     if (!chain.joints.length) notes.textContent = `${chain.robot} has no joint to move. ${notes.textContent}`;
     const chosen = select.value;
-    const parents = new Set(chain.links.map((link) => link.parent));
     select.replaceChildren(...chain.links.map((link) => el("option", { value: link.name, textContent: link.name })));
-    const tip = chain.links.find((link, k) => !parents.has(k)) || chain.links[0];
+    // the end effector, as far as the chain can tell: the deepest link (most joints from the root;
+    // the first of equals), the tip of the longest chain (links come parents first)
+    const depth = [];
+    chain.links.forEach((link, k) => (depth[k] = link.parent < 0 ? 0 : depth[link.parent] + 1));
+    const tip = chain.links[depth.reduce((best, d, k) => (d > depth[best] ? k : best), 0)];
     select.value = chain.links.some((link) => link.name === chosen) ? chosen : tip.name;
   }
 

@@ -21,7 +21,6 @@ from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import meshcat
-import meshcat.geometry as mg
 import meshcat.visualizer
 import numpy as np
 
@@ -29,10 +28,10 @@ from .. import transforms
 from ..errors import ConfigurationError
 from ..robot import Robot
 from ..urdf.read_options import ReadOptions
-from . import page
+from . import markers, page
 from .mesh_geometry import MeshGeometry
 from .offline import OfflineWindow
-from .scene import Part, lambert, link_parts
+from .scene import Part, link_parts
 from .server import Server
 
 if TYPE_CHECKING:
@@ -138,12 +137,13 @@ class Viewer:
             for part in link_parts(self.robot.model, link, collision, search, self.warnings, access):
                 wanted[(link.name, part.name)] = (part, _key(part))
                 corners.setdefault(link.name, []).append(part.corners_link)
-            if frames:
-                wanted[(link.name, "frame")] = (None, "triad")
+        size = markers.extent(self.robot.fk(np.zeros(self.robot.dof)), corners) if frames else 0.0
         if frames:
+            for link in self.robot.model.links:
+                wanted[(link.name, "frame")] = (None, ("triad", size))
             for joint in self.robot.joints:
                 if joint.dof == 1 or joint.type == "planar":
-                    arrow = _axis_arrow(joint.axis)
+                    arrow = markers.axis_rod(joint.axis, size)
                     wanted[(joint.child, arrow.name)] = (arrow, _key(arrow))
         links = set(self.robot.link_names)
         for gone, name in [path for path in self._sent if path not in wanted]:
@@ -153,7 +153,7 @@ class Viewer:
             if self._sent.get(path) == key:
                 continue
             if drawn is None:
-                self._vis[ROOT][path[0]][path[1]].set_object(mg.triad(0.1))
+                self._vis[ROOT][path[0]][path[1]].set_object(markers.triad(size))
             else:
                 _send(self._vis[ROOT][path[0]], drawn)
         self._sent = {path: key for path, (_, key) in wanted.items()}
@@ -353,17 +353,3 @@ def _send(node: meshcat.Visualizer, part: Part) -> None:
     child = node[part.name]
     child.set_object(part.geometry, part.material)
     child.set_transform(part.T_link_part)
-
-
-def _axis_arrow(axis: np.ndarray, length: float = 0.15) -> Part:
-    """A thin cylinder along the unit ``axis`` from the joint origin (the child frame at zero)."""
-    y = np.array([0.0, 1.0, 0.0])
-    v = np.cross(y, axis)
-    s, c = np.linalg.norm(v), float(y @ axis)
-    R = np.eye(3) if s < 1e-12 else transforms.rot_axis(v / s, np.arctan2(s, c))
-    if s < 1e-12 and c < 0:
-        R = transforms.rot_x(np.pi)
-    T = np.eye(4)
-    T[:3, :3] = R
-    T[:3, 3] = R @ np.array([0.0, length / 2, 0.0])
-    return Part("axis", mg.Cylinder(length, 0.004), lambert((0.9, 0.8, 0.1, 1.0)), T)
