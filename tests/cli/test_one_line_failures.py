@@ -112,7 +112,10 @@ def test_a_signal_under_dask_local_is_kinfk_s_one_line_and_leaves_no_partial(
     a worker that got it printed its KeyboardInterrupt traceback (1 run in 6 once writing, most
     runs while starting)."""
     joints = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
-    zeros = pa.chunked_array([pa.array(np.zeros(100_000))] * 10)  # 10 row groups of 1e5 rows a file: minutes of work
+    # 20 row groups of 1e5 rows a file: work enough that a signal sent as late as a starved test sees the
+    # first partial file still finds the run going (with 10, a full suite sharing 2 cores with other
+    # jobs once saw the run finish first, exit 0)
+    zeros = pa.chunked_array([pa.array(np.zeros(100_000))] * 20)
     (tmp_path / "in").mkdir()
     for k in range(4):
         pq.write_table(pa.table(dict.fromkeys(joints, zeros)), tmp_path / "in" / f"p{k}.parquet", row_group_size=100_000)
