@@ -17,6 +17,7 @@ from pathlib import Path
 from ..model import Collision, Geometry, Link, Material, RobotModel, Visual
 from ..urdf import meshes
 from ..urdf.packages import PackageSearch
+from . import texture
 from .part import COLLISION_RGBA, DEFAULT_RGBA, Part, Shape, Triangles
 
 RGBA = tuple[float, float, float, float]
@@ -45,7 +46,7 @@ def link_parts(
     kind = "collision" if collision else "visual"
     parts = []
     for i, item in enumerate(items):
-        rgba = _rgba(model, item.material) if isinstance(item, Visual) else COLLISION_RGBA
+        rgba = _rgba(model, link.name, item.material, search, access, warn) if isinstance(item, Visual) else COLLISION_RGBA
         made = _geometry(model.file, link.name, item.geometry, rgba, search, access, warn)
         if made is not None:
             geometry, color = made
@@ -53,13 +54,32 @@ def link_parts(
     return parts
 
 
-def _rgba(model: RobotModel, material: Material | None) -> RGBA:
+def _rgba(
+    model: RobotModel,
+    link: str,
+    material: Material | None,
+    search: PackageSearch,
+    access: meshes.MeshAccess | None,
+    warn: list[str],
+) -> RGBA:
+    """A visual's colour: its material's ``<color>``, else its ``<texture>``'s mean colour (opaque),
+    each first as the visual gives it, then as the robot-level material of that name does; else
+    the default grey (a texture that cannot be read is a line in ``warn``)."""
     if material is None:
         return DEFAULT_RGBA
+    defined = model.materials.get(material.name)
     if material.rgba is not None:
         return material.rgba
-    defined = model.materials.get(material.name)
-    return defined.rgba if defined is not None and defined.rgba is not None else DEFAULT_RGBA
+    if defined is not None and defined.rgba is not None and material.texture is None:
+        return defined.rgba
+    named = material if material.texture is not None else defined
+    if named is None or named.texture is None:
+        return DEFAULT_RGBA
+    mean = texture.mean_rgb(named.texture, model.file, search, access)
+    if isinstance(mean, str):
+        warn.append(f"{model.file}:{named.line}: link '{link}': texture '{named.texture}' {mean}; drawn in the default grey")
+        return DEFAULT_RGBA
+    return (*mean, 1.0)
 
 
 def _geometry(

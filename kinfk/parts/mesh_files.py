@@ -263,9 +263,14 @@ def _texture_colors(visual: Any, n: int, faces: np.ndarray) -> np.ndarray | None
             per_vertex = np.round(sampled * tint).astype(np.uint8)
             per_corner: np.ndarray = per_vertex[faces]
             return per_corner
-        mean = np.asarray(image.convert("RGB"), dtype=float).reshape(-1, 3).mean(axis=0)
-        return _tile(np.round(mean * tint), faces)
+        return _tile(np.round(image_mean_rgb(image) * tint), faces)
     return None if factor is None else _tile(np.round(factor * 255), faces)
+
+
+def image_mean_rgb(image: Any) -> np.ndarray:
+    """The mean colour (3,) of a PIL image, 0..255 (not rounded): a texture drawn as one colour."""
+    mean: np.ndarray = np.asarray(image.convert("RGB"), dtype=float).reshape(-1, 3).mean(axis=0)
+    return mean
 
 
 def _tile(rgb: np.ndarray, faces: np.ndarray) -> np.ndarray:
