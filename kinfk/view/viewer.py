@@ -106,6 +106,12 @@ class Viewer:
         self._free: tuple[dict[str, Any], dict[str, Any]] = ({}, {})  # floating and planar values last given
         self._playing = False  # a trajectory is on the page (animate)
 
+    def _node(self, link: str) -> meshcat.Visualizer:
+        """The scene node of ``link``: one node under ROOT whatever the name (meshcat splits a path at
+        ``/`` and restarts it at an empty part, so ``arm/tool`` would sit inside ``arm``'s node,
+        moved by it, and ``/tool`` outside ROOT)."""
+        return self._vis[ROOT][link.replace("%", "%25").replace("/", "%2F")]
+
     @property
     def url(self) -> str:
         """The page showing the robot (on loopback unless another host was asked for).
@@ -147,18 +153,18 @@ class Viewer:
                     wanted[(joint.child, arrow.name)] = (arrow, _key(arrow))
         links = set(self.robot.link_names)
         for gone, name in [path for path in self._sent if path not in wanted]:
-            node = self._vis[ROOT][gone]
+            node = self._node(gone)
             (node if gone not in links else node[name]).delete()
         for path, (drawn, key) in wanted.items():
             if self._sent.get(path) == key:
                 continue
             if drawn is None:
-                self._vis[ROOT][path[0]][path[1]].set_object(markers.triad(size))
+                self._node(path[0])[path[1]].set_object(markers.triad(size))
             else:
-                _send(self._vis[ROOT][path[0]], drawn)
+                _send(self._node(path[0]), drawn)
         self._sent = {path: key for path, (_, key) in wanted.items()}
         self._generation += 1
-        paths = {name: self._vis[ROOT][name].path.entries for name in self.robot.link_names}
+        paths = {name: self._node(name).path.entries for name in self.robot.link_names}
         page.send(self._vis.window, "chain", page.chain(self.robot, self._generation, paths, corners, options))
         self._drawn = True
 
@@ -196,7 +202,7 @@ class Viewer:
         slider values for the joints it already had)."""
         self.draw()
         for link in self.robot.link_names:
-            self._vis[ROOT][link].set_transform(poses[link])
+            self._node(link).set_transform(poses[link])
         self._q = q
         if self._start is None:
             self._start = dict(q)

@@ -222,3 +222,30 @@ def test_the_pose_panel_fits_or_scrolls(page: Page, tmp_path: Path, width: int) 
     assert found["panelRight"] < width  # the view keeps part of the window
     if width >= 640:
         assert found["poseFits"], "the pose readout needs a sideways scroll in a 640 px window"
+
+
+# --- link names with a slash ---------------------------------------------------------------------
+SLASHED = """<robot name="slashed">
+  <link name="base"/>
+  <link name="arm"><visual><geometry><box size="0.1 0.02 0.02"/></geometry></visual></link>
+  <link name="arm/tool"><visual><geometry><box size="0.02 0.02 0.02"/></geometry></visual></link>
+  <link name="/top"><visual><geometry><sphere radius="0.02"/></geometry></visual></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/><origin xyz="0 0 0.2"/>
+    <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="arm"/><child link="arm/tool"/><origin xyz="0.3 0 0" rpy="0.4 0 0"/>
+    <axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="j3" type="fixed"><parent link="arm/tool"/><child link="/top"/><origin xyz="0 0 0.1"/></joint>
+</robot>"""
+
+
+def test_a_link_named_inside_another_s_name_is_drawn_where_it_is(page: Page, tmp_path: Path) -> None:
+    robot = kinfk.load_string(SLASHED)
+    q = np.array([0.7, -0.5])
+    with Viewer(robot) as viewer:
+        viewer.update(q)
+        out = write(tmp_path / "slashed.html", viewer.static_html())
+    page.goto(out.as_uri())
+    page.wait_for_function("window.kinfk !== undefined && window.kinfk.ready()")
+    held, expected = kinfk_poses(page), robot.fk(q)  # the matrices of the nodes the page draws each link in
+    errors = {link: float(np.abs(held[link] - expected[link]).max()) for link in robot.link_names}
+    assert max(errors.values()) <= 1e-6, errors
