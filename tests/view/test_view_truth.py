@@ -77,7 +77,7 @@ def test_html_binds_no_port_and_the_page_is_complete(busy_port: None, page: Page
 
 def test_a_viewer_that_serves_nothing_has_no_url() -> None:
     robot = kinfk.load(UR5)
-    with Viewer(robot) as viewer:
+    with Viewer(robot, serve=False) as viewer:
         viewer.update(np.zeros(robot.dof))
         assert "kinfk-script" in viewer.static_html()
         with pytest.raises(kinfk.ConfigurationError, match="serves no page"):
