@@ -111,10 +111,15 @@ def test_a_trajectory_page_opens_at_frame_0_and_its_frame_slider_moves_everythin
     page.wait_for_timeout(1000 * len(qs) / FPS + 500)  # past the end of the old page's one play-through
     assert_page_at(page, robot, qs[0])
     np.testing.assert_allclose(command_q(page, robot), qs[0], rtol=0, atol=1e-9)
-    for frame in (7, len(qs) - 1):
+    for frame in (7, 3):
         page.get_by_role("slider", name="trajectory frame", exact=True).fill(str(frame))
         assert_page_at(page, robot, qs[frame])
         np.testing.assert_allclose(command_q(page, robot), qs[frame], rtol=0, atol=1e-9)
+    page.get_by_role("button", name="Play").click()  # from frame 3 to the end, once
+    page.wait_for_function("(last) => kinfk.q().every((v, i) => v === last[i])", arg=qs[-1].tolist())
+    page.wait_for_function("() => document.getElementById('kinfk-play').textContent === 'Play'")
+    assert page.get_by_role("slider", name="trajectory frame", exact=True).input_value() == str(len(qs) - 1)
+    assert_page_at(page, robot, qs[-1])
 
 
 # --- --frames scale with the robot; the link selector starts at the end effector -----------------
