@@ -26,7 +26,7 @@ class _Reply:
         self.last = data
 
 
-class _Bridge(zmqserver.ZMQWebSocketBridge):  # type: ignore[misc]  # meshcat has no types (pyproject lists the others)
+class _Bridge(zmqserver.ZMQWebSocketBridge):  # meshcat has no types: pyproject.toml allows the subclass
     """The bridge's scene tree and command handler, without its web server, ZeroMQ socket and loop."""
 
     def __init__(self) -> None:  # not the base class's: that one binds the ports
