@@ -268,9 +268,12 @@ def _texture_colors(visual: Any, n: int, faces: np.ndarray) -> np.ndarray | None
 
 
 def image_mean_rgb(image: Any) -> np.ndarray:
-    """The mean colour (3,) of a PIL image, 0..255 (not rounded): a texture drawn as one colour."""
-    mean: np.ndarray = np.asarray(image.convert("RGB"), dtype=float).reshape(-1, 3).mean(axis=0)
-    return mean
+    """The mean colour (3,) of a PIL image, 0..255 (not rounded): a texture drawn as one colour.
+    From each band's histogram (PIL's ImageStat): no float copy of the pixels, which for a small
+    file of a large image would be gigabytes."""
+    from PIL import ImageStat
+
+    return np.array(ImageStat.Stat(image.convert("RGB")).mean, dtype=float)
 
 
 def _tile(rgb: np.ndarray, faces: np.ndarray) -> np.ndarray:

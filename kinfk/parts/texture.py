@@ -18,6 +18,10 @@ import numpy as np
 from ..urdf import meshes
 from ..urdf.packages import PackageSearch
 
+# A texture is read whole to be averaged: a PNG of a few kilobytes can hold a huge image, so its
+# size is checked from the header first (16.8 M pixels: 4096 x 4096, 64 MB decoded as RGBA).
+MAX_TEXTURE_PIXELS = 4096 * 4096
+
 
 def mean_rgb(
     filename: str, urdf_file: str, search: PackageSearch, access: meshes.MeshAccess | None
@@ -50,6 +54,9 @@ def _cached_mean(path: str, mtime_ns: int, size: int) -> tuple[float, float, flo
 
     try:
         with meshes.open_regular(Path(path)) as handle, Image.open(handle) as image:
+            width, height = image.size  # from the header: nothing decoded yet
+            if width * height > MAX_TEXTURE_PIXELS:
+                return f"not read: {width} x {height} pixels, over the {MAX_TEXTURE_PIXELS:,} kinfk reads"
             image.load()
             mean = image_mean_rgb(image)
     except (OSError, UnidentifiedImageError, ValueError, Image.DecompressionBombError) as err:

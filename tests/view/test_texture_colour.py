@@ -83,3 +83,19 @@ def test_a_missing_texture_is_one_warning_and_the_default_grey(tmp_path: Path, c
     assert main(["export", str(urdf), "-o", str(tmp_path / "r.glb")]) == 0
     err = capsys.readouterr().err
     assert "texture 'gone.png' not found" in err and err.count("\n") == 1, err
+
+
+def test_a_small_file_of_a_huge_image_is_not_decoded(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A texture is averaged whole: a PNG of ~60 kB can hold 8000 x 8000 pixels (256 MB as RGBA,
+    2.3 GB as the float copy the mean once took). Its size is read from the header and refused."""
+    (tmp_path / "textures").mkdir()
+    Image.new("L", (8000, 8000)).save(tmp_path / "textures" / "huge.png")
+    assert (tmp_path / "textures" / "huge.png").stat().st_size < 200_000
+    urdf = write(
+        tmp_path / "r.urdf",
+        ROBOT.replace("MATERIALS", "").replace("VISUAL_MATERIAL", OWN).replace("FILE", "textures/huge.png"),
+    )
+    assert main(["export", str(urdf), "-o", str(tmp_path / "r.glb")]) == 0
+    err = capsys.readouterr().err
+    assert "8000 x 8000 pixels, over the 16,777,216 kinfk reads" in err and err.count("\n") == 1, err
+    assert (tmp_path / "r.glb").exists()
