@@ -155,6 +155,7 @@ COMMANDS = {
     "robots": "kinfk.cli.commands.robots",
     "export": "kinfk.cli.commands.export",
     "expand": "kinfk.cli.commands.expand",
+    "lsp": "kinfk.cli.commands.lsp",
 }
 
 

@@ -1,0 +1,123 @@
+"""Go to definition: ``<parent link>``, ``<child link>`` -> the ``<link>``; ``<mimic joint>`` -> the
+``<joint>``; a ``<material name>`` reference -> the robot-level ``<material>``; a xacro macro
+call ``<xacro:NAME>`` -> its ``<xacro:macro name="NAME">``, in the buffer or a file it includes
+(a relative path, or ``$(find PKG)/...`` resolved as kinfk resolves packages).
+
+Read from the text alone (nothing is expanded): a name built by xacro (``${prefix}base``) is found
+only where the buffer spells it the same way.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..urdf.meshes import open_regular
+from ..urdf.read_options import ReadOptions
+from ..urdf.safexml import MAX_FILE_BYTES
+from .ranges import Span, Tag, Text
+
+REFERENCES = {("parent", "link"): "link", ("child", "link"): "link", ("mimic", "joint"): "joint"}
+FIND = re.compile(r"\$\(find\s+([^)\s]+)\)")
+MAX_INCLUDES = 64  # files read while looking for a macro, includes of includes counted
+
+
+@dataclass(frozen=True)
+class Target:
+    """A definition: the file and the span of its start tag in that file's text."""
+
+    path: str
+    text: Text
+    span: Span
+
+
+def definition(text: Text, path: str, offset: int) -> Target | None:
+    """Where the thing named by the start tag under ``offset`` is defined, if it is found."""
+    tag = text.tag_at(offset)
+    if tag is None:
+        return None
+    values = {a.name: a.value for a in text.attributes(tag)}
+    for (name, attribute), kind in REFERENCES.items():
+        if tag.name == name and attribute in values:
+            span = _named(text, kind, values[attribute])
+            return Target(path, text, span) if span is not None else None
+    if tag.name == "material" and "name" in values:
+        span = _material(text, values["name"])
+        return Target(path, text, span) if span is not None else None
+    if tag.name.startswith("xacro:") and tag.name != "xacro:macro":
+        return _macro(text, path, tag.name.split(":", 1)[1])
+    return None
+
+
+def _named(text: Text, kind: str, name: str) -> Span | None:
+    for tag in text.tags:
+        if tag.name == kind and _value(text, tag, "name") == name:
+            return tag.span
+    return None
+
+
+def _material(text: Text, name: str) -> Span | None:
+    """The ``<material name>`` that defines ``name``: one with a colour or texture inside (a
+    reference is an empty ``<material name="x"/>``), else the first of the name."""
+    first = None
+    for tag in text.tags:
+        if tag.name == "material" and _value(text, tag, "name") == name:
+            if text.text[tag.span.end - 2] != "/":
+                return tag.span
+            first = first or tag.span
+    return first
+
+
+def _value(text: Text, tag: Tag, attribute: str) -> str | None:
+    for a in text.attributes(tag):
+        if a.name == attribute:
+            return a.value
+    return None
+
+
+def _macro(text: Text, path: str, name: str) -> Target | None:
+    """The macro ``name``: in this text, else in the files it includes, breadth first."""
+    queue, seen = [(path, text)], {os.path.abspath(path)}
+    while queue:
+        here, body = queue.pop(0)
+        for tag in body.tags:
+            if tag.name == "xacro:macro" and _value(body, tag, "name") == name:
+                return Target(here, body, tag.span)
+        for tag in body.tags:
+            if tag.name != "xacro:include" or len(seen) >= MAX_INCLUDES:
+                continue
+            included = _resolve(_value(body, tag, "filename") or "", here)
+            if included is None or os.path.abspath(included) in seen:
+                continue
+            seen.add(os.path.abspath(included))
+            read = _read(included)
+            if read is not None:
+                queue.append((included, Text(read)))
+    return None
+
+
+def _resolve(filename: str, here: str) -> str | None:
+    """An include's file: relative to the including file, ``$(find PKG)`` by kinfk's package search;
+    None for anything else xacro would have to evaluate (``${...}``, ``$(arg ...)``)."""
+    found = FIND.match(filename)
+    if found is not None:
+        base = Path(here).resolve().parent
+        roots = ReadOptions().search().roots(found.group(1), base)
+        root = next(iter(roots), None)
+        if root is None:
+            return None
+        filename = str(root) + filename[found.end() :]
+    if "$" in filename:
+        return None
+    return os.path.join(os.path.dirname(here), filename)
+
+
+def _read(path: str) -> str | None:
+    try:
+        with open_regular(Path(path)) as handle:  # a FIFO or a device is refused, not waited on
+            data = handle.read(MAX_FILE_BYTES + 1)
+    except (OSError, ValueError):
+        return None
+    return data.decode("utf-8", "replace") if len(data) <= MAX_FILE_BYTES else None

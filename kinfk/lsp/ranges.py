@@ -1,0 +1,146 @@
+"""Where in a buffer's text a finding is: the start tag of the element at its line, or the attribute
+its message names (``<origin> has an attribute 'rpY'`` -> ``rpY="..."``).
+
+A finding carries a line (libxml2's: the line of the ``>`` that ends the element's start tag), not
+columns; the range is found again in the text, so that an editor underlines what the message
+speaks of. Offsets are ``str`` indices; :class:`Text` turns them into (line, character) positions.
+"""
+
+from __future__ import annotations
+
+import bisect
+import re
+from dataclasses import dataclass
+
+from ..errors import Finding
+
+# A start tag, quotes allowed to hold '>' (as kinfk.check.suppress reads them); group 1: its name.
+START_TAG = re.compile(r"""<([^\s/!?>"'=]+)[^>"']*(?:(?:"[^"]*"|'[^']*')[^>"']*)*>""")
+ATTRIBUTE = re.compile(r"""([^\s=/>"']+)\s*=\s*("([^"]*)"|'([^']*)')""")
+COMMENT = re.compile(r"<!--.*?-->|<!\[CDATA\[.*?\]\]>|<\?.*?\?>", re.DOTALL)
+QUOTED = re.compile(r"'([^']*)'")
+TAG_NAMED = re.compile(r"<([\w:.-]+)>")
+
+
+@dataclass(frozen=True)
+class Span:
+    """``text[start:end]``."""
+
+    start: int
+    end: int
+
+
+@dataclass(frozen=True)
+class Tag:
+    """One start tag: ``name`` and where it is."""
+
+    name: str
+    span: Span
+
+
+@dataclass(frozen=True)
+class Attribute:
+    """One attribute of a start tag: the whole ``name="value"`` and the value inside its quotes."""
+
+    name: str
+    value: str
+    span: Span
+    value_span: Span
+
+
+class Text:
+    """A buffer's text with its line starts and start tags, read once."""
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+        self.starts = [0] + [m.end() for m in re.finditer("\n", text)]
+        hidden = [m.span() for m in COMMENT.finditer(text)]
+        self.tags: list[Tag] = []
+        for m in START_TAG.finditer(text):
+            if any(a <= m.start() < b for a, b in hidden):
+                continue
+            self.tags.append(Tag(m.group(1), Span(m.start(), m.end())))
+        self._ends = [tag.span.end - 1 for tag in self.tags]
+
+    def position(self, offset: int) -> tuple[int, int]:
+        """0-based (line, character) of ``offset``."""
+        line = bisect.bisect_right(self.starts, offset) - 1
+        return line, offset - self.starts[line]
+
+    def offset(self, line: int, character: int) -> int:
+        """The offset of a 0-based (line, character), clamped to the text."""
+        if line >= len(self.starts):
+            return len(self.text)
+        end = self.starts[line + 1] - 1 if line + 1 < len(self.starts) else len(self.text)
+        return min(self.starts[line] + max(character, 0), end)
+
+    def line_span(self, line: int) -> Span:
+        """A 1-based line without its leading and trailing blanks (line 0 or past the end: the first line)."""
+        index = line - 1 if 0 < line <= len(self.starts) else 0
+        start = self.starts[index]
+        end = self.starts[index + 1] - 1 if index + 1 < len(self.starts) else len(self.text)
+        body = self.text[start:end]
+        stripped = body.strip()
+        if not stripped:
+            return Span(start, end)
+        first = start + body.index(stripped)
+        return Span(first, first + len(stripped))
+
+    def tags_ending_on(self, line: int) -> list[Tag]:
+        """The start tags whose ``>`` is on the 1-based ``line``."""
+        if not 0 < line <= len(self.starts):
+            return []
+        low = self.starts[line - 1]
+        high = self.starts[line] if line < len(self.starts) else len(self.text) + 1
+        first = bisect.bisect_left(self._ends, low)
+        last = bisect.bisect_left(self._ends, high)
+        return self.tags[first:last]
+
+    def tag_at(self, offset: int) -> Tag | None:
+        """The start tag that holds ``offset``, if any."""
+        index = bisect.bisect_right([t.span.start for t in self.tags], offset) - 1
+        if index >= 0 and self.tags[index].span.start <= offset < self.tags[index].span.end:
+            return self.tags[index]
+        return None
+
+    def attributes(self, tag: Tag) -> list[Attribute]:
+        """The attributes of ``tag``, in order."""
+        body_start = tag.span.start + 1 + len(tag.name)
+        found = []
+        for m in ATTRIBUTE.finditer(self.text, body_start, tag.span.end):
+            group = 3 if m.group(3) is not None else 4
+            found.append(Attribute(m.group(1), m.group(group), Span(m.start(), m.end()), Span(m.start(group), m.end(group))))
+        return found
+
+
+def element_tag(text: Text, f: Finding) -> Tag | None:
+    """The start tag a finding is about: of those ending on its line, the one its message names
+    (``<origin> has ...``), else of its element's kind (``joint 'j'``), else the first."""
+    tags = text.tags_ending_on(f.location.line)
+    if not tags:
+        return None
+    wanted = [m.group(1) for m in TAG_NAMED.finditer(f.message)] + [f.location.element.split(" ", 1)[0]]
+    for name in wanted:
+        for tag in tags:
+            if tag.name == name or tag.name.endswith(":" + name):
+                return tag
+    return tags[0]
+
+
+def finding_span(text: Text, f: Finding) -> Span:
+    """Where ``f`` is: the attribute its message names by a quoted name or value, else its start
+    tag, else its line (a finding of line 0, about the whole file: the first line)."""
+    tag = element_tag(text, f)
+    if tag is None:
+        return text.line_span(f.location.line)
+    quoted = QUOTED.findall(f.message)
+    attributes = text.attributes(tag)
+    for word in quoted:
+        for attribute in attributes:
+            if attribute.name == word:
+                return attribute.span
+    for word in quoted:
+        for attribute in attributes:
+            if attribute.value == word and word:
+                return attribute.span
+    return tag.span

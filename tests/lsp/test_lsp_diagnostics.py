@@ -1,0 +1,108 @@
+"""``kinfk lsp``'s diagnostics through a real client over stdio equal ``kinfk check --json``'s
+findings for every case file and every xacro test file (code, severity, line), and an edit of the
+unsaved buffer that fixes a defect clears its diagnostic."""
+
+from __future__ import annotations
+
+import pathlib
+from typing import Any
+
+import pytest
+import pytest_lsp
+from lsp_session import REPO, Buffers, check_json, config, initialise
+from lsprotocol import types
+from pytest_lsp import LanguageClient
+
+CASES = sorted((REPO / "tests" / "check_cases").glob("*.urdf"))
+XACRO = sorted(p for p in (REPO / "tests" / "xacro").rglob("*") if p.name.endswith((".xacro", ".urdf")))
+SEVERITY = {types.DiagnosticSeverity.Error: "error", types.DiagnosticSeverity.Warning: "warning"}
+SEVERITY[types.DiagnosticSeverity.Information] = "info"
+
+pytestmark = pytest.mark.asyncio(loop_scope="module")
+
+
+@pytest_lsp.fixture(config=config(), scope="module")
+async def client(lsp_client: LanguageClient) -> Any:
+    await initialise(lsp_client)
+    yield
+    await lsp_client.shutdown_session()
+
+
+def expected(path: pathlib.Path) -> list[tuple[str, str, int]]:
+    """check --json's findings as (code, severity, line); a finding in another file (an included
+    one) is shown at line 0 of this one."""
+    found = []
+    for f in check_json(path):
+        here = f["file"].split("#", 1)[0] == str(path)
+        found.append((f["code"], f["severity"], f["line"] if here else 0))
+    return sorted(found)
+
+
+def shown(diagnostics: list[types.Diagnostic]) -> list[tuple[str, str, int]]:
+    found = []
+    for d in diagnostics:
+        assert d.source == "kinfk" and isinstance(d.code, str) and isinstance(d.data, dict)
+        line = d.data["line"]
+        if line:  # the range covers the finding's line: the element's start tag ends there
+            assert d.range.start.line + 1 <= line <= d.range.end.line + 1, (d.code, line, d.range)
+        assert d.severity is not None
+        found.append((d.code, SEVERITY[d.severity], line))
+    return sorted(found)
+
+
+@pytest.mark.filterwarnings("ignore::pytest.PytestWarning")  # the module's asyncio mark, on a plain test
+def test_the_cases_are_found() -> None:
+    assert len(CASES) > 60 and len(XACRO) >= 5
+
+
+@pytest.mark.parametrize("path", CASES + XACRO, ids=lambda p: str(p.relative_to(REPO)))
+async def test_diagnostics_equal_check_json(client: LanguageClient, path: pathlib.Path) -> None:
+    buffers = Buffers(client)
+    uri, diagnostics = await buffers.open(path.relative_to(REPO))
+    await buffers.close(uri)
+    assert shown(diagnostics) == expected(path.relative_to(REPO))
+
+
+async def test_a_diagnostic_names_the_attribute_and_the_rule(client: LanguageClient) -> None:
+    path = pathlib.Path("tests/check_cases/attribute-unknown.urdf")
+    buffers = Buffers(client)
+    uri, diagnostics = await buffers.open(path)
+    await buffers.close(uri)
+    [d] = diagnostics
+    line = path.read_text().split("\n")[6]  # line 7: <origin xyz="0 0 0.1" rpY="0 0 1.57"/>
+    start = line.index('rpY="0 0 1.57"')
+    assert (d.range.start.line, d.range.start.character) == (6, start)
+    assert (d.range.end.line, d.range.end.character) == (6, start + len('rpY="0 0 1.57"'))
+    assert d.code == "attribute-unknown" and d.severity == types.DiagnosticSeverity.Warning
+    assert "did you mean 'rpy'?" in d.message
+    # the catalogue's title and rationale follow, as kinfk check --rules lists them
+    assert (
+        d.message.split("\n")[1]
+        == "attribute URDF does not define: urdfdom and yourdfpy ignore it silently: a misspelt rpy loses a rotation"
+    )
+
+
+async def test_fixing_the_unsaved_buffer_clears_the_diagnostic(client: LanguageClient) -> None:
+    path = pathlib.Path("tests/check_cases/attribute-unknown.urdf")
+    buffers = Buffers(client)
+    uri, before = await buffers.open(path)
+    assert [d.code for d in before] == ["attribute-unknown"]
+    after = await buffers.change(uri, path.read_text().replace("rpY=", "rpy="))
+    assert after == []
+    again = await buffers.change(uri, path.read_text().replace("rpY=", "rPy="))  # a new defect in the same buffer
+    assert [d.code for d in again] == ["attribute-unknown"] and "'rPy'" in again[0].message
+    await buffers.close(uri)
+
+
+async def test_fixing_an_unsaved_xacro_buffer_clears_the_diagnostic(client: LanguageClient) -> None:
+    path = pathlib.Path("tests/xacro/kinfk_arm_description/urdf/arm.urdf.xacro")
+    good = path.read_text()
+    bad = good.replace('<axis xyz="${axis}"/>', '<axis xyz="0 0 0"/>', 1)
+    assert bad != good
+    buffers = Buffers(client)
+    uri, before = await buffers.open(path, bad)  # the include ($(find ...)/materials.xacro) is read from disk
+    assert "axis-zero" in [d.code for d in before]
+    after = await buffers.change(uri, good)
+    assert "axis-zero" not in [d.code for d in after]
+    assert sorted(d.code for d in after) == sorted(f["code"] for f in check_json(path))
+    await buffers.close(uri)
