@@ -61,11 +61,8 @@ LAYERS: dict[str, tuple[int, str]] = {
     "kinfk.view": (3, "view"),
     "kinfk.data": (3, "data"),
     "kinfk.dask": (3, "data"),
-    "kinfk": (4, "public API"),
-    "kinfk.lsp": (
-        4,
-        "lsp",
-    ),  # the language server (kinfk lsp): a presentation layer over check, imported only by cli  # kinfk/__init__.py itself, not the modules below it
+    "kinfk": (4, "public API"),  # kinfk/__init__.py itself, not the modules below it
+    "kinfk.lsp": (4, "lsp"),  # the language server (kinfk lsp), over check; only cli imports it
     "kinfk.cli": (5, "cli"),
     "kinfk.__main__": (6, "python -m kinfk"),
 }
