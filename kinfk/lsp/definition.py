@@ -1,7 +1,8 @@
 """Go to definition: ``<parent link>``, ``<child link>`` -> the ``<link>``; ``<mimic joint>`` -> the
 ``<joint>``; a ``<material name>`` reference -> the robot-level ``<material>``; a xacro macro
 call ``<xacro:NAME>`` -> its ``<xacro:macro name="NAME">``, in the buffer or a file it includes
-(a relative path, or ``$(find PKG)/...`` resolved as kinfk resolves packages).
+(a relative path, or ``$(find PKG)/...`` resolved as kinfk resolves packages); each looked for in
+the buffer first, then in the files it includes.
 
 Read from the text alone (nothing is expanded): a name built by xacro (``${prefix}base``) is found
 only where the buffer spells it the same way.
@@ -41,33 +42,20 @@ def definition(text: Text, path: str, offset: int) -> Target | None:
     values = {a.name: a.value for a in text.attributes(tag)}
     for (name, attribute), kind in REFERENCES.items():
         if tag.name == name and attribute in values:
-            span = _named(text, kind, values[attribute])
-            return Target(path, text, span) if span is not None else None
+            return _search(text, path, kind, values[attribute])
     if tag.name == "material" and "name" in values:
-        span = _material(text, values["name"])
-        return Target(path, text, span) if span is not None else None
+        return _search(text, path, "material", values["name"])
     if tag.name.startswith("xacro:") and tag.name != "xacro:macro":
-        return _macro(text, path, tag.name.split(":", 1)[1])
+        return _search(text, path, "xacro:macro", tag.name.split(":", 1)[1])
     return None
 
 
-def _named(text: Text, kind: str, name: str) -> Span | None:
-    for tag in text.tags:
-        if tag.name == kind and _value(text, tag, "name") == name:
-            return tag.span
-    return None
-
-
-def _material(text: Text, name: str) -> Span | None:
-    """The ``<material name>`` that defines ``name``: one with a colour or texture inside (a
-    reference is an empty ``<material name="x"/>``), else the first of the name."""
-    first = None
-    for tag in text.tags:
-        if tag.name == "material" and _value(text, tag, "name") == name:
-            if text.text[tag.span.end - 2] != "/":
-                return tag.span
-            first = first or tag.span
-    return first
+def _defines(text: Text, tag: Tag, kind: str, name: str) -> bool:
+    """Whether ``tag`` is the ``<kind name="name">`` that defines it; a ``<material>`` defines its
+    name when it has a colour or texture inside (a reference is an empty ``<material name="x"/>``)."""
+    if tag.name != kind or _value(text, tag, "name") != name:
+        return False
+    return kind != "material" or text.text[tag.span.end - 2] != "/"
 
 
 def _value(text: Text, tag: Tag, attribute: str) -> str | None:
@@ -77,13 +65,13 @@ def _value(text: Text, tag: Tag, attribute: str) -> str | None:
     return None
 
 
-def _macro(text: Text, path: str, name: str) -> Target | None:
-    """The macro ``name``: in this text, else in the files it includes, breadth first."""
+def _search(text: Text, path: str, kind: str, name: str) -> Target | None:
+    """The first start tag that defines ``name`` as a ``kind``: in this text, else in the files it includes, breadth first."""
     queue, seen = [(path, text)], {os.path.abspath(path)}
     while queue:
         here, body = queue.pop(0)
         for tag in body.tags:
-            if tag.name == "xacro:macro" and _value(body, tag, "name") == name:
+            if _defines(body, tag, kind, name):
                 return Target(here, body, tag.span)
         for tag in body.tags:
             if tag.name != "xacro:include" or len(seen) >= MAX_INCLUDES:

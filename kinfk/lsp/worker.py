@@ -9,6 +9,7 @@ makes pointless (:meth:`Worker.cancel`).
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import threading
 import time
@@ -19,7 +20,8 @@ from ..catalogue import finding
 from ..errors import Finding, Location
 from .buffer_check import Outcome, check_buffer, over_budget
 
-GRACE_S = 2.0  # past the check's own deadline, before the process is killed (the engine stops itself first)
+GRACE_S = 0.5  # past the check's own deadline, before the process is killed (an expansion stops itself at it)
+START_S = 60.0  # at most, for a new process to be ready (past it, the check's own time runs)
 POLL_S = 0.01  # how often a waiting check looks whether it was cancelled
 
 
@@ -82,6 +84,11 @@ class Worker:
         process.start()
         theirs.close()
         self._process, self._connection = process, mine
+        # Its start (an interpreter, numpy, lxml, xacro) is not the buffer's time: the check's
+        # clock starts once it says it is ready.
+        with contextlib.suppress(EOFError, OSError):  # one that died starting is found by check's loop
+            if mine.poll(START_S):
+                mine.recv()
         return mine
 
 
@@ -91,6 +98,7 @@ def serve(connection: Connection) -> None:
         import xacro  # noqa: F401  # loaded once here, not at the first xacro buffer
     except ImportError:  # pragma: no cover - a dependency of kinfk
         pass
+    connection.send("ready")
     while True:
         try:
             path, data, seconds = connection.recv()
