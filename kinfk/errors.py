@@ -35,16 +35,53 @@ def _rebuilt(cls: type[KinfkError], args: tuple[Any, ...], state: dict[str, Any]
 
 
 @dataclass(frozen=True)
+class Call:
+    """A xacro macro call: ``<xacro:MACRO ARGS>`` at ``file``'s ``line`` (``args`` as written)."""
+
+    macro: str
+    file: str
+    line: int
+    args: str = ""
+
+    def __str__(self) -> str:
+        where = f"{printable(self.file)}:{self.line}" if self.line else printable(self.file)
+        return f"xacro:{printable(self.macro)} at {where}" + (f", {printable(self.args)}" if self.args else "")
+
+
+MAX_CALLS_SHOWN = 3  # call chains a message lists; the rest are counted
+
+
+@dataclass(frozen=True)
 class Location:
-    """Where something is in a robot description: file, 1-based line (0 if unknown), element."""
+    """Where something is in a robot description: file, 1-based line (0 if unknown), element.
+
+    For a xacro file, ``file`` and ``line`` are where the xacro source wrote the element (the top
+    file, an included file or a macro body), ``calls`` the chains of macro calls that instantiated
+    it there (each outermost first; several when one source line was instantiated by several
+    calls), ``expanded`` its line in the URDF xacro made (``kinfk expand``'s output; 0: not xacro).
+    """
 
     file: str
     line: int
     element: str
+    calls: tuple[tuple[Call, ...], ...] = ()
+    expanded: int = 0
+    more_calls: int = 0  # chains past those kept in ``calls``
 
     def __str__(self) -> str:
         where = f"{printable(self.file)}:{self.line}" if self.line else printable(self.file)
         return f"{where}: {printable(self.element)}" if self.element else where
+
+    def called(self) -> str:
+        """The macro calls as messages end with them: `` (xacro:seg at a.xacro:15, n=1; ...)``,
+        each chain innermost call first (`` < `` the call that made it); "" for none."""
+        if not self.calls:
+            return ""
+        chains = [" < ".join(str(call) for call in reversed(chain)) for chain in self.calls[:MAX_CALLS_SHOWN]]
+        more = len(self.calls) - MAX_CALLS_SHOWN + self.more_calls
+        if more > 0:
+            chains.append(f"and {more} more call{'s' if more > 1 else ''}")
+        return " (" + "; ".join(chains) + ")"
 
 
 @dataclass(frozen=True)
@@ -65,7 +102,7 @@ class Finding:
 
     def __str__(self) -> str:
         text = f"{self.location}: {printable(self.message)}"
-        return f"{text}; {printable(self.hint)}" if self.hint else text
+        return (f"{text}; {printable(self.hint)}" if self.hint else text) + self.location.called()
 
 
 # What a terminal or a CI log acts on, or hides, in a name a file chose. Listed, not taken from

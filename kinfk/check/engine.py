@@ -23,6 +23,7 @@ from ..urdf.findings import Findings
 from ..urdf.packages import PackageSearch
 from ..urdf.read_options import ReadOptions
 from ..urdf.xacro.budget import DEADLINE_S
+from ..urdf.xacro.located import Expanded
 from . import suppress
 
 # A run's time budget (kinfk check DIR): a base and a rate for each byte of its robot files, so that
@@ -176,9 +177,15 @@ def _check_data(
 ) -> list[Finding]:
     """The findings of URDF ``data`` named ``label`` (meshes resolved from ``path``, packages by
     the search ``where``, and named by it), after the file's own suppression comments (none read
-    when not ``inline``)."""
+    when not ``inline``). The findings of URDF xacro made (:class:`~kinfk.urdf.xacro.located.Expanded`)
+    are at the xacro source that wrote them, and the comments of those source files apply."""
     analysis = urdf.analyse(data, label)
-    found = list(analysis.findings) + mesh_findings(path, analysis.links, where, access)
+    meshes_found = mesh_findings(path, analysis.links, where, access)
+    if isinstance(data, Expanded):
+        sources = data.sources
+        found = sorted([*analysis.findings, *sources.locate(meshes_found)], key=sources.order)
+        return sorted(suppress.apply_sources(found, sources.texts, inline=inline), key=sources.order)
+    found = list(analysis.findings) + meshes_found
     return suppress.apply(sorted(found, key=lambda f: f.location.line), data, label, inline=inline)
 
 

@@ -1,4 +1,8 @@
-"""Findings -> text for people and machines: plain lines, JSON, GitHub annotations, SARIF 2.1."""
+"""Findings -> text for people and machines: plain lines, JSON, GitHub annotations, SARIF 2.1.
+
+A finding on a xacro file is at the source line that wrote it (:mod:`kinfk.urdf.xacro.located`);
+every format names the macro calls that instantiated it, and JSON and SARIF also its line in the
+expanded URDF (``kinfk expand``'s output)."""
 
 from __future__ import annotations
 
@@ -10,7 +14,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..catalogue import RULES
-from ..errors import Finding, printable
+from ..errors import Call, Finding, printable
 
 FORMATS = ("text", "json", "github", "sarif")
 _SARIF_LEVEL = {"error": "error", "warning": "warning", "info": "note"}
@@ -18,14 +22,28 @@ _GITHUB_LEVEL = {"error": "error", "warning": "warning", "info": "notice"}
 
 
 def line(f: Finding) -> str:
-    """``file:line: severity CODE element: message; hint``."""
+    """``file:line: severity CODE element: message; hint`` (then the macro calls, for xacro:
+    `` (xacro:seg at arm.urdf.xacro:15, n=1; ...)``)."""
     where = f"{printable(f.location.file)}:{f.location.line}" if f.location.line else printable(f.location.file)
     element = f" {printable(f.location.element)}:" if f.location.element else ""
     hint = f"; {printable(f.hint)}" if f.hint else ""
-    return f"{where}: {f.severity} {f.code}{element} {printable(f.message)}{hint}"
+    return f"{where}: {f.severity} {f.code}{element} {printable(f.message)}{hint}{f.location.called()}"
+
+
+def _call(call: Call) -> dict[str, object]:
+    return {"macro": call.macro, "file": call.file, "line": call.line, "args": call.args}
 
 
 def as_dict(f: Finding) -> dict[str, object]:
+    """One finding as JSON; one of a xacro file also has ``calls`` (each chain of macro calls that
+    instantiated it, outermost first), ``more_calls`` and ``expanded_line``."""
+    more: dict[str, object] = {}
+    if f.location.expanded:
+        more = {
+            "calls": [[_call(c) for c in chain] for chain in f.location.calls],
+            "more_calls": f.location.more_calls,
+            "expanded_line": f.location.expanded,
+        }
     return {
         "file": f.location.file,
         "line": f.location.line,
@@ -35,7 +53,7 @@ def as_dict(f: Finding) -> dict[str, object]:
         "message": f.message,
         "hint": f.hint,
         "blocking": f.blocking,
-    }
+    } | more
 
 
 def render(findings: Sequence[Finding], fmt: str, version: str) -> str:
@@ -71,7 +89,7 @@ def _github(f: Finding) -> str:
     props += f",title={escape(f.code, True)}"
     element = f"{escape(f.location.element)}: " if f.location.element else ""
     hint = f"; {escape(f.hint)}" if f.hint else ""
-    return f"::{_GITHUB_LEVEL[f.severity]} {props}::{element}{escape(f.message)}{hint}"
+    return f"::{_GITHUB_LEVEL[f.severity]} {props}::{element}{escape(f.message)}{hint}{escape(f.location.called())}"
 
 
 def sarif(findings: Sequence[Finding], version: str) -> dict[str, object]:
@@ -92,21 +110,37 @@ def sarif(findings: Sequence[Finding], version: str) -> dict[str, object]:
         if f.location.line:
             physical["region"] = {"startLine": f.location.line}
         element = f"{f.location.element}: " if f.location.element else ""
-        results.append(
-            {
-                "ruleId": f.code,
-                "ruleIndex": used.index(f.code),
-                "level": _SARIF_LEVEL[f.severity],
-                "message": {"text": element + f.message + (f"; {f.hint}" if f.hint else "")},
-                "locations": [{"physicalLocation": physical}],
-            }
-        )
+        result: dict[str, object] = {
+            "ruleId": f.code,
+            "ruleIndex": used.index(f.code),
+            "level": _SARIF_LEVEL[f.severity],
+            "message": {"text": element + f.message + (f"; {f.hint}" if f.hint else "") + f.location.called()},
+            "locations": [{"physicalLocation": physical}],
+        }
+        if f.location.expanded:
+            result |= _sarif_calls(f)
+        results.append(result)
     driver = {"name": "kinfk", "version": version, "informationUri": "https://pypi.org/project/kinfk/", "rules": rules}
     return {
         "$schema": "https://json.schemastore.org/sarif-2.1.0.json",
         "version": "2.1.0",
         "runs": [{"tool": {"driver": driver}, "results": results}],
     }
+
+
+def _sarif_calls(f: Finding) -> dict[str, object]:
+    """A xacro finding's macro calls as related locations (one per call, innermost call of each
+    chain first) and its expanded line as a property."""
+    related: list[dict[str, object]] = []
+    for chain in f.location.calls:
+        for call in reversed(chain):
+            physical: dict[str, object] = {"artifactLocation": {"uri": _uri(call.file)}}
+            if call.line:
+                physical["region"] = {"startLine": call.line}
+            text = f"xacro:{call.macro} called here" + (f" ({call.args})" if call.args else "")
+            related.append({"id": len(related), "physicalLocation": physical, "message": {"text": text}})
+    extra: dict[str, object] = {"properties": {"expandedLine": f.location.expanded}}
+    return extra | ({"relatedLocations": related} if related else {})
 
 
 def _uri(path: str) -> str:

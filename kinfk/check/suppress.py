@@ -12,8 +12,9 @@ alone, so that ``kinfk: ignore mass-not-positive`` (codes without brackets) is n
 A ``kinfk:`` comment kinfk cannot read (a misspelt directive, an unknown code) is a
 ``suppression-invalid`` finding, and a code that silenced nothing a ``suppression-unused`` one;
 neither can be silenced by a comment; so is a code that no comment can silence. Comments are found
-in the bytes the reader parsed (for a xacro file, xacro's output: xacro drops a comment right
-before a xacro element such as a macro call, so put it inside the macro, before the element).
+in the bytes the reader parsed; for a xacro file, in the xacro source files, since its findings
+are at the source lines that wrote them (:func:`apply_sources`): a comment before an element of a
+macro body silences what every call of the macro makes of it.
 ``apply(..., inline=False)`` (``kinfk check --no-inline``) reads no comment at all.
 
 Time is linear in the file: each stretch between a comment and the element after it is read once,
@@ -23,9 +24,10 @@ however many comments are stacked there.
 from __future__ import annotations
 
 import bisect
+import dataclasses
 import difflib
 import re
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from ..catalogue import BLOCKS_LOADING, NOT_INLINE, RULES, finding, inline_silenceable
@@ -53,7 +55,7 @@ class Suppression:
     text: str
 
 
-def apply(findings: Sequence[Finding], data: bytes, file: str, *, inline: bool = True) -> list[Finding]:
+def apply(findings: Sequence[Finding], data: bytes, file: str, *, inline: bool = True, calls: bool = False) -> list[Finding]:
     """``findings`` of the URDF text ``data`` without those its ``kinfk: ignore`` comments silence,
     plus a finding for each comment that cannot be read or silenced nothing, sorted by line.
 
@@ -62,6 +64,9 @@ def apply(findings: Sequence[Finding], data: bytes, file: str, *, inline: bool =
         data: the text the reader parsed.
         file: the name findings carry.
         inline: False reads no comment: ``findings`` as they are (``kinfk check --no-inline``).
+        calls: ``findings`` are a xacro file's, in several files: a comment applies to those at its
+            element in ``file``, and a comment before a macro call in ``file`` to what that call
+            made (the finding keeps the calls no comment silenced).
 
     Returns:
         the findings kept; a file the reader could not parse keeps its findings as they are, and
@@ -77,11 +82,17 @@ def apply(findings: Sequence[Finding], data: bytes, file: str, *, inline: bool =
     kept: list[Finding] = []
     for f in findings:
         line = f.location.line
-        if line and (line in bare or (line, f.code) in named):
+        here = not calls or f.location.file == file
+        if here and line and (line in bare or (line, f.code) in named):
             if inline_silenceable(f):
                 hit.add((line, f.code))
                 continue
             held.setdefault(line, {})[f.code] = NOT_INLINE.get(f.code) or BLOCKS_LOADING
+        if calls and f.location.calls:
+            left = _uncalled(f, file, bare, named, hit, held)
+            if left is None:
+                continue
+            f = left
         kept.append(f)
     hit_lines = {line for line, _ in hit}
     unused: list[Finding] = []
@@ -93,6 +104,41 @@ def apply(findings: Sequence[Finding], data: bytes, file: str, *, inline: bool =
         if idle:
             unused.append(_unused(s, idle, file, held))
     return sorted(kept + invalid + unused, key=lambda f: f.location.line)
+
+
+def _uncalled(
+    f: Finding, file: str, bare: set[int], named: set[tuple[int, str]], hit: set[tuple[int, str]], held: dict[int, dict[str, str]]
+) -> Finding | None:
+    """``f`` without the macro call chains that pass a call in ``file`` a comment silences ``f``'s
+    rule at; None when that leaves none."""
+    silenceable = inline_silenceable(f)
+    left = []
+    for chain in f.location.calls:
+        sites = [c.line for c in chain if c.file == file and (c.line in bare or (c.line, f.code) in named)]
+        for site in sites:
+            if silenceable:
+                hit.add((site, f.code))
+            else:
+                held.setdefault(site, {})[f.code] = NOT_INLINE.get(f.code) or BLOCKS_LOADING
+        if not sites or not silenceable:
+            left.append(chain)
+    if len(left) == len(f.location.calls):
+        return f
+    if not left and not f.location.more_calls:
+        return None
+    return dataclasses.replace(f, location=dataclasses.replace(f.location, calls=tuple(left)))
+
+
+def apply_sources(findings: Sequence[Finding], texts: Mapping[str, bytes], *, inline: bool = True) -> list[Finding]:
+    """:func:`apply` for findings in several files (a xacro file's, at their source): each file of
+    ``texts`` (name -> bytes, those holding a ``kinfk:`` comment) silences what is at its lines;
+    the findings of other files are kept. The result is in file order, then line order."""
+    if not inline or any(RULES[f.code].unchecked for f in findings):
+        return list(findings)
+    kept = list(findings)
+    for file, text in texts.items():
+        kept = apply(kept, text, file, calls=True)
+    return kept
 
 
 def scan(data: bytes, file: str) -> tuple[list[Suppression], list[Finding]]:

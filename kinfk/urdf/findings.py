@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import bisect
 import dataclasses
+import re
 from collections.abc import Hashable, Iterable
 
 from ..errors import Finding, Location
@@ -47,6 +48,19 @@ class Repeats:
         """The first lines as a message names them: ``"3, 7, 9, ..."`` ("..." when there are more)."""
         lines = self.lines
         return ", ".join(map(str, lines[: self.SHOWN])) + (", ..." if len(lines) > self.SHOWN else "")
+
+
+_REPEATED = re.compile(r" \(and ([0-9]+) more like it(?:, lines ((?:[0-9]+, )*[0-9]+)(, \.\.\.)?)?\)\Z")
+
+
+def repeated(message: str) -> tuple[str, int, list[int], bool] | None:
+    """What :meth:`Repeats.applied` added to a message: ``(message before it, count, lines shown,
+    whether more lines were left out)``; None when it added nothing."""
+    match = _REPEATED.search(message)
+    if match is None:
+        return None
+    lines = [int(n) for n in match.group(2).split(", ")] if match.group(2) else []
+    return message[: match.start()], int(match.group(1)), lines, bool(match.group(3))
 
 
 MAX_PER_RULE = 1000  # findings of one rule a file reports one by one (its blocking ones and the rest apart)

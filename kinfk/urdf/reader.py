@@ -27,6 +27,7 @@ from .read_options import ReadOptions
 from .safexml import MAX_FILE_BYTES, read_xml
 from .tree import build_model
 from .vocabulary import check_vocabulary
+from .xacro.located import Expanded
 
 _VERSION_PART = re.compile(r"[ \t\n\r\f\v]*\+?[0-9]+")  # what urdfdom's integer parse takes
 _VERSIONS = ((1, 0), (1, 1), (1, 2))  # what urdfdom 6 accepts
@@ -103,7 +104,8 @@ def read_robot_file(
 ) -> tuple[bytes, str]:
     """URDF bytes of a robot file and the name messages use for them: the path itself, or for a
     file xacro expands (:meth:`ReadOptions.expands`) ``PATH#expanded``, since line numbers then
-    count in xacro's output. xacro runs sandboxed (see :mod:`kinfk.urdf.xacro.files`) unless
+    count in xacro's output (bytes that are an :class:`~kinfk.urdf.xacro.located.Expanded`, whose
+    findings :func:`parse` and :func:`analyse` move to the xacro source that wrote them). xacro runs sandboxed (see :mod:`kinfk.urdf.xacro.files`) unless
     ``options.trust_xacro``; ``where`` is the package search to use (None: a new one of
     ``options``; a caller that resolves meshes next hands its own, crawled once); ``data``: the
     file's content read elsewhere (stdin, ``path`` then its label: a xacro file's includes are
@@ -153,14 +155,15 @@ def analyse(data: bytes | str, file: str = "<string>") -> Analysis:
     try:
         root, xml_findings = read_xml(raw, file)
     except InvalidRobotError as err:
-        return Analysis(None, err.findings)
+        return Analysis(None, tuple(raw.sources.locate(err.findings)) if isinstance(raw, Expanded) else err.findings)
     return _analyse(raw, file, root, xml_findings)
 
 
 def _analyse(raw: bytes, file: str, root: etree._Element, xml_findings: list[Finding]) -> Analysis:
     reader = _RobotReader(file, may_hold_xacro(raw, root))
     model = reader.robot(root)
-    findings = tuple(sorted(xml_findings + reader.merged_findings(), key=lambda f: f.location.line))
+    found = sorted(xml_findings + reader.merged_findings(), key=lambda f: f.location.line)
+    findings = tuple(raw.sources.locate(found) if isinstance(raw, Expanded) else found)
     if model is not None:
         model = dataclasses.replace(model, findings=findings)
     return Analysis(model, findings, tuple(reader.links))

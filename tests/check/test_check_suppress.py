@@ -187,17 +187,27 @@ def test_xacro_keeps_a_comment_inside_a_macro_for_every_call(tmp_path: pathlib.P
     path.write_text(XACRO)
     assert check_file(path) == []
     path.write_text(XACRO.replace("        <!-- kinfk: ignore[mass-not-positive] -->\n", ""))
-    assert [f.code for f in check_file(path)] == ["mass-not-positive", "mass-not-positive"]
+    # one source line (the <mass> of the macro, line 5 without the comment) made twice: one finding, both calls
+    (found,) = check_file(path)
+    assert (found.code, found.location.file, found.location.line) == ("mass-not-positive", str(path), 5)
+    assert [[(c.macro, c.line, c.args) for c in chain] for chain in found.location.calls] == [
+        [("part", 11, "n=a")],
+        [("part", 12, "n=b")],
+    ]
 
 
-def test_xacro_drops_a_comment_before_a_macro_call(tmp_path: pathlib.Path) -> None:
-    """What the docs say: xacro removes a comment right before a xacro element, so it cannot reach the output."""
+def test_xacro_a_comment_before_a_macro_call_silences_what_that_call_makes(tmp_path: pathlib.Path) -> None:
+    """A comment in the xacro source applies to what that source makes: before a call, to that call's elements."""
     path = tmp_path / "robot.urdf.xacro"
     moved = XACRO.replace("        <!-- kinfk: ignore[mass-not-positive] -->\n", "").replace(
         '  <xacro:part n="a"/>', '  <!-- kinfk: ignore -->\n  <xacro:part n="a"/>'
     )
     path.write_text(moved)
-    assert [f.code for f in check_file(path)] == ["mass-not-positive", "mass-not-positive"]
+    (found,) = check_file(path)  # the call of line 12 is silenced, the one of line 13 is not
+    assert found.code == "mass-not-positive"
+    assert [[c.line for c in chain] for chain in found.location.calls] == [[13]]
+    path.write_text(moved.replace('  <xacro:part n="b"/>', '  <!-- kinfk: ignore[mass-not-positive] -->\n  <xacro:part n="b"/>'))
+    assert check_file(path) == []
 
 
 def test_the_shipped_robots_have_no_kinfk_comments() -> None:

@@ -32,6 +32,7 @@ from .budget import (
     text_bytes,
     text_size,
 )
+from .sources import Sources
 
 DOCTYPE_MESSAGE = "<!DOCTYPE> is not allowed in a xacro file (DTDs and entities are refused)"
 # xacro's lexer (xacro.LEXER), without its '^' anchors so that it matches at a position: xacro's
@@ -44,16 +45,17 @@ _TOKENS = (
 )
 
 
-def read(xacro: Any, budget: Budget | None) -> Callable[..., Any]:
+def read(xacro: Any, budget: Budget | None, sources: Sources | None = None) -> Callable[..., Any]:
     """A replacement for ``xacro.parse(inp, filename)`` (which xacro calls as ``parse(None, file)``
     for the top file and each include) that reads the file with the ``open`` xacro uses now (the
-    sandbox's, which confines it), refuses a DOCTYPE and, with a ``budget``, charges the document."""
+    sandbox's, which confines it), refuses a DOCTYPE and, with a ``budget``, charges the document;
+    with ``sources``, notes where each element is."""
     import builtins
     import os
 
     def parse(inp: Any, filename: str | None = None) -> Any:
         if inp is not None:  # a string or a document, as xacro.parse takes them
-            return document(inp, filename or "<string>", budget) if isinstance(inp, str | bytes) else inp
+            return document(inp, filename or "<string>", budget, sources) if isinstance(inp, str | bytes) else inp
         assert filename is not None
         opener = vars(xacro).get("open", builtins.open)
         try:
@@ -62,14 +64,15 @@ def read(xacro: Any, budget: Budget | None) -> Callable[..., Any]:
         except OSError as err:  # as xacro.parse: the file is not 'in file ...' of itself
             xacro.filestack.pop()
             raise xacro.XacroException(f"{err.strerror}: {err.filename}", exc=err) from None
-        return document(text, filename, budget)
+        return document(text, filename, budget, sources)
 
     return parse
 
 
-def document(text: str | bytes, file: str, budget: Budget | None) -> minidom.Document:
+def document(text: str | bytes, file: str, budget: Budget | None, sources: Sources | None = None) -> minidom.Document:
     """The minidom document of ``text`` (the file ``file``), or :class:`Refused`: a DOCTYPE (code
-    ``xml-doctype``, with its line), or a document over the ``budget``."""
+    ``xml-doctype``, with its line), or a document over the ``budget``. With ``sources``, each
+    element's file and line are noted there (and its copies': see :mod:`.sources`)."""
     line = doctype_line(text)
     if line:
         raise Refused(DOCTYPE_MESSAGE, file, line, "xml-doctype")
@@ -82,7 +85,7 @@ def document(text: str | bytes, file: str, budget: Budget | None) -> minidom.Doc
             nodes, attributes = text.count(b"<") - text.count(b"</"), text.count(b"=")
         size = text_bytes(text)
         budget.spend(size + 2 * NODE_BYTES * (nodes + 1) + ATTRIBUTE_BYTES * attributes)
-    return _Builder(budget, file).parseString(text)
+    return _Builder(budget, file, sources, text).parseString(text)
 
 
 def doctype_line(text: str | bytes) -> int:
@@ -110,15 +113,26 @@ class _Builder(expatbuilder.ExpatBuilderNS):
     """minidom's builder, making a :class:`_Document` charged to ``budget``, and stopping at a
     DOCTYPE that :func:`doctype_line` could not see (text in an encoding it does not read)."""
 
-    def __init__(self, budget: Budget | None, file: str) -> None:
-        self._budget, self._file = budget, file
+    def __init__(self, budget: Budget | None, file: str, sources: Sources | None = None, text: str | bytes = b"") -> None:
+        self._budget, self._file, self._sources = budget, file, sources
+        # expat counts offsets in the UTF-8 of a str
+        raw = text.encode("utf-8", "surrogatepass") if isinstance(text, str) else text
+        self._noted = None if sources is None else sources.parsed(file, raw)
         super().__init__()
 
     def reset(self) -> None:
         super().reset()
-        if self._budget is not None:
-            self.document = self.curNode = _Document(self._budget)
+        if self._budget is not None or self._sources is not None:
+            self.document = self.curNode = _Document(self._budget, self._sources)
             self._elem_info = self.document._elem_info  # type: ignore[attr-defined]
+
+    def start_element_handler(self, name: str, attributes: list[str]) -> None:
+        super().start_element_handler(name, attributes)
+        if self._noted is not None:
+            node = self.curNode
+            node.__class__ = _Parsed  # the same slots: a read element whose copies keep its origin
+            parser = self._parser  # type: ignore[attr-defined]
+            self._noted(node, parser.CurrentLineNumber, parser.CurrentByteIndex)
 
     def install(self, parser: Any) -> None:
         super().install(parser)
@@ -133,13 +147,15 @@ class _Document(minidom.Document):
     """A document whose node factories (what ``cloneNode`` calls for each node it copies) charge
     the budget before they make the node."""
 
-    def __init__(self, budget: Budget) -> None:
+    def __init__(self, budget: Budget | None, sources: Sources | None = None) -> None:
         super().__init__()
-        self.budget = budget
+        self.budget, self.sources = budget, sources
 
     def _node(self, written: str = "") -> None:
         """Charge a node, and the text it ``written`` to the output (a text node's is counted when
         xacro evaluates it, as every text node it keeps is)."""
+        if self.budget is None:
+            return
         self.budget.spend(NODE_BYTES)
         self.budget.output(escaped_bytes(written))
         self.budget.tick()  # a copy of a large body takes a while
@@ -170,14 +186,40 @@ class _Document(minidom.Document):
         return super().createProcessingInstruction(target, data)
 
 
-class _Element(minidom.Element):
+class _Tracked(minidom.Element):
+    """An element of a document whose ``sources`` note where elements came from: a copy of it
+    keeps its origin, and the writer notes the line it writes it on."""
+
+    __slots__ = ()
+
+    def cloneNode(self, deep: bool) -> Any:
+        clone = super().cloneNode(deep)
+        sources = getattr(self.ownerDocument, "sources", None)
+        if sources is not None:
+            sources.cloned(self, clone)
+        return clone
+
+    def writexml(self, writer: Any, indent: str = "", addindent: str = "", newl: str = "") -> None:
+        note = getattr(writer, "note", None)
+        if note is not None:
+            note(self)
+        super().writexml(writer, indent, addindent, newl)
+
+
+class _Parsed(_Tracked):
+    """An element kinfk's parser read (see :meth:`_Builder.start_element_handler`)."""
+
+    __slots__ = ()
+
+
+class _Element(_Tracked):
     """An element made by a copy: a new attribute is charged before it is made."""
 
     __slots__ = ()
 
     def _charge(self, name: str) -> None:
-        if not self.hasAttribute(name):
-            budget = cast(_Document, self.ownerDocument).budget  # made by one: see createElementNS
+        budget = cast(_Document, self.ownerDocument).budget  # made by one: see createElementNS
+        if budget is not None and not self.hasAttribute(name):
             budget.spend(ATTRIBUTE_BYTES)
             budget.output(len(name) + 4)
 
@@ -320,18 +362,23 @@ def _text(value: object) -> str:
     return str(value)
 
 
-def serialise(doc: Any, budget: Budget | None, limit: int) -> bytes:
+def serialise(doc: Any, budget: Budget | None, limit: int, sources: Sources | None = None) -> bytes:
     """``doc.toprettyxml(indent="  ")`` encoded as UTF-8, refused once over ``limit`` bytes; the
-    text written is charged to ``budget`` as it is written."""
-    out = _Writer(budget, limit)
+    text written is charged to ``budget`` as it is written. With ``sources``, the line each
+    element is written on is noted there."""
+    out = _Writer(budget, limit, sources)
     doc.writexml(out, "", "  ", "\n")
     return out.buffer.getvalue()
 
 
 class _Writer:
-    def __init__(self, budget: Budget | None, limit: int) -> None:
-        self.budget, self.limit = budget, limit
+    def __init__(self, budget: Budget | None, limit: int, sources: Sources | None = None) -> None:
+        self.budget, self.limit, self.sources = budget, limit, sources
         self.buffer = io.BytesIO()
+        self.lines = 1  # the line being written
+        self.note: Callable[[Any], None] | None = None
+        if sources is not None:
+            self.note = lambda node: sources.written(node, self.lines)
 
     def write(self, text: str) -> None:
         data = text.encode("utf-8")
@@ -340,3 +387,4 @@ class _Writer:
         if self.budget is not None:
             self.budget.spend(len(data))
         self.buffer.write(data)
+        self.lines += text.count("\n")

@@ -34,7 +34,9 @@ from .budget import MAX_BYTES, MAX_ITEMS, Budget, Refused, text_size
 from .calls import REFUSED_PYTHON, bounded, math_functions, python_functions
 from .document import bounded_extension, document, evaluator_text, read, replacer, serialise
 from .eval import Evaluator, Namespace
+from .located import Expanded
 from .reads import confined, noting
+from .sources import Sources
 
 _TURNS = threading.Lock()
 TRUST_HINT = "--trust-xacro (trust_xacro=True) expands a file you trust with xacro's full behaviour"
@@ -49,14 +51,15 @@ def expand(
     env: Collection[str] = (),
     data: bytes | None = None,
     deadline: float | None = None,
-) -> bytes:
+) -> Expanded:
     """The URDF that xacro makes of ``path`` with ``args`` (``<xacro:arg>`` values), ``$(find)``
     resolved by the package search ``search`` (None: no ``--package`` nor ``--package-dir``); ``env`` names the
     environment variables ``$(env)`` may read, ``trust`` lifts the sandbox. ``data`` is the file's
     content read elsewhere (stdin: ``path`` then need not exist; its includes and the sandbox's
     folder are relative to ``path``'s folder). ``deadline``, an absolute :func:`time.monotonic` time,
     replaces the sandbox's per-file time limit (``DEADLINE_S``): a whole run's budget. Raises :class:`URDFSyntaxError` (code
-    ``xacro-error``) naming the file when expansion fails or is refused."""
+    ``xacro-error``) naming the file when expansion fails or is refused. The bytes carry where
+    each element came from (:class:`~kinfk.urdf.xacro.located.Expanded`, named ``PATH#expanded``)."""
     import xacro  # only for .xacro files
 
     name = os.fspath(path)
@@ -71,13 +74,18 @@ def expand(
     ):
         sandbox = contextlib.nullcontext() if trust else _sandbox(xacro, budget, _Confinement(home, search.named, found), env)
         counted = None if trust else budget
+        sources = Sources(name, xacro.root_dir)
         try:  # noting: the files read, for view --watch; read: every file parsed, DOCTYPE refused
-            with sandbox, _patched(xacro, **noting(xacro)), _patched(xacro, parse=read(xacro, counted)):
+            with (
+                sandbox,
+                _patched(xacro, **noting(xacro)),
+                _patched(xacro, parse=read(xacro, counted, sources), handle_macro_call=sources.calling(xacro.handle_macro_call)),
+            ):
                 if data is None:
                     doc = xacro.process_file(name, mappings=given)
                 else:
-                    doc = _process_data(xacro, name, data, given, counted)
-                text = serialise(doc, counted, MAX_FILE_BYTES)
+                    doc = _process_data(xacro, name, data, given, counted, sources)
+                text = serialise(doc, counted, MAX_FILE_BYTES, sources)
         except Refused as refusal:
             where = Location(refusal.file or _where(xacro, name), refusal.line, "")
             if refusal.code != "xacro-error":  # a DOCTYPE: refused as in a URDF file
@@ -99,13 +107,13 @@ def expand(
             f"did you mean '{close[0]}'?" if close else f"the file declares: {', '.join(sorted(given.seen)) or 'no <xacro:arg>'}"
         )
         raise ArgumentError(f'{name}: --xacro-arg {unknown[0]}: the file declares no <xacro:arg name="{unknown[0]}">; {hint}')
-    return text
+    return Expanded.of(text, sources.map(f"{name}#expanded"))
 
 
-def _process_data(xacro: Any, name: str, data: bytes, given: dict[str, str], budget: Budget | None) -> Any:
+def _process_data(xacro: Any, name: str, data: bytes, given: dict[str, str], budget: Budget | None, sources: Sources) -> Any:
     """``xacro.process_file`` of a file whose content ``data`` was read elsewhere, as if it were ``name``."""
     xacro.init_stacks(name)  # relative includes resolve from name's folder, as for a file there
-    doc = document(data, name, budget)  # as xacro.parse reads a file's text
+    doc = document(data, name, budget, sources)  # as xacro.parse reads a file's text
     xacro.process_doc(doc, mappings=given)
     return doc
 
