@@ -108,7 +108,10 @@ def serve(connection: Connection) -> None:
             outcome = check_buffer(path, data, seconds)
         except MemoryError:
             outcome = Outcome((over_budget(path, seconds),))
-        connection.send(outcome)
+        try:
+            connection.send(outcome)
+        except OSError:  # the server is gone
+            return
 
 
 def _crashed(path: str) -> Finding:

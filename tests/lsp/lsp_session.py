@@ -45,6 +45,10 @@ class Buffers:
     async def _published(self, uri: str, send: Any) -> list[types.Diagnostic]:
         self.client.diagnostics.pop(uri, None)
         send()
+        return await self.wait(uri)
+
+    async def wait(self, uri: str) -> list[types.Diagnostic]:
+        """The diagnostics of ``uri`` next published (or already, since they were last taken)."""
 
         async def published() -> None:
             while uri not in self.client.diagnostics:

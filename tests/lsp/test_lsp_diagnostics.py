@@ -106,3 +106,59 @@ async def test_fixing_an_unsaved_xacro_buffer_clears_the_diagnostic(client: Lang
     assert "axis-zero" not in [d.code for d in after]
     assert sorted(d.code for d in after) == sorted(f["code"] for f in check_json(path))
     await buffers.close(uri)
+
+
+async def test_an_incremental_change_is_applied_to_the_buffer(client: LanguageClient) -> None:
+    """Editors send the changed range only: rpY -> rpy at line 7."""
+    path = pathlib.Path("tests/check_cases/attribute-unknown.urdf")
+    buffers = Buffers(client)
+    uri, before = await buffers.open(path)
+    assert [d.code for d in before] == ["attribute-unknown"]
+    start = path.read_text().split("\n")[6].index("rpY")
+    change = types.TextDocumentContentChangePartial(
+        range=types.Range(types.Position(6, start), types.Position(6, start + 3)), text="rpy"
+    )
+    buffers.versions[uri] += 1
+    params = types.DidChangeTextDocumentParams(
+        text_document=types.VersionedTextDocumentIdentifier(uri=uri, version=buffers.versions[uri]), content_changes=[change]
+    )
+    client.diagnostics.pop(uri, None)
+    client.text_document_did_change(params)
+    assert await buffers.wait(uri) == []
+    await buffers.close(uri)
+
+
+SETTINGS = {
+    "kinfk.toml": 'ignore = ["attribute-unknown"]\n',
+    "pyproject.toml": '[tool.kinfk.check]\nper-file-ignores = { "robot.urdf" = ["attribute-unknown"] }\n',
+}
+
+
+@pytest.mark.parametrize("name", sorted(SETTINGS))
+async def test_the_nearest_config_file_is_read_as_the_command_line_reads_it(
+    client: LanguageClient, tmp_path: pathlib.Path, name: str
+) -> None:
+    (tmp_path / name).write_text(SETTINGS[name])
+    (tmp_path / "sub").mkdir()
+    robot = tmp_path / "sub" / "robot.urdf"
+    robot.write_text((REPO / "tests" / "check_cases" / "attribute-unknown.urdf").read_text())
+    assert check_json(robot) == []  # the command line reads the config above the file
+    buffers = Buffers(client)
+    uri, diagnostics = await buffers.open(robot)
+    assert diagnostics == []
+    (tmp_path / name).write_text(SETTINGS[name].replace("attribute-unknown", "mass-missing"))  # read again at each check
+    assert [d.code for d in await buffers.change(uri, robot.read_text() + "\n")] == ["attribute-unknown"]
+    await buffers.close(uri)
+
+
+async def test_a_broken_config_file_is_said_and_every_rule_checked(client: LanguageClient, tmp_path: pathlib.Path) -> None:
+    (tmp_path / "kinfk.toml").write_text('ignore = ["no-such-rule"]\n')
+    robot = tmp_path / "robot.urdf"
+    robot.write_text((REPO / "tests" / "check_cases" / "attribute-unknown.urdf").read_text())
+    buffers = Buffers(client)
+    client.messages.clear()
+    uri, diagnostics = await buffers.open(robot)
+    assert [d.code for d in diagnostics] == ["attribute-unknown"]
+    [message] = [m for m in client.messages if "kinfk.toml" in m.message]
+    assert message.type == types.MessageType.Warning and "unknown rule 'no-such-rule'" in message.message
+    await buffers.close(uri)

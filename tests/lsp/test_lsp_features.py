@@ -20,7 +20,7 @@ from pytest_lsp import LanguageClient
 HERE = pathlib.Path(__file__).resolve().parent / "cases"
 CHAIN = HERE / "chain.urdf"
 ARM = REPO / "tests" / "xacro" / "kinfk_arm_description" / "urdf" / "arm.urdf.xacro"
-BUDGET_S = 0.3  # the server's --time-budget: far below the big buffer's check
+BUDGET_S = 1.0  # the server's --time-budget: far below the big buffer's check, far above a small file's
 
 pytestmark = pytest.mark.asyncio(loop_scope="module")
 
@@ -131,7 +131,7 @@ async def test_a_buffer_past_the_budget_is_a_finding_and_the_server_answers_mean
     big = HERE / "big-unsaved.urdf"  # never written: the buffer is the only text
     big_uri = big.as_uri()
     client.diagnostics.pop(big_uri, None)
-    item = types.TextDocumentItem(uri=big_uri, language_id="urdf", version=1, text=big_chain(20_000))
+    item = types.TextDocumentItem(uri=big_uri, language_id="urdf", version=1, text=big_chain(40_000))
     client.text_document_did_open(types.DidOpenTextDocumentParams(text_document=item))
     shown = await asyncio.wait_for(hover(client, CHAIN, '<joint name="j1"'), HANG_S)  # while the big buffer is checked
     assert shown.startswith("**joint** `j1`")
