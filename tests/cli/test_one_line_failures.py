@@ -94,6 +94,14 @@ DASK_NOTE = "kinfk: joint limits are not checked with --dask; 4 files on local"
 STARTING_S = 1.0  # after the note, the cluster is starting its worker processes (a few seconds here)
 
 
+def _interruptible() -> None:
+    """In the child, before kinfk starts: SIGINT as a terminal's foreground job has it. A suite run
+    in the background (``nohup ... &``, a non-interactive shell's ``&``) hands its children SIGINT
+    ignored, and a command that inherits that rightly keeps ignoring Ctrl-C (so did kinfk: the test
+    then saw the run finish, exit 0)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize(
     ("sig", "group", "when", "line"),
     [
@@ -112,10 +120,8 @@ def test_a_signal_under_dask_local_is_kinfk_s_one_line_and_leaves_no_partial(
     a worker that got it printed its KeyboardInterrupt traceback (1 run in 6 once writing, most
     runs while starting)."""
     joints = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
-    # 20 row groups of 1e5 rows a file: work enough that a signal sent as late as a starved test sees the
-    # first partial file still finds the run going (with 10, a full suite sharing 2 cores with other
-    # jobs once saw the run finish first, exit 0)
-    zeros = pa.chunked_array([pa.array(np.zeros(100_000))] * 20)
+    # 10 row groups of 1e5 rows a file: minutes of work
+    zeros = pa.chunked_array([pa.array(np.zeros(100_000))] * 10)
     (tmp_path / "in").mkdir()
     for k in range(4):
         pq.write_table(pa.table(dict.fromkeys(joints, zeros)), tmp_path / "in" / f"p{k}.parquet", row_group_size=100_000)
@@ -124,6 +130,7 @@ def test_a_signal_under_dask_local_is_kinfk_s_one_line_and_leaves_no_partial(
     process = subprocess.Popen(
         [*command, "-o", str(out), "--dask", "local"],
         cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+        preexec_fn=_interruptible,
     )  # fmt: skip
     try:
         deadline = time.monotonic() + WAIT_S
