@@ -82,7 +82,7 @@ def _search(text: Text, path: str, kind: str, name: str) -> Target | None:
             seen.add(os.path.abspath(included))
             read = _read(included)
             if read is not None:
-                queue.append((included, Text(read)))
+                queue.append((included, Text(read, text.units)))
     return None
 
 

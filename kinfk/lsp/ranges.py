@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import bisect
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..errors import Finding
@@ -49,10 +50,13 @@ class Attribute:
 
 
 class Text:
-    """A buffer's text with its line starts and start tags, read once."""
+    """A buffer's text with its line starts and start tags, read once. ``units`` counts the code
+    units of a string in the client's position encoding (LSP's default is UTF-16, where a character
+    beyond the Basic Multilingual Plane is two); None counts characters."""
 
-    def __init__(self, text: str) -> None:
+    def __init__(self, text: str, units: Callable[[str], int] | None = None) -> None:
         self.text = text
+        self.units = units
         self.starts = [0] + [m.end() for m in re.finditer("\n", text)]
         hidden = [m.span() for m in COMMENT.finditer(text)]
         self.tags: list[Tag] = []
@@ -63,16 +67,24 @@ class Text:
         self._ends = [tag.span.end - 1 for tag in self.tags]
 
     def position(self, offset: int) -> tuple[int, int]:
-        """0-based (line, character) of ``offset``."""
+        """0-based (line, character) of ``offset``, the character in the client's units."""
         line = bisect.bisect_right(self.starts, offset) - 1
-        return line, offset - self.starts[line]
+        start = self.starts[line]
+        return line, (offset - start if self.units is None else self.units(self.text[start:offset]))
 
     def offset(self, line: int, character: int) -> int:
-        """The offset of a 0-based (line, character), clamped to the text."""
+        """The offset of a 0-based (line, character in the client's units), clamped to the text."""
         if line >= len(self.starts):
             return len(self.text)
+        start = self.starts[line]
         end = self.starts[line + 1] - 1 if line + 1 < len(self.starts) else len(self.text)
-        return min(self.starts[line] + max(character, 0), end)
+        if self.units is None:
+            return min(start + max(character, 0), end)
+        at, counted = start, 0
+        while at < end and counted < character:
+            counted += self.units(self.text[at])
+            at += 1
+        return at
 
     def line_span(self, line: int) -> Span:
         """A 1-based line without its leading and trailing blanks (line 0 or past the end: the first line)."""

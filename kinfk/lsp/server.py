@@ -79,7 +79,7 @@ class KinfkServer(LanguageServer):
         outcome = await asyncio.to_thread(self._run, uri, data, seconds)
         if outcome is None or self.workspace.get_text_document(uri).version != version:
             return  # a newer edit has its own check
-        text = Text(source)
+        text = self.text(source)
         self.checked[uri] = Checked(version, text, outcome)
         if outcome.config_error and outcome.config_error not in self._told:
             self._told.add(outcome.config_error)
@@ -94,6 +94,10 @@ class KinfkServer(LanguageServer):
             return self.worker.check(self.path(uri), data, seconds)
         finally:
             self._running = None
+
+    def text(self, source: str) -> Text:
+        """``source`` read with the position encoding agreed with the client (UTF-16 by default)."""
+        return Text(source, self.workspace.position_codec.client_num_units)
 
     def current(self, uri: str) -> Checked | None:
         """The last check of ``uri`` if it is of the buffer's text as it is now."""
@@ -157,7 +161,7 @@ def make_server(version: str, budget: float | None = None) -> KinfkServer:
     @server.feature(types.TEXT_DOCUMENT_DEFINITION)
     def go_to(ls: KinfkServer, params: types.DefinitionParams) -> types.Location | None:
         uri = params.text_document.uri
-        text = Text(ls.workspace.get_text_document(uri).source)
+        text = ls.text(ls.workspace.get_text_document(uri).source)
         offset = text.offset(params.position.line, params.position.character)
         target = definition(text, ls.path(uri), offset)
         if target is None:

@@ -162,3 +162,18 @@ async def test_a_broken_config_file_is_said_and_every_rule_checked(client: Langu
     [message] = [m for m in client.messages if "kinfk.toml" in m.message]
     assert message.type == types.MessageType.Warning and "unknown rule 'no-such-rule'" in message.message
     await buffers.close(uri)
+
+
+async def test_ranges_count_utf16_code_units(client: LanguageClient, tmp_path: pathlib.Path) -> None:
+    """LSP's default position encoding: U+1F600 before the attribute on its line is two units."""
+    robot = tmp_path / "emoji.urdf"
+    text = (REPO / "tests" / "check_cases" / "attribute-unknown.urdf").read_text()
+    text = text.replace("    <visual>\n      <origin", '    <visual name="\U0001f600"><origin')
+    robot.write_text(text)
+    buffers = Buffers(client)
+    uri, [d] = await buffers.open(robot)
+    line = text.split("\n")[d.range.start.line]
+    assert d.code == "attribute-unknown" and "\U0001f600" in line
+    assert d.range.start.character == line.index('rpY="') + 1  # the emoji: one str character, two UTF-16 units
+    assert d.range.end.character - d.range.start.character == len('rpY="0 0 1.57"')
+    await buffers.close(uri)
