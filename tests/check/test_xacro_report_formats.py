@@ -77,3 +77,10 @@ def test_sarif(package: str, capsys: pytest.CaptureFixture[str]) -> None:
     assert related == [(TOP_FILE, CALLS[0]), (TOP_FILE, CALLS[1])]
     assert typo["properties"]["expandedLine"] > 0
     assert "mass-not-positive" not in [r["ruleId"] for r in results]
+
+
+def test_docs_show_what_check_prints(package: str, capsys: pytest.CaptureFixture[str]) -> None:
+    """docs/check.md's xacro example is this package's first finding, as printed."""
+    page = (pathlib.Path(__file__).parents[2] / "docs" / "check.md").read_text()
+    shown = page.split(f"$ kinfk check {package}\n", 1)[1].split("\n", 1)[0]
+    assert shown == run(capsys, package).splitlines()[0]
