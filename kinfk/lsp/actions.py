@@ -2,9 +2,9 @@
 
 The comment goes right before the element's start tag (on a line of its own when the tag starts
 its line), so that the next element after it is the one the finding names
-(:mod:`kinfk.check.suppress`); it is offered only for a finding a comment may silence (never for
-one that blocks loading or means the file was not checked), and only in a file kinfk reads as it
-is: in a xacro file the finding's line counts in xacro's output, not in the buffer.
+(:mod:`kinfk.check.suppress`, which reads a xacro file's comments in its source); it is offered
+only for a finding a comment may silence (never for one that blocks loading or means the file
+was not checked), and neither action for a finding about another file (an included macro's).
 The fix replaces the misspelt word the message quotes (an attribute name, an element name in its
 start and end tag, or a name given as a value within the element) with the close match the hint
 proposes.
@@ -25,15 +25,15 @@ DID_YOU_MEAN = re.compile(r"did you mean '([^']+)'\?")
 SCAN_TAGS = 64  # start tags looked through for a misspelt value after the element's own
 
 
-def actions(text: Text, uri: str, f: Finding, diagnostic: types.Diagnostic, expanded: bool) -> list[types.CodeAction]:
-    """The code actions for one finding of the buffer at ``uri`` (``expanded``: a xacro buffer)."""
+def actions(text: Text, uri: str, f: Finding, diagnostic: types.Diagnostic) -> list[types.CodeAction]:
+    """The code actions for one finding of the buffer at ``uri``."""
     found = []
     fix = did_you_mean(text, f)
     if fix is not None:
         spans, word = fix
         edits = [_edit(text, span, word) for span in spans]
         found.append(_action(f"Replace with '{word}'", uri, edits, diagnostic, preferred=True))
-    comment = None if expanded else suppression(text, f)
+    comment = suppression(text, f)
     if comment is not None:
         found.append(_action(f"Silence {f.code} here (<!-- kinfk: ignore -->)", uri, [comment], diagnostic))
     return found

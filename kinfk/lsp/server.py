@@ -17,7 +17,6 @@ from pygls.lsp.server import LanguageServer
 from pygls.uris import from_fs_path, to_fs_path
 
 from ..check.engine import BUDGET_BASE_S, BUDGET_S_PER_MB
-from ..urdf.read_options import ReadOptions
 from .actions import actions
 from .buffer_check import Outcome
 from .definition import definition
@@ -139,12 +138,11 @@ def make_server(version: str, budget: float | None = None) -> KinfkServer:
         if checked is None:
             return []
         path = ls.path(uri)
-        expanded = ReadOptions().expands(path)
         found: list[types.CodeAction] = []
         for d in params.context.diagnostics:
             f = finding_of(d, path)
             if f is not None:
-                found += actions(checked.text, uri, f, d, expanded)
+                found += actions(checked.text, uri, f, d)
         return found
 
     @server.feature(types.TEXT_DOCUMENT_HOVER)

@@ -10,6 +10,7 @@ from typing import Any
 
 import pytest
 import pytest_lsp
+import xacro_package
 from lsp_session import REPO, Buffers, apply, config, initialise
 from lsprotocol import types
 from pytest_lsp import LanguageClient
@@ -17,6 +18,7 @@ from pytest_lsp import LanguageClient
 from kinfk.catalogue import RULES
 
 CASES = sorted((REPO / "tests" / "check_cases").glob("*.urdf"))
+XACRO = sorted(p for p in (REPO / "tests" / "xacro").rglob("*") if p.name.endswith((".xacro", ".urdf")))
 HERE = pathlib.Path(__file__).resolve().parent / "cases"
 SUPPRESSION = ("suppression-unused", "suppression-invalid")
 
@@ -43,15 +45,33 @@ def edits(action: types.CodeAction, uri: str) -> list[types.TextEdit]:
     return list(action.edit.changes[uri])
 
 
-@pytest.mark.parametrize("path", [*CASES, *sorted(HERE.glob("*.urdf"))], ids=lambda p: p.name)
+@pytest.mark.parametrize("path", [*CASES, *sorted(HERE.glob("*.urdf")), *XACRO], ids=lambda p: p.name)
 async def test_each_action_removes_its_finding(client: LanguageClient, path: pathlib.Path) -> None:
+    await each_action_removes_its_finding(client, path)
+
+
+@pytest.mark.parametrize("name", [xacro_package.TOP_FILE, xacro_package.PARTS_FILE])
+async def test_each_action_in_a_xacro_package_removes_its_finding(
+    client: LanguageClient, tmp_path: pathlib.Path, name: str
+) -> None:
+    """A macro's findings are fixed in its own file (parts.xacro); at its call (robot.urdf.xacro)
+    nothing is offered: the fix belongs to the macro."""
+    xacro_package.write(tmp_path)
+    offered = await each_action_removes_its_finding(client, tmp_path / name)
+    assert offered > 0 if name == xacro_package.PARTS_FILE else offered == 0
+
+
+async def each_action_removes_its_finding(client: LanguageClient, path: pathlib.Path) -> int:
+    """Apply each action of each diagnostic of ``path`` in turn; how many there were."""
     buffers = Buffers(client)
+    count = 0
     original = path.read_text()
     uri, diagnostics = await buffers.open(path)
     before = Counter(d.code for d in diagnostics)
     for d in diagnostics:
         assert isinstance(d.code, str) and isinstance(d.data, dict)
         offered = await actions_for(client, uri, d)
+        count += len(offered)
         silenced = [a for a in offered if a.title.startswith("Silence")]
         if d.data["blocking"] or RULES[d.code].unchecked or RULES[d.code].inline or RULES[d.code].always:
             assert silenced == [], (d.code, "no comment may silence it")
@@ -63,6 +83,7 @@ async def test_each_action_removes_its_finding(client: LanguageClient, path: pat
                 assert now[code] <= before[code], (action.title, [a.message for a in after if a.code == code])
             await buffers.change(uri, original)
     await buffers.close(uri)
+    return count
 
 
 async def test_the_comment_and_the_fixes_read_as_written(client: LanguageClient) -> None:

@@ -9,6 +9,7 @@ from typing import Any
 
 import pytest
 import pytest_lsp
+import xacro_package
 from lsp_session import REPO, Buffers, check_json, config, initialise
 from lsprotocol import types
 from pytest_lsp import LanguageClient
@@ -28,13 +29,21 @@ async def client(lsp_client: LanguageClient) -> Any:
     await lsp_client.shutdown_session()
 
 
+def same(file: str, path: pathlib.Path) -> bool:
+    return pathlib.Path(file.split("#", 1)[0]).resolve() == path.resolve()
+
+
 def expected(path: pathlib.Path) -> list[tuple[str, str, int]]:
-    """check --json's findings as (code, severity, line); a finding in another file (an included
-    one) is shown at line 0 of this one."""
+    """check --json's findings as (code, severity, line); a finding xacro wrote from another file
+    (an included macro's) is shown at the first macro call in this file that made it, else at
+    line 0."""
     found = []
     for f in check_json(path):
-        here = f["file"].split("#", 1)[0] == str(path)
-        found.append((f["code"], f["severity"], f["line"] if here else 0))
+        if same(f["file"], path):
+            line = f["line"]
+        else:
+            line = next((chain[0]["line"] for chain in f.get("calls", []) if chain and same(chain[0]["file"], path)), 0)
+        found.append((f["code"], f["severity"], line))
     return sorted(found)
 
 
@@ -53,6 +62,30 @@ def shown(diagnostics: list[types.Diagnostic]) -> list[tuple[str, str, int]]:
 @pytest.mark.filterwarnings("ignore::pytest.PytestWarning")  # the module's asyncio mark, on a plain test
 def test_the_cases_are_found() -> None:
     assert len(CASES) > 60 and len(XACRO) >= 5
+
+
+@pytest.mark.parametrize("name", [xacro_package.TOP_FILE, xacro_package.PARTS_FILE])
+async def test_a_macro_of_an_included_file_is_shown_at_its_call(
+    client: LanguageClient, tmp_path: pathlib.Path, name: str
+) -> None:
+    """tests/xacro_package.py: robot.urdf.xacro calls parts.xacro's macro seg twice; its findings
+    are in parts.xacro, and shown in robot.urdf.xacro at the first call (line CALL1) with the
+    macro's file and line named and linked."""
+    xacro_package.write(tmp_path)
+    path = tmp_path / name
+    buffers = Buffers(client)
+    uri, diagnostics = await buffers.open(path)
+    await buffers.close(uri)
+    assert shown(diagnostics) == expected(path) and diagnostics
+    if name == xacro_package.TOP_FILE:
+        call = xacro_package.line_of(xacro_package.TOP, "CALL1")
+        typo = xacro_package.line_of(xacro_package.PARTS, "TYPO")
+        [d] = [d for d in diagnostics if d.code == "joint-attribute-unknown"]
+        assert d.range.start.line == call - 1 and d.message.startswith(f"{tmp_path / xacro_package.PARTS_FILE}:{typo}: ")
+        assert d.related_information is not None
+        [related] = d.related_information
+        assert related.location.uri == (tmp_path / xacro_package.PARTS_FILE).as_uri()
+        assert related.location.range.start.line == typo - 1
 
 
 @pytest.mark.parametrize("path", CASES + XACRO, ids=lambda p: str(p.relative_to(REPO)))
