@@ -4,6 +4,11 @@ its message names (``<origin> has an attribute 'rpY'`` -> ``rpY="..."``).
 A finding carries a line (libxml2's: the line of the ``>`` that ends the element's start tag), not
 columns; the range is found again in the text, so that an editor underlines what the message
 speaks of. Offsets are ``str`` indices; :class:`Text` turns them into (line, character) positions.
+
+The text may be anything an editor holds (broken XML, a hostile file): it is read in time linear
+in its length. A start tag cannot hold a ``<`` (XML allows none in a tag, nor unescaped in an
+attribute value), so no match runs past the next ``<``; a comment, CDATA section or processing
+instruction without its end hides the rest of the text; an attribute name starts after a blank.
 """
 
 from __future__ import annotations
@@ -11,36 +16,34 @@ from __future__ import annotations
 import bisect
 import re
 from collections.abc import Callable
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from ..errors import Finding
 
 # A start tag, quotes allowed to hold '>' (as kinfk.check.suppress reads them); group 1: its name.
-START_TAG = re.compile(r"""<([^\s/!?>"'=]+)[^>"']*(?:(?:"[^"]*"|'[^']*')[^>"']*)*>""")
-ATTRIBUTE = re.compile(r"""([^\s=/>"']+)\s*=\s*("([^"]*)"|'([^']*)')""")
-COMMENT = re.compile(r"<!--.*?-->|<!\[CDATA\[.*?\]\]>|<\?.*?\?>", re.DOTALL)
+START_TAG = re.compile(r"""<([^\s/!?<>"'=]+)[^<>"']*(?:(?:"[^<"]*"|'[^<']*')[^<>"']*)*>""")
+ATTRIBUTE = re.compile(r"""(?<=\s)([^\s=/<>"']+)\s*=\s*("([^"]*)"|'([^']*)')""")
+HIDING = {"<!--": "-->", "<![CDATA[": "]]>", "<?": "?>", "<!": ">"}  # opener -> closer: no tags inside
+_SCAN = re.compile("|".join(re.escape(opener) for opener in HIDING) + "|" + START_TAG.pattern)
 QUOTED = re.compile(r"'([^']*)'")
 TAG_NAMED = re.compile(r"<([\w:.-]+)>")
 
 
-@dataclass(frozen=True)
-class Span:
+class Span(NamedTuple):  # tuples, not frozen dataclasses: a buffer may hold millions of tags
     """``text[start:end]``."""
 
     start: int
     end: int
 
 
-@dataclass(frozen=True)
-class Tag:
+class Tag(NamedTuple):
     """One start tag: ``name`` and where it is."""
 
     name: str
     span: Span
 
 
-@dataclass(frozen=True)
-class Attribute:
+class Attribute(NamedTuple):
     """One attribute of a start tag: the whole ``name="value"`` and the value inside its quotes."""
 
     name: str
@@ -56,14 +59,11 @@ class Text:
 
     def __init__(self, text: str, units: Callable[[str], int] | None = None) -> None:
         self.text = text
-        self.units = units
+        # Characters are code units when every one is in the Basic Multilingual Plane (UTF-16) or ASCII.
+        self.units = None if units is None or not text or units(max(text)) == 1 else units
         self.starts = [0] + [m.end() for m in re.finditer("\n", text)]
-        hidden = [m.span() for m in COMMENT.finditer(text)]
-        self.tags: list[Tag] = []
-        for m in START_TAG.finditer(text):
-            if any(a <= m.start() < b for a, b in hidden):
-                continue
-            self.tags.append(Tag(m.group(1), Span(m.start(), m.end())))
+        self.tags = _start_tags(text)
+        self._tag_starts = [tag.span.start for tag in self.tags]
         self._ends = [tag.span.end - 1 for tag in self.tags]
 
     def position(self, offset: int) -> tuple[int, int]:
@@ -110,7 +110,7 @@ class Text:
 
     def tag_at(self, offset: int) -> Tag | None:
         """The start tag that holds ``offset``, if any."""
-        index = bisect.bisect_right([t.span.start for t in self.tags], offset) - 1
+        index = bisect.bisect_right(self._tag_starts, offset) - 1
         if index >= 0 and self.tags[index].span.start <= offset < self.tags[index].span.end:
             return self.tags[index]
         return None
@@ -123,6 +123,23 @@ class Text:
             group = 3 if m.group(3) is not None else 4
             found.append(Attribute(m.group(1), m.group(group), Span(m.start(), m.end()), Span(m.start(group), m.end(group))))
         return found
+
+
+def _start_tags(text: str) -> list[Tag]:
+    """Every start tag of ``text`` outside comments, CDATA, processing instructions and DOCTYPEs."""
+    tags: list[Tag] = []
+    at = 0
+    while (m := _SCAN.search(text, at)) is not None:
+        if m.group(1) is None:  # an opener: skip to its closer
+            closer = HIDING[m.group(0)]
+            end = text.find(closer, m.end())
+            if end < 0:
+                break  # unterminated: it hides the rest
+            at = end + len(closer)
+        else:
+            tags.append(Tag(m.group(1), Span(m.start(), m.end())))
+            at = m.end()
+    return tags
 
 
 def element_tag(text: Text, f: Finding) -> Tag | None:

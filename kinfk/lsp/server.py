@@ -19,7 +19,7 @@ from pygls.uris import from_fs_path, to_fs_path
 from ..check.engine import BUDGET_BASE_S, BUDGET_S_PER_MB
 from .actions import actions
 from .buffer_check import Outcome
-from .definition import definition
+from .definition import Target, definition
 from .diagnostics import diagnostics, finding_of, lsp_range
 from .hover import at
 from .ranges import Text
@@ -78,7 +78,9 @@ class KinfkServer(LanguageServer):
         outcome = await asyncio.to_thread(self._run, uri, data, seconds)
         if outcome is None or self.workspace.get_text_document(uri).version != version:
             return  # a newer edit has its own check
-        text = self.text(source)
+        text = await asyncio.to_thread(self.text, source)  # linear, but seconds for a huge buffer
+        if self.workspace.get_text_document(uri).version != version:
+            return
         self.checked[uri] = Checked(version, text, outcome)
         if outcome.config_error and outcome.config_error not in self._told:
             self._told.add(outcome.config_error)
@@ -157,11 +159,15 @@ def make_server(version: str, budget: float | None = None) -> KinfkServer:
         return types.Hover(contents=types.MarkupContent(kind=types.MarkupKind.Markdown, value=shown))
 
     @server.feature(types.TEXT_DOCUMENT_DEFINITION)
-    def go_to(ls: KinfkServer, params: types.DefinitionParams) -> types.Location | None:
+    async def go_to(ls: KinfkServer, params: types.DefinitionParams) -> types.Location | None:
         uri = params.text_document.uri
-        text = ls.text(ls.workspace.get_text_document(uri).source)
-        offset = text.offset(params.position.line, params.position.character)
-        target = definition(text, ls.path(uri), offset)
+        source = ls.workspace.get_text_document(uri).source
+
+        def find() -> Target | None:  # reads the buffer and included files: off the event loop
+            text = ls.text(source)
+            return definition(text, ls.path(uri), text.offset(params.position.line, params.position.character))
+
+        target = await asyncio.to_thread(find)
         if target is None:
             return None
         same = os.path.abspath(target.path) == os.path.abspath(ls.path(uri))
