@@ -22,7 +22,8 @@ from .ranges import Span, Tag, Text
 
 REFERENCES = {("parent", "link"): "link", ("child", "link"): "link", ("mimic", "joint"): "joint"}
 FIND = re.compile(r"\$\(find\s+([^)\s]+)\)")
-MAX_INCLUDES = 64  # files read while looking for a macro, includes of includes counted
+MAX_INCLUDES = 64  # files read while looking for a definition, includes of includes counted
+MAX_INCLUDED_BYTES = MAX_FILE_BYTES  # all of them together, as one robot file may be
 
 
 @dataclass(frozen=True)
@@ -68,6 +69,7 @@ def _value(text: Text, tag: Tag, attribute: str) -> str | None:
 def _search(text: Text, path: str, kind: str, name: str) -> Target | None:
     """The first start tag that defines ``name`` as a ``kind``: in this text, else in the files it includes, breadth first."""
     queue, seen = [(path, text)], {os.path.abspath(path)}
+    left = MAX_INCLUDED_BYTES
     while queue:
         here, body = queue.pop(0)
         for tag in body.tags:
@@ -80,8 +82,9 @@ def _search(text: Text, path: str, kind: str, name: str) -> Target | None:
             if included is None or os.path.abspath(included) in seen:
                 continue
             seen.add(os.path.abspath(included))
-            read = _read(included)
+            read = _read(included, left)
             if read is not None:
+                left -= len(read)
                 queue.append((included, Text(read, text.units)))
     return None
 
@@ -102,10 +105,11 @@ def _resolve(filename: str, here: str) -> str | None:
     return os.path.join(os.path.dirname(here), filename)
 
 
-def _read(path: str) -> str | None:
+def _read(path: str, limit: int) -> str | None:
+    """The text of the regular file at ``path`` if it has at most ``limit`` bytes."""
     try:
         with open_regular(Path(path)) as handle:  # a FIFO or a device is refused, not waited on
-            data = handle.read(MAX_FILE_BYTES + 1)
+            data = handle.read(limit + 1)
     except (OSError, ValueError):
         return None
-    return data.decode("utf-8", "replace") if len(data) <= MAX_FILE_BYTES else None
+    return data.decode("utf-8", "replace") if len(data) <= limit else None
