@@ -17,7 +17,7 @@ import re
 from lsprotocol import types
 
 from ..catalogue import RULES, inline_silenceable
-from ..errors import Finding
+from ..errors import Finding, printable
 from .diagnostics import lsp_range
 from .ranges import QUOTED, TAG_NAMED, Span, Tag, Text, element_tag
 
@@ -32,7 +32,7 @@ def actions(text: Text, uri: str, f: Finding, diagnostic: types.Diagnostic) -> l
     if fix is not None:
         spans, word = fix
         edits = [_edit(text, span, word) for span in spans]
-        found.append(_action(f"Replace with '{word}'", uri, edits, diagnostic, preferred=True))
+        found.append(_action(f"Replace with '{printable(word)}'", uri, edits, diagnostic, preferred=True))
     comment = suppression(text, f)
     if comment is not None:
         found.append(_action(f"Silence {f.code} here (<!-- kinfk: ignore -->)", uri, [comment], diagnostic))
