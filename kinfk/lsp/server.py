@@ -123,7 +123,9 @@ def make_server(version: str, budget: float | None = None) -> KinfkServer:
 
     @server.feature(types.TEXT_DOCUMENT_DID_SAVE)
     def did_save(ls: KinfkServer, params: types.DidSaveTextDocumentParams) -> None:
-        ls.schedule(params.text_document.uri, 0.0)  # an included file or a mesh may have changed with it
+        # The saved file may be another open buffer's include (or mesh): every open buffer is checked again.
+        for uri in sorted(ls.workspace.text_documents):
+            ls.schedule(uri, 0.0)
 
     @server.feature(types.TEXT_DOCUMENT_DID_CLOSE)
     def did_close(ls: KinfkServer, params: types.DidCloseTextDocumentParams) -> None:

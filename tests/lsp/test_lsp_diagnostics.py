@@ -210,3 +210,23 @@ async def test_ranges_count_utf16_code_units(client: LanguageClient, tmp_path: p
     assert d.range.start.character == line.index('rpY="') + 1  # the emoji: one str character, two UTF-16 units
     assert d.range.end.character - d.range.start.character == len('rpY="0 0 1.57"')
     await buffers.close(uri)
+
+
+async def test_saving_an_included_file_checks_the_buffers_that_include_it(client: LanguageClient, tmp_path: pathlib.Path) -> None:
+    """robot.urdf.xacro shows parts.xacro's rpY at its call; parts.xacro fixed and saved (didSave
+    of parts.xacro only), robot.urdf.xacro's diagnostics are published again without it."""
+    xacro_package.write(tmp_path)
+    top, parts = tmp_path / xacro_package.TOP_FILE, tmp_path / xacro_package.PARTS_FILE
+    buffers = Buffers(client)
+    top_uri, before = await buffers.open(top)
+    assert "joint-attribute-unknown" in [d.code for d in before]
+    parts_uri, _ = await buffers.open(parts)
+    fixed = parts.read_text().replace("rpY=", "rpy=")
+    await buffers.change(parts_uri, fixed)
+    parts.write_text(fixed)
+    client.diagnostics.pop(top_uri, None)
+    client.text_document_did_save(types.DidSaveTextDocumentParams(text_document=types.TextDocumentIdentifier(uri=parts_uri)))
+    after = await buffers.wait(top_uri)
+    assert "joint-attribute-unknown" not in [d.code for d in after] and after  # the limit-negative finding stays
+    await buffers.close(parts_uri)
+    await buffers.close(top_uri)
