@@ -19,6 +19,7 @@ from ..check.engine import _check_data, check_text
 from ..errors import Finding, InputFileError, InvalidRobotError, KinfkError, Location
 from ..model import RobotModel
 from ..urdf.read_options import ReadOptions
+from ..urdf.safexml import MAX_FILE_BYTES
 from ..urdf.xacro.budget import DEADLINE_S
 from . import hover
 
@@ -77,6 +78,14 @@ def _model(text: bytes, label: str) -> RobotModel | None:
         return urdf.analyse(text, label).model
     except KinfkError:
         return None
+
+
+def too_large(path: str, size: int) -> Finding | None:
+    """The finding of a buffer of ``size`` bytes past the size limit, as the reader says it of a
+    file (None when it is within): such a buffer is not handed to the worker at all."""
+    if size <= MAX_FILE_BYTES:
+        return None
+    return finding("file-too-large", Location(path, 0, ""), f"file is {size} bytes", f"expected at most {MAX_FILE_BYTES}")
 
 
 def over_budget(path: str, seconds: float) -> Finding:

@@ -18,7 +18,7 @@ from pygls.uris import from_fs_path, to_fs_path
 
 from ..check.engine import BUDGET_BASE_S, BUDGET_S_PER_MB
 from .actions import actions
-from .buffer_check import Outcome
+from .buffer_check import Outcome, too_large
 from .definition import Target, definition
 from .diagnostics import diagnostics, finding_of, lsp_range
 from .hover import at
@@ -75,7 +75,8 @@ class KinfkServer(LanguageServer):
         version, source = document.version, document.source
         data = source.encode("utf-8")
         seconds = self.budget if self.budget is not None else BUDGET_BASE_S + BUDGET_S_PER_MB * len(data) / 1e6
-        outcome = await asyncio.to_thread(self._run, uri, data, seconds)
+        huge = too_large(self.path(uri), len(data))
+        outcome = Outcome((huge,)) if huge is not None else await asyncio.to_thread(self._run, uri, data, seconds)
         if outcome is None or self.workspace.get_text_document(uri).version != version:
             return  # a newer edit has its own check
         text = await asyncio.to_thread(self.text, source)  # linear, but seconds for a huge buffer

@@ -13,9 +13,11 @@ from typing import Any
 
 import pytest
 import pytest_lsp
-from lsp_session import HANG_S, REPO, Buffers, config, initialise
+from lsp_session import HANG_S, REPO, Buffers, check_json, config, initialise
 from lsprotocol import types
 from pytest_lsp import LanguageClient
+
+from kinfk.urdf.safexml import MAX_FILE_BYTES
 
 HERE = pathlib.Path(__file__).resolve().parent / "cases"
 CHAIN = HERE / "chain.urdf"
@@ -159,3 +161,16 @@ def test_without_pygls_it_is_one_line_naming_the_extra() -> None:
     result = subprocess.run([sys.executable, "-c", blocked], capture_output=True, text=True, timeout=HANG_S, cwd=REPO)
     assert result.returncode == 2 and result.stdout == ""
     assert result.stderr == "kinfk: lsp: the language server needs pygls: pip install 'kinfk[lsp]'\n"
+
+
+async def test_a_buffer_past_the_size_limit_is_one_finding(client: LanguageClient, tmp_path: pathlib.Path) -> None:
+    """As kinfk check says it of such a file (the file written here, the buffer unsaved and the same)."""
+    text = '<robot name="r">' + " " * MAX_FILE_BYTES + "</robot>\n"
+    path = tmp_path / "huge.urdf"
+    path.write_text(text)
+    [f] = check_json(path)
+    buffers = Buffers(client)
+    uri, [d] = await buffers.open(path, text)
+    assert (d.code, d.data["line"] if isinstance(d.data, dict) else None) == (f["code"], f["line"]) == ("file-too-large", 0)
+    assert d.message.startswith(f["message"] + "; " + f["hint"])
+    await buffers.close(uri)
