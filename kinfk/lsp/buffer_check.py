@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from .. import urdf
@@ -21,6 +22,7 @@ from ..model import RobotModel
 from ..urdf.read_options import ReadOptions
 from ..urdf.safexml import MAX_FILE_BYTES
 from ..urdf.xacro.budget import DEADLINE_S
+from ..urdf.xacro.located import SourceMap
 from . import hover
 
 
@@ -50,7 +52,7 @@ def check_buffer(path: str, data: bytes, seconds: float) -> Outcome:
     off = settings.ignored(path)
     kept = tuple(f for f in found if settings.keeps(f, off))
     model = _model(text, label) if text is not None else None
-    return Outcome(kept, hover.texts(model) if model is not None else {}, config_error)
+    return Outcome(kept, hover.texts(model, _placed(text)) if model is not None else {}, config_error)
 
 
 def _findings(
@@ -71,6 +73,20 @@ def _findings(
             return [over_budget(path, seconds)], None, path
         return list(err.findings), None, path
     return _check_data(text, label, path, where, inline, options.mesh_access), text, label
+
+
+def _placed(text: bytes | None) -> Callable[[int], tuple[str, int] | None] | None:
+    """For xacro's output (which carries its source map), a line of it -> the source file and line
+    of the element whose start tag holds it."""
+    sources = getattr(text, "sources", None)
+    if not isinstance(sources, SourceMap):
+        return None
+
+    def placed(line: int) -> tuple[str, int] | None:
+        found = sources.at(line)
+        return (found[0].file, found[0].line) if found is not None else None
+
+    return placed
 
 
 def _model(text: bytes, label: str) -> RobotModel | None:

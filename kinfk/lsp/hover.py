@@ -10,6 +10,9 @@ identity).
 
 from __future__ import annotations
 
+import os
+from collections.abc import Callable
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -21,24 +24,40 @@ from .ranges import Text
 HOVERED = {"joint": "joint", "link": "link", "parent": "link", "child": "link", "mimic": "joint"}
 
 
-def texts(model: RobotModel) -> dict[tuple[str, str], str]:
-    """``("joint" | "link", name)`` -> the Markdown shown on hover, for every joint and link."""
+def texts(model: RobotModel, placed: Callable[[int], tuple[str, int] | None] | None = None) -> dict[tuple[str, str], str]:
+    """``("joint" | "link", name)`` -> the Markdown shown on hover, for every joint and link; with
+    ``placed`` (a xacro file's: an element's line in xacro's output -> the source file and line that
+    wrote it), also ``("joint@" | "link@", "FILE:LINE")`` -> the texts of every element written
+    there (a macro body's, one per call), for the names a buffer spells as expressions."""
     found = {("joint", j.name): _joint(model, j) for j in model.joints}
+    lines = {("joint", j.name): j.line for j in model.joints}
     for name, T_root_link in poses_at_zero(model).items():
         found[("link", name)] = _link(model, name, T_root_link)
+    lines.update({("link", link.name): link.line for link in model.links})
+    if placed is not None:
+        at: dict[tuple[str, str], list[str]] = {}
+        for key, line in lines.items():
+            source = placed(line) if line else None
+            if source is not None:
+                at.setdefault((key[0] + "@", f"{os.path.abspath(source[0])}:{source[1]}"), []).append(found[key])
+        found.update({key: "\n\n---\n\n".join(shown) for key, shown in at.items()})
     return found
 
 
-def at(text: Text, offset: int, table: dict[tuple[str, str], str]) -> str | None:
-    """The hover text for the start tag under ``offset``: a ``<joint>`` or ``<link>`` by its name,
+def at(text: Text, offset: int, table: dict[tuple[str, str], str], path: str = "") -> str | None:
+    """The hover text for the start tag under ``offset``: a ``<joint>`` or ``<link>`` by its name
+    (or, in the file ``path``, by where it is: a xacro macro's element, each instance),
     ``<parent link>`` and ``<child link>`` by the link they name, ``<mimic joint>`` by its leader."""
     tag = text.tag_at(offset)
     if tag is None or tag.name not in HOVERED:
         return None
     key = "name" if tag.name in ("joint", "link") else HOVERED[tag.name]
     for attribute in text.attributes(tag):
-        if attribute.name == key:
-            return table.get((HOVERED[tag.name], attribute.value))
+        if attribute.name == key and (HOVERED[tag.name], attribute.value) in table:
+            return table[(HOVERED[tag.name], attribute.value)]
+    if tag.name in ("joint", "link") and path:
+        line = text.position(tag.span.end - 1)[0] + 1
+        return table.get((tag.name + "@", f"{os.path.abspath(path)}:{line}"))
     return None
 
 

@@ -156,7 +156,7 @@ def make_server(version: str, budget: float | None = None) -> KinfkServer:
         if checked is None:
             return None
         offset = checked.text.offset(params.position.line, params.position.character)
-        shown = at(checked.text, offset, checked.outcome.hovers)
+        shown = at(checked.text, offset, checked.outcome.hovers, ls.path(params.text_document.uri))
         if shown is None:
             return None
         return types.Hover(contents=types.MarkupContent(kind=types.MarkupKind.Markdown, value=shown))

@@ -10,6 +10,7 @@ import pathlib
 import subprocess
 import sys
 from typing import Any
+from xml.etree import ElementTree
 
 import pytest
 import pytest_lsp
@@ -173,4 +174,23 @@ async def test_a_buffer_past_the_size_limit_is_one_finding(client: LanguageClien
     uri, [d] = await buffers.open(path, text)
     assert (d.code, d.data["line"] if isinstance(d.data, dict) else None) == (f["code"], f["line"]) == ("file-too-large", 0)
     assert d.message.startswith(f["message"] + "; " + f["hint"])
+    await buffers.close(uri)
+
+
+async def test_hover_on_a_macro_body_shows_each_instance(client: LanguageClient) -> None:
+    """arm.urdf.xacro's link_segment writes <joint name="$(arg prefix)${name}_joint">, called three
+    times: the hover there lists the three joints, parent -> child as the hand-expanded file has them."""
+    by_hand = ElementTree.parse(REPO / "tests" / "xacro" / "arm_expanded_by_hand.urdf").getroot()
+    expected = [
+        f"**joint** `{j.get('name')}` (revolute): `{j.find('parent').get('link')}` → `{j.find('child').get('link')}`"
+        for j in by_hand.iter("joint")
+        if j.get("type") == "revolute"
+    ]
+    assert len(expected) == 3
+    buffers = Buffers(client)
+    uri, _ = await buffers.open(ARM)
+    shown = await hover(client, ARM, '<joint name="$(arg prefix)${name}_joint"')
+    assert [line for line in shown.split("\n") if line.startswith("**joint**")] == expected
+    link = await hover(client, ARM, '<link name="$(arg prefix)${name}"')
+    assert link.count("**link**") == 3
     await buffers.close(uri)
