@@ -110,8 +110,9 @@ def doctype_line(text: str | bytes) -> int:
 
 
 class _Builder(expatbuilder.ExpatBuilderNS):
-    """minidom's builder, making a :class:`_Document` charged to ``budget``, and stopping at a
-    DOCTYPE that :func:`doctype_line` could not see (text in an encoding it does not read)."""
+    """minidom's builder, making a :class:`_Document` charged to ``budget`` whose elements'
+    origins go to ``sources``, and stopping at a DOCTYPE that :func:`doctype_line` could not see
+    (text in an encoding it does not read)."""
 
     def __init__(self, budget: Budget | None, file: str, sources: Sources | None = None, text: str | bytes = b"") -> None:
         self._budget, self._file, self._sources = budget, file, sources
@@ -145,7 +146,8 @@ class _Builder(expatbuilder.ExpatBuilderNS):
 
 class _Document(minidom.Document):
     """A document whose node factories (what ``cloneNode`` calls for each node it copies) charge
-    the budget before they make the node."""
+    the budget (None: nothing) before they make the node; ``sources`` note where its elements
+    came from (see :class:`_Tracked`)."""
 
     def __init__(self, budget: Budget | None, sources: Sources | None = None) -> None:
         super().__init__()
