@@ -5,7 +5,10 @@ call ``<xacro:NAME>`` -> its ``<xacro:macro name="NAME">``, in the buffer or a f
 the buffer first, then in the files it includes.
 
 Read from the text alone (nothing is expanded): a name built by xacro (``${prefix}base``) is found
-only where the buffer spells it the same way.
+only where the buffer spells it the same way. Included files are read only where a sandboxed
+expansion may read them (:mod:`kinfk.urdf.xacro.files`): below the buffer's robot tree
+(:func:`kinfk.urdf.packages.robot_tree`) and the package folders its ``$(find)`` names resolve to
+(not the home folder, one above it or a top-level folder), never a hidden file or folder there.
 """
 
 from __future__ import annotations
@@ -15,7 +18,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..urdf.meshes import open_regular
+from ..urdf.meshes import Folders, open_regular
+from ..urdf.packages import real_path, robot_tree
 from ..urdf.read_options import ReadOptions
 from ..urdf.safexml import MAX_FILE_BYTES
 from .ranges import Span, Tag, Text
@@ -70,6 +74,7 @@ def _search(text: Text, path: str, kind: str, name: str) -> Target | None:
     """The first start tag that defines ``name`` as a ``kind``: in this text, else in the files it includes, breadth first."""
     queue, seen = [(path, text)], {os.path.abspath(path)}
     left = MAX_INCLUDED_BYTES
+    allowed = Folders((robot_tree(path),))  # widened by each package a $(find) resolves to
     while queue:
         here, body = queue.pop(0)
         for tag in body.tags:
@@ -78,9 +83,13 @@ def _search(text: Text, path: str, kind: str, name: str) -> Target | None:
         for tag in body.tags:
             if tag.name != "xacro:include" or len(seen) >= MAX_INCLUDES:
                 continue
-            included = _resolve(_value(body, tag, "filename") or "", here)
-            if included is None or os.path.abspath(included) in seen:
+            resolved = _resolve(_value(body, tag, "filename") or "", here)
+            if resolved is None:
                 continue
+            included, package = resolved
+            allowed = allowed.adding(package)
+            if os.path.abspath(included) in seen or not allowed.admits(Path(os.path.abspath(included))):
+                continue  # read once; a file outside the robot's folders is not read at all
             seen.add(os.path.abspath(included))
             read = _read(included, left)
             if read is not None:
@@ -89,20 +98,35 @@ def _search(text: Text, path: str, kind: str, name: str) -> Target | None:
     return None
 
 
-def _resolve(filename: str, here: str) -> str | None:
-    """An include's file: relative to the including file, ``$(find PKG)`` by kinfk's package search;
+def _resolve(filename: str, here: str) -> tuple[str, Path | None] | None:
+    """An include's file (relative to the including file, ``$(find PKG)`` by kinfk's package
+    search) and the package folder it is in, when a ``$(find)`` named one that may be read from;
     None for anything else xacro would have to evaluate (``${...}``, ``$(arg ...)``)."""
     found = FIND.match(filename)
+    package = None
     if found is not None:
         base = Path(here).resolve().parent
         roots = ReadOptions().search().roots(found.group(1), base)
         root = next(iter(roots), None)
         if root is None:
             return None
+        package = None if _broad(root) else real_path(root)
         filename = str(root) + filename[found.end() :]
     if "$" in filename:
         return None
-    return os.path.join(os.path.dirname(here), filename)
+    return os.path.join(os.path.dirname(here), filename), package
+
+
+def _broad(root: Path) -> bool:
+    """A folder a ``$(find)`` must not open as a package: the home folder, one above it, a top-level one."""
+    real = real_path(root)
+    if real is None or len(real.parts) <= 2:
+        return True
+    try:
+        home = Path.home().resolve()
+    except (RuntimeError, KeyError, OSError):
+        return False
+    return real == home or real in home.parents
 
 
 def _read(path: str, limit: int) -> str | None:

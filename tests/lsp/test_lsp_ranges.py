@@ -5,6 +5,7 @@ hang, not a timing assertion)."""
 
 from __future__ import annotations
 
+import pathlib
 import subprocess
 import sys
 
@@ -77,3 +78,27 @@ def test_hostile_text_is_read_in_linear_time(text: str) -> None:
     )
     done = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True, timeout=HANG_S)
     assert done.returncode == 0 and int(done.stdout) >= 0, done.stderr
+
+
+def test_go_to_definition_reads_no_include_outside_the_robot_s_folders(tmp_path: pathlib.Path) -> None:
+    """As a sandboxed expansion reads them: an include below the buffer's tree is followed, one
+    outside it (``../..``, an absolute path, a hidden folder inside) is not read at all."""
+    from kinfk.lsp.definition import definition
+
+    (tmp_path / "robot" / ".git").mkdir(parents=True)
+    macro = '<robot xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:macro name="m" params=""/></robot>\n'
+    for place in ("robot/urdf/inside.xacro", "outside/secret.xacro", "robot/.hidden/secret.xacro"):
+        (tmp_path / place).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / place).write_text(macro)
+    top = tmp_path / "robot" / "urdf" / "top.urdf.xacro"
+    for include, found in [
+        ("inside.xacro", True),
+        ("../../outside/secret.xacro", False),
+        (str(tmp_path / "outside" / "secret.xacro"), False),
+        ("../.hidden/secret.xacro", False),
+    ]:
+        text = Text(f'<robot xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:include filename="{include}"/><xacro:m/></robot>')
+        target = definition(text, str(top), text.text.index("<xacro:m/>") + 2)
+        assert (target is not None) == found, include
+        if target is not None:
+            assert target.path.endswith("inside.xacro")
