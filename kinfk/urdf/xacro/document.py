@@ -370,17 +370,23 @@ def serialise(doc: Any, budget: Budget | None, limit: int, sources: Sources | No
     element is written on is noted there."""
     out = _Writer(budget, limit, sources)
     doc.writexml(out, "", "  ", "\n")
-    return out.buffer.getvalue()
+    data = out.buffer.getvalue()
+    if sources is not None:
+        sources.written(out.nodes, out.offsets, data)
+    return data
 
 
 class _Writer:
     def __init__(self, budget: Budget | None, limit: int, sources: Sources | None = None) -> None:
         self.budget, self.limit, self.sources = budget, limit, sources
         self.buffer = io.BytesIO()
-        self.lines = 1  # the line being written
-        self.note: Callable[[Any], None] | None = None
-        if sources is not None:
-            self.note = lambda node: sources.written(node, self.lines)
+        self.nodes: list[Any] = []  # the elements written, and the offset each starts at
+        self.offsets: list[int] = []
+        self.note: Callable[[Any], None] | None = None if sources is None else self._note
+
+    def _note(self, node: Any) -> None:
+        self.nodes.append(node)
+        self.offsets.append(self.buffer.tell())
 
     def write(self, text: str) -> None:
         data = text.encode("utf-8")
@@ -389,4 +395,3 @@ class _Writer:
         if self.budget is not None:
             self.budget.spend(len(data))
         self.buffer.write(data)
-        self.lines += text.count("\n")

@@ -43,20 +43,23 @@ class Origin:
 @dataclass(frozen=True)
 class SourceMap:
     """Output lines -> where the source wrote them. ``lines[i]`` is the output line element ``i``'s
-    start tag begins on (ascending), ``origins[i]`` its origin and calls (None: not known);
+    start tag begins on (ascending), ``origins[i]`` its origin (None: not known) and ``calls[i]``
+    the macro calls that made it (outermost first);
     ``label`` is how findings name the output (``FILE#expanded``), ``top`` the top file; ``texts``
     the source files holding a ``kinfk:`` comment, file -> bytes."""
 
     label: str
     top: str
     lines: tuple[int, ...]
-    origins: tuple[tuple[Origin, tuple[Call, ...]] | None, ...]
+    origins: tuple[Origin | None, ...]
+    calls: tuple[tuple[Call, ...], ...]
     texts: dict[str, bytes]
 
     def at(self, line: int) -> tuple[Origin, tuple[Call, ...]] | None:
         """The origin of the element whose start tag holds output ``line`` (None: none)."""
         i = bisect.bisect_right(self.lines, line) - 1
-        return self.origins[i] if line > 0 and i >= 0 else None
+        origin = self.origins[i] if line > 0 and i >= 0 else None
+        return None if origin is None else (origin, self.calls[i])
 
     def locate(self, findings: Iterable[Finding]) -> list[Finding]:
         """``findings`` on the output at their source, merged across calls, in file order (the

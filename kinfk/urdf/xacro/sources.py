@@ -33,12 +33,16 @@ class Sources:
 
     def __init__(self, top: str, root: str = os.curdir) -> None:
         self.top, self.root = top, root
-        self.where: dict[Any, tuple[Origin, tuple[Call, ...]]] = {}  # node -> (its origin, its calls)
+        # node -> its origin, and its calls when it has any (two tables, so that a copy allocates
+        # nothing: a tuple per copied element made the garbage collector run measurably more)
+        self.origins: dict[Any, Origin] = {}
+        self.calls: dict[Any, tuple[Call, ...]] = {}
         self.texts: dict[str, bytes] = {}  # file -> text, for the files holding a kinfk: comment
         self._names: dict[str, str] = {}
         self._pending: tuple[Call, ...] | None = None  # the calls of the next macro body copied
         self._lines: list[int] = []
-        self._written: list[tuple[Origin, tuple[Call, ...]] | None] = []
+        self._origins: list[Origin | None] = []
+        self._calls: list[tuple[Call, ...]] = []
 
     def name(self, filename: str) -> str:
         """How findings name the file xacro opened as ``filename``: the top file as given; another
@@ -66,12 +70,12 @@ class Sources:
         shown = self.name(file)
         if raw is not None and MARKER in raw:
             self.texts[shown] = raw
-        where = self.where
+        origins = self.origins
 
         def element(node: Any, line: int, offset: int) -> None:
             tag = START_TAG.match(raw, offset) if raw is not None and offset >= 0 else None
             if tag is None or b"\n" not in tag.group():
-                where[node] = (Origin(shown, line), ())
+                origins[node] = Origin(shown, line)
                 return
             text = tag.group()
             end = line + text.count(b"\n")
@@ -80,22 +84,28 @@ class Sources:
                 at = line + text.count(b"\n", 0, match.start())
                 if at != end:
                     attributes[match.group(1).decode("utf-8", "replace")] = at
-            where[node] = (Origin(shown, end, tuple(attributes.items())), ())
+            origins[node] = Origin(shown, end, tuple(attributes.items()))
 
         return element
 
     def cloned(self, original: Any, clone: Any) -> None:
         """``clone`` is a deep copy of ``original``: each copied element gets its original's origin;
         the copy of a macro body (the first copy after :meth:`calling`) also that call's chain."""
-        calls, self._pending = self._pending, None
-        where = self.where
-        stack = [(original, clone)]
-        while stack:
-            old, new = stack.pop()
-            known = where.get(old)
-            if known is not None:
-                where[new] = known if calls is None else (known[0], calls)
-            stack.extend((a, b) for a, b in zip(old.childNodes, new.childNodes, strict=False) if a.nodeType == 1)
+        pending, self._pending = self._pending, None
+        origins, calls = self.origins, self.calls
+
+        def copy(old: Any, new: Any) -> None:  # as deep as minidom's copy, which just returned
+            origin = origins.get(old)
+            if origin is not None:
+                origins[new] = origin
+                chain = calls.get(old) if pending is None else pending
+                if chain:
+                    calls[new] = chain
+            for a, b in zip(old.childNodes, new.childNodes, strict=False):
+                if a.nodeType == 1:
+                    copy(a, b)
+
+        copy(original, clone)
 
     def calling(self, macro_call: Callable[..., bool]) -> Callable[..., bool]:
         """xacro's ``handle_macro_call(node, macros, symbols)``, noting the call for the copy of the
@@ -104,7 +114,7 @@ class Sources:
         def handle_macro_call(node: Any, *rest: Any) -> bool:
             if not node.tagName.startswith("xacro:"):
                 return macro_call(node, *rest)
-            origin, outer = self.where.get(node, (None, ()))
+            origin, outer = self.origins.get(node), self.calls.get(node, ())
             args = ", ".join(f"{k}={v}" for k, v in node.attributes.items())
             if len(args) > MAX_ARGS_SHOWN:
                 args = args[:MAX_ARGS_SHOWN] + "..."
@@ -114,14 +124,23 @@ class Sources:
                 return macro_call(node, *rest)
             finally:
                 self._pending = None
+                self.origins.pop(node, None)  # the call is replaced by what it made
+                self.calls.pop(node, None)
 
         return handle_macro_call
 
-    def written(self, node: Any, line: int) -> None:
-        """The writer wrote ``node``'s start tag from output line ``line``."""
-        self._lines.append(line)
-        self._written.append(self.where.get(node))
+    def written(self, nodes: list[Any], offsets: list[int], data: bytes) -> None:
+        """The writer wrote the output ``data``, the start tag of ``nodes[i]`` from byte ``offsets[i]``
+        (ascending)."""
+        line, at = 1, 0
+        for offset in offsets:
+            line += data.count(b"\n", at, offset)
+            at = offset
+            self._lines.append(line)
+        origins, calls = self.origins, self.calls
+        self._origins = [origins.get(node) for node in nodes]
+        self._calls = [calls.get(node, ()) for node in nodes]
 
     def map(self, label: str) -> SourceMap:
         """The map of the output written, whose findings name it ``label``."""
-        return SourceMap(label, self.top, tuple(self._lines), tuple(self._written), dict(self.texts))
+        return SourceMap(label, self.top, tuple(self._lines), tuple(self._origins), tuple(self._calls), dict(self.texts))
