@@ -184,7 +184,8 @@ def _check_data(
     if isinstance(data, Expanded):
         sources = data.sources
         found = sorted([*analysis.findings, *sources.locate(meshes_found)], key=sources.order)
-        return sorted(suppress.apply_sources(found, sources.texts, inline=inline), key=sources.order)
+        kept = suppress.apply_sources(found, sources.texts, inline=inline, made=sources.made() if sources.texts else None)
+        return sorted(kept, key=sources.order)
     found = list(analysis.findings) + meshes_found
     return suppress.apply(sorted(found, key=lambda f: f.location.line), data, label, inline=inline)
 

@@ -27,7 +27,7 @@ import bisect
 import dataclasses
 import difflib
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 
 from ..catalogue import BLOCKS_LOADING, NOT_INLINE, RULES, finding, inline_silenceable
@@ -55,7 +55,15 @@ class Suppression:
     text: str
 
 
-def apply(findings: Sequence[Finding], data: bytes, file: str, *, inline: bool = True, calls: bool = False) -> list[Finding]:
+def apply(
+    findings: Sequence[Finding],
+    data: bytes,
+    file: str,
+    *,
+    inline: bool = True,
+    calls: bool = False,
+    made: Collection[int] | None = None,
+) -> list[Finding]:
     """``findings`` of the URDF text ``data`` without those its ``kinfk: ignore`` comments silence,
     plus a finding for each comment that cannot be read or silenced nothing, sorted by line.
 
@@ -67,6 +75,8 @@ def apply(findings: Sequence[Finding], data: bytes, file: str, *, inline: bool =
         calls: ``findings`` are a xacro file's, in several files: a comment applies to those at its
             element in ``file``, and a comment before a macro call in ``file`` to what that call
             made (the finding keeps the calls no comment silenced).
+        made: the lines of ``file`` whose element (or macro call) the expansion made: a comment
+            before another (in a macro this robot does not call) is not said to be unused.
 
     Returns:
         the findings kept; a file the reader could not parse keeps its findings as they are, and
@@ -97,6 +107,8 @@ def apply(findings: Sequence[Finding], data: bytes, file: str, *, inline: bool =
     hit_lines = {line for line, _ in hit}
     unused: list[Finding] = []
     for s in suppressions:
+        if made is not None and s.target and s.target not in made:
+            continue
         if s.codes:
             idle = [c for c in s.codes if (s.target, c) not in hit]
         else:
@@ -129,15 +141,22 @@ def _uncalled(
     return dataclasses.replace(f, location=dataclasses.replace(f.location, calls=tuple(left)))
 
 
-def apply_sources(findings: Sequence[Finding], texts: Mapping[str, bytes], *, inline: bool = True) -> list[Finding]:
+def apply_sources(
+    findings: Sequence[Finding],
+    texts: Mapping[str, bytes],
+    *,
+    inline: bool = True,
+    made: Mapping[str, Collection[int]] | None = None,
+) -> list[Finding]:
     """:func:`apply` for findings in several files (a xacro file's, at their source): each file of
-    ``texts`` (name -> bytes, those holding a ``kinfk:`` comment) silences what is at its lines;
-    the findings of other files are kept. The result is in file order, then line order."""
+    ``texts`` (name -> bytes, those holding a ``kinfk:`` comment) silences what is at its lines,
+    and ``made`` (file -> lines) says which of its elements and macro calls the expansion made
+    (None: every one)."""
     if not inline or any(RULES[f.code].unchecked for f in findings):
         return list(findings)
     kept = list(findings)
     for file, text in texts.items():
-        kept = apply(kept, text, file, calls=True)
+        kept = apply(kept, text, file, calls=True, made=None if made is None else made.get(file, ()))
     return kept
 
 

@@ -131,3 +131,14 @@ def test_xacro_from_data_is_located_in_its_name(package: pathlib.Path) -> None:
     analysis = kinfk.urdf.analyse(expanded, label)
     (typo,) = [f for f in analysis.findings if f.code == "joint-attribute-unknown"]
     assert (typo.location.file, typo.location.line) == (PARTS_FILE, line_of(PARTS, "TYPO"))
+
+
+def test_a_comment_in_a_macro_no_call_makes_is_not_unused(package: pathlib.Path) -> None:
+    """A macro file serves many robots: a comment in a macro this one does not call is not stale here."""
+    unused = '  <xacro:macro name="spare">\n    <!-- kinfk: ignore[mass-not-positive] -->\n    <link name="spare"/> <!-- SPARE -->\n  </xacro:macro>\n'
+    parts = package.parent / "parts.xacro"
+    parts.write_text(PARTS.replace("</robot>", unused + "</robot>"))
+    assert "suppression-unused" not in [f.code for f in check_file(package)]
+    package.write_text(TOP.replace("</robot>", "  <xacro:spare/>\n</robot>"))
+    (idle,) = [f for f in check_file(package) if f.code == "suppression-unused"]
+    assert (idle.location.file, idle.location.line) == (PARTS_FILE, line_of(parts.read_text(), "SPARE") - 1)

@@ -61,6 +61,17 @@ class SourceMap:
         origin = self.origins[i] if line > 0 and i >= 0 else None
         return None if origin is None else (origin, self.calls[i])
 
+    def made(self) -> dict[str, set[int]]:
+        """file -> the lines of its elements and macro calls this expansion made something of."""
+        lines: dict[str, set[int]] = {}
+        for origin in self.origins:
+            if origin is not None:
+                lines.setdefault(origin.file, set()).add(origin.line)
+        for chain in {id(c): c for c in self.calls if c}.values():  # chains are shared by the elements they made
+            for call in chain:
+                lines.setdefault(call.file, set()).add(call.line)
+        return lines
+
     def locate(self, findings: Iterable[Finding]) -> list[Finding]:
         """``findings`` on the output at their source, merged across calls, in file order (the
         top file first), then line order."""
