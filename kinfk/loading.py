@@ -31,7 +31,8 @@ def load(
     Lenient by default: a file loads when its kinematics is defined, and every finding about the
     rest (inertials, geometry, limits, ...) is kept in ``robot.findings``. xacro runs without code
     execution, reading files only below the file's folder (or package) and the package folders
-    (README, Safety); messages about its output name it ``PATH#expanded``.
+    (README, Safety); its findings are at the xacro source that wrote them, with the macro calls
+    that made them, and ``robot.model.file`` names xacro's output ``PATH#expanded``.
 
     Args:
         path: the URDF or xacro file (an installed robot's: ``find_robot("panda")``).

@@ -23,7 +23,7 @@ from ..urdf.findings import Findings
 from ..urdf.packages import PackageSearch
 from ..urdf.read_options import ReadOptions
 from ..urdf.xacro.budget import DEADLINE_S
-from ..urdf.xacro.located import Expanded
+from ..urdf.xacro.located import SourceMap
 from . import suppress
 
 # A run's time budget (kinfk check DIR): a base and a rate for each byte of its robot files, so that
@@ -99,14 +99,14 @@ def check_path(
     # The run's deadline stops an expansion only when it comes before the expansion's own limit.
     shared = deadline if deadline is not None and deadline < time.monotonic() + DEADLINE_S else None
     try:
-        data, label = urdf.read_robot_file(name, options, where, deadline=shared)
+        text = urdf.read_robot_file(name, options, where, deadline=shared)
     except InputFileError as err:
         return [finding("file-unreadable", Location(name, 0, ""), err.reason)]
     except InvalidRobotError as err:
         if shared is not None and time.monotonic() >= shared and [f.code for f in err.findings] == ["xacro-error"]:
             return [_over_budget(name, "the run's time budget ran out while xacro expanded it")]
         return list(err.findings)
-    return _check_data(data, label, name, where, inline, options.mesh_access)
+    return _check_data(text.data, text.label, name, where, inline, options.mesh_access, text.sources)
 
 
 def run_deadline(total_bytes: int, seconds: float | None = None) -> float:
@@ -142,8 +142,9 @@ def load_and_check(path: str | os.PathLike[str], options: ReadOptions) -> tuple[
     """
     where = options.search()
     name = os.fspath(path)
-    data, label = urdf.read_robot_file(name, options, where)
-    return urdf.parse(data, label), _check_data(data, label, name, where, access=options.mesh_access)
+    text = urdf.read_robot_file(name, options, where)
+    model = urdf.parse(text.data, text.label, sources=text.sources)
+    return model, _check_data(text.data, text.label, name, where, access=options.mesh_access, sources=text.sources)
 
 
 def check_text(
@@ -174,15 +175,15 @@ def _check_data(
     where: PackageSearch,
     inline: bool = True,
     access: meshes.MeshAccess | None = None,
+    sources: SourceMap | None = None,
 ) -> list[Finding]:
     """The findings of URDF ``data`` named ``label`` (meshes resolved from ``path``, packages by
     the search ``where``, and named by it), after the file's own suppression comments (none read
-    when not ``inline``). The findings of URDF xacro made (:class:`~kinfk.urdf.xacro.located.Expanded`)
-    are at the xacro source that wrote them, and the comments of those source files apply."""
-    analysis = urdf.analyse(data, label)
+    when not ``inline``). With ``sources`` (the text xacro made: its :class:`~kinfk.urdf.robot_text.RobotText`'s),
+    they are at the xacro source that wrote them, and the comments of those source files apply."""
+    analysis = urdf.analyse(data, label, sources)
     meshes_found = mesh_findings(path, analysis.links, where, access)
-    if isinstance(data, Expanded):
-        sources = data.sources
+    if sources is not None:
         found = sorted([*analysis.findings, *sources.locate(meshes_found)], key=sources.order)
         kept = suppress.apply_sources(found, sources.texts, inline=inline, made=sources.made() if sources.texts else None)
         return sorted(kept, key=sources.order)

@@ -20,9 +20,9 @@ from ..check.engine import _check_data, check_text
 from ..errors import Finding, InputFileError, InvalidRobotError, KinfkError, Location
 from ..model import RobotModel
 from ..urdf.read_options import ReadOptions
+from ..urdf.robot_text import RobotText
 from ..urdf.safexml import MAX_FILE_BYTES
 from ..urdf.xacro.budget import DEADLINE_S
-from ..urdf.xacro.located import SourceMap
 from . import hover
 
 
@@ -48,38 +48,39 @@ def check_buffer(path: str, data: bytes, seconds: float) -> Outcome:
     except KinfkError as err:  # a broken config file: say so once, and check with every rule
         settings, config_error = Settings(), str(err)
     options = ReadOptions()
-    found, text, label = _findings(path, data, options, settings.inline, deadline, seconds)
+    found, text = _findings(path, data, options, settings.inline, deadline, seconds)
     off = settings.ignored(path)
     kept = tuple(f for f in found if settings.keeps(f, off))
-    model = _model(text, label) if text is not None else None
+    model = _model(text) if text is not None else None
     return Outcome(kept, hover.texts(model, _placed(text)) if model is not None else {}, config_error)
 
 
 def _findings(
     path: str, data: bytes, options: ReadOptions, inline: bool, deadline: float, seconds: float
-) -> tuple[list[Finding], bytes | None, str]:
+) -> tuple[list[Finding], RobotText | None]:
     """``check_path``'s findings with the file's text taken from ``data``, and the URDF text
-    checked (None when there was none) and its label."""
+    checked (None when there was none)."""
     if not options.expands(path):
-        return check_text(data, path, options, inline=inline, deadline=deadline), data, path
+        return check_text(data, path, options, inline=inline, deadline=deadline), RobotText(data, path)
     where = options.search()
     shared = deadline if deadline < time.monotonic() + DEADLINE_S else None
     try:
-        text, label = urdf.read_robot_file(path, options, where, data=data, deadline=shared)
+        text = urdf.read_robot_file(path, options, where, data=data, deadline=shared)
     except InputFileError as err:
-        return [finding("file-unreadable", Location(path, 0, ""), err.reason)], None, path
+        return [finding("file-unreadable", Location(path, 0, ""), err.reason)], None
     except InvalidRobotError as err:  # as check_path: an expansion the deadline stopped was not checked
         if shared is not None and time.monotonic() >= shared and [f.code for f in err.findings] == ["xacro-error"]:
-            return [over_budget(path, seconds)], None, path
-        return list(err.findings), None, path
-    return _check_data(text, label, path, where, inline, options.mesh_access), text, label
+            return [over_budget(path, seconds)], None
+        return list(err.findings), None
+    found = _check_data(text.data, text.label, path, where, inline, options.mesh_access, text.sources)
+    return found, text
 
 
-def _placed(text: bytes | None) -> Callable[[int], tuple[str, int] | None] | None:
-    """For xacro's output (which carries its source map), a line of it -> the source file and line
+def _placed(text: RobotText | None) -> Callable[[int], tuple[str, int] | None] | None:
+    """For xacro's output (the text with a source map), a line of it -> the source file and line
     of the element whose start tag holds it."""
-    sources = getattr(text, "sources", None)
-    if not isinstance(sources, SourceMap):
+    sources = text.sources if text is not None else None
+    if sources is None:
         return None
 
     def placed(line: int) -> tuple[str, int] | None:
@@ -89,9 +90,9 @@ def _placed(text: bytes | None) -> Callable[[int], tuple[str, int] | None] | Non
     return placed
 
 
-def _model(text: bytes, label: str) -> RobotModel | None:
+def _model(text: RobotText) -> RobotModel | None:
     try:
-        return urdf.analyse(text, label).model
+        return urdf.analyse(text.data, text.label, text.sources).model
     except KinfkError:
         return None
 

@@ -12,6 +12,7 @@ import os
 import re
 import stat
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from lxml import etree
 
@@ -27,7 +28,10 @@ from .read_options import ReadOptions
 from .safexml import MAX_FILE_BYTES, read_xml
 from .tree import build_model
 from .vocabulary import check_vocabulary
-from .xacro.located import Expanded
+
+if TYPE_CHECKING:
+    from .xacro.located import SourceMap
+from .robot_text import RobotText
 
 _VERSION_PART = re.compile(r"[ \t\n\r\f\v]*\+?[0-9]+")  # what urdfdom's integer parse takes
 _VERSIONS = ((1, 0), (1, 1), (1, 2))  # what urdfdom 6 accepts
@@ -90,8 +94,8 @@ def _file_kind(mode: int) -> str:
 def load(path: str | os.PathLike[str], options: ReadOptions | None = None, strict: bool = False) -> RobotModel:
     """Read and validate the robot file at ``path``, read as ``options`` say (a ``.xacro`` file, or
     any with ``options.xacro``, is expanded first); see :func:`parse` for what is refused."""
-    data, label = read_robot_file(path, options)
-    return parse(data, label, strict)
+    text = read_robot_file(path, options)
+    return parse(text.data, text.label, strict, text.sources)
 
 
 def read_robot_file(
@@ -101,11 +105,11 @@ def read_robot_file(
     *,
     data: bytes | None = None,
     deadline: float | None = None,
-) -> tuple[bytes, str]:
-    """URDF bytes of a robot file and the name messages use for them: the path itself, or for a
-    file xacro expands (:meth:`ReadOptions.expands`) ``PATH#expanded``, since line numbers then
-    count in xacro's output (bytes that are an :class:`~kinfk.urdf.xacro.located.Expanded`, whose
-    findings :func:`parse` and :func:`analyse` move to the xacro source that wrote them). xacro runs sandboxed (see :mod:`kinfk.urdf.xacro.files`) unless
+) -> RobotText:
+    """The :class:`RobotText` of a robot file: its URDF bytes and the name messages use for them,
+    the path itself, or for a file xacro expands (:meth:`ReadOptions.expands`) ``PATH#expanded``
+    (line numbers then count in xacro's output) with the source map that moves its findings to the
+    xacro source that wrote them (:func:`parse`'s and :func:`analyse`'s ``sources``). xacro runs sandboxed (see :mod:`kinfk.urdf.xacro.files`) unless
     ``options.trust_xacro``; ``where`` is the package search to use (None: a new one of
     ``options``; a caller that resolves meshes next hands its own, crawled once); ``data``: the
     file's content read elsewhere (stdin, ``path`` then its label: a xacro file's includes are
@@ -114,24 +118,26 @@ def read_robot_file(
     options = ReadOptions() if options is None else options
     name = os.fspath(path)
     if not options.expands(name):
-        return (read_file(name) if data is None else data), name
-    from .xacro.files import expand  # the xacro machinery (and its sandbox) loads only for xacro files
+        return RobotText(read_file(name) if data is None else data, name)
+    from .xacro.files import expand_located  # the xacro machinery (and its sandbox) loads only for xacro files
 
     if data is None:
         read_file(name)  # the same one-line errors for a missing or unreadable file
     where = options.search() if where is None else where
-    text = expand(name, options.xacro_args, where, trust=options.trust_xacro, env=options.xacro_env, data=data, deadline=deadline)
-    return text, f"{name}#expanded"
+    return expand_located(
+        name, options.xacro_args, where, trust=options.trust_xacro, env=options.xacro_env, data=data, deadline=deadline
+    )
 
 
-def parse(data: bytes | str, file: str = "<string>", strict: bool = False) -> RobotModel:
-    """Parse URDF text (bytes or str); ``file`` names it in messages.
+def parse(data: bytes | str, file: str = "<string>", strict: bool = False, sources: SourceMap | None = None) -> RobotModel:
+    """Parse URDF text (bytes or str); ``file`` names it in messages, ``sources`` (the text xacro
+    made: :class:`RobotText`'s) puts each finding back at the xacro source that wrote it.
 
     Refuses (:class:`InvalidRobotError` with every error) a file whose kinematics is undefined,
     that is one with a blocking error; with ``strict``, a file with any error. Every other finding
     stays on the model (``model.findings``)."""
     raw = data.encode("utf-8") if isinstance(data, str) else data
-    analysis = _analyse(raw, file, *read_xml(raw, file))  # URDFSyntaxError when it is not XML to read
+    analysis = _analyse(raw, file, *read_xml(raw, file), sources)  # URDFSyntaxError when it is not XML to read
     errors = [f for f in analysis.findings if f.severity == "error"]
     if analysis.model is None or (strict and errors):
         raise InvalidRobotError(errors)
@@ -149,21 +155,24 @@ class Analysis:
     links: tuple[Link, ...] = ()
 
 
-def analyse(data: bytes | str, file: str = "<string>") -> Analysis:
-    """Every finding for URDF text; never raises for a bad file."""
+def analyse(data: bytes | str, file: str = "<string>", sources: SourceMap | None = None) -> Analysis:
+    """Every finding for URDF text (at their xacro source with ``sources``, as for :func:`parse`);
+    never raises for a bad file."""
     raw = data.encode("utf-8") if isinstance(data, str) else data
     try:
         root, xml_findings = read_xml(raw, file)
     except InvalidRobotError as err:
-        return Analysis(None, tuple(raw.sources.locate(err.findings)) if isinstance(raw, Expanded) else err.findings)
-    return _analyse(raw, file, root, xml_findings)
+        return Analysis(None, tuple(sources.locate(err.findings)) if sources is not None else err.findings)
+    return _analyse(raw, file, root, xml_findings, sources)
 
 
-def _analyse(raw: bytes, file: str, root: etree._Element, xml_findings: list[Finding]) -> Analysis:
+def _analyse(
+    raw: bytes, file: str, root: etree._Element, xml_findings: list[Finding], sources: SourceMap | None = None
+) -> Analysis:
     reader = _RobotReader(file, may_hold_xacro(raw, root))
     model = reader.robot(root)
     found = sorted(xml_findings + reader.merged_findings(), key=lambda f: f.location.line)
-    findings = tuple(raw.sources.locate(found) if isinstance(raw, Expanded) else found)
+    findings = tuple(sources.locate(found) if sources is not None else found)
     if model is not None:
         model = dataclasses.replace(model, findings=findings)
     return Analysis(model, findings, tuple(reader.links))

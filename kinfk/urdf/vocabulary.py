@@ -80,6 +80,7 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
         table = _CHILDREN[parent]
         first: dict[str, etree._Element] = {}  # of the children that count once (and a geometry's shape)
         geometry = parent == "geometry"
+        below: list[tuple[etree._Element, str, bool]] = []  # pushed in reverse: popped in document order
         for sub in el:
             tag = sub.tag
             known = table.get(tag)
@@ -131,7 +132,8 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
             if not attributes.issuperset(sub.keys()):  # inline: this runs for every element
                 _check_attributes(reader, sub, inner, hints, pose_part)
             if len(sub):  # leaves (origin, axis, ...) have nothing more to look at
-                stack.append((sub, inner, posed and (tag in POSE_PARTS)))
+                below.append((sub, inner, posed and (tag in POSE_PARTS)))
+        stack.extend(reversed(below))  # so the first of repeated findings is the first in the file
 
 
 _NAMED = frozenset(("link", "joint", "material"))

@@ -80,7 +80,9 @@ def test_sarif(package: str, capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_docs_show_what_check_prints(package: str, capsys: pytest.CaptureFixture[str]) -> None:
-    """docs/check.md's xacro example is this package's first finding, as printed."""
-    page = (pathlib.Path(__file__).parents[2] / "docs" / "check.md").read_text()
-    shown = page.split(f"$ kinfk check {package}\n", 1)[1].split("\n", 1)[0]
-    assert shown == run(capsys, package).splitlines()[0]
+    """docs/check.md's and the README's xacro example is this package's first finding, as printed."""
+    printed = run(capsys, package).splitlines()[0]
+    for name in ("docs/check.md", "README.md"):
+        page = (pathlib.Path(__file__).parents[2] / name).read_text()
+        shown = page.split(f"$ kinfk check {package}\n", 1)[1].split("\n", 1)[0]
+        assert shown == printed, name

@@ -92,7 +92,7 @@ def installed_xacro_robots() -> list[Path]:
 def test_output_is_the_text_kinfk_reads(xacro_args: tuple[str, ...], tmp_path: Path) -> None:
     out = tmp_path / "arm.urdf"
     assert expand(ARM, *xacro_args, "-o", out) == 0
-    expected, _ = read_robot_file(ARM, ReadOptions.of(xacro_args=dict(a.split(":=") for a in xacro_args)))
+    expected = read_robot_file(ARM, ReadOptions.of(xacro_args=dict(a.split(":=") for a in xacro_args))).data
     assert out.read_bytes() == expected
     assert b"<!--" in expected and b"xacro:" not in expected  # xacro's comments kept, its markup gone
     assert_same_model(kinfk.load(out), kinfk.load(ARM, xacro_args=dict(a.split(":=") for a in xacro_args)))
@@ -141,7 +141,7 @@ def test_a_urdf_kinfk_cannot_read_is_refused_not_copied(
 @pytest.mark.parametrize("to", [[], ["-o", "-"]], ids=["no-o", "dash"])
 def test_stdout(to: list[str], capsysbinary: pytest.CaptureFixture[bytes]) -> None:
     assert expand(ARM, *to) == 0
-    assert capsysbinary.readouterr().out == read_robot_file(ARM)[0]
+    assert capsysbinary.readouterr().out == read_robot_file(ARM).data
 
 
 @pytest.mark.skipif(not installed_xacro_robots(), reason="no installed description package has a xacro robot kinfk loads")
@@ -174,7 +174,8 @@ def test_absolute_mesh_paths_are_existing_files_pinocchio_finds(tmp_path: Path) 
 def test_absolute_paths_change_only_the_names(tmp_path: Path) -> None:
     out = tmp_path / "arm.urdf"
     assert expand(ARM, "--absolute-mesh-paths", "-o", out) == 0
-    expanded, label = read_robot_file(ARM)
+    read = read_robot_file(ARM)
+    expanded, label = read.data, read.label
     before, after = expanded.decode().splitlines(), out.read_text().splitlines()
     changed = [k for k, (a, b) in enumerate(zip(before, after, strict=True)) if a != b]
     assert len(changed) == 1 and "package://" in before[changed[0]] and TOOL_STL.resolve().as_uri() in after[changed[0]]

@@ -36,7 +36,7 @@ def test_a_defect_in_a_macro_of_an_included_file_is_at_its_line_with_both_calls(
         [("seg", TOP_FILE, line_of(TOP, "CALL2"), "n=2, parent=l1")],
     ]
     assert "more like it" not in typo.message  # the second call is a call site, not a repeat
-    expanded, _ = read_robot_file(package)
+    expanded = read_robot_file(package).data
     assert "rpY" in expanded.decode().splitlines()[typo.location.expanded - 1]
 
 
@@ -127,8 +127,8 @@ def test_a_urdf_file_is_unchanged(tmp_path: pathlib.Path) -> None:
 
 def test_xacro_from_data_is_located_in_its_name(package: pathlib.Path) -> None:
     data = package.read_bytes()
-    expanded, label = read_robot_file(package, ReadOptions(), data=data)
-    analysis = kinfk.urdf.analyse(expanded, label)
+    text = read_robot_file(package, ReadOptions(), data=data)
+    analysis = kinfk.urdf.analyse(text.data, text.label, text.sources)
     (typo,) = [f for f in analysis.findings if f.code == "joint-attribute-unknown"]
     assert (typo.location.file, typo.location.line) == (PARTS_FILE, line_of(PARTS, "TYPO"))
 

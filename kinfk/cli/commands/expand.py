@@ -87,7 +87,8 @@ def run(args: argparse.Namespace) -> int:
         names = ", ".join(dict.fromkeys(item.partition(":=")[0] for item in args.xacro_arg))
         note(f"{file} is read as URDF, not expanded with xacro: its xacro arguments are not used ({names}); --xacro expands it")
     where = options.search()  # one crawl for the $(find)s and the mesh paths
-    data, label = read_robot_file(file, options, where, data=read_stdin() if stdin else None)
+    text = read_robot_file(file, options, where, data=read_stdin() if stdin else None)
+    data, label = text.data, text.label  # the URDF written out (its source map is for findings)
     if not args.absolute_mesh_paths:  # (which reads it itself) what kinfk cannot read is refused, not copied
         read_xml(data, label)  # URDFSyntaxError: not XML, or a <!DOCTYPE> (a SYSTEM file:///etc/passwd)
     else:

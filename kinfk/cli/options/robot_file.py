@@ -208,8 +208,8 @@ def load_robot(args: argparse.Namespace, options: ReadOptions | None = None) -> 
     options = read_options(args) if options is None else options
     stdin = args.file == STDIN
     file = STDIN_LABEL if stdin else robot_file(args.file, options)
-    data, label = read_robot_file(file, options, data=read_stdin() if stdin else None)
-    robot = Robot(parse(data, label))
+    text = read_robot_file(file, options, data=read_stdin() if stdin else None)
+    robot = Robot(parse(text.data, text.label, sources=text.sources))
     if args.xacro_arg and not options.expands(file):
         names = ", ".join(dict.fromkeys(item.partition(":=")[0] for item in args.xacro_arg))
         note(f"{file} is read as URDF, not expanded with xacro: its xacro arguments are not used ({names}); --xacro expands it")

@@ -29,12 +29,12 @@ from typing import Any, cast
 from ...catalogue import finding
 from ...errors import ArgumentError, Location, URDFSyntaxError
 from ..packages import PACKAGE_NAME, PackageSearch
+from ..robot_text import RobotText
 from ..safexml import MAX_FILE_BYTES
 from .budget import MAX_BYTES, MAX_ITEMS, Budget, Refused, text_size
 from .calls import REFUSED_PYTHON, bounded, math_functions, python_functions
 from .document import bounded_extension, document, evaluator_text, read, replacer, serialise
 from .eval import Evaluator, Namespace
-from .located import Expanded
 from .reads import confined, noting
 from .sources import Sources
 
@@ -42,7 +42,7 @@ _TURNS = threading.Lock()
 TRUST_HINT = "--trust-xacro (trust_xacro=True) expands a file you trust with xacro's full behaviour"
 
 
-def expand(
+def expand_located(
     path: str | os.PathLike[str],
     args: Mapping[str, str] | None = None,
     search: PackageSearch | None = None,
@@ -51,15 +51,15 @@ def expand(
     env: Collection[str] = (),
     data: bytes | None = None,
     deadline: float | None = None,
-) -> Expanded:
+) -> RobotText:
     """The URDF that xacro makes of ``path`` with ``args`` (``<xacro:arg>`` values), ``$(find)``
     resolved by the package search ``search`` (None: no ``--package`` nor ``--package-dir``); ``env`` names the
     environment variables ``$(env)`` may read, ``trust`` lifts the sandbox. ``data`` is the file's
     content read elsewhere (stdin: ``path`` then need not exist; its includes and the sandbox's
     folder are relative to ``path``'s folder). ``deadline``, an absolute :func:`time.monotonic` time,
     replaces the sandbox's per-file time limit (``DEADLINE_S``): a whole run's budget. Raises :class:`URDFSyntaxError` (code
-    ``xacro-error``) naming the file when expansion fails or is refused. The bytes carry where
-    each element came from (:class:`~kinfk.urdf.xacro.located.Expanded`, named ``PATH#expanded``)."""
+    ``xacro-error``) naming the file when expansion fails or is refused. The text, named
+    ``PATH#expanded``, comes with where each of its lines came from (its ``sources``)."""
     import xacro  # only for .xacro files
 
     name = os.fspath(path)
@@ -107,7 +107,22 @@ def expand(
             f"did you mean '{close[0]}'?" if close else f"the file declares: {', '.join(sorted(given.seen)) or 'no <xacro:arg>'}"
         )
         raise ArgumentError(f'{name}: --xacro-arg {unknown[0]}: the file declares no <xacro:arg name="{unknown[0]}">; {hint}')
-    return Expanded.of(text, sources.map(f"{name}#expanded"))
+    return RobotText(text, f"{name}#expanded", sources.map(f"{name}#expanded"))
+
+
+def expand(
+    path: str | os.PathLike[str],
+    args: Mapping[str, str] | None = None,
+    search: PackageSearch | None = None,
+    *,
+    trust: bool = False,
+    env: Collection[str] = (),
+    data: bytes | None = None,
+    deadline: float | None = None,
+) -> bytes:
+    """The URDF bytes :func:`expand_located` makes of ``path`` (the same arguments), without the
+    map of where they came from: ``kinfk expand``'s text."""
+    return expand_located(path, args, search, trust=trust, env=env, data=data, deadline=deadline).data
 
 
 def _process_data(xacro: Any, name: str, data: bytes, given: dict[str, str], budget: Budget | None, sources: Sources) -> Any:

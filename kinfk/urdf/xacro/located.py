@@ -1,7 +1,8 @@
 """Findings on the URDF xacro made, moved to the xacro source that wrote it (issue 26).
 
-An expansion (:func:`kinfk.urdf.xacro.files.expand`) returns :class:`Expanded`: the URDF bytes,
-with the :class:`SourceMap` of the lines it wrote (made by :mod:`kinfk.urdf.xacro.sources`).
+An expansion (:func:`kinfk.urdf.xacro.files.expand_located`) returns a
+:class:`~kinfk.urdf.robot_text.RobotText`: the URDF bytes, with the :class:`SourceMap` of the
+lines it wrote (made by :mod:`kinfk.urdf.xacro.sources`).
 :meth:`SourceMap.locate` gives each finding on those lines the file and line of the xacro source
 that wrote the element (an attribute on a line of its own: that line), the chain of macro calls
 that instantiated it, and its line in the expanded text; findings of one rule on one source line
@@ -149,17 +150,3 @@ def _with_calls(f: Finding, calls: Sequence[tuple[Call, ...]], more: int) -> Fin
 def _placed(chain: tuple[Call, ...]) -> list[tuple[str, int]]:
     """Sort key of a call chain: where its calls are, outermost first."""
     return [(call.file, call.line) for call in chain]
-
-
-class Expanded(bytes):
-    """The URDF bytes xacro made of a file, with ``sources``: where each line came from. Passed
-    where URDF bytes go (``kinfk.urdf.parse``, ``kinfk check``'s engine, ``kinfk expand``'s output),
-    which map their findings through it."""
-
-    sources: SourceMap
-
-    @classmethod
-    def of(cls, data: bytes, sources: SourceMap) -> Expanded:
-        made = cls(data)
-        made.sources = sources
-        return made
