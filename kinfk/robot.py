@@ -20,7 +20,7 @@ from .errors import ConfigurationError
 from .model import RobotModel
 from .poses import Poses
 from .robot_base import RobotBase
-from .solver import choice
+from .solver import choice, free_columns
 from .solver.program import Program, compile_program
 from .solver.run import run, run_jacobian, run_select
 
@@ -268,6 +268,7 @@ class Robot(RobotBase):
         point: ArrayLike | None = None,
         floating: Mapping[str, ArrayLike] | None = None,
         planar: Mapping[str, ArrayLike] | None = None,
+        free_joints: bool = False,
     ) -> Array:
         """The geometric Jacobian of ``link`` (or of a point fixed to it): ``(v; omega) = J @ q_dot``.
 
@@ -277,25 +278,33 @@ class Robot(RobotBase):
         i is joint ``joint_names[i]``'s: ``[a × (p - o); a]`` for a revolute joint and ``[a; 0]``
         for a prismatic one, ``a`` its axis and ``o`` its origin in the root frame, ``p`` the point;
         a mimic follower adds ``multiplier ×`` its own column to its leader's; joints off the path
-        to ``link`` give zero columns. Floating and planar joints have no columns: their values
-        place the chain, their motion is not differentiated. Computed with the pose in one pass of
-        the kernel, along the path to ``link`` only.
+        to ``link`` give zero columns. Floating and planar joints have columns only with
+        ``free_joints``: each adds its child frame's body-frame velocity (pinocchio's free-flyer and
+        planar joint columns), ``[R e; 0]`` per linear unit e and ``[(R e) × (p − o); R e]`` per
+        angular one, R and o that frame's rotation and origin. Computed with the pose in one pass
+        of the kernel, along the path to ``link`` only (the free columns from the poses, in NumPy).
 
         Args:
             link: one of :attr:`link_names`.
             q: (dof,) or (N, dof), or a mapping; ``floating`` and ``planar`` as for :meth:`fk`.
             frame: ``"world"`` (root axes) or ``"local"`` (the link's axes).
             point: an offset (3,) in the link's frame, metres (a tool tip); default its origin.
+            free_joints: also the floating and planar joints' columns, after the dof ones.
 
         Returns:
             ``J``, (6, dof), or (N, 6, dof) for a batch: rows vx, vy, vz (m/s per joint unit),
-            wx, wy, wz (rad/s per joint unit); columns in :attr:`joint_names` order.
+            wx, wy, wz (rad/s per joint unit); columns in :attr:`joint_names` order. With
+            ``free_joints``, (6, dof + 6 F + 3 P): then 6 per floating joint (linear x y z, angular
+            x y z in its child frame's axes), then 3 per planar joint (along e1, e2 and about its
+            axis, in its child frame), named by :attr:`free_column_names`.
 
         Raises:
             ArgumentError: ``frame`` is not "world" or "local", or ``point`` is not 3 finite numbers.
             UnknownNameError, ConfigurationError: as for :meth:`fk`.
         """
         program = self._selection((link,))[0]
+        if free_joints:
+            return self._free_jacobian(link, q, frame, point, floating, planar)
         if point is None and floating is None and planar is None and (frame == "world" or frame == "local"):
             J = program.kernel.jacobian_lean(q, self._dof, _ORIGIN, frame == "local")  # one configuration, kept lean
             if J is not None:
@@ -303,6 +312,29 @@ class Robot(RobotBase):
         offset = configuration.jacobian_point(frame, point, link)
         q_batch, free, single = self._inputs(program, q, floating, planar)
         J = run_jacobian(program, q_batch, offset, frame == "local", self._threads, free)[0]
+        return J[0] if single else J
+
+    @property
+    def free_column_names(self) -> tuple[str, ...]:
+        """The names of ``jacobian(..., free_joints=True)``'s columns after the dof ones:
+        ``JOINT.vx JOINT.vy JOINT.vz JOINT.wx JOINT.wy JOINT.wz`` per floating joint, then
+        ``JOINT.v1 JOINT.v2 JOINT.w`` per planar joint, each kind in the file's order."""
+        return free_columns.column_names(self.model)
+
+    def _free_jacobian(
+        self, link: str, q: Configuration, frame: str, point: ArrayLike | None, floating: FreeValues, planar: FreeValues
+    ) -> Array:
+        """jacobian(..., free_joints=True): the dof columns, then the free joints' (free_columns)."""
+        offset = configuration.jacobian_point(frame, point, link)
+        program = self._selection((link,))[0]
+        q_batch, free, single = self._inputs(program, q, floating, planar)
+        J_dof = run_jacobian(program, q_batch, offset, frame == "local", self._threads, free)[0]
+        joints = free_columns.free_joints(self.model)
+        poses = self.fk(q, links=(link, *(j.child for j in joints)), floating=floating, planar=planar)
+        Ts = {name: T.reshape(-1, 4, 4) for name, T in poses.items()}  # (N, 4, 4) each
+        T_child = {j.name: Ts[j.child] for j in joints}
+        J_free = free_columns.columns(self.model, link, Ts[link], T_child, offset, frame == "local")
+        J = np.concatenate([J_dof, J_free], axis=2)
         return J[0] if single else J
 
     def _selection(self, links: tuple[str, ...]) -> tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]:
