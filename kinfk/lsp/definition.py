@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..urdf.meshes import Folders, open_regular
-from ..urdf.packages import real_path, robot_tree
+from ..urdf.packages import broad_folder, real_path, robot_tree
 from ..urdf.read_options import ReadOptions
 from ..urdf.safexml import MAX_FILE_BYTES
 from .ranges import Span, Tag, Text
@@ -110,23 +110,12 @@ def _resolve(filename: str, here: str) -> tuple[str, Path | None] | None:
         root = next(iter(roots), None)
         if root is None:
             return None
-        package = None if _broad(root) else real_path(root)
+        real = real_path(root)
+        package = None if real is None or broad_folder(real) else real
         filename = str(root) + filename[found.end() :]
     if "$" in filename:
         return None
     return os.path.join(os.path.dirname(here), filename), package
-
-
-def _broad(root: Path) -> bool:
-    """A folder a ``$(find)`` must not open as a package: the home folder, one above it, a top-level one."""
-    real = real_path(root)
-    if real is None or len(real.parts) <= 2:
-        return True
-    try:
-        home = Path.home().resolve()
-    except (RuntimeError, KeyError, OSError):
-        return False
-    return real == home or real in home.parents
 
 
 def _read(path: str, limit: int) -> str | None:

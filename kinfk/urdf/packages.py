@@ -257,6 +257,19 @@ def tree_of(folder: Path) -> Path:
     return folder
 
 
+def broad_folder(real: Path) -> bool:
+    """Whether the resolved folder ``real`` is one a ``$(find)`` must not open as a package: a
+    top-level folder, the home folder or one above it (``$(find alice)`` from
+    ``/home/alice/robot.xacro``)."""
+    if len(real.parts) <= 2:
+        return True
+    try:
+        home = Path.home().resolve()
+    except (RuntimeError, KeyError, OSError):  # no home folder to keep out
+        return False
+    return real == home or real in home.parents
+
+
 def within(path: Path, folder: Path) -> bool:
     """Whether ``path``, symlinks and ``..`` resolved, is ``folder`` (resolved) or below it."""
     real = real_path(path)

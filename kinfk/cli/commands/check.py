@@ -15,12 +15,12 @@ from ...check.engine import check_path, check_text, run_deadline
 from ...check.files import macro_file, robot_files
 from ...check.report import FORMATS, render, summary
 from ...errors import Finding, KinfkError, printable
-from ...numbers import positive
 from ...urdf.read_options import ReadOptions
 from ...urdf.safexml import MAX_FILE_BYTES
 from ..command import EXIT_BAD_ROBOT, EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
-from ..messages import note, plural, shown
+from ..messages import note, plural
 from ..options.robot_file import add_mesh_arguments, add_robot_arguments, read_options, robot_file
+from ..options.time_budget import seconds
 
 EXITS = exit_codes(
     EXIT_OK,
@@ -79,7 +79,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     parser.add_argument("--strict", action="store_true", help="fail (exit 1) on warnings too (those reported, not ignored)")
     parser.add_argument(
         "--time-budget",
-        type=_seconds,
+        type=seconds(60),
         metavar="SECONDS",
         help="the whole run's time (default: 10 s plus 100 s per MB of the robot files checked); a file left"
         " out for it is a check-budget error",
@@ -210,14 +210,6 @@ def _input_bytes(targets: list[Target], macro_files: list[str]) -> int:
         with contextlib.suppress(OSError):
             total += os.stat(path).st_size
     return total
-
-
-def _seconds(text: str) -> float:
-    """``--time-budget``: a positive, finite number of seconds, in the one number grammar (no ``1_0``)."""
-    value = positive(text)
-    if value is None:
-        raise argparse.ArgumentTypeError(f"'{shown(text)}' is not a time budget; expected a number of seconds > 0, e.g. 60")
-    return value
 
 
 def _read_stdin() -> bytes:

@@ -8,9 +8,8 @@ import os
 import sys
 
 from ... import __version__
-from ...numbers import positive
 from ..command import EXIT_OK, EXIT_USAGE, UsageError, add_command, exit_codes
-from ..messages import shown
+from ..options.time_budget import seconds
 
 INSTALL = "pip install 'kinfk[lsp]'"
 
@@ -30,7 +29,7 @@ def add_parser(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None
     )
     parser.add_argument(
         "--time-budget",
-        type=_seconds,
+        type=seconds(5),
         metavar="SECONDS",
         help="each check's time (default: as kinfk check FILE, 10 s plus 100 s per MB); a buffer past it is a check-budget error",
     )
@@ -48,10 +47,3 @@ def run(args: argparse.Namespace) -> int:
     os.dup2(sys.stderr.fileno(), sys.stdout.fileno())
     make_server(__version__, args.time_budget).start_io(sys.stdin.buffer, protocol)
     return EXIT_OK
-
-
-def _seconds(text: str) -> float:
-    value = positive(text)
-    if value is None:
-        raise argparse.ArgumentTypeError(f"'{shown(text)}' is not a time budget; expected a number of seconds > 0, e.g. 5")
-    return value

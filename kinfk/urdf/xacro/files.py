@@ -28,7 +28,7 @@ from typing import Any, cast
 
 from ...catalogue import finding
 from ...errors import ArgumentError, Location, URDFSyntaxError
-from ..packages import PACKAGE_NAME, PackageSearch
+from ..packages import PACKAGE_NAME, PackageSearch, broad_folder
 from ..robot_text import RobotText
 from ..safexml import MAX_FILE_BYTES
 from .budget import MAX_BYTES, MAX_ITEMS, Budget, Refused, text_size
@@ -216,7 +216,7 @@ class _Confinement:
 
     def check(self, filename: str, by: str | None = None) -> None:
         real = Path(filename).resolve()
-        roots = (self.home, *self.packages, *(root for root in self.found if not _broad(root)))
+        roots = (self.home, *self.packages, *(root for root in self.found if not broad_folder(root)))
         inside = [real.relative_to(root).parts for root in roots if real.is_relative_to(root)]
         if inside and all(any(part.startswith(".") for part in parts) for parts in inside):
             raise Refused(f"reading '{filename}': kinfk does not read hidden files or folders for a xacro file", by)
@@ -224,11 +224,6 @@ class _Confinement:
             raise Refused(
                 f"reading '{filename}': it is outside {self.home} and the package folders (--package NAME=PATH adds one)", by
             )
-
-
-def _broad(root: Path) -> bool:
-    home = Path.home().resolve()
-    return len(root.parts) <= 2 or root == home or root in home.parents
 
 
 @contextlib.contextmanager
