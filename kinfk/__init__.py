@@ -25,6 +25,8 @@ from .errors import OutputError as OutputError
 from .errors import Severity as Severity
 from .errors import UnknownNameError as UnknownNameError
 from .errors import URDFSyntaxError as URDFSyntaxError
+from .ik import IKResult as IKResult
+from .ik import IKTarget as IKTarget
 from .loading import from_yourdfpy as from_yourdfpy
 from .loading import load as load
 from .loading import load_string as load_string
@@ -60,6 +62,8 @@ __all__ = [
     "Finding",
     "Geometry",
     "GeometryKind",
+    "IKResult",
+    "IKTarget",
     "Inertial",
     "InputFileError",
     "InvalidRobotError",

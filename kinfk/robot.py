@@ -10,24 +10,25 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Iterable, Mapping
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from . import configuration, transforms
 from .errors import ConfigurationError
-from .model import RobotModel
+from .ik import levenberg
+from .ik.solve import ik as _ik
 from .poses import Poses
-from .robot_base import RobotBase
-from .solver import choice, free_columns
-from .solver.program import Program, compile_program
+from .robot_compiled import CompiledRobot
+from .solver import free_columns
 from .solver.run import run, run_jacobian, run_select
 
 if TYPE_CHECKING:
     import trimesh
-    from numpy.typing import ArrayLike, NDArray
+    from numpy.typing import ArrayLike
 
+    from .ik import IKResult, IKTarget
     from .typing import Array, Configuration, FreeValues
     from .urdf.read_options import ReadOptions
 
@@ -36,7 +37,7 @@ _ORIGIN = np.zeros(3)  # jacobian's default point: the link's origin
 _ORIGIN.setflags(write=False)
 
 
-class Robot(RobotBase):
+class Robot(CompiledRobot):
     """A robot ready for forward kinematics. Poses are ``T_root_link``: link frame -> root frame.
 
     ``Robot(model)`` compiles a validated model into the solver's program once. ``q`` is the joint
@@ -54,56 +55,6 @@ class Robot(RobotBase):
             kernel this install lacks), or ``threads`` is not a positive integer or None.
         ConfigurationError: ``kernel`` is None and ``KINFK_KERNEL`` is set to an unusable value.
     """
-
-    def __init__(self, model: RobotModel, *, kernel: str | None = None, threads: int | None = None) -> None:
-        super().__init__(model)
-        self._asked = (kernel, threads)  # as given: what pickling keeps
-        self._kernel_name, self._threads = choice.kernel(kernel), choice.threads(threads)
-        self._program = compile_program(model, kernel=self._kernel_name)
-        self._solve_lean = self._program.kernel.solve_lean  # fk's lean path, with the next two
-        self._dof = len(model.joint_names)
-        self._paths: dict[frozenset[str], Program] = {}
-        self._selections: dict[tuple[str, ...], tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]] = {}
-        self._position = {name: k for k, name in enumerate(self._program.link_names)}
-
-    def __reduce__(self) -> tuple[Callable[..., Robot], tuple[type[Robot], RobotModel, str | None, int | None]]:
-        # Pickled as its model (frozen values) and its settings as given, the compiled kernel
-        # rebuilt on loading: the kernel holds typed views Cython cannot pickle, and what it holds
-        # follows from the model anyway.
-        return _unpickle, (type(self), self.model, *self._asked)
-
-    @property
-    def kernel(self) -> str:
-        """The kernel this robot's poses run on: ``"compiled"`` or ``"numpy"``."""
-        return self._kernel_name
-
-    @property
-    def threads(self) -> int:
-        """The threads a batch of at least ``kinfk.solver.run.THREADED_FROM`` configurations may
-        run on (the compiled kernel with OpenMP; smaller batches run on one)."""
-        return self._threads
-
-    def with_settings(self, *, kernel: str | None = None, threads: int | None = None) -> Robot:
-        """This robot with other solver settings, a new object (this one is not changed).
-
-        Args:
-            kernel: ``"compiled"`` or ``"numpy"``; None keeps this robot's.
-            threads: a positive integer; None keeps this robot's.
-
-        Returns:
-            a :class:`Robot` of the same model; with the same kernel it shares this robot's
-            compiled programs (cheap enough to call once per task).
-
-        Raises:
-            ArgumentError: as for :class:`Robot`.
-        """
-        asked = (self._asked[0] if kernel is None else kernel, self._asked[1] if threads is None else threads)
-        if kernel is not None and choice.kernel(kernel) != self._kernel_name:
-            return type(self)(self.model, kernel=kernel, threads=asked[1])
-        robot = object.__new__(type(self))  # not copy.copy, which would go through __reduce__ and recompile
-        robot.__dict__.update(self.__dict__)  # the programs and caches shared: they follow from the model and kernel
-        robot._asked, robot._threads = asked, choice.threads(asked[1])
-        return robot
 
     def __repr__(self) -> str:
         return f"<kinfk.Robot '{self.name}': {len(self.link_names)} links, {self.dof} dof, root '{self.root}'>"
@@ -253,12 +204,6 @@ class Robot(RobotBase):
 
         return posed_scene(self, q, collision, floating=floating, planar=planar, options=options)
 
-    def _lean(self, q: Configuration) -> Array | None:
-        """``q`` when it is one C-contiguous float64 configuration (the call kept lean), else None."""
-        if type(q) is np.ndarray and q.dtype == np.float64 and q.shape == (self.dof,) and q.flags.c_contiguous:
-            return q
-        return None
-
     def jacobian(
         self,
         link: str,
@@ -337,34 +282,73 @@ class Robot(RobotBase):
         J = np.concatenate([J_dof, J_free], axis=2)
         return J[0] if single else J
 
-    def _selection(self, links: tuple[str, ...]) -> tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]:
-        """(program of the paths to ``links``, the links without repeats, their positions in the
-        program (intp), link -> index in those), cached."""
-        if links not in self._selections:
-            wanted = tuple(dict.fromkeys(links))
-            for link in wanted:
-                self.link(link)  # raises UnknownNameError with close matches
-            key = frozenset(wanted)
-            if key not in self._paths:
-                self._paths[key] = compile_program(self.model, wanted, kernel=self._kernel_name)
-            program = self._paths[key]
-            position = {name: k for k, name in enumerate(program.link_names)}
-            positions = np.array([position[link] for link in wanted], dtype=np.intp)
-            positions.setflags(write=False)
-            self._selections[links] = (program, wanted, positions, {link: i for i, link in enumerate(wanted)})
-        return self._selections[links]
+    # --- inverse kinematics ------------------------------------------------------------------
+    def ik(
+        self,
+        link: str | Mapping[str, ArrayLike | IKTarget],
+        target: ArrayLike | None = None,
+        q0: Configuration | None = None,
+        *,
+        position_only: bool = False,
+        floating: Mapping[str, ArrayLike] | None = None,
+        planar: Mapping[str, ArrayLike] | None = None,
+        free_base: bool = False,
+        position_tolerance: float = 1e-5,
+        rotation_tolerance: float = 1e-5,
+        max_iterations: int = 20,
+        restarts: int = 100,
+        posture_gain: float = 0.0,
+        seed: int = 0,
+    ) -> IKResult:
+        """The ``q`` that puts ``link`` at ``target`` (``T_root_link``), or several links at theirs.
+
+        >>> robot.ik("tool0", T).q                                    # (dof,)
+        >>> robot.ik("tool0", Ts).success                             # (N,) for (N, 4, 4) targets
+        >>> robot.ik({"left_hand": T1, "right_hand": IKTarget(T2, position_only=True)})
+
+        Damped least squares with restarts (docs/ik.md). Bounded joints never leave their limits
+        (a mimic follower's limits bound its leader); followers follow; floating and planar joints
+        stay at ``floating``/``planar`` unless ``free_base``. An unreachable target is no error:
+        ``success`` False and the closest ``q`` met. Deterministic for a given ``seed``.
+
+        Args:
+            link: a link name with ``target`` (4, 4) or (N, 4, 4); or a mapping link -> pose or
+                :class:`~kinfk.IKTarget` (weights, position only), ``target`` then None.
+            q0: the seed, (dof,) or (N, dof) or a mapping naming every joint, within the limits;
+                default mid-limit. Also the posture ``posture_gain`` pulls redundant robots to.
+            position_only: ignore every link's orientation.
+            floating, planar: the free joints' values, as for :meth:`fk`.
+            free_base: also move the floating and planar joints (their solved values in the result).
+            position_tolerance, rotation_tolerance: success, metres and radians, per link.
+            max_iterations: steps per attempt; restarts: attempts after the first, from random
+                configurations within the limits drawn from ``seed``.
+            posture_gain: 0 to 1, the null-space pull toward ``q0`` (0: none).
+
+        Returns:
+            an :class:`~kinfk.IKResult`: ``q``, ``success``, ``position_error``, ``rotation_error``,
+            ``iterations`` (scalars for one target, (N,) arrays for a batch), ``floating``, ``planar``.
+
+        Raises:
+            UnknownNameError: a link or joint the robot lacks.
+            ConfigurationError: a target that is not a finite rigid transform; a seed outside the
+                limits, of the wrong shape or not finite; batch sizes that differ.
+            ArgumentError: an option out of its range.
+        """
+        settings = levenberg.Settings(position_tolerance, rotation_tolerance, max_iterations, restarts, posture_gain)
+        return _ik(self, self._link_pass, link, target, q0, position_only=position_only, floating=floating,
+                   planar=planar, free_base=free_base, settings=settings, seed=seed)  # fmt: skip
+
+    def _link_pass(self, link: str, q: Array, free: Mapping[str, Array], free_joints: bool) -> tuple[Array, Array]:
+        """(J (n, 6, columns) in root axes, T_root_link (n, 4, 4)) for IK, from one kernel pass."""
+        J, T = run_jacobian(self._selection((link,))[0], q, _ORIGIN, False, self._threads, free)
+        if not free_joints:
+            return J, T
+        joints = free_columns.free_joints(self.model)
+        kinds = {kind: {j.name: free[j.name] for j in joints if j.type == kind} for kind in ("floating", "planar")}
+        poses = self.fk(q, links=tuple(j.child for j in joints), floating=kinds["floating"], planar=kinds["planar"])
+        J_free = free_columns.columns(self.model, link, T, {j.name: poses[j.child] for j in joints}, _ORIGIN, False)
+        return np.concatenate([J, J_free], axis=2), T
 
     def _poses(self, links: list[str], q: Configuration, floating: FreeValues, planar: FreeValues) -> list[Array]:
         poses = self.fk(q, links=tuple(links), floating=floating, planar=planar)
         return [poses[link] for link in links]
-
-    def _inputs(
-        self, program: Program, q: Configuration, floating: FreeValues, planar: FreeValues, out: Array | None = None
-    ) -> tuple[Array, dict[str, Array], bool]:
-        q_batch, single = configuration.batch(q, self.joint_names, self._joint_set, self.name)
-        return configuration.checked(program, q_batch, single, self.joint, floating, planar, out)
-
-
-def _unpickle(cls: type[Robot], model: RobotModel, kernel: str | None, threads: int | None) -> Robot:
-    """A pickled robot, rebuilt from its model and the settings it was given (Robot.__reduce__)."""
-    return cls(model, kernel=kernel, threads=threads)

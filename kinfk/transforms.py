@@ -141,6 +141,19 @@ def as_quaternion_wxyz(R: ArrayLike) -> Array:
     return quat_wxyz
 
 
+def rotation_vector(R: ArrayLike) -> Array:
+    """The rotation vector ``angle * axis`` (..., 3), angle in [0, pi], of rotations (..., 3, 3):
+    log(R) in SO(3), the inverse of :func:`rot_axis`. Through the unit quaternion (w >= 0),
+    ``2 atan2(|v|, w) v / |v|``, which stays accurate at small angles and near pi alike."""
+    quat_wxyz = as_quaternion_wxyz(R)
+    w, v = quat_wxyz[..., 0], quat_wxyz[..., 1:]
+    norm = np.linalg.norm(v, axis=-1)
+    small = norm < 1e-12
+    scale = np.where(small, 2.0 / np.maximum(w, 0.5), 2.0 * np.arctan2(norm, w) / np.where(small, 1.0, norm))
+    rotvec: Array = v * scale[..., None]
+    return rotvec
+
+
 def inverse(T: ArrayLike) -> Array:
     """Inverse of rigid transforms (..., 4, 4): [R^T, -R^T p; 0 1]."""
     T = np.asarray(T, dtype=float)

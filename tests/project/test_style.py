@@ -54,7 +54,9 @@ LAYERS: dict[str, tuple[int, str]] = {
     "kinfk.solver": (2, "solver"),  # program, run, kernel choice, protocol, the NumPy and compiled kernels
     "kinfk.configuration": (2, "solver"),
     "kinfk.robot_base": (2, "solver"),
+    "kinfk.robot_compiled": (2, "solver"),
     "kinfk.robot": (2, "solver"),
+    "kinfk.ik": (2, "solver"),  # inverse kinematics (issue 27): Robot.ik runs it on the robot's kernel
     "kinfk.parts": (2, "solver"),  # drawn parts (issue 24 item 4): Robot.scene builds them, the view and export read them
     "kinfk.loading": (2, "solver"),
     "kinfk.check": (3, "check"),

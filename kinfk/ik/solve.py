@@ -1,0 +1,175 @@
+"""One IK call: check what is asked, build the state and its evaluation, iterate, shape the result.
+
+The robot hands in ``link_pass(link, q, free, free_joints)``: the Jacobian (n, 6, columns) in root
+axes and the pose (n, 4, 4) of ``link`` for n configurations, from one pass of its kernel (and
+the free joints' columns after the dof ones when ``free_joints``). Everything else is here.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..errors import ArgumentError, ConfigurationError
+from ..solver import free_columns
+from . import bounds, levenberg
+from .free_base import retract as retract_free
+from .result import IKResult
+from .target import IKTarget, tasks
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
+
+    from ..model import Joint
+    from ..robot import Robot
+    from ..typing import Array, Configuration
+
+LinkPass = Callable[[str, "Array", Mapping[str, "Array"], bool], tuple["Array", "Array"]]
+SPAN = {"prismatic": 2.0, "revolute": 2 * np.pi, "continuous": 2 * np.pi}  # restart range of an unbounded joint
+
+
+def ik(
+    robot: Robot,
+    link_pass: LinkPass,
+    link: str | Mapping[str, ArrayLike | IKTarget],
+    target: ArrayLike | None,
+    q0: Configuration | None,
+    *,
+    position_only: bool,
+    floating: Mapping[str, ArrayLike] | None,
+    planar: Mapping[str, ArrayLike] | None,
+    free_base: bool,
+    settings: levenberg.Settings,
+    seed: int,
+) -> IKResult:
+    """:meth:`kinfk.Robot.ik` (see there)."""
+    _check(settings, seed)
+    found, n_targets, single = tasks(link, target, position_only, robot.link)
+    lower, upper = bounds.box(robot)
+    seeds, single_seed = _seeds(robot, q0, lower, upper)
+    n = max(n_targets, len(seeds))
+    if n_targets not in (1, n) or len(seeds) not in (1, n):
+        raise ConfigurationError(f"ik: {n_targets} targets but {len(seeds)} seeds; expected one seed, or one per target")
+    found = tuple(type(t)(t.link, np.broadcast_to(t.Ts, (n, 4, 4)), t.position_weight, t.orientation_weight) for t in found)
+    single = single and single_seed
+    q_start = np.ascontiguousarray(np.broadcast_to(seeds, (n, robot.dof)), dtype=float)
+    joints = free_columns.free_joints(robot.model)
+    if free_base and not joints:
+        raise ArgumentError(f"ik(free_base=True): robot '{robot.name}' has no floating or planar joint to move")
+    given = robot.fk(q_start, links=(robot.root,), floating=floating, planar=planar)  # checks the free values
+    del given
+    free = _free_values(robot, joints, floating, planar, n)
+    start: levenberg.State = {"q": q_start, **free}
+    moving = joints if free_base else ()
+
+    def evaluate(state: levenberg.State) -> list[tuple[Array, Array]]:
+        values = {joint.name: state[joint.name] for joint in joints}
+        out = []
+        for task in found:
+            J, T = link_pass(task.link, state["q"], values, free_base)
+            out.append((T, J))
+        return out
+
+    def retract(state: levenberg.State, step: Array) -> levenberg.State:
+        moved = dict(state)
+        moved["q"] = np.clip(state["q"] + step[:, : robot.dof], lower, upper)
+        if moving:
+            moved.update(retract_free({j.name: state[j.name] for j in moving}, moving, step[:, robot.dof :]))
+        return moved
+
+    rng = np.random.default_rng(seed)
+    draw_low, draw_high = _restart_range(robot, lower, upper)
+
+    def draw(count: int) -> Array:
+        drawn: Array = rng.uniform(draw_low, draw_high, size=(count, robot.dof))
+        return drawn
+
+    outcome = levenberg.solve(found, start, evaluate, retract, lower, upper, q_start, settings, draw)
+    return _result(outcome, tuple(t.link for t in found), joints, single)
+
+
+def _check(settings: levenberg.Settings, seed: int) -> None:
+    for name in ("position_tolerance", "rotation_tolerance"):
+        value = getattr(settings, name)
+        if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
+            raise ArgumentError(f"ik: {name}={value!r}; expected a finite number > 0")
+    for name, least in (("max_iterations", 1), ("restarts", 0)):
+        value = getattr(settings, name)
+        if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < least:
+            raise ArgumentError(f"ik: {name}={value!r}; expected a whole number >= {least}")
+    gain = settings.posture_gain
+    if not (isinstance(gain, (int, float)) and np.isfinite(gain) and 0 <= gain <= 1):
+        raise ArgumentError(f"ik: posture_gain={gain!r}; expected a number from 0 to 1")
+    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
+        raise ArgumentError(f"ik: seed={seed!r}; expected a whole number >= 0")
+
+
+def _seeds(robot: Robot, q0: Configuration | None, lower: Array, upper: Array) -> tuple[Array, bool]:
+    """The seeds (1 or N, dof) and whether one was given; each checked within the box."""
+    if q0 is None:
+        return bounds.mid(lower, upper)[None], True
+    q = robot.configuration_from(q0, robot.joint_names) if not isinstance(q0, Mapping) else robot.configuration(q0)
+    if isinstance(q0, Mapping) and set(q0) != set(robot.joint_names):
+        missing = [name for name in robot.joint_names if name not in q0]
+        raise ConfigurationError(
+            f"ik: q0 leaves out joint '{missing[0]}'; a mapping q0 names every joint (robot.configuration fills in the rest)"
+        )
+    q = np.asarray(q, dtype=float)
+    single = q.ndim == 1
+    q = q.reshape(-1, robot.dof)
+    where = bounds.outside(q, lower, upper)
+    if where is not None:
+        row, i = where
+        name = robot.joint_names[i]
+        narrowed = (lower[i], upper[i]) != tuple(float(b[i]) for b in robot.limits)
+        by = " (narrowed by its mimic followers' limits)" if narrowed else ""
+        at = "" if single else f" (seed {row})"
+        raise ConfigurationError(
+            f"ik: q0{at} puts joint '{name}' at {q[row, i]:.9g}, outside [{lower[i]:.9g}, {upper[i]:.9g}]{by}; "
+            "a seed lies within the limits (np.clip(q0, *robot.limits))"
+        )
+    return q, single
+
+
+def _free_values(
+    robot: Robot,
+    joints: tuple[Joint, ...],
+    floating: Mapping[str, ArrayLike] | None,
+    planar: Mapping[str, ArrayLike] | None,
+    n: int,
+) -> dict[str, Array]:
+    """Each free joint's value, (n, 4, 4) floating or (n, 3) planar: as given, identity if not."""
+    values: dict[str, Array] = {}
+    for joint in joints:
+        name, kind = joint.name, joint.type
+        given = (floating if kind == "floating" else planar) or {}
+        default = np.eye(4) if kind == "floating" else np.zeros(3)
+        value = np.asarray(given.get(name, default), dtype=float)
+        values[name] = np.array(np.broadcast_to(value, (n, *default.shape)))
+    return values
+
+
+def _restart_range(robot: Robot, lower: Array, upper: Array) -> tuple[Array, Array]:
+    """Where restarts are drawn: each joint's limits; an unbounded end one turn (2 m for a prismatic
+    joint) from the other end, or centred on 0."""
+    span = np.array([SPAN.get(robot.joint(name).type, 2 * np.pi) for name in robot.joint_names])
+    low = np.where(np.isfinite(lower), lower, np.where(np.isfinite(upper), upper - span, -span / 2))
+    high = np.where(np.isfinite(upper), upper, low + span)
+    return low, high
+
+
+def _result(outcome: levenberg.Outcome, links: tuple[str, ...], joints: tuple[Joint, ...], single: bool) -> IKResult:
+    state = outcome.state
+    free = {j.name: state[j.name] for j in joints}
+    floating = {name: v[0] if single else v for name, v in free.items() if v.ndim == 3}
+    planar = {name: v[0] if single else v for name, v in free.items() if v.ndim == 2}
+    if single:
+        return IKResult(
+            state["q"][0], bool(outcome.success[0]), float(outcome.position_error[0]), float(outcome.rotation_error[0]),
+            int(outcome.iterations[0]), links, floating, planar,
+        )  # fmt: skip
+    return IKResult(
+        state["q"], outcome.success, outcome.position_error, outcome.rotation_error, outcome.iterations, links, floating, planar
+    )

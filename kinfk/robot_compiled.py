@@ -1,0 +1,116 @@
+"""A robot's compiled programs and solver settings: what every question to a :class:`kinfk.Robot` runs on.
+
+:class:`CompiledRobot` compiles the model once (and the path to each set of links asked for, on
+first use, cached), holds the kernel and threads the robot was given, and checks a call's
+configuration into the kernel's inputs. :class:`kinfk.Robot` adds the questions (fk, pose,
+transform, jacobian, ik, scene).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING, TypeVar
+
+import numpy as np
+
+from . import configuration
+from .model import RobotModel
+from .robot_base import RobotBase
+from .solver import choice
+from .solver.program import Program, compile_program
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
+
+    from .typing import Array, Configuration, FreeValues
+
+
+_R = TypeVar("_R", bound="CompiledRobot")
+
+
+class CompiledRobot(RobotBase):
+    """The compiled program of ``model`` on a kernel, with ``threads`` (see :class:`kinfk.Robot`)."""
+
+    def __init__(self, model: RobotModel, *, kernel: str | None = None, threads: int | None = None) -> None:
+        super().__init__(model)
+        self._asked = (kernel, threads)  # as given: what pickling keeps
+        self._kernel_name, self._threads = choice.kernel(kernel), choice.threads(threads)
+        self._program = compile_program(model, kernel=self._kernel_name)
+        self._solve_lean = self._program.kernel.solve_lean  # fk's lean path, with the next two
+        self._dof = len(model.joint_names)
+        self._paths: dict[frozenset[str], Program] = {}
+        self._selections: dict[tuple[str, ...], tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]] = {}
+        self._position = {name: k for k, name in enumerate(self._program.link_names)}
+
+    def __reduce__(self) -> tuple[Callable[..., CompiledRobot], tuple[type[CompiledRobot], RobotModel, str | None, int | None]]:
+        # Pickled as its model (frozen values) and its settings as given, the compiled kernel
+        # rebuilt on loading: the kernel holds typed views Cython cannot pickle, and what it holds
+        # follows from the model anyway.
+        return _unpickle, (type(self), self.model, *self._asked)
+
+    @property
+    def kernel(self) -> str:
+        """The kernel this robot's poses run on: ``"compiled"`` or ``"numpy"``."""
+        return self._kernel_name
+
+    @property
+    def threads(self) -> int:
+        """The threads a batch of at least ``kinfk.solver.run.THREADED_FROM`` configurations may
+        run on (the compiled kernel with OpenMP; smaller batches run on one)."""
+        return self._threads
+
+    def with_settings(self: _R, *, kernel: str | None = None, threads: int | None = None) -> _R:
+        """This robot with other solver settings, a new object (this one is not changed).
+
+        Args:
+            kernel: ``"compiled"`` or ``"numpy"``; None keeps this robot's.
+            threads: a positive integer; None keeps this robot's.
+
+        Returns:
+            a robot of the same class and model; with the same kernel it shares this robot's
+            compiled programs (cheap enough to call once per task).
+
+        Raises:
+            ArgumentError: as for :class:`kinfk.Robot`.
+        """
+        asked = (self._asked[0] if kernel is None else kernel, self._asked[1] if threads is None else threads)
+        if kernel is not None and choice.kernel(kernel) != self._kernel_name:
+            return type(self)(self.model, kernel=kernel, threads=asked[1])
+        robot = object.__new__(type(self))  # not copy.copy, which would go through __reduce__ and recompile
+        robot.__dict__.update(self.__dict__)  # the programs and caches shared: they follow from the model and kernel
+        robot._asked, robot._threads = asked, choice.threads(asked[1])
+        return robot
+
+    def _lean(self, q: Configuration) -> Array | None:
+        """``q`` when it is one C-contiguous float64 configuration (the call kept lean), else None."""
+        if type(q) is np.ndarray and q.dtype == np.float64 and q.shape == (self.dof,) and q.flags.c_contiguous:
+            return q
+        return None
+
+    def _selection(self, links: tuple[str, ...]) -> tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]:
+        """(program of the paths to ``links``, the links without repeats, their positions in the
+        program (intp), link -> index in those), cached."""
+        if links not in self._selections:
+            wanted = tuple(dict.fromkeys(links))
+            for link in wanted:
+                self.link(link)  # raises UnknownNameError with close matches
+            key = frozenset(wanted)
+            if key not in self._paths:
+                self._paths[key] = compile_program(self.model, wanted, kernel=self._kernel_name)
+            program = self._paths[key]
+            position = {name: k for k, name in enumerate(program.link_names)}
+            positions = np.array([position[link] for link in wanted], dtype=np.intp)
+            positions.setflags(write=False)
+            self._selections[links] = (program, wanted, positions, {link: i for i, link in enumerate(wanted)})
+        return self._selections[links]
+
+    def _inputs(
+        self, program: Program, q: Configuration, floating: FreeValues, planar: FreeValues, out: Array | None = None
+    ) -> tuple[Array, dict[str, Array], bool]:
+        q_batch, single = configuration.batch(q, self.joint_names, self._joint_set, self.name)
+        return configuration.checked(program, q_batch, single, self.joint, floating, planar, out)
+
+
+def _unpickle(cls: type[CompiledRobot], model: RobotModel, kernel: str | None, threads: int | None) -> CompiledRobot:
+    """A pickled robot, rebuilt from its model and the settings it was given (Robot.__reduce__)."""
+    return cls(model, kernel=kernel, threads=threads)
