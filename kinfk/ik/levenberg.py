@@ -81,10 +81,11 @@ def solve(
     upper: Array,
     posture: Array,
     settings: Settings,
-    draw: Callable[[int], Array],
+    draw: Callable[[Rows, NDArray[np.int64]], Array],
 ) -> Outcome:
-    """Run the iteration from ``start`` (q (N, dof) within the box) for every target; ``draw(n)``
-    gives n restart configurations within the box."""
+    """Run the iteration from ``start`` (q (N, dof) within the box) for every target;
+    ``draw(rows, attempts)`` gives the restart configurations (n, dof) within the box of those
+    targets at those attempts (:mod:`.draws`)."""
     n = start["q"].shape[0]
     dof = start["q"].shape[1]
     state = {key: value.copy() for key, value in start.items()}
@@ -148,7 +149,7 @@ def solve(
                 pull[again] = settings.posture_gain > 0
                 for key in state:
                     state[key][again] = start[key][again]
-                state["q"][again] = draw(again.size)
+                state["q"][again] = draw(again, attempts[again])
             fresh = again
         else:
             fresh = np.zeros(0, dtype=np.intp)

@@ -14,13 +14,13 @@ import numpy as np
 
 from ..errors import ArgumentError, ConfigurationError
 from ..solver import free_columns
-from . import bounds, levenberg
+from . import bounds, draws, levenberg
 from .free_base import retract as retract_free
 from .result import IKResult
 from .target import IKTarget, tasks
 
 if TYPE_CHECKING:
-    from numpy.typing import ArrayLike
+    from numpy.typing import ArrayLike, NDArray
 
     from ..model import Joint
     from ..robot import Robot
@@ -79,12 +79,11 @@ def ik(
             moved.update(retract_free({j.name: state[j.name] for j in moving}, moving, step[:, robot.dof :]))
         return moved
 
-    rng = np.random.default_rng(seed)
     draw_low, draw_high = _restart_range(robot, lower, upper)
 
-    def draw(count: int) -> Array:
-        drawn: Array = rng.uniform(draw_low, draw_high, size=(count, robot.dof))
-        return drawn
+    def draw(rows: NDArray[np.intp], attempts: NDArray[np.int64]) -> Array:
+        drawn: Array = draw_low + draws.uniform(seed, rows, attempts, robot.dof) * (draw_high - draw_low)
+        return np.clip(drawn, lower, upper)  # a draw rounding past a bound stays in the box
 
     outcome = levenberg.solve(found, start, evaluate, retract, lower, upper, q_start, settings, draw)
     return _result(outcome, tuple(t.link for t in found), joints, single)
@@ -95,10 +94,10 @@ def _check(settings: levenberg.Settings, seed: int) -> None:
         value = getattr(settings, name)
         if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
             raise ArgumentError(f"ik: {name}={value!r}; expected a finite number > 0")
-    for name, least in (("max_iterations", 1), ("restarts", 0)):
+    for name, least, most in (("max_iterations", 1, 1 << 31), ("restarts", 0, draws.MAX_ATTEMPTS - 1)):
         value = getattr(settings, name)
-        if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < least:
-            raise ArgumentError(f"ik: {name}={value!r}; expected a whole number >= {least}")
+        if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or not least <= value <= most:
+            raise ArgumentError(f"ik: {name}={value!r}; expected a whole number from {least} to {most}")
     gain = settings.posture_gain
     if not (isinstance(gain, (int, float)) and np.isfinite(gain) and 0 <= gain <= 1):
         raise ArgumentError(f"ik: posture_gain={gain!r}; expected a number from 0 to 1")

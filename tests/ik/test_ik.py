@@ -226,6 +226,7 @@ def test_an_unreachable_target_returns_the_closest_pose() -> None:
         (lambda r: r.ik("tool0"), kinfk.ArgumentError, "no target"),
         (lambda r: r.ik("tool0", np.eye(4), position_tolerance=0), kinfk.ArgumentError, "position_tolerance"),
         (lambda r: r.ik("tool0", np.eye(4), restarts=-1), kinfk.ArgumentError, "restarts"),
+        (lambda r: r.ik("tool0", np.eye(4), restarts=1 << 20), kinfk.ArgumentError, "restarts=1048576"),
         (lambda r: r.ik("tool0", np.eye(4), [0.0, 0.0]), kinfk.ConfigurationError, "shape|columns|joint"),
         (lambda r: r.ik("tool0", np.eye(4), np.full(6, 9.0)), kinfk.ConfigurationError, "outside"),
         (
