@@ -356,9 +356,9 @@ def bench_kinfk(chain: Chain, pin: Pinocchio, Ts: Array) -> tuple[Run, Run]:
     result = chain.robot.ik(chain.tip, Ts, q0=q0)
     batch.batch_s = time.perf_counter() - start
     finish_kinfk(batch, chain, pin, Ts, np.asarray(result.q), np.asarray(result.success))
-    agree = np.abs(np.asarray(result.q) - Q).max()
-    if agree > 1e-9:
-        batch.note = f"batched q differs from single calls' by up to {agree:.1e}"
+    differ = int((np.abs(np.asarray(result.q) - Q) > 1e-9).any(axis=1).sum())
+    if differ:
+        batch.note = ", ".join(filter(None, (batch.note, f"{differ} q differ from the single calls'")))
     return single, batch
 
 
@@ -373,7 +373,7 @@ def finish_kinfk(run: Run, chain: Chain, pin: Pinocchio, Ts: Array, Q: Array, su
     off = np.setdiff1d(np.arange(chain.robot.dof), chain.columns)
     moved = int((np.abs(Q[:, off] - chain.q_mid[off]) > 0).any(axis=1).sum()) if off.size else 0
     if moved:
-        run.note = f"{moved} answers moved joints off the chain"
+        run.note = f"{moved} q moved joints off the chain"
 
 
 def quat_xyzw(R: Array) -> Array:
@@ -570,29 +570,38 @@ def report(outcomes: list[Outcome]) -> None:
         print(f"  {reason}")
 
 
+def mark(passed: bool) -> str:
+    return "PASS" if passed else "FAIL"
+
+
 def targets(outcomes: list[Outcome], n: int) -> None:
-    """Issue 27's targets, each PASS or FAIL: kinfk against TRAC-IK in this run."""
-    print("\nissue 27 targets (kinfk against TRAC-IK in this run):")
-    rows: list[tuple[str, str, str, bool]] = []
+    """Issue 27's targets, each PASS or FAIL: kinfk against TRAC-IK in this run, a line a chain."""
+    print("\nissue 27 targets, kinfk against TRAC-IK in this run (solve rate >= TRAC-IK's own count of its successes")
+    print("and >= 99.9 %; single-target mean time <= 1/5 of TRAC-IK's; no limit violation; no success rejected):")
+    header = f"  {'chain':<26}{'solved %':>9}{'goal %':>8}{'':>6}{'speed-up':>10}{'':>6}{'limit viol':>11}{'':>6}{'rejected':>9}"
+    print(header)
+    panda_batch = None
     for out in outcomes:
         runs = {run.solver: run for run in out.runs}
         tracik, single, batch = runs.get(TRACIK), runs.get(KINFK), runs.get(KINFK_BATCH)
         if not (tracik and single and batch and single.times_s and tracik.times_s):
             continue
-        # against TRAC-IK's own count of its successes (its per-component test), the published figure
         goal = max(tracik.said, 99.9)
-        rows.append((out.name, "solve rate", f"{single.rate:.2f} % (goal {goal:.2f} %)", single.rate >= goal))
-        speedup = tracik.mean_ms / single.mean_ms
-        rows.append((out.name, "mean time vs TRAC-IK", f"{speedup:.2f}x faster (goal >= 5x)", speedup >= 5.0))
+        speedup = tracik.mean_ms / single.mean_ms  # TRAC-IK's mean time a target over kinfk's
         bad = single.violations + batch.violations
-        rows.append((out.name, "limit violations", f"{bad}", bad == 0))
-        rejects = single.fk_rejects + batch.fk_rejects + (single.pin_rejects or 0) + (batch.pin_rejects or 0)
-        rows.append((out.name, "successes rejected by fk/pinocchio", f"{rejects}", rejects == 0))
+        rejected = single.fk_rejects + batch.fk_rejects + (single.pin_rejects or 0) + (batch.pin_rejects or 0)
+        print(
+            f"  {out.name:<26}{single.rate:>9.2f}{goal:>8.2f}  {mark(single.rate >= goal)}{speedup:>9.2f}x  {mark(speedup >= 5.0)}"
+            f"{bad:>11}  {mark(bad == 0)}{rejected:>9}  {mark(rejected == 0)}"
+        )
         if out.name == "panda" and batch.batch_s is not None:
-            per_10k = batch.batch_s * 10_000 / n
-            rows.append((out.name, "batch of 10,000 < 0.5 s", f"{per_10k:.3f} s a 10,000", per_10k < 0.5))
-    for name, what, value, passed in rows:
-        print(f"  {name:<26}{what:<36}{value:<40}{'PASS' if passed else 'FAIL'}")
+            panda_batch = batch.batch_s
+    if panda_batch is not None and n >= 10_000:
+        print(
+            f"  panda: a batch of {n:,} targets in {panda_batch:.3f} s (goal: 10,000 under 0.5 s)  {mark(panda_batch * 10_000 / n < 0.5)}"
+        )
+    elif panda_batch is not None:
+        print(f"  panda: a batch of {n:,} targets in {panda_batch:.3f} s (the goal, 10,000 under 0.5 s, needs --targets 10000)")
 
 
 def versions() -> str:
@@ -613,7 +622,8 @@ def git_state() -> str:
         dirty = subprocess.run(
             ["git", "-C", str(REPO), "status", "--porcelain", "kinfk"], capture_output=True, text=True, check=True
         )
-        return head.stdout.strip() + (" (kinfk/ modified)" if dirty.stdout.strip() else "")
+        changed = [line[3:] for line in dirty.stdout.splitlines()]
+        return head.stdout.strip() + (f" (uncommitted in kinfk/: {', '.join(changed)})" if changed else "")
     except (OSError, subprocess.CalledProcessError):
         return "?"
 
