@@ -334,8 +334,8 @@ def timed_loop(n: int, call: Callable[[int], None], budget_s: float = float("inf
     return times
 
 
-def bench_kinfk(chain: Chain, pin: Pinocchio, Ts: Array) -> tuple[Run, Run]:
-    """robot.ik a target a call (one thread), then every target in one call."""
+def bench_kinfk(chain: Chain, pin: Pinocchio, Ts: Array, budget_s: float) -> tuple[Run, Run]:
+    """robot.ik a target a call (one thread; as many targets as ``budget_s`` allows), then every target in one call."""
     single, batch = Run(KINFK), Run(KINFK_BATCH)
     if not hasattr(chain.robot, "ik"):
         single.note = batch.note = "n/a: this kinfk has no robot.ik"
@@ -349,14 +349,17 @@ def bench_kinfk(chain: Chain, pin: Pinocchio, Ts: Array) -> tuple[Run, Run]:
         result = robot1.ik(chain.tip, Ts[i], q0=q0)
         Q[i], success[i] = result.q, result.success
 
-    single.times_s = timed_loop(n, one)
-    finish_kinfk(single, chain, pin, Ts, Q, success)
+    single.times_s = timed_loop(n, one, budget_s)
+    m = len(single.times_s)
+    finish_kinfk(single, chain, pin, Ts[:m], Q[:m], success[:m])
+    if m < n:
+        single.note = ", ".join(filter(None, (f"the first {m} targets (time budget {budget_s:g} s)", single.note)))
     gc.collect()
     start = time.perf_counter()
     result = chain.robot.ik(chain.tip, Ts, q0=q0)
     batch.batch_s = time.perf_counter() - start
     finish_kinfk(batch, chain, pin, Ts, np.asarray(result.q), np.asarray(result.success))
-    differ = int((np.abs(np.asarray(result.q) - Q) > 1e-9).any(axis=1).sum())
+    differ = int((np.abs(np.asarray(result.q)[:m] - Q[:m]) > 1e-9).any(axis=1).sum())
     if differ:
         batch.note = ", ".join(filter(None, (batch.note, f"{differ} q differ from the single calls'")))
     return single, batch
@@ -374,6 +377,8 @@ def finish_kinfk(run: Run, chain: Chain, pin: Pinocchio, Ts: Array, Q: Array, su
     moved = int((np.abs(Q[:, off] - chain.q_mid[off]) > 0).any(axis=1).sum()) if off.size else 0
     if moved:
         run.note = f"{moved} q moved joints off the chain"
+    if run.violations:
+        run.note = ", ".join(filter(None, (run.note, f"worst violation {run.worst_excess:.2g}")))
 
 
 def quat_xyzw(R: Array) -> Array:
@@ -528,7 +533,7 @@ def bench_chain(name: str, locator: str, base: str, tip: str, args: argparse.Nam
     out.runs = [tracik]
     if not args.no_strict:
         out.runs.append(bench_tracik(chain, pin, Ts, T_root_base, TOLERANCE / np.sqrt(3), TRACIK_STRICT)[0])
-    out.runs += bench_kinfk(chain, pin, Ts)
+    out.runs += bench_kinfk(chain, pin, Ts, args.single_budget)
     if not args.no_ikpy:
         out.runs.append(bench_ikpy(chain, pin, Ts, T_root_base, min(args.ikpy_targets, args.targets), args.ikpy_budget))
     return out
@@ -561,10 +566,9 @@ def report(outcomes: list[Outcome]) -> None:
     print("solved %: verified by kinfk's fk (and pinocchio's where it loads the file) within 1e-5 m and 1e-5 rad")
     print("limit viol: returned q beyond [lower, upper] by > 1e-12 (kinfk: every returned q; others: their successes)")
     print("fk rej / pin rej: the solver said success, kinfk's fk / pinocchio puts the tip beyond the tolerance")
-    skipped = [out for out in outcomes if out.skipped]
-    if skipped:
-        print("\nnot run:")
-        for out in skipped:
+    print("\nnot run:")
+    for out in outcomes:
+        if out.skipped:
             print(f"  {out.name}: {out.skipped}")
     for reason in NOT_RUN:
         print(f"  {reason}")
@@ -576,8 +580,9 @@ def mark(passed: bool) -> str:
 
 def targets(outcomes: list[Outcome], n: int) -> None:
     """Issue 27's targets, each PASS or FAIL: kinfk against TRAC-IK in this run, a line a chain."""
-    print("\nissue 27 targets, kinfk against TRAC-IK in this run (solve rate >= TRAC-IK's own count of its successes")
-    print("and >= 99.9 %; single-target mean time <= 1/5 of TRAC-IK's; no limit violation; no success rejected):")
+    print("\nissue 27 targets, kinfk against TRAC-IK in this run: solve rate (the lower of kinfk's single and batched)")
+    print(">= TRAC-IK's own count of its successes and >= 99.9 %; single-target mean time <= 1/5 of TRAC-IK's")
+    print("(speed-up: TRAC-IK's mean over kinfk's); no limit violation; no success rejected by fk or pinocchio:")
     header = f"  {'chain':<26}{'solved %':>9}{'goal %':>8}{'':>6}{'speed-up':>10}{'':>6}{'limit viol':>11}{'':>6}{'rejected':>9}"
     print(header)
     panda_batch = None
@@ -587,11 +592,12 @@ def targets(outcomes: list[Outcome], n: int) -> None:
         if not (tracik and single and batch and single.times_s and tracik.times_s):
             continue
         goal = max(tracik.said, 99.9)
+        rate = min(single.rate, batch.rate)  # the lower of kinfk's two
         speedup = tracik.mean_ms / single.mean_ms  # TRAC-IK's mean time a target over kinfk's
         bad = single.violations + batch.violations
         rejected = single.fk_rejects + batch.fk_rejects + (single.pin_rejects or 0) + (batch.pin_rejects or 0)
         print(
-            f"  {out.name:<26}{single.rate:>9.2f}{goal:>8.2f}  {mark(single.rate >= goal)}{speedup:>9.2f}x  {mark(speedup >= 5.0)}"
+            f"  {out.name:<26}{rate:>9.2f}{goal:>8.2f}  {mark(rate >= goal)}{speedup:>9.2f}x  {mark(speedup >= 5.0)}"
             f"{bad:>11}  {mark(bad == 0)}{rejected:>9}  {mark(rejected == 0)}"
         )
         if out.name == "panda" and batch.batch_s is not None:
@@ -640,6 +646,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     parser.add_argument("--ikpy-budget", type=float, default=IKPY_BUDGET_S, metavar="S", help="ikpy's seconds a chain")
     parser.add_argument("--no-ikpy", action="store_true", help="leave ikpy out")
+    parser.add_argument(
+        "--single-budget",
+        type=float,
+        default=float("inf"),
+        metavar="S",
+        help="kinfk's single-target loop: at most S seconds a chain (its first targets; default: every target)",
+    )
     parser.add_argument("--no-strict", action="store_true", help=f"leave out the second TRAC-IK run ({TRACIK_STRICT})")
     args = parser.parse_args(argv)
     if args.targets is None:
