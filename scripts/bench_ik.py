@@ -9,15 +9,18 @@ percentile time a target, and the limit violations (a returned q outside [lower,
 than 1e-12); for kinfk also every target in one batched ``robot.ik(tip, Ts)`` call (its default
 threads).
 
-- **kinfk**: ``kinfk.load(file)``, then ``robot.ik(tip, T, q0=mid)`` per target and
-  ``robot.ik(tip, Ts, q0=mid)`` for the batch. The robot has every joint of the file; joints off
-  the chain stay at mid-limit and do not move the tip.
+- **kinfk**: ``kinfk.load(file)``, then ``robot.ik(tip, T, q0=mid)`` per target (``threads=1``)
+  and ``robot.ik(tip, Ts, q0=mid)`` for the batch. The robot has every joint of the file; the
+  seed holds the joints off the chain at mid-limit too (they do not move the tip; a note counts
+  the answers that moved them anyway).
 - **TRAC-IK** (``pip install pytracik``: TRAC-IK's own C++, KDL + NLopt, Speed mode): the chain
-  base -> tip of the same file, eps 1e-5. Its joint limits are set to the file's ``<limit>``
-  values in double precision (``set_joint_limits``) so both solvers solve the same problem:
-  TRAC-IK reads them itself as floats and prefers a ``<safety_controller>``'s soft limits, which
-  would put some targets outside its range (the output names the chains where that differed).
-  TRAC-IK runs its KDL and NLopt solvers in two threads of each call, as it always does.
+  base -> tip of the same file, eps 1e-5 (the protocol), and again at eps 1e-5/sqrt(3), whose
+  per-component test implies the 1e-5 norm. Its joint limits are set to the file's ``<limit>``
+  values in double precision (``set_joint_limits``) so both solvers solve the same problem: TRAC-IK
+  reads them as floats and prefers a ``<safety_controller>``'s soft limits, which pytracik 0.0.3
+  reads as 0 (Panda's seven joints came out [0, 0], joint 4 [0, -0.0698]); the output names the
+  chains where its own reading differed. TRAC-IK runs its KDL and NLopt solvers in two threads of
+  each call, as it always does.
 - **ikpy** (``pip install ikpy``, if installed): ``inverse_kinematics_frame`` with
   ``orientation_mode="all"``; it takes tens of milliseconds a target, so it gets fewer targets
   (``--ikpy-targets``) and a time budget a chain (``--ikpy-budget``); the table says how many.
@@ -33,6 +36,7 @@ treat it as independent); skipped chains are printed with the reason.
     python scripts/bench_ik.py                      # every chain, 10,000 targets each (long)
     python scripts/bench_ik.py --quick              # 200 targets a chain: a smoke run
     python scripts/bench_ik.py --robots panda ur5 --targets 2000
+    python scripts/bench_ik.py --single-budget 60   # kinfk's single-target loop: at most 60 s a chain
 """
 
 from __future__ import annotations
@@ -122,7 +126,7 @@ NOT_RUN = (
     "right arms and legs: mirrors of the left ones run here",
     "panda_collision, talos_full_v2(_box), talos_reduced_box/_corrected, romeo_small, romeo_laas_small, icub_reduced,"
     " simple_humanoid_classical, g1_29dof_with_hand, alex_psyonic/sake_hands, tiago_no_hand, tiago_dual, b1-z1,"
-    " ur*_joint_limited, ur*_gripper: the same chains as a file run here (some with other limits or hands)",
+    " ur*_joint_limited, ur*_gripper: variants of a robot run here (other limits, hands, collision shapes or joint sets)",
     "so100, so101: five arm joints (six only with the gripper's jaw)",
 )
 
