@@ -11,13 +11,14 @@ from typing import Any, NoReturn
 
 from ..errors import KinfkError, printable
 
-EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT = 0, 1, 2, 3
+EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT, EXIT_UNSOLVED = 0, 1, 2, 3, 4
 EXIT_SIGNAL = 128  # stopped by a signal: 128 + its number, as shells report it
 MEANINGS = {
     EXIT_OK: "ok",
     EXIT_BAD_ROBOT: "the robot file is bad",
     EXIT_USAGE: "bad usage",
     EXIT_OUTPUT: "the output cannot be written (disk full, no permission)",
+    EXIT_UNSOLVED: "a target was not solved",
 }
 STOPPED = "128+N stopped by signal N (130 SIGINT, 143 SIGTERM, 129 SIGHUP)"
 EPILOG_WIDTH = 104  # the epilogs' widest line; RawDescriptionHelpFormatter prints them as written
@@ -44,7 +45,7 @@ def exit_codes(*codes: int, meanings: Mapping[int, str] | None = None, stopped: 
 
 
 # The top-level --help's: every code main can return.
-EXIT_CODES = exit_codes(EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT, stopped=True)
+EXIT_CODES = exit_codes(EXIT_OK, EXIT_BAD_ROBOT, EXIT_USAGE, EXIT_OUTPUT, EXIT_UNSOLVED, stopped=True)
 
 
 ARGPARSE_SHOWN = 300  # characters of argparse's own message shown (it may quote a value of 1 MB)

@@ -147,6 +147,7 @@ def _stop_signals() -> Iterator[None]:
 COMMANDS = {
     "pose": "kinfk.cli.commands.pose",
     "jacobian": "kinfk.cli.commands.jacobian",
+    "ik": "kinfk.cli.commands.ik",
     "check": "kinfk.cli.commands.check",
     "view": "kinfk.cli.commands.view",
     "tree": "kinfk.cli.commands.tree",
