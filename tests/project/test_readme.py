@@ -85,7 +85,7 @@ def test_console_commands_run_and_show_what_they_print(name: str, section: str, 
             assert result.stdout.splitlines() == shown, command
 
 
-@pytest.mark.parametrize("name", ["README.md", "docs/python.md"])
+@pytest.mark.parametrize("name", ["README.md", "docs/python.md", "docs/ik.md"])
 def test_python_snippet_runs(name: str) -> None:
     snippet = page(name).split("```python\n", 1)[1].split("```", 1)[0]
     result = subprocess.run([sys.executable, "-c", snippet], capture_output=True, text=True, cwd=REPO, timeout=60)
