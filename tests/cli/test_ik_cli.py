@@ -99,6 +99,27 @@ def test_a_seed_outside_the_limits_is_a_warning_and_starts_at_the_limit(capsys: 
     assert "kinfk: warning: elbow = 4 is outside its limits [-3.14159, 3.14159]; the seed starts at the limit" in err
 
 
+MIMIC_URDF = """<robot name="m"><link name="a"/><link name="b"/><link name="c"/>
+<joint name="leader" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+<limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+<joint name="follower" type="revolute"><parent link="b"/><child link="c"/><origin xyz="1 0 0"/><axis xyz="0 0 1"/>
+<mimic joint="leader" multiplier="2"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>"""
+
+
+def test_a_seed_outside_the_mimic_narrowed_limits_starts_at_the_limit(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """follower = 2 leader within [-1, 1] keeps leader in [-0.5, 0.5]: a seed of 1 (within leader's own
+    limits) starts at 0.5. c's origin at leader 0.3 (follower 0.6): (cos 0.3, sin 0.3), turned 0.9."""
+    urdf = write(tmp_path / "mimic.urdf", MIMIC_URDF)
+    argv = ["--link", "c", "--xyz", repr(math.cos(0.3)), repr(math.sin(0.3)), "0", "--rpy", "0", "0", "0.9", "-q", "leader=1"]
+    code, doc, err = ik_json(capsys, str(urdf), *argv, "--tolerance", FINE)
+    assert code == 0, err
+    assert abs(doc["joints"]["leader"] - 0.3) < Q_TOL
+    assert "warning: leader = 1 is outside its limits [-0.5, 0.5] (narrowed by its mimic followers' limits)" in err
+    code, out, err = run(capsys, "ik", str(urdf), *argv, "--strict-limits")
+    assert code == 2 and out == "" and one_line(err) and "(--strict-limits)" in err
+
+
 def test_text_output_prints_q_in_degrees_and_the_residuals(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, err = run(
         capsys, "ik", PLANAR, "--link", "tool", "--xyz", "0.8", "0.6", "0", "--position-only", "-q", "elbow=1",
