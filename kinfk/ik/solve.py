@@ -14,7 +14,7 @@ import numpy as np
 
 from ..errors import ArgumentError, ConfigurationError
 from ..solver import free_columns
-from . import bounds, draws, levenberg
+from . import bounds, compiled, draws, levenberg
 from .free_base import retract as retract_free
 from .result import IKResult
 from .target import IKTarget, tasks
@@ -81,11 +81,17 @@ def ik(
 
     draw_low, draw_high = _restart_range(robot, lower, upper)
 
+    moves = _moving(robot, [t.link for t in found])
+
     def draw(rows: NDArray[np.intp], attempts: NDArray[np.int64]) -> Array:
         drawn: Array = draw_low + draws.uniform(seed, rows, attempts, robot.dof) * (draw_high - draw_low)
-        return np.clip(drawn, lower, upper)  # a draw rounding past a bound stays in the box
+        drawn = np.clip(drawn, lower, upper)  # a draw rounding past a bound stays in the box
+        return np.where(moves, drawn, q_start[rows])  # joints off the links' paths keep their seed
 
-    outcome = levenberg.solve(found, start, evaluate, retract, lower, upper, q_start, settings, draw)
+    if compiled.covers(robot, found, free_base):  # the same loop in C
+        outcome = compiled.solve(robot, found[0], start, (lower, upper, draw_low, draw_high, moves), settings, seed)
+    else:
+        outcome = levenberg.solve(found, start, evaluate, retract, lower, upper, q_start, settings, draw)
     return _result(outcome, tuple(t.link for t in found), joints, single)
 
 
@@ -148,6 +154,25 @@ def _free_values(
         value = np.asarray(given.get(name, default), dtype=float)
         values[name] = np.array(np.broadcast_to(value, (n, *default.shape)))
     return values
+
+
+def _moving(robot: Robot, links: list[str]) -> NDArray[np.bool_]:
+    """(dof,) whether joint i moves one of ``links``: on a path root -> link, itself or through a
+    mimic follower there. Restarts redraw only these; the steps leave the others alone anyway
+    (their Jacobian columns are zero)."""
+    by_child = {joint.child: joint for joint in robot.joints}
+    index = {name: i for i, name in enumerate(robot.joint_names)}
+    moves = np.zeros(robot.dof, dtype=bool)
+    seen: set[str] = set()
+    for link in links:
+        while link in by_child and link not in seen:
+            seen.add(link)
+            joint = by_child[link]
+            leader = robot.model.mimic_of[joint.name].joint if joint.name in robot.model.mimic_of else joint.name
+            if leader in index:
+                moves[index[leader]] = True
+            link = joint.parent
+    return moves
 
 
 def _restart_range(robot: Robot, lower: Array, upper: Array) -> tuple[Array, Array]:

@@ -35,6 +35,7 @@ Q_COMMANDS = {
     "jacobian": ["--link", "tool0"],
     "view": ["--html", "page.html"],
     "export": ["-o", "posed.obj"],
+    "ik": ["--link", "tool0", "--xyz", "0.4", "0.2", "0.3", "--position-only"],
 }
 
 

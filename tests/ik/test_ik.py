@@ -257,3 +257,18 @@ def test_posture_pulls_a_redundant_arm_toward_the_seed() -> None:
     assert plain.success.all() and pulled.success.all()
     assert np.linalg.norm(pulled.q - q0, axis=1).mean() < np.linalg.norm(plain.q - q0, axis=1).mean()
     assert_reached_by_pinocchio(path, robot, ["panda_link8"], pulled, {"panda_link8": Ts}, orientation=False)
+
+
+def test_joints_off_the_links_path_keep_their_seed() -> None:
+    """Baxter's left arm solved for: the right arm's and the head's joints stay at the seed,
+    restarts included (one step an attempt toward a target out of reach: the best met is a restart's)."""
+    path = erd_share() / "example-robot-data/robots/baxter_description/urdf/baxter.urdf"
+    robot = kinfk.load(path)
+    lower, upper = robot.limits
+    q0 = np.clip(np.zeros(robot.dof), lower, upper)
+    far = _translation([0.0, 0.0, -5.0])  # below the robot: a random left-arm draw comes closer than the seed
+    result = robot.ik("left_hand_link", far, q0, position_only=True, max_iterations=1, restarts=20)
+    assert not result.success and result.iterations == 21
+    assert not np.array_equal(result.q, robot.ik("left_hand_link", far, q0, position_only=True, max_iterations=1, restarts=0).q)
+    left = np.array([name.startswith("left_") for name in robot.joint_names])
+    assert left.any() and np.array_equal(result.q[~left], q0[~left])

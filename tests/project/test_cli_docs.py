@@ -47,7 +47,7 @@ PAGES = [
     "README.md",
     *(f"docs/{name}.md" for name in ("viewer", "datasets", "interop", "loading", "safety", "jacobian")),
 ]
-COMMANDS = ("pose", "jacobian", "view", "tree", "chain", "check", "export", "expand", "info", "robots")
+COMMANDS = ("pose", "jacobian", "view", "tree", "chain", "check", "export", "expand", "info", "robots", "ik")
 
 
 @functools.cache
