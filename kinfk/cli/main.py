@@ -163,7 +163,7 @@ COMMANDS = {
 def _parser(argv: Sequence[str]) -> argparse.ArgumentParser:
     parser = Parser(  # and every subcommand's parser: add_subparsers makes them of the parser's class
         prog="kinfk",
-        description="Forward kinematics of URDF robots: where is every link at joint values q?",
+        description="Forward kinematics of URDF robots: where is every link at joint values q? (and kinfk ik: which q puts a link there)",
         epilog=f"{EXIT_CODES} Example: kinfk pose robots/ur5.urdf -q elbow_joint=90deg",
     )
     parser.add_argument("--version", action="version", version=f"kinfk {__version__} (kernel: {kernel_description()})")
