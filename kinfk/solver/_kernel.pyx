@@ -23,7 +23,8 @@ OpenMP). Each 4 x 4 is row-major, 16 doubles.
 """
 
 from cython.parallel cimport prange, threadid
-from libc.math cimport isfinite
+from libc.math cimport isfinite, sqrt
+from libc.stdint cimport uint64_t
 from libc.string cimport memcpy
 
 import numpy as np
@@ -67,6 +68,29 @@ cdef extern from "_kernel.h":
         int local, double* J, void* jwork,
     ) noexcept nogil
 
+    # IK's damped least squares for the program's last link (_kernel.h, kinfk_ik_solve): one target.
+    ctypedef struct IKSettings "kinfk_ik_settings":
+        double sp, sr, position_tolerance, rotation_tolerance
+        long long max_iterations, restarts
+        double posture_gain, lambda_start, lambda_least, lambda_stalled, shrink, grow, at_bound
+        uint64_t key
+    ctypedef struct IKTarget "kinfk_ik_target":
+        const double* target
+        const double* q_start
+        const double* posture
+        const double* f
+        uint64_t row
+        double* q
+        double p_err, r_err
+        int success
+        long long iterations
+    Py_ssize_t kinfk_ik_scratch(const Program* p, Py_ssize_t dof) noexcept nogil
+    uint64_t kinfk_splitmix64(uint64_t x) noexcept nogil
+    void kinfk_ik_solve(
+        const Program* p, const IKSettings* s, IKTarget* t, Py_ssize_t dof, const double* lower, const double* upper,
+        const double* low, const double* high, const double* redraw, double* scratch,
+    ) noexcept nogil
+
 _C_KINDS = {"FIXED": KINFK_FIXED, "R_X": KINFK_R_X, "R_Y": KINFK_R_Y, "R_Z": KINFK_R_Z, "R_AXIS": KINFK_R_AXIS,
             "TRANSLATE": KINFK_TRANSLATE, "FREE": KINFK_FREE}  # fmt: skip
 if _C_KINDS != {name: int(kind) for name, kind in Kind.__members__.items()}:
@@ -82,6 +106,26 @@ cdef inline Py_ssize_t _bits(int bits, Py_ssize_t live) noexcept nogil:
     for w in range(live):
         n += (bits >> w) & 1
     return n
+
+
+cdef inline void _ik_target(
+    const Program* p, const IKSettings* s, Py_ssize_t n, Py_ssize_t dof, const double* targets, Py_ssize_t tstride,
+    const double* q_start, Py_ssize_t qstride, const double* f, Py_ssize_t fstride, const double* box, double* q,
+    unsigned char* success, double* errors, long long* iterations, double* scratch,
+) noexcept nogil:
+    # target n of an IK batch: its inputs (a stride 0 repeats row 0) and its outputs in row n
+    cdef IKTarget t
+    t.target = targets + n * tstride
+    t.q_start = q_start + n * qstride
+    t.posture = t.q_start
+    t.f = f + n * fstride
+    t.row = <uint64_t> n
+    t.q = q + n * dof
+    kinfk_ik_solve(p, s, &t, dof, box, box + dof, box + 2 * dof, box + 3 * dof, box + 4 * dof, scratch)
+    success[n] = t.success
+    errors[2 * n] = t.p_err
+    errors[2 * n + 1] = t.r_err
+    iterations[n] = t.iterations
 
 
 cdef class Kernel:
@@ -228,6 +272,57 @@ cdef class Kernel:
         assert J.shape[0] == out.shape[0] and J.shape[1] == 6 and J.shape[2] == q.shape[1] and out.shape[1] == 1
         cdef Py_ssize_t last = self.parent.shape[0] - 1
         return self._batch(q, free, &last, out, &point[0], local, &J[0, 0, 0] if J.shape[0] and J.shape[2] else NULL, threads)
+
+    def ik(
+        self, const double[:, :, ::1] targets, const double[:, ::1] q_start, const double[:, :, :, ::1] free,
+        const double[:, ::1] box, double position_weight, double orientation_weight, double position_tolerance,
+        double rotation_tolerance, long long max_iterations, long long restarts, double posture_gain, tuple constants,
+        uint64_t seed, double[:, ::1] q, unsigned char[::1] success, double[:, ::1] errors, long long[::1] iterations,
+        int threads,
+    ):
+        """IK for the last link's origin (root axes), kinfk/ik/levenberg.py's loop for one task, a
+        target at a time: ``targets`` (N or 1, 4, 4), seeds ``q_start`` (N or 1, dof), also the
+        posture, within ``box`` (5, dof: lower, upper, the restart draws' low and high, and 1 where
+        a restart draws the joint anew, 0 where it restarts at the seed);
+        ``constants`` levenberg.py's (LAMBDA_START, LAMBDA_LEAST, LAMBDA_STALLED, SHRINK, GROW,
+        AT_BOUND); restarts drawn from ``seed`` as kinfk/ik/draws.py. Fills ``q`` (N, dof) with the
+        best configuration met, ``success`` (N,), ``errors`` (N, 2: position m, rotation rad) and
+        ``iterations`` (N,); over ``threads`` OpenMP threads, a target to a thread at a time (1: a
+        plain loop); the values do not depend on the threads."""
+        cdef Py_ssize_t N = q.shape[0], dof = q.shape[1], n
+        assert dof > 0 and box.shape[0] == 5 and box.shape[1] == dof and q_start.shape[1] == dof
+        assert targets.shape[0] in (1, N) and q_start.shape[0] in (1, N) and free.shape[0] in (1, N)
+        assert success.shape[0] == N and errors.shape[0] == N and errors.shape[1] == 2 and iterations.shape[0] == N
+        if N == 0:
+            return
+        cdef Program p = self._program()
+        cdef IKSettings s
+        s.sp, s.sr = sqrt(position_weight), sqrt(orientation_weight)
+        s.position_tolerance, s.rotation_tolerance = position_tolerance, rotation_tolerance
+        s.max_iterations, s.restarts, s.posture_gain = max_iterations, restarts, posture_gain
+        s.lambda_start, s.lambda_least, s.lambda_stalled, s.shrink, s.grow, s.at_bound = constants
+        s.key = kinfk_splitmix64(seed)
+        cdef Py_ssize_t tstride = 16 if targets.shape[0] == N else 0, qstride = dof if q_start.shape[0] == N else 0
+        cdef Py_ssize_t fstride = 16 * free.shape[1] if free.shape[0] == N else 0
+        cdef Py_ssize_t width = kinfk_ik_scratch(&p, dof)
+        cdef double[:, ::1] scratch = np.empty((max(threads, 1), width))
+        cdef double* s0 = &scratch[0, 0]
+        cdef const double* t0 = &targets[0, 0, 0]
+        cdef const double* q0 = &q_start[0, 0]
+        cdef const double* f0 = &free[0, 0, 0, 0]
+        cdef const double* b0 = &box[0, 0]
+        cdef double* out = &q[0, 0]
+        cdef unsigned char* ok = &success[0]
+        cdef double* err = &errors[0, 0]
+        cdef long long* it = &iterations[0]
+        if threads > 1:
+            # targets differ in cost (restarts): handed out one at a time
+            for n in prange(N, nogil=True, schedule="dynamic", chunksize=1, num_threads=threads):
+                _ik_target(&p, &s, n, dof, t0, tstride, q0, qstride, f0, fstride, b0, out, ok, err, it, s0 + threadid() * width)
+        else:
+            with nogil:  # no OpenMP call: see _batch
+                for n in range(N):
+                    _ik_target(&p, &s, n, dof, t0, tstride, q0, qstride, f0, fstride, b0, out, ok, err, it, s0)
 
     cdef Py_ssize_t _batch(
         self, const double[:, ::1] q, const double[:, :, :, ::1] free, const Py_ssize_t* select,

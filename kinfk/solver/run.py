@@ -43,11 +43,11 @@ class _OpenMPPool:
     pid: int | None = None
 
 
-def threads_for(n: int, threads: int) -> int:
+def threads_for(n: int, threads: int, threaded_from: int = THREADED_FROM) -> int:
     """How many threads the kernel may use for a batch of ``n`` configurations in this process,
-    given a robot's ``threads``: 1 below :data:`THREADED_FROM` and in a process forked after a
-    threaded batch, else ``threads``."""
-    if n < THREADED_FROM or threads == 1:
+    given a robot's ``threads``: 1 below ``threaded_from`` (:data:`THREADED_FROM`; IK's far
+    heavier targets pass their own) and in a process forked after a threaded batch, else ``threads``."""
+    if n < threaded_from or threads == 1:
         return 1
     pid = os.getpid()
     if _OpenMPPool.pid is None:
