@@ -1,4 +1,4 @@
-"""The words of the page's ``kinfk pose`` command line that come from the robot and how it was read,
+"""The words of the page's ``kinfk pose`` (and after a drag ``kinfk ik``) command line that come from the robot and how it was read,
 quoted for a POSIX shell (the page adds ``-q NAME=VALUE`` from its sliders: kinematics.js).
 
 The command must run as printed, from the folder the viewer ran in, and give the pose the page
@@ -54,11 +54,12 @@ def option_word(option: str, value: str) -> str:
     return f"{option}={shell_word(value)}" if value.startswith("-") else f"{option} {shell_word(value)}"
 
 
-def head(model: RobotModel, options: ReadOptions) -> str:
-    """``kinfk pose FILE [how it was read]``, quoted: the command up to ``--link``."""
+def head(model: RobotModel, options: ReadOptions, verb: str = "pose") -> str:
+    """``kinfk pose FILE [how it was read]`` (or another ``verb`` reading the robot as pose does:
+    ``ik``), quoted: the command up to ``--link``."""
     file = model.file.removesuffix(EXPANDED)
     expanded = file != model.file
-    words = ["kinfk", "pose", shell_word("./" + file if file.startswith("-") else file)]
+    words = ["kinfk", verb, shell_word("./" + file if file.startswith("-") else file)]
     if expanded:
         for name, value in options.xacro_args.items():
             argument = f"{name}:={value}"

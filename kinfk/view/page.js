@@ -1,4 +1,4 @@
-// kinfk's page, part 2: the joint panel next to meshcat's view. Python's messages arrive as meshcat
+// kinfk's page, part 3: the joint panel next to meshcat's view. Python's messages arrive as meshcat
 // set_property commands on /kinfk-page/<name> (kinfk/view/page.py), taken here before meshcat sees
 // them; sliders re-pose the robot by evaluating the chain (kinematics.js) and setting each link's
 // matrix in meshcat's scene. Every text from the robot goes in with textContent, never as HTML.
@@ -27,6 +27,7 @@
   const select = el("select", { id: "kinfk-link" });
   select.setAttribute("aria-label", "link");
   const pose = el("pre", { id: "kinfk-pose" });
+  const dragNote = el("p", { id: "kinfk-drag", className: "kinfk-note" }); // the drag handle's (drag.js)
   const command = el("textarea", { id: "kinfk-command", readOnly: true, rows: 3 });
   command.setAttribute("aria-label", "kinfk pose command line");
   const copy = el("button", { id: "kinfk-copy", type: "button", textContent: "Copy" });
@@ -40,7 +41,7 @@
   const findingsBox = el("section", { id: "kinfk-findings-box", hidden: true }, [findingsTitle, findings]);
   panel.append(
     title, error, trajectoryBox, joints, notes, el("p", { className: "kinfk-buttons" }, [reset, frameButton]),
-    el("section", { id: "kinfk-readout" }, [el("label", {}, ["Pose of ", select]), pose, el("label", { className: "kinfk-command" }, ["Command ", copy, command])]),
+    el("section", { id: "kinfk-readout" }, [el("label", {}, ["Pose of ", select]), pose, dragNote, el("label", { className: "kinfk-command" }, ["Command ", copy, command])]),
     findingsBox,
   ); // prettier-ignore
   const pane = document.getElementById("meshcat-pane");
@@ -105,9 +106,11 @@
     });
   }
 
+  const selected = () => Math.max(0, state.chain.links.findIndex((link) => link.name === select.value)); // its index
+
   function showPose() {
     const chain = state.chain;
-    const k = Math.max(0, chain.links.findIndex((link) => link.name === select.value));
+    const k = selected();
     pose.textContent = kinfkMath.poseText(chain.links[k].shown, chain.root_shown, state.Ts[k]);
     command.value = kinfkMath.command(chain, state.q, k);
   }
@@ -121,11 +124,13 @@
     showSliders(moved);
     showPose();
     if (!state.framed) frame();
+    kinfkDrag.update();
     viewer.set_dirty();
   }
 
   function receiveChain(chain) {
     state.chain = chain;
+    kinfkDrag.chain(chain);
     buildPanel(chain);
     if (state.pending && state.pending.generation === chain.generation) receiveQ(state.pending);
     showTrajectory();
@@ -213,7 +218,7 @@
     error.hidden = message === null;
   }
 
-  const receivers = { chain: receiveChain, q: receiveQ, trajectory: receiveTrajectory, findings: receiveFindings, error: receiveError };
+  const receivers = { chain: receiveChain, q: receiveQ, trajectory: receiveTrajectory, findings: receiveFindings, error: receiveError, ik: kinfkDrag.receive };
   const handle = MeshCat.Viewer.prototype.handle_command;
   MeshCat.Viewer.prototype.handle_command = function (cmd) {
     if (typeof cmd.path === "string" && cmd.path.startsWith(PREFIX)) {
@@ -302,7 +307,18 @@
     viewer.scene_tree.find(["Axes"]).object.scale.setScalar(Math.min(1, size / 2)); // meshcat's: 0.5 m
   }
 
-  select.addEventListener("change", () => state.chain && showPose());
+  select.addEventListener("change", () => state.chain && state.Ts.length && (showPose(), kinfkDrag.update(), state.viewer.set_dirty()));
+  // The drag handle (drag.js): the page's state it reads, and how an answer of robot.ik sets the sliders.
+  kinfkDrag.attach({
+    viewer: () => state.viewer, chain: () => state.chain, q: () => state.q.slice(), Ts: () => state.Ts, link: selected, points: robotPoints,
+    setQ(q) {
+      stop();
+      state.q = q.slice();
+      state.degrees = state.q.map(() => undefined);
+      apply();
+    },
+    setCommand: (text) => (command.value = text),
+  }, dragNote); // prettier-ignore
   frameSlider.addEventListener("input", () => {
     stop();
     showFrame(Number(frameSlider.value), true);
@@ -326,6 +342,7 @@
     ready: () => state.chain !== null && state.Ts.length === state.chain.links.length,
     generation: () => state.chain && state.chain.generation, // counts the robots Python drew (Viewer.set_robot)
     q: () => state.q.slice(),
+    drag: kinfkDrag.hooks,
     matrices() {
       const viewer = state.viewer;
       viewer.scene.updateMatrixWorld(true);

@@ -13,7 +13,13 @@ The messages (plain msgpack values, matrices row-major, radians and metres):
   ``T_root_child = T_root_parent · C_i · M_i(φ_i)`` when a slider moves;
 - ``q``: the configuration (``joint_names`` order), the one the view started with (for Reset)
   and each free joint's ``T_parent_child``, all as the core computed them;
-- ``findings``: lines as ``kinfk check`` prints them; ``error``: a load error or None.
+- ``findings``: lines as ``kinfk check`` prints them; ``error``: a load error or None;
+- ``ik``: robot.ik's answer to the page's drag (:mod:`kinfk.view.drag`), sent only to the page
+  that asked, never kept for replay.
+
+The page asks Python one thing, on the same websocket: the joints for a dragged link's pose
+(``{"kinfk": "ik", "request": ...}``, :mod:`kinfk.view.drag`; :meth:`Server.answer
+<kinfk.view.server.Server.answer>` routes it).
 """
 
 from __future__ import annotations
@@ -35,7 +41,7 @@ from ..urdf.read_options import ReadOptions
 from . import command
 
 PAGE_ROOT = "kinfk-page"  # scene path of the messages to the page's script (never drawn)
-SCRIPTS = ("kinematics.js", "page.js")
+SCRIPTS = ("kinematics.js", "drag.js", "page.js")  # in this order: page.js uses the other two
 STYLE = "page.css"
 _VIEWER_MADE = "new MeshCat.Viewer("  # the page's own script creates the viewer with this
 # How the page moves each joint type; floating and planar joints are "free": held at the
@@ -86,10 +92,11 @@ def chain(
     ``corners``: the bounding-box corners (k, 3) of its drawn parts in the link frame, flattened.
     ``joints``: one slider per name of ``robot.joint_names`` with its type and limits (None: unbounded).
     ``command``: the quoted words of the ``kinfk pose`` command line (:mod:`kinfk.view.command`):
-    ``head`` (``kinfk pose FILE`` and how ``options`` read it), ``links`` (``--link NAME`` per link)
+    ``head`` (``kinfk pose FILE`` and how ``options`` read it; ``ik_head`` the same for ``kinfk ik``), ``links`` (``--link NAME`` per link)
     and ``joints`` (``-q NAME`` per joint, for the page to append ``=VALUE``).
     """
     model = robot.model
+    read = ReadOptions() if options is None else options
     position = {name: k for k, name in enumerate(robot.link_names)}
     column = {name: i for i, name in enumerate(robot.joint_names)}
     links: list[dict[str, Any]] = [{}] * len(robot.link_names)
@@ -116,7 +123,8 @@ def chain(
         "joints": [_slider(robot, name) for name in robot.joint_names],
         "free": [{"name": j.name, "type": j.type} for j in robot.joints if _KINDS.get(j.type) is None],
         "command": {
-            "head": command.head(model, ReadOptions() if options is None else options),
+            "head": command.head(model, read),
+            "ik_head": command.head(model, read, "ik"),  # the drag's kinfk ik line (kinfk/view/drag.js)
             "links": command.names(robot.link_names, "--link"),
             "joints": command.names(robot.joint_names, "-q"),
         },

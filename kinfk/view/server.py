@@ -5,7 +5,10 @@ It answers only requests whose Host header names the address it is bound to (a D
 page gets 403), binds its own sockets (closing them when a port is taken), and ``close()`` frees
 every socket, fd and thread it made. It serves meshcat's page with kinfk's joint panel in it
 (:mod:`kinfk.view.page`). No robot and no kinematics here: :mod:`kinfk.view.viewer` sends the scene
-through it.
+through it, and answers the page's requests (a drag's IK: :mod:`kinfk.view.drag`) through
+:meth:`Server.answer`: a request is ``{"kinfk": KIND, "request": {...}}`` in JSON on the page's
+websocket, handled on one worker thread (in order, the event loop never waiting), the answer sent
+to that page only as the page message ``KIND``.
 """
 
 from __future__ import annotations
@@ -13,10 +16,13 @@ from __future__ import annotations
 import asyncio
 import errno
 import ipaddress
+import json
 import logging
 import socket
 import threading
 import traceback
+from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
 from types import TracebackType
 from typing import Any
 
@@ -25,6 +31,7 @@ import tornado.httputil
 import tornado.ioloop
 import tornado.log
 import tornado.web
+import umsgpack
 import zmq
 from meshcat.servers import zmqserver
 
@@ -35,6 +42,8 @@ from . import page
 LOOPBACK_NAMES = ("127.0.0.1", "localhost", "::1")
 WILDCARD_HOSTS = ("", "0.0.0.0", "::")  # bound to every interface
 REFUSED_HOST = "403 Forbidden: this viewer answers only to the address it printed (unexpected Host header)\n"
+MAX_REQUEST_BYTES = 1 << 16  # a page's request (an IK target and a seed) is a few hundred bytes
+Answer = Callable[[Any], Any]  # a request's "request" value -> the answer, plain msgpack values
 
 
 def host_allowed(header: str, host: str, port: int, local_ip: str | None = None) -> bool:
@@ -132,6 +141,52 @@ class _QuietWebSocket(_EscapedLog, zmqserver.WebSocketHandler):
     def on_close(self) -> None:
         self.bridge.websocket_pool.discard(self)
 
+    def on_message(self, message: str | bytes) -> None:
+        """A page's request for Python (:meth:`Server.answer`); anything else is meshcat's (an image
+        the page captured)."""
+        kind, request = _request(message)
+        if kind is None:
+            super().on_message(message)
+            return
+        answer = self.bridge.answers.get(kind)
+        if answer is None:
+            _log(tornado.log.app_log, logging.WARNING, f"the page asked for {kind!r}, which this viewer does not answer")
+            return
+        future = self.bridge.worker.submit(answer, request)
+        future.add_done_callback(lambda done: self._later(kind, done))
+
+    def _later(self, kind: str, done: Future[Any]) -> None:
+        """On the worker thread: hand the answer to the event loop (gone when the server closed)."""
+        try:
+            self.bridge.ioloop.add_callback(self._reply, kind, done)
+        except RuntimeError:  # the loop is closed
+            pass
+
+    def _reply(self, kind: str, done: Future[Any]) -> None:
+        if done.cancelled() or self.ws_connection is None:
+            return
+        error = done.exception()
+        if error is not None:  # an answer raises only on a bug: the page hears nothing, the log has it
+            trace = traceback.format_exception(type(error), error, error.__traceback__)
+            _log(tornado.log.app_log, logging.ERROR, f"answering the page's {kind!r}", *"".join(trace).splitlines())
+            return
+        message = {"type": "set_property", "path": f"/{page.PAGE_ROOT}/{kind}", "property": "value", "value": done.result()}
+        self.write_message(umsgpack.packb(message), binary=True)
+
+
+def _request(message: str | bytes) -> tuple[str | None, Any]:
+    """``(KIND, request)`` of a page's ``{"kinfk": KIND, "request": ...}``; ``(None, None)`` for
+    anything else (meshcat's own messages)."""
+    if isinstance(message, bytes) or len(message) > MAX_REQUEST_BYTES or '"kinfk"' not in message:
+        return None, None
+    try:
+        data = json.loads(message)
+    except ValueError:
+        return None, None
+    if not isinstance(data, dict) or not isinstance(data.get("kinfk"), str):
+        return None, None
+    return data["kinfk"], data.get("request")
+
 
 class _StaticFiles(_EscapedLog, zmqserver.StaticFileHandlerNoCache):
     """meshcat's viewer files, with escaped log lines (a path outside them is refused with a 403 and
@@ -210,7 +265,9 @@ class _Bridge(zmqserver.ZMQWebSocketBridge):
 
     app: _LoopbackApplication
 
-    def __init__(self, host: str, port: int | None) -> None:
+    def __init__(self, host: str, port: int | None, answers: dict[str, Answer], worker: ThreadPoolExecutor) -> None:
+        self.answers = answers  # the page's requests Python answers, by kind
+        self.worker = worker
         try:
             super().__init__(zmq_url="tcp://127.0.0.1:*", host=host, port=port)
         except BaseException:
@@ -256,6 +313,10 @@ class Server:
         self._ready = threading.Event()
         self._error: BaseException | None = None
         self._bridge: _Bridge | None = None
+        self._answers: dict[str, Answer] = {}
+        self._worker = ThreadPoolExecutor(
+            max_workers=1, thread_name_prefix="kinfk-answer"
+        )  # its thread starts on the first request
         self._thread = threading.Thread(target=self._run, args=(host, port), name="kinfk-meshcat", daemon=True)
         self._thread.start()
         self._ready.wait(30)
@@ -271,7 +332,7 @@ class Server:
         asyncio.set_event_loop(loop)
         try:
             try:
-                self._bridge = _Bridge(host=host, port=port)
+                self._bridge = _Bridge(host=host, port=port, answers=self._answers, worker=self._worker)
             except BaseException as err:  # reported to the starting thread
                 self._error = err
                 return
@@ -287,10 +348,18 @@ class Server:
             loop.close()
             asyncio.set_event_loop(None)
 
+    def answer(self, kind: str, answer: Answer) -> None:
+        """Answer the page's requests of ``kind`` with ``answer(request)``, called on the server's
+        worker thread (one request at a time, in the order they came); its value (msgpack-able)
+        goes back to the page that asked as the page message ``kind``. An exception is logged and
+        the page gets no answer: ``answer`` should turn bad requests into answers that say so."""
+        self._answers[kind] = answer
+
     def close(self) -> None:
-        """Stop listening, close every socket and the event loop, and end the thread."""
+        """Stop listening, close every socket and the event loop, and end the threads."""
         bridge = self._bridge
         if bridge is None:
+            self._worker.shutdown(wait=True, cancel_futures=True)
             return
         self._bridge = None
 
@@ -308,3 +377,4 @@ class Server:
 
         bridge.ioloop.add_callback(stop)
         self._thread.join(10)
+        self._worker.shutdown(wait=True, cancel_futures=True)  # a request being answered finishes first

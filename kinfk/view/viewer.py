@@ -6,6 +6,8 @@ milliseconds, answers only to the address it printed, and dies with the process.
 
 The page (:mod:`kinfk.view.page`) has a slider per joint: it is handed the chain and evaluates it
 itself, so sliders move the robot in a static page too; :meth:`Viewer.update` moves robot and sliders.
+On a served page the selected link has a drag handle: the page asks this process for the joints
+(:mod:`kinfk.view.drag`, robot.ik), the one computation done here for it.
 
 >>> viewer = kinfk.view.Viewer(robot)  # prints nothing; viewer.url is the page to open
 >>> viewer.update(q)                    # first call sends geometry, later calls only transforms
@@ -28,7 +30,7 @@ from .. import transforms
 from ..errors import ConfigurationError
 from ..robot import Robot
 from ..urdf.read_options import ReadOptions
-from . import markers, page
+from . import drag, markers, page
 from .mesh_geometry import MeshGeometry
 from .offline import OfflineWindow
 from .scene import Part, link_parts
@@ -105,6 +107,16 @@ class Viewer:
         self._start: dict[str, float] | None = None  # the first one: the page's Reset
         self._free: tuple[dict[str, Any], dict[str, Any]] = ({}, {})  # floating and planar values last given
         self._playing = False  # a trajectory is on the page (animate)
+        self._answering: tuple[Robot, int] = (robot, 0)  # the robot drawn and its generation, together
+        if self._server is not None:
+            self._server.answer("ik", self._answer_ik)
+
+    def _answer_ik(self, request: Any) -> dict[str, Any]:
+        """The page's drag handle (on the server's worker thread): robot.ik for the robot drawn,
+        its free joints where :meth:`update` put them."""
+        robot, generation = self._answering
+        floating, planar = self._free
+        return drag.answer(robot, generation, request, floating, planar)
 
     def _node(self, link: str) -> meshcat.Visualizer:
         """The scene node of ``link``: one node under ROOT whatever the name (meshcat splits a path at
@@ -164,6 +176,7 @@ class Viewer:
                 _send(self._node(path[0]), drawn)
         self._sent = {path: key for path, (_, key) in wanted.items()}
         self._generation += 1
+        self._answering = (self.robot, self._generation)
         paths = {name: self._node(name).path.entries for name in self.robot.link_names}
         page.send(self._vis.window, "chain", page.chain(self.robot, self._generation, paths, corners, options))
         self._drawn = True

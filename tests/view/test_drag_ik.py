@@ -1,0 +1,320 @@
+"""Dragging a link in kinfk view (kinfk/view/drag.js, drag.py): the joints follow by robot.ik, in a
+real headless Chromium.
+
+A drag is real pointer events (playwright's mouse: CDP Input.dispatchMouseEvent) on the handle
+where the page draws it, or for a pose the test picks, the page's hook that the pointer's handler
+calls (``kinfk.drag.to``). The dropped pose is then checked against yourdfpy's forward kinematics
+at the joint values the page's sliders hold (yourdfpy folds a mimic joint's leader as URDF says),
+and every joint, mimic followers too, against its URDF limits. Servers bind 127.0.0.1 and are
+closed by the module; static pages load from file://.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import shlex
+import threading
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yourdfpy
+from browser import WAIT_MS, kinfk_poses, kinfk_q, random_q, wait_kinfk
+from playwright.sync_api import Frame, Page
+
+import kinfk
+from kinfk.cli import main
+from kinfk.view import Viewer, drag
+
+from conftest import ROBOTS, SEED
+
+UR5, GRIPPER = ROBOTS / "ur5.urdf", ROBOTS / "gripper.urdf"
+POSE_TOL = 1e-5  # the issue's: the link at the dropped pose within 1e-5 (m; rad)
+TEXT_TOL = 1e-9  # the kinfk ik line's numbers (9 decimals) against what the page sent Python
+CLI_TOL = 1e-7  # kinfk ik run from the line's seed (its values to 1e-9) against the page's q
+PIXEL_TOL = 1.0  # where the dropped handle is on screen against where the pointer let go
+
+
+# --- oracle ---------------------------------------------------------------------------------------
+def yourdfpy_pose(path: Path, q: np.ndarray, link: str) -> np.ndarray:
+    """``T_root_link`` by yourdfpy at ``q`` (its actuated joints are kinfk's joint_names here)."""
+    urdf = yourdfpy.URDF.load(str(path), build_scene_graph=True, load_meshes=False, build_collision_scene_graph=False)
+    urdf.update_cfg(np.asarray(q, dtype=float))
+    return np.array(urdf.get_transform(frame_to=link, frame_from=urdf.base_link))
+
+
+def rotation_angle(R: np.ndarray) -> float:
+    return float(np.arccos(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)))
+
+
+def rpy_matrix(xyz: list[float], rpy: list[float]) -> np.ndarray:
+    """R_z(yaw) R_y(pitch) R_x(roll) written here from the three rotations (URDF's convention)."""
+    (cr, sr), (cp, sp), (cy, sy) = ((np.cos(a), np.sin(a)) for a in rpy)
+    Rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    Ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    Rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    T = np.eye(4)
+    T[:3, :3], T[:3, 3] = Rz @ Ry @ Rx, xyz
+    return T
+
+
+def assert_within_limits(path: Path, q: np.ndarray) -> None:
+    """Every joint of the file, mimic followers included (multiplier * leader + offset), inside its
+    <limit> as yourdfpy reads it."""
+    urdf = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False, build_collision_scene_graph=False)
+    value = dict(zip(urdf.actuated_joint_names, q, strict=True))
+    for _ in urdf.joint_map:  # a mimic of a mimic takes two passes
+        for name, joint in urdf.joint_map.items():
+            if joint.mimic is not None and joint.mimic.joint in value:
+                value[name] = joint.mimic.multiplier * value[joint.mimic.joint] + joint.mimic.offset
+    for name, v in value.items():
+        limit = urdf.joint_map[name].limit
+        assert limit.lower <= v <= limit.upper, f"{name} at {v} outside [{limit.lower}, {limit.upper}]"
+
+
+# --- the page -------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def viewers() -> Iterator[dict[Path, Viewer]]:
+    made: dict[Path, Viewer] = {}
+    yield made
+    for viewer in made.values():
+        viewer.close()
+
+
+def served(viewers: dict[Path, Viewer], path: Path) -> Viewer:
+    if path not in viewers:
+        robot = kinfk.load(path)
+        viewers[path] = Viewer(robot)
+        viewers[path].update(random_q(robot, np.random.default_rng(SEED)) if path == UR5 else [0.4, 0.01])
+    return viewers[path]
+
+
+def open_live(page: Page | Frame, viewer: Viewer, url: str | None = None) -> None:
+    if isinstance(page, Page):
+        page.goto(url or viewer.url)
+    wait_kinfk(page, viewer.robot.model)
+    page.wait_for_function("viewer.connection && viewer.connection.readyState === WebSocket.OPEN", timeout=WAIT_MS)
+    page.wait_for_function("kinfk.drag.shown()", timeout=WAIT_MS)
+
+
+def iframe(page: Page) -> Frame:
+    element = page.wait_for_selector("iframe")
+    frame = element.content_frame() if element is not None else None
+    assert frame is not None
+    return frame
+
+
+def wait_dropped(page: Page | Frame) -> dict[str, Any]:
+    page.wait_for_function("!kinfk.drag.busy() && kinfk.drag.done() !== null", timeout=WAIT_MS)
+    done: dict[str, Any] = page.evaluate("kinfk.drag.done()")
+    return done
+
+
+def command_words(page: Page | Frame) -> list[str]:
+    return shlex.split(page.locator("#kinfk-command").input_value())
+
+
+def assert_dropped(page: Page | Frame, path: Path, link: str) -> tuple[np.ndarray, np.ndarray]:
+    """The drag is over: the sliders' q puts ``link`` at the dropped pose (yourdfpy) within the
+    limits, the page draws it there, and the Command box asks kinfk ik for that pose from the seed
+    Python used. Returns (target, q)."""
+    done = wait_dropped(page)
+    assert done["link"] == link and "error" not in done and done["success"] is True, done
+    target, q = np.array(done["target"]).reshape(4, 4), kinfk_q(page)
+    np.testing.assert_array_equal(q, done["q"])  # the sliders hold the answer
+    T = yourdfpy_pose(path, q, link)
+    assert np.abs(T[:3, 3] - target[:3, 3]).max() <= POSE_TOL
+    assert rotation_angle(T[:3, :3].T @ target[:3, :3]) <= POSE_TOL
+    assert_within_limits(path, q)
+    assert np.abs(kinfk_poses(page)[link] - T).max() <= POSE_TOL  # drawn there (the page's own chain)
+    words = command_words(page)
+    at = {word: k for k, word in enumerate(words)}
+    assert words[:2] == ["kinfk", "ik"] and Path(words[2]).resolve() == path.resolve(), words
+    assert words[at["--link"] + 1] == link
+    xyz = [float(v) for v in words[at["--xyz"] + 1 : at["--xyz"] + 4]]
+    rpy = [float(v) for v in words[at["--rpy"] + 1 : at["--rpy"] + 4]]
+    assert np.abs(rpy_matrix(xyz, rpy) - target).max() <= TEXT_TOL  # the line asks for the pose solved
+    seed = [w.split("=", 1)[1] for k, w in enumerate(words) if words[k - 1] == "-q"]
+    given = [np.radians(float(s.removesuffix("deg"))) if s.endswith("deg") else float(s) for s in seed]
+    np.testing.assert_allclose(given, done["seed"], rtol=0, atol=TEXT_TOL)
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):  # the line, run: kinfk ik finds the same q for the same pose
+        assert main([*words[1:], "--json"]) == 0
+    printed = json.loads(out.getvalue())
+    np.testing.assert_array_equal(printed["target"], target)
+    np.testing.assert_allclose(list(printed["joints"].values()), q, rtol=0, atol=CLI_TOL)
+    return target, q
+
+
+def pointer_drag(page: Page, link: str, pixels: float, modifier: str | None = None) -> tuple[float, float]:
+    """Press on the handle's centre, move ``pixels`` towards the robot's base on screen (a pose
+    within reach: away from it, a stretched arm soon has none) in steps, let go; where it let go."""
+    poses = kinfk_poses(page)
+    x, y = page.evaluate("(p) => kinfk.drag.screen(p)", poses[link][:3, 3].tolist())
+    bx, by = page.evaluate("(p) => kinfk.drag.screen(p)", poses[next(iter(poses))][:3, 3].tolist())
+    norm = float(np.hypot(bx - x, by - y))
+    end = (x + pixels * (bx - x) / norm, y + pixels * (by - y) / norm)
+    hit = "(p) => [document.elementFromPoint(...p)].map((e) => e && e.tagName)[0]"
+    assert page.evaluate(hit, [x, y]) == page.evaluate(hit, list(end)) == "CANVAS"  # the view, not the panel
+    if modifier:
+        page.keyboard.down(modifier)
+    page.mouse.move(x, y)
+    page.mouse.down()
+    page.mouse.move(*end, steps=8)
+    page.mouse.up()
+    if modifier:
+        page.keyboard.up(modifier)
+    return end
+
+
+def test_dragging_the_handle_moves_the_link_to_the_dropped_pose(page: Page, viewers: dict[Path, Viewer]) -> None:
+    viewer = served(viewers, UR5)
+    open_live(page, viewer)
+    assert page.locator("#kinfk-link").input_value() == "tool0"
+    before = kinfk_poses(page)["tool0"]
+    camera_before = page.evaluate("viewer.camera.position.toArray()")
+    end = pointer_drag(page, "tool0", 45)
+    target, q = assert_dropped(page, UR5, "tool0")
+    assert page.evaluate("kinfk.drag.sent()") >= 2  # moves on the way, then the drop
+    assert np.abs(target[:3, 3] - before[:3, 3]).max() > 0.02  # it moved visibly, ...
+    assert np.abs(target[:3, :3] - before[:3, :3]).max() <= 1e-8  # ... turning not at all
+    shown = page.evaluate("(p) => kinfk.drag.screen(p)", target[:3, 3].tolist())
+    assert np.hypot(shown[0] - end[0], shown[1] - end[1]) <= PIXEL_TOL  # under the pointer it let go at
+    assert page.evaluate("viewer.camera.position.toArray()") == camera_before  # the camera stayed
+    assert page.locator("#kinfk-drag").inner_text().startswith("Reached in")
+    values = page.evaluate("() => Array.from(document.querySelectorAll('#kinfk-joints input')).map((s) => s.valueAsNumber)")
+    np.testing.assert_allclose(values, np.degrees(q), rtol=0, atol=1e-9)  # the sliders moved
+    xyz_shown = [float(v) for v in page.locator("#kinfk-pose").inner_text().splitlines()[1].split()[1:]]
+    np.testing.assert_allclose(xyz_shown, target[:3, 3], rtol=0, atol=POSE_TOL + 5e-7)  # the pose panel followed
+
+
+def test_shift_dragging_turns_the_link_about_its_origin(page: Page, viewers: dict[Path, Viewer]) -> None:
+    viewer = served(viewers, UR5)
+    open_live(page, viewer)
+    before = kinfk_poses(page)["tool0"]
+    pointer_drag(page, "tool0", 35, modifier="Shift")
+    target, _ = assert_dropped(page, UR5, "tool0")
+    assert np.abs(target[:3, 3] - before[:3, 3]).max() <= 1e-9  # the origin stays (to the 9 decimals sent)
+    assert rotation_angle(before[:3, :3].T @ target[:3, :3]) > 0.1
+
+
+def test_moves_while_python_answers_are_dropped_but_the_drop_is_solved(page: Page) -> None:
+    robot = kinfk.load(UR5)
+    with Viewer(robot) as viewer:
+        viewer.update(random_q(robot, np.random.default_rng(SEED + 1)))
+        asked: list[dict[str, Any]] = []
+        dropped = threading.Event()
+
+        def late(request: dict[str, Any]) -> dict[str, Any]:  # Python's first answer only once the pointer has let go
+            asked.append(request)
+            assert dropped.wait(WAIT_MS / 1000)
+            return viewer._answer_ik(request)
+
+        assert viewer._server is not None
+        viewer._server.answer("ik", late)
+        open_live(page, viewer)
+        pointer_drag(page, "tool0", 40)  # 8 moves and the drop
+        dropped.set()
+        target, _ = assert_dropped(page, UR5, "tool0")
+        assert len(asked) == 2, len(asked)  # the first move, then the one waiting when it was answered: the drop
+        assert asked[-1]["target"] == target.reshape(-1).tolist()
+
+
+def test_a_link_moved_by_a_mimic_joint_reaches_a_pose_the_test_picks(page: Page, viewers: dict[Path, Viewer]) -> None:
+    viewer = served(viewers, GRIPPER)
+    open_live(page, viewer)
+    page.locator("#kinfk-link").select_option("right_finger")  # right_finger_joint mimics the left one (x -1)
+    page.wait_for_function("kinfk.drag.shown()")
+    wanted = np.array([-1.1, 0.03])  # another wrist angle and finger opening, within the limits
+    target = yourdfpy_pose(GRIPPER, wanted, "right_finger")
+    page.evaluate("(T) => kinfk.drag.to(T)", target.reshape(-1).tolist())
+    dropped, q = assert_dropped(page, GRIPPER, "right_finger")
+    assert np.abs(dropped - target).max() <= TEXT_TOL  # the hook's pose, rounded to 9 decimals
+    np.testing.assert_allclose(q, wanted, rtol=0, atol=1e-4)  # the one configuration with that pose
+
+
+def test_an_unreachable_drop_shows_the_closest_configuration_within_the_limits(page: Page, viewers: dict[Path, Viewer]) -> None:
+    viewer = served(viewers, GRIPPER)
+    open_live(page, viewer)
+    page.locator("#kinfk-link").select_option("left_finger")
+    target = yourdfpy_pose(GRIPPER, np.array([0.2, 0.02]), "left_finger")
+    target[2, 3] += 0.05  # no joint lifts the finger
+    page.evaluate("(T) => kinfk.drag.to(T)", target.reshape(-1).tolist())
+    done = wait_dropped(page)
+    assert done["success"] is False and done["position_error"] > 0.04, done
+    assert_within_limits(GRIPPER, kinfk_q(page))
+    assert page.locator("#kinfk-drag").inner_text().startswith("Not reached")
+
+
+def test_the_root_link_has_no_handle(page: Page, viewers: dict[Path, Viewer]) -> None:
+    viewer = served(viewers, UR5)
+    open_live(page, viewer)
+    page.locator("#kinfk-link").select_option("base_link")
+    assert not page.evaluate("kinfk.drag.shown()")
+    assert page.locator("#kinfk-drag").inner_text() == "No joint moves base_link: nothing to drag."
+
+
+def test_jupyters_live_view_drags_too(page: Page, viewers: dict[Path, Viewer]) -> None:
+    viewer = served(viewers, UR5)
+    page.set_content(viewer._repr_html_())  # what a notebook cell shows: the live page in an iframe
+    frame = iframe(page)
+    open_live(frame, viewer)
+    T = kinfk_poses(frame)["tool0"]
+    T[:3, 3] += [0.02, -0.03, 0.01]
+    frame.evaluate("(T) => kinfk.drag.to(T)", T.reshape(-1).tolist())
+    assert_dropped(frame, UR5, "tool0")
+
+
+@pytest.mark.parametrize("how", ["--html", "show(static=True)"])
+def test_a_static_page_has_no_handle_and_says_so(page: Page, viewers: dict[Path, Viewer], tmp_path: Path, how: str) -> None:
+    robot = kinfk.load(UR5)
+    if how == "--html":
+        out = tmp_path / "ur5.html"
+        assert main(["view", str(UR5), "--html", str(out)]) == 0
+        page.goto(out.as_uri())
+        where: Page | Frame = page
+    else:
+        page.set_content(served(viewers, UR5).show(static=True).data)
+        where = iframe(page)
+    wait_kinfk(where, robot.model)
+    assert not where.evaluate("kinfk.drag.shown()")
+    note = where.locator("#kinfk-drag").inner_text()
+    assert note.startswith("Dragging tool0 needs the live page") and "snapshot" in note, note
+
+
+# --- Python's side, without a browser -------------------------------------------------------------
+def test_the_answer_reaches_the_target_from_a_seed_outside_the_limits() -> None:
+    robot = kinfk.load(GRIPPER)
+    target = yourdfpy_pose(GRIPPER, np.array([0.5, 0.01]), "right_finger")
+    request = {"id": 3, "generation": 1, "link": "right_finger", "target": target.reshape(-1).tolist(), "q": [0.4, -0.01]}
+    reply = drag.answer(robot, 1, request)
+    assert reply["id"] == 3 and reply["success"] is True, reply
+    assert reply["seed"] == [0.4, 0.0]  # the finger clipped onto its limit
+    assert np.abs(yourdfpy_pose(GRIPPER, np.array(reply["q"]), "right_finger") - target).max() <= POSE_TOL
+    assert (reply["lower"], reply["upper"]) == ([-3.14159265358979, 0.0], [3.14159265358979, 0.04])
+
+
+@pytest.mark.parametrize(
+    ("change", "error"),
+    [
+        ({"generation": 0}, "drawn before this one"),
+        ({"link": "nose"}, "no link 'nose' in gripper"),
+        ({"link": ["palm"]}, "no link"),
+        ({"target": [1.0] * 15}, "target: expected 16 numbers"),
+        ({"target": [float("nan")] * 16}, "target: expected finite numbers"),
+        ({"target": [True] * 16}, "target: expected 16 numbers"),
+        ({"target": np.diag([2.0, 1, 1, 1]).reshape(-1).tolist()}, "ik: "),  # not a rotation: robot.ik says why
+        ({"q": [0.0]}, "q: expected 2 numbers"),
+    ],
+)
+def test_a_bad_request_is_answered_with_its_reason(change: dict[str, Any], error: str) -> None:
+    robot = kinfk.load(GRIPPER)
+    request = {"id": 1, "generation": 1, "link": "palm", "target": np.eye(4).reshape(-1).tolist(), "q": [0.0, 0.0], **change}
+    reply = drag.answer(robot, 1, request)
+    assert set(reply) == {"id", "generation", "error"} and error in reply["error"], reply
+    assert "\n" not in reply["error"]
+    assert drag.answer(robot, 1, "not an object")["error"] == "the request is not an object"
