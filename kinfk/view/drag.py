@@ -4,7 +4,12 @@ The page (``drag.js``) sends ``{"id", "generation", "link", "target", "q"}``: th
 ``T_root_link`` (16 numbers, row-major) and the sliders' configuration (``joint_names`` order),
 for the robot it was handed as chain ``generation``. :func:`answer` solves it with ``robot.ik``,
 seeded from that configuration (clipped into the box IK keeps ``q`` in: the limits, narrowed by
-mimic followers' own), with the free joints where the viewer holds them, and answers
+mimic followers' own), with the free joints where the viewer holds them. It tries from the seed
+alone first, then with robot.ik's restarts, whose answer it takes only when it reaches the pose
+or comes a millimetre (or milliradian) closer: out of reach, the closest configuration from the
+seed stays near it (a restart's can be anywhere within the limits, and the sliders would jump
+there for a residual a hair smaller). A reached pose is then the answer ``kinfk ik`` gives for the
+same seed (its first attempt is the seed alone). It answers
 ``{"id", "generation", "q", "seed", "lower", "upper", "success", "position_error",
 "rotation_error", "iterations"}`` (the seed used and the box, for the page's ``kinfk ik`` line),
 or ``{"id", "generation", "error"}`` with a one-line reason. Nothing else is computed here: the
@@ -20,9 +25,10 @@ from typing import Any
 import numpy as np
 
 from ..errors import ConfigurationError, KinfkError, printable
-from ..ik import bounds
+from ..ik import IKResult, bounds
 from ..robot import Robot
 
+CLOSER_M, CLOSER_RAD = 1e-3, 1e-3  # how much nearer a restart's answer must come to be worth a jump
 MAX_NAME = 4096  # characters of a link name in a request (a longer one names no link)
 
 
@@ -44,7 +50,10 @@ def answer(
         link, target, q = _read(robot, request)
         lower, upper = bounds.box(robot)
         seed = np.clip(q, lower, upper)
-        result = robot.ik(link, target, q0=seed, floating=floating, planar=planar)
+        result = robot.ik(link, target, q0=seed, floating=floating, planar=planar, restarts=0)
+        if not result.success:  # restarts from random configurations: taken if one reaches the pose or comes clearly closer
+            restarted = robot.ik(link, target, q0=seed, floating=floating, planar=planar)
+            result = restarted if _better(restarted, result) else result
     except KinfkError as err:
         return {**reply, "error": printable(str(err).splitlines()[0] if str(err) else type(err).__name__)}
     return {
@@ -58,6 +67,14 @@ def answer(
         "rotation_error": float(result.rotation_error),
         "iterations": int(result.iterations),
     }
+
+
+def _better(restarted: IKResult, from_seed: IKResult) -> bool:
+    """Whether the sliders should jump to ``restarted``: it reaches the pose, or it is
+    :data:`CLOSER_M` nearer (rotation no more than :data:`CLOSER_RAD` worse) or CLOSER_RAD less turned."""
+    p, r = float(restarted.position_error), float(restarted.rotation_error)
+    p0, r0 = float(from_seed.position_error), float(from_seed.rotation_error)
+    return bool(restarted.success) or (p < p0 - CLOSER_M and r <= r0 + CLOSER_RAD) or (r < r0 - CLOSER_RAD and p <= p0 + CLOSER_M)
 
 
 def _read(robot: Robot, request: dict[str, Any]) -> tuple[str, np.ndarray, np.ndarray]:

@@ -298,6 +298,43 @@ def test_the_answer_reaches_the_target_from_a_seed_outside_the_limits() -> None:
     assert (reply["lower"], reply["upper"]) == ([-3.14159265358979, 0.0], [3.14159265358979, 0.04])
 
 
+# A UR5 stretched towards a pose a little out of its reach (a pointer drag's, recorded): the
+# closest configuration from the seed is 0.64 mm away; robot.ik's restarts end 3e-10 m nearer in
+# one with every wrist joint turned by more than a radian.
+STRETCHED_SEED = [
+    0.5203253557562426,
+    2.528893514812209,
+    -0.2726903997584587,
+    -1.9098354725146989,
+    0.4061933858082934,
+    -0.42269553772315405,
+]
+STRETCHED_TARGET = [
+    [0.9837162025984003, 0.11950288323121978, 0.13424415683674437, 0.591476013],
+    [0.1483616550368326, -0.11833265273651856, -0.9818279903379565, 0.05439717],
+    [-0.10144580848963079, 0.9857567875473969, -0.13413539333122035, -0.617554554],
+    [0.0, 0.0, 0.0, 1.0],
+]
+
+
+def test_out_of_reach_the_sliders_stay_near_unless_a_restart_comes_clearly_closer() -> None:
+    robot = kinfk.load(UR5)
+    ask = {"id": 1, "generation": 1, "link": "tool0", "target": np.reshape(STRETCHED_TARGET, -1).tolist(), "q": STRETCHED_SEED}
+    reply = drag.answer(robot, 1, ask)
+    assert reply["success"] is False and 5e-4 < reply["position_error"] < 1e-3, reply
+    assert np.abs(np.array(reply["q"]) - STRETCHED_SEED).max() < 0.5  # no jump
+    restarted = robot.ik("tool0", np.array(STRETCHED_TARGET), q0=STRETCHED_SEED)
+    assert np.abs(restarted.q - STRETCHED_SEED).max() > 1.0  # the jump avoided
+    # 0.4 m further out than the tool is: from the seed alone 0.26 m short; restarts find 0.09 m
+    seed = random_q(robot, np.random.default_rng(SEED))
+    target = yourdfpy_pose(UR5, seed, "tool0")
+    target[:3, 3] *= (np.linalg.norm(target[:3, 3]) + 0.4) / np.linalg.norm(target[:3, 3])
+    reply = drag.answer(robot, 1, {**ask, "target": target.reshape(-1).tolist(), "q": seed.tolist()})
+    assert reply["success"] is False and reply["position_error"] < 0.1, reply
+    assert np.abs(yourdfpy_pose(UR5, np.array(reply["q"]), "tool0")[:3, 3] - target[:3, 3]).max() < 0.1
+    assert_within_limits(UR5, np.array(reply["q"]))
+
+
 @pytest.mark.parametrize(
     ("change", "error"),
     [
