@@ -14,7 +14,7 @@ import numpy as np
 
 from ..errors import ArgumentError, ConfigurationError
 from ..solver import free_columns
-from . import bounds, compiled, draws, levenberg
+from . import bounds, compiled, draws, lean, levenberg
 from .free_base import retract as retract_free
 from .result import IKResult
 from .target import IKTarget, tasks
@@ -46,6 +46,9 @@ def ik(
 ) -> IKResult:
     """:meth:`kinfk.Robot.ik` (see there)."""
     _check(settings, seed)
+    options = (position_only, floating, planar, free_base)
+    if (plain := lean.solve(robot, link, target, q0, options, settings, seed, _lean_box)) is not None:
+        return plain  # one plain target on the compiled loop, its checks and setup kept lean
     found, n_targets, single = tasks(link, target, position_only, robot.link)
     lower, upper = bounds.box(robot)
     seeds, single_seed = _seeds(robot, q0, lower, upper)
@@ -173,6 +176,13 @@ def _moving(robot: Robot, links: list[str]) -> NDArray[np.bool_]:
                 moves[index[leader]] = True
             link = joint.parent
     return moves
+
+
+def _lean_box(robot: Robot, link: str) -> tuple[Array, Array, Array, Array, NDArray[np.bool_]]:
+    """What :func:`ik` hands the compiled loop for one link: the box, the restart range, and
+    which joints a restart redraws (:mod:`.lean` keeps it per robot and link)."""
+    lower, upper = bounds.box(robot)
+    return (lower, upper, *_restart_range(robot, lower, upper), _moving(robot, [link]))
 
 
 def _restart_range(robot: Robot, lower: Array, upper: Array) -> tuple[Array, Array]:

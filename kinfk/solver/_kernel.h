@@ -81,6 +81,14 @@ static inline const char* kinfk_lanes_isa(void) { return "generic"; }
    kinfk/ik/draws.py, the best configuration kept. Only the rounding of the sums differs. */
 #include <stdint.h>
 
+/* The IK helpers inlined into kinfk_ik_solve's two copies (3 and 6 error rows), so that m is a
+   constant there and the m x m loops unroll. */
+#if defined(__GNUC__)
+#define KINFK_IK_INLINE static inline __attribute__((always_inline))
+#else
+#define KINFK_IK_INLINE static inline
+#endif
+
 typedef struct {
     double sp, sr;                 /* square roots of the position and orientation weights (sr 0: position only) */
     double position_tolerance, rotation_tolerance;
@@ -169,7 +177,7 @@ static inline double kinfk_ik_residual(const kinfk_ik_settings* s, const double*
 
 /* Solve G x = b for an SPD n x n G (overwritten by its Cholesky factor), b overwritten by x;
    0 when G is not numerically positive definite (then the step is refused). */
-static inline int kinfk_cholesky_solve(double* G, Py_ssize_t n, double* b) {
+KINFK_IK_INLINE int kinfk_cholesky_solve(double* G, Py_ssize_t n, double* b) {
     for (Py_ssize_t j = 0; j < n; j++) {
         double d = G[j * n + j];
         for (Py_ssize_t k = 0; k < j; k++) d -= G[j * n + k] * G[j * n + k];
@@ -195,19 +203,20 @@ static inline int kinfk_cholesky_solve(double* G, Py_ssize_t n, double* b) {
     return 1;
 }
 
-/* G (m x m) = A A^T + lam I, A m x dof row-major. */
-static inline void kinfk_gram(const double* A, int m, Py_ssize_t dof, double lam, double* G) {
-    for (int i = 0; i < m; i++)
-        for (int j = 0; j < m; j++) {
-            double v = 0.0;
-            for (Py_ssize_t k = 0; k < dof; k++) v += A[i * dof + k] * A[j * dof + k];
-            G[i * m + j] = i == j ? v + lam : v;
-        }
+/* The lower triangle of G (m x m, m <= 6) = A A^T + lam I, A m x dof row-major (what
+   kinfk_cholesky_solve reads): each entry summed over the columns in order, a column at a time. */
+KINFK_IK_INLINE void kinfk_gram(const double* A, int m, Py_ssize_t dof, double lam, double* G) {
+    double v[21] = {0};
+    for (Py_ssize_t k = 0; k < dof; k++)
+        for (int i = 0, at = 0; i < m; i++)
+            for (int j = 0; j <= i; j++, at++) v[at] += A[i * dof + k] * A[j * dof + k];
+    for (int i = 0, at = 0; i < m; i++)
+        for (int j = 0; j <= i; j++, at++) G[i * m + j] = i == j ? v[at] + lam : v[at];
 }
 
 /* levenberg.py's _damped: step = A^T (A A^T + lam I)^-1 e when m <= dof, else
    (A^T A + lam I)^-1 A^T e; ``G`` max(m, dof)^2 doubles and ``y`` max(m, dof) of scratch. */
-static inline int kinfk_damped(const double* A, int m, Py_ssize_t dof, const double* e, double lam, double* G, double* y,
+KINFK_IK_INLINE int kinfk_damped(const double* A, int m, Py_ssize_t dof, const double* e, double lam, double* G, double* y,
                                double* step) {
     if (m <= dof) {
         kinfk_gram(A, m, dof, lam, G);
@@ -236,7 +245,7 @@ static inline int kinfk_damped(const double* A, int m, Py_ssize_t dof, const dou
 /* levenberg.py's _step for one target: the damped step, re-solved without the joints at a bound
    that it would push past it, plus gain (posture - q) projected into A's null space (dof > m).
    ``work``: 6 dof + dof^2 + 4 dof + 12 doubles. Returns 0 when a system is not positive definite. */
-static inline int kinfk_ik_step(const kinfk_ik_settings* s, const double* A, int m, Py_ssize_t dof, const double* e, double lam,
+KINFK_IK_INLINE int kinfk_ik_step(const kinfk_ik_settings* s, const double* A, int m, Py_ssize_t dof, const double* e, double lam,
                                 const double* q, const double* lower, const double* upper, const double* posture, double gain,
                                 double* step, double* work) {
     Py_ssize_t n = m > dof ? m : dof;
@@ -286,12 +295,10 @@ static inline double kinfk_ik_evaluate(const kinfk_program* p, const kinfk_ik_se
     return kinfk_ik_residual(s, t->target, frames + 16 * (p->links - 1), J, dof, e, p_err, r_err);
 }
 
-/* One target, levenberg.solve's loop for one row: ``lower``/``upper`` the box, ``low``/``high``
-   the restart range, ``redraw`` (0 or 1 a joint) the joints a restart draws anew (the others
-   restart at the seed); ``scratch`` kinfk_ik_scratch(p, dof) doubles. */
-static void kinfk_ik_solve(const kinfk_program* p, const kinfk_ik_settings* s, kinfk_ik_target* t, Py_ssize_t dof,
-                           const double* lower, const double* upper, const double* low, const double* high,
-                           const double* redraw, double* scratch) {
+/* kinfk_ik_solve for m error rows (3 or 6: a constant where inlined). */
+KINFK_IK_INLINE void kinfk_ik_solve_rows(const kinfk_program* p, const kinfk_ik_settings* s, kinfk_ik_target* t, Py_ssize_t dof,
+                                         const double* lower, const double* upper, const double* low, const double* high,
+                                         const double* redraw, double* scratch, const int m) {
     double* trig = scratch;
     double* frames = trig + 4 * p->moving;
     double* J = frames + 16 * p->links;       /* the current state's weighted Jacobian (6 x dof) */
@@ -299,29 +306,29 @@ static void kinfk_ik_solve(const kinfk_program* p, const kinfk_ik_settings* s, k
     double* q = Jc + 6 * dof;
     double* qc = q + dof;
     double* step = qc + dof;
-    double* work = step + dof;                /* kinfk_ik_step's: 6 dof + max(6, dof)^2 + 4 dof + 12 */
+    double* best = step + dof;                /* the best q met (here, not in the shared output, until the end) */
+    double* work = best + dof;                /* kinfk_ik_step's: 6 dof + max(6, dof)^2 + 4 dof + 12 */
     double e[6], ec[6];
-    int m = s->sr > 0 ? 6 : 3;
     double cost = INFINITY, p_now = INFINITY, r_now = INFINITY, best_cost = INFINITY;
     long long attempt_iterations = 0, attempts = 0;
     double lam = s->lambda_start;
     int pull = s->posture_gain > 0, fresh = 1;
     memcpy(q, t->q_start, dof * sizeof(double));
-    memcpy(t->q, t->q_start, dof * sizeof(double));
+    memcpy(best, t->q_start, dof * sizeof(double));
     t->p_err = t->r_err = INFINITY;
     t->success = 0;
     t->iterations = 0;
     for (;;) {
         if (fresh) cost = kinfk_ik_evaluate(p, s, t, q, dof, trig, frames, J, e, &p_now, &r_now);
         if (cost < best_cost) {
-            memcpy(t->q, q, dof * sizeof(double));
+            memcpy(best, q, dof * sizeof(double));
             best_cost = cost;
             t->p_err = p_now;
             t->r_err = r_now;
         }
         if (p_now <= s->position_tolerance && r_now <= s->rotation_tolerance) {
             t->success = 1;
-            return;
+            break;
         }
         double gain = pull ? s->posture_gain : 0.0;
         int ok = kinfk_ik_step(s, J, m, dof, e, lam, q, lower, upper, t->posture, gain, step, work);
@@ -352,7 +359,7 @@ static void kinfk_ik_solve(const kinfk_program* p, const kinfk_ik_settings* s, k
         }
         fresh = 0;
         if (lam > s->lambda_stalled || attempt_iterations >= s->max_iterations) {
-            if (attempts >= s->restarts) return;
+            if (attempts >= s->restarts) break;
             attempts++;
             attempt_iterations = 0;
             lam = s->lambda_start;
@@ -367,6 +374,19 @@ static void kinfk_ik_solve(const kinfk_program* p, const kinfk_ik_settings* s, k
             fresh = 1;
         }
     }
+    memcpy(t->q, best, dof * sizeof(double));
+}
+
+/* One target, levenberg.solve's loop for one row: ``lower``/``upper`` the box, ``low``/``high``
+   the restart range, ``redraw`` (0 or 1 a joint) the joints a restart draws anew (the others
+   restart at the seed); ``scratch`` kinfk_ik_scratch(p, dof) doubles. */
+static void kinfk_ik_solve(const kinfk_program* p, const kinfk_ik_settings* s, kinfk_ik_target* t, Py_ssize_t dof,
+                           const double* lower, const double* upper, const double* low, const double* high,
+                           const double* redraw, double* scratch) {
+    if (s->sr > 0)
+        kinfk_ik_solve_rows(p, s, t, dof, lower, upper, low, high, redraw, scratch, 6);
+    else
+        kinfk_ik_solve_rows(p, s, t, dof, lower, upper, low, high, redraw, scratch, 3);
 }
 
 #ifdef _OPENMP

@@ -154,6 +154,35 @@ def test_one_target_alone_is_row_zero_of_a_batch() -> None:
     assert np.array_equal(alone.q, batch.q[0]) and alone.iterations == batch.iterations[0]
 
 
+def test_the_lean_single_target_path_gives_the_general_paths_bits() -> None:
+    """A (4, 4) float64 target (kinfk/ik/lean.py) against the same target as nested lists (the
+    general path), as row 0 of a batch, and with a (dof,) array seed against a list seed; position
+    only too. A seed outside the limits is refused as by the general path."""
+    robot = kinfk.load(erd_share() / PANDA, kernel="compiled")
+    lower, upper = robot.limits
+    Ts = random_targets(robot, "panda_link8", 12, seed=SEED + 7)
+    q0 = np.clip(np.random.default_rng(SEED + 7).uniform(lower, upper), lower, upper)
+    for T in Ts:
+        for options in ({}, {"position_only": True}):
+            lean = robot.ik("panda_link8", T, **options)
+            general = robot.ik("panda_link8", T.tolist(), **options)
+            batch = robot.ik("panda_link8", T[None], **options)
+            assert np.array_equal(lean.q, general.q) and np.array_equal(lean.q, batch.q[0])
+            assert (lean.success, lean.iterations, lean.position_error) == (
+                general.success,
+                general.iterations,
+                general.position_error,
+            )
+            seeded, listed = robot.ik("panda_link8", T, q0, **options), robot.ik("panda_link8", T, q0.tolist(), **options)
+            assert np.array_equal(seeded.q, listed.q) and seeded.iterations == listed.iterations
+    outside = q0.copy()
+    outside[0] = upper[0] + 0.1
+    with pytest.raises(kinfk.ConfigurationError, match="outside"):
+        robot.ik("panda_link8", Ts[0], outside)
+    with pytest.raises(kinfk.ConfigurationError, match="not a rigid transform"):
+        robot.ik("panda_link8", 2 * np.eye(4))
+
+
 def _solve_in_child(queue) -> None:  # type: ignore[no-untyped-def]
     path = erd_share() / PANDA
     robot = kinfk.load(path, kernel="compiled", threads=2)

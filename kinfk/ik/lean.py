@@ -1,0 +1,130 @@
+"""One target on the compiled loop, the common call kept lean: ``robot.ik("tool0", T)``.
+
+A single target's solve in C takes tens of microseconds; the general path around it (checking a
+batch of targets and seeds, the box, the restart range, the free joints, shaping the result) takes
+several times that in NumPy calls. :func:`solve` covers the plain case: a link name, a (4, 4)
+float64 target, no seed or one (dof,) float64 array, no free joints (the robot has none), the
+compiled kernel. What follows from the robot and link alone (the program, the box, the restart
+range, which joints a restart redraws) is made once per robot and link and kept. Anything else,
+and every input it does not accept as plainly valid, gets None: the general path then solves it,
+or explains what is wrong (the same checks: a target this path takes, that path takes too).
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..solver import free_columns
+from ..solver.program import identity_motions
+from ..solver.run_ik import ik_kernel
+from . import bounds, compiled
+from .result import IKResult
+from .target import RIGID_TOLERANCE
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
+
+    from ..robot import Robot
+    from ..solver.run_ik import IKKernel
+    from ..typing import Array
+    from . import levenberg
+
+Box = Callable[["Robot", str], tuple["Array", "Array", "Array", "Array", "NDArray[np.bool_]"]]  # solve.py's box for a link
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """What a robot and link give every call: the kernel, the box (5, dof) as the kernel takes it
+    (lower, upper, restart low and high, redraw), the mid-limit seed (1, dof), no free motions."""
+
+    kernel: IKKernel
+    box: Array
+    mid: Array
+    motions: Array  # the kernel's free-joint motions: none (identity)
+
+
+_PLANS: weakref.WeakKeyDictionary[Robot, dict[str, _Plan | None]] = weakref.WeakKeyDictionary()
+
+
+def solve(
+    robot: Robot,
+    link: object,
+    target: object,
+    q0: object,
+    options: tuple[bool, object, object, bool],
+    settings: levenberg.Settings,
+    seed: int,
+    box: Box,
+) -> IKResult | None:
+    """:meth:`kinfk.Robot.ik` for one plain target (see the module), or None; ``options``
+    (position_only, floating, planar, free_base) as given, ``settings`` and ``seed`` already
+    checked, ``box(robot, link)`` solve.py's box for a link (called once a robot and link)."""
+    position_only, floating, planar, free_base = options
+    if floating is not None or planar is not None or free_base is not False:
+        return None
+    if type(link) is not str or type(target) is not np.ndarray or target.shape != (4, 4) or target.dtype != np.float64:
+        return None
+    if not _rigid(target):
+        return None
+    plan = _plan(robot, link, box)
+    if plan is None:
+        return None
+    if q0 is None:
+        seed_q = plan.mid
+    elif type(q0) is np.ndarray and q0.dtype == np.float64 and q0.shape == (robot.dof,):
+        seed_q = q0.reshape(1, -1)
+        if not (np.all(seed_q >= plan.box[0]) and np.all(seed_q <= plan.box[1])):  # also False for NaN
+            return None
+    else:
+        return None
+    q = np.empty((1, robot.dof))
+    success = np.empty(1, dtype=np.uint8)
+    errors = np.empty((1, 2))
+    iterations = np.empty(1, dtype=np.int64)
+    wr = 0.0 if position_only else 1.0
+    plan.kernel.ik(
+        np.ascontiguousarray(target.reshape(1, 4, 4)), np.ascontiguousarray(seed_q), plan.motions, plan.box, 1.0, wr,
+        settings.position_tolerance, settings.rotation_tolerance, settings.max_iterations, settings.restarts,
+        settings.posture_gain, compiled.CONSTANTS, seed, q, success, errors, iterations, 1,
+    )  # fmt: skip
+    return IKResult(q[0], bool(success[0]), float(errors[0, 0]), float(errors[0, 1]), int(iterations[0]), (link,), {}, {})
+
+
+def _plan(robot: Robot, link: str, box: Box) -> _Plan | None:
+    plans = _PLANS.setdefault(robot, {})
+    if link not in plans:
+        plans[link] = None
+        if robot.kernel == "compiled" and robot.dof and link in robot.link_names and not free_columns.free_joints(robot.model):
+            program = robot._selection((link,))[0]
+            kernel = ik_kernel(program)
+            if kernel is not None and not program.free_joints:
+                lower, upper, low, high, redraw = box(robot, link)  # may raise: the general path then raises too
+                stacked = np.stack([lower, upper, low, high, np.asarray(redraw, dtype=float)])
+                plans[link] = _Plan(kernel, stacked, bounds.mid(lower, upper).reshape(1, -1), identity_motions(0))
+    return plans[link]
+
+
+def _rigid(T: Array) -> bool:
+    """Whether T is plainly a rigid transform: finite, last row 0 0 0 1, R^T R = I within half
+    target.py's tolerance (so that every T taken here passes its check), det R > 0."""
+    rows = T.tolist()
+    if rows[3] != [0.0, 0.0, 0.0, 1.0] or not all(math.isfinite(v) for row in rows[:3] for v in row):
+        return False
+    R = [row[:3] for row in rows[:3]]
+    for i in range(3):
+        for j in range(i, 3):
+            dot = R[0][i] * R[0][j] + R[1][i] * R[1][j] + R[2][i] * R[2][j]
+            if abs(dot - (1.0 if i == j else 0.0)) > RIGID_TOLERANCE / 2:
+                return False
+    det = (
+        R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1])
+        - R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0])
+        + R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0])
+    )
+    return bool(det > 0)
