@@ -224,6 +224,23 @@ def test_moves_while_python_answers_are_dropped_but_the_drop_is_solved(page: Pag
         assert asked[-1]["target"] == target.reshape(-1).tolist()
 
 
+def test_only_the_page_that_dragged_moves(page: Page, viewers: dict[Path, Viewer]) -> None:
+    viewer = served(viewers, UR5)
+    other = page.context.new_page()
+    open_live(other, viewer)
+    open_live(page, viewer)
+    T = kinfk_poses(page)["tool0"]
+    T[:3, 3] += [0.0, 0.02, -0.02]
+    page.evaluate("(T) => kinfk.drag.to(T)", T.reshape(-1).tolist())
+    assert_dropped(page, UR5, "tool0")
+    later = page.context.new_page()  # opened after the drag: the configuration Python sent
+    open_live(later, viewer)
+    for tab in (other, later):
+        np.testing.assert_array_equal(kinfk_q(tab), [viewer._q[name] for name in viewer.robot.joint_names])
+        assert tab.evaluate("kinfk.drag.done()") is None
+    assert not np.array_equal(kinfk_q(page), kinfk_q(other))
+
+
 def test_a_link_moved_by_a_mimic_joint_reaches_a_pose_the_test_picks(page: Page, viewers: dict[Path, Viewer]) -> None:
     viewer = served(viewers, GRIPPER)
     open_live(page, viewer)
@@ -296,6 +313,44 @@ def test_the_answer_reaches_the_target_from_a_seed_outside_the_limits() -> None:
     assert reply["seed"] == [0.4, 0.0]  # the finger clipped onto its limit
     assert np.abs(yourdfpy_pose(GRIPPER, np.array(reply["q"]), "right_finger") - target).max() <= POSE_TOL
     assert (reply["lower"], reply["upper"]) == ([-3.14159265358979, 0.0], [3.14159265358979, 0.04])
+
+
+def test_the_answer_holds_a_floating_base_where_python_set_it() -> None:
+    path = ROBOTS / "floating_base.urdf"
+    robot = kinfk.load(path)
+    T_world_body = rpy_matrix([0.3, -0.2, 0.5], [0.2, -0.1, 0.7])
+    urdf = yourdfpy.URDF.load(str(path), build_scene_graph=True, load_meshes=False, build_collision_scene_graph=False)
+    urdf.update_cfg({"arm_joint": 0.6, "camera_tilt": -0.4})
+    target = T_world_body @ urdf.get_transform(frame_to="camera", frame_from="body")
+    with Viewer(robot, serve=False) as viewer:
+        viewer.update([0.1, 0.2], floating={"base_joint": T_world_body})
+        reply = viewer._answer_ik(
+            {"id": 1, "generation": 1, "link": "camera", "target": target.reshape(-1).tolist(), "q": [0.1, 0.2]}
+        )
+    assert reply["success"] is True and abs(reply["q"][1] + 0.4) <= POSE_TOL, reply  # camera_tilt; arm_joint moves no camera
+
+
+# A follower whose limits narrow its leader's: lead in [-1, 1] by its own limits, in [-0.5, 0.5]
+# for follow = 2 lead to stay in [-1, 1]. The page's slider spans [-1, 1].
+NARROWED = """<robot name="narrowed">
+  <link name="a"/><link name="b"/><link name="c"/>
+  <joint name="lead" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="follow" type="revolute"><parent link="b"/><child link="c"/><origin xyz="0.1 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="lead" multiplier="2"/></joint>
+</robot>"""
+
+
+def test_a_seed_outside_a_mimic_followers_limits_is_clipped_into_them(tmp_path: Path) -> None:
+    path = tmp_path / "narrowed.urdf"
+    path.write_text(NARROWED)
+    robot = kinfk.load(path)
+    target = yourdfpy_pose(path, np.array([-0.3]), "c")
+    request = {"id": 1, "generation": 1, "link": "c", "target": target.reshape(-1).tolist(), "q": [0.8]}  # follow at 1.6
+    reply = drag.answer(robot, 1, request)
+    assert reply["seed"] == [0.5] and (reply["lower"], reply["upper"]) == ([-0.5], [0.5]), reply
+    assert reply["success"] is True and abs(reply["q"][0] + 0.3) <= POSE_TOL, reply
+    assert_within_limits(path, np.array(reply["q"]))
 
 
 # A UR5 stretched towards a pose a little out of its reach (a pointer drag's, recorded): the
