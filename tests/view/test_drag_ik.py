@@ -15,6 +15,7 @@ import contextlib
 import io
 import json
 import shlex
+import signal
 import threading
 from collections.abc import Iterator
 from pathlib import Path
@@ -28,9 +29,10 @@ from playwright.sync_api import Frame, Page
 
 import kinfk
 from kinfk.cli import main
+from kinfk.model import RobotModel
 from kinfk.view import Viewer, drag
 
-from conftest import ROBOTS, SEED
+from conftest import ROBOTS, SEED, serve_view
 
 UR5, GRIPPER = ROBOTS / "ur5.urdf", ROBOTS / "gripper.urdf"
 POSE_TOL = 1e-5  # the issue's: the link at the dropped pose within 1e-5 (m; rad)
@@ -93,10 +95,15 @@ def served(viewers: dict[Path, Viewer], path: Path) -> Viewer:
     return viewers[path]
 
 
-def open_live(page: Page | Frame, viewer: Viewer, url: str | None = None) -> None:
+def open_live(page: Page | Frame, viewer: Viewer) -> None:
     if isinstance(page, Page):
-        page.goto(url or viewer.url)
-    wait_kinfk(page, viewer.robot.model)
+        page.goto(viewer.url)
+    wait_live(page, viewer.robot.model)
+
+
+def wait_live(page: Page | Frame, model: RobotModel) -> None:
+    """Until the page is drawn, its websocket open and the handle shown."""
+    wait_kinfk(page, model)
     page.wait_for_function("viewer.connection && viewer.connection.readyState === WebSocket.OPEN", timeout=WAIT_MS)
     page.wait_for_function("kinfk.drag.shown()", timeout=WAIT_MS)
 
@@ -239,6 +246,26 @@ def test_only_the_page_that_dragged_moves(page: Page, viewers: dict[Path, Viewer
         np.testing.assert_array_equal(kinfk_q(tab), [viewer._q[name] for name in viewer.robot.joint_names])
         assert tab.evaluate("kinfk.drag.done()") is None
     assert not np.array_equal(kinfk_q(page), kinfk_q(other))
+
+
+def test_kinfk_view_drags_and_after_a_reload_drags_the_new_robot(page: Page, tmp_path: Path) -> None:
+    urdf = tmp_path / "ur5.urdf"
+    urdf.write_text(UR5.read_text())
+    proc, url = serve_view(urdf, "--watch", "--port", "0", "-q", "elbow_joint=60deg")
+    try:
+        robot = kinfk.load(urdf)
+        page.goto(url)
+        wait_live(page, robot.model)
+        for generation, offset in ((1, [0.02, 0.0, -0.01]), (2, [0.0, -0.02, 0.01])):
+            page.wait_for_function(f"kinfk.generation() === {generation}")
+            T = kinfk_poses(page)["tool0"]
+            T[:3, 3] += offset
+            page.evaluate("(T) => kinfk.drag.to(T)", T.reshape(-1).tolist())
+            assert_dropped(page, urdf, "tool0")
+            urdf.write_text(UR5.read_text() + "<!-- saved again -->\n")  # --watch redraws: generation 2
+    finally:
+        proc.send_signal(signal.SIGINT)
+        proc.communicate(timeout=10)
 
 
 def test_a_link_moved_by_a_mimic_joint_reaches_a_pose_the_test_picks(page: Page, viewers: dict[Path, Viewer]) -> None:
