@@ -175,30 +175,31 @@ static inline double kinfk_ik_residual(const kinfk_ik_settings* s, const double*
     return cost;
 }
 
-/* Solve G x = b for an SPD n x n G (overwritten by its Cholesky factor), b overwritten by x;
-   0 when G is not numerically positive definite (then the step is refused). */
+/* Solve G x = b for an SPD n x n G (its lower triangle overwritten by the Cholesky factor L, the
+   diagonal by 1 / L_jj: one division a column, not one an entry), b overwritten by x; 0 when G is
+   not numerically positive definite (then the step is refused). */
 KINFK_IK_INLINE int kinfk_cholesky_solve(double* G, Py_ssize_t n, double* b) {
     for (Py_ssize_t j = 0; j < n; j++) {
         double d = G[j * n + j];
         for (Py_ssize_t k = 0; k < j; k++) d -= G[j * n + k] * G[j * n + k];
         if (!(d > 0.0)) return 0;
-        d = sqrt(d);
-        G[j * n + j] = d;
+        double inverse = 1.0 / sqrt(d);
+        G[j * n + j] = inverse;
         for (Py_ssize_t i = j + 1; i < n; i++) {
             double v = G[i * n + j];
             for (Py_ssize_t k = 0; k < j; k++) v -= G[i * n + k] * G[j * n + k];
-            G[i * n + j] = v / d;
+            G[i * n + j] = v * inverse;
         }
     }
     for (Py_ssize_t i = 0; i < n; i++) {
         double v = b[i];
         for (Py_ssize_t k = 0; k < i; k++) v -= G[i * n + k] * b[k];
-        b[i] = v / G[i * n + i];
+        b[i] = v * G[i * n + i];
     }
     for (Py_ssize_t i = n - 1; i >= 0; i--) {
         double v = b[i];
         for (Py_ssize_t k = i + 1; k < n; k++) v -= G[k * n + i] * b[k];
-        b[i] = v / G[i * n + i];
+        b[i] = v * G[i * n + i];
     }
     return 1;
 }
