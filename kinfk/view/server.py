@@ -142,11 +142,14 @@ class _QuietWebSocket(_EscapedLog, zmqserver.WebSocketHandler):
         self.bridge.websocket_pool.discard(self)
 
     def on_message(self, message: str | bytes) -> None:
-        """A page's request for Python (:meth:`Server.answer`); anything else is meshcat's (an image
-        the page captured)."""
-        kind, request = _request(message)
-        if kind is None:
+        """A page's request for Python (:meth:`Server.answer`), or meshcat's image the page captured;
+        anything else is logged and dropped (meshcat's handler raised on it, closing the websocket)."""
+        image, kind, request = _request(message)
+        if image:
             super().on_message(message)
+            return
+        if kind is None:
+            _log(tornado.log.app_log, logging.WARNING, "the page sent a message that is no request (dropped)")
             return
         answer = self.bridge.answers.get(kind)
         if answer is None:
@@ -174,18 +177,23 @@ class _QuietWebSocket(_EscapedLog, zmqserver.WebSocketHandler):
         self.write_message(umsgpack.packb(message), binary=True)
 
 
-def _request(message: str | bytes) -> tuple[str | None, Any]:
-    """``(KIND, request)`` of a page's ``{"kinfk": KIND, "request": ...}``; ``(None, None)`` for
-    anything else (meshcat's own messages)."""
-    if isinstance(message, bytes) or len(message) > MAX_REQUEST_BYTES or '"kinfk"' not in message:
-        return None, None
+def _request(message: str | bytes) -> tuple[bool, str | None, Any]:
+    """``(False, KIND, request)`` of a page's ``{"kinfk": KIND, "request": ...}``, ``(True, None,
+    None)`` for meshcat's captured image ``{"type": "img", "data": ...}``, ``(False, None, None)``
+    for anything else."""
+    if isinstance(message, bytes):
+        return False, None, None
     try:
         data = json.loads(message)
     except ValueError:
-        return None, None
-    if not isinstance(data, dict) or not isinstance(data.get("kinfk"), str):
-        return None, None
-    return data["kinfk"], data.get("request")
+        return False, None, None
+    if not isinstance(data, dict):
+        return False, None, None
+    if data.get("type") == "img" and isinstance(data.get("data"), str):
+        return True, None, None
+    if not isinstance(data.get("kinfk"), str) or len(message) > MAX_REQUEST_BYTES:
+        return False, None, None
+    return False, data["kinfk"], data.get("request")
 
 
 class _StaticFiles(_EscapedLog, zmqserver.StaticFileHandlerNoCache):

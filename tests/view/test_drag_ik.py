@@ -11,6 +11,7 @@ closed by the module; static pages load from file://.
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import io
 import json
@@ -23,9 +24,12 @@ from typing import Any
 
 import numpy as np
 import pytest
+import umsgpack
 import yourdfpy
 from browser import WAIT_MS, kinfk_poses, kinfk_q, random_q, wait_kinfk
 from playwright.sync_api import Frame, Page
+from tornado.httpclient import HTTPRequest
+from tornado.websocket import websocket_connect
 
 import kinfk
 from kinfk.cli import main
@@ -331,6 +335,46 @@ def test_a_static_page_has_no_handle_and_says_so(page: Page, viewers: dict[Path,
 
 
 # --- Python's side, without a browser -------------------------------------------------------------
+def test_the_server_answers_the_asking_socket_only_and_drops_what_is_no_request() -> None:
+    """Two websocket clients of a served Viewer; one sends garbage, a request of an unknown kind, a
+    request too long, then an IK request: it alone gets the answer, and its connection stays open."""
+    robot = kinfk.load(UR5)
+    target = yourdfpy_pose(UR5, np.full(6, 0.3), "tool0")
+    ik = json.dumps(
+        {
+            "kinfk": "ik",
+            "request": {"id": 7, "generation": 1, "link": "tool0", "target": target.reshape(-1).tolist(), "q": [0.25] * 6},
+        }
+    )
+    junk = ['{"kinfk": ', "[1, 2]", '{"kinfk": "nope", "request": 1}', '{"kinfk": "ik", "request": "' + "x" * 70_000 + '"}']
+
+    async def talk(url: str) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+        host = url.split("/")[2]
+        asker, other = [await websocket_connect(HTTPRequest(url, headers={"Host": host})) for _ in range(2)]
+        for text in [*junk, ik]:
+            await asker.write_message(text)
+        heard: list[list[dict[str, Any]]] = [[], []]
+        for k, client in enumerate((asker, other)):
+            while True:  # the scene replayed on connecting, then (the asker) the answer
+                try:
+                    data = await asyncio.wait_for(client.read_message(), timeout=1.0 if k else WAIT_MS / 1000)
+                except TimeoutError:
+                    break
+                assert isinstance(data, bytes), "the server closed the connection"
+                command = umsgpack.unpackb(data)
+                if command.get("path", "").startswith("/kinfk-page/ik"):
+                    heard[k].append(command["value"])
+                    break
+        asker.close()
+        other.close()
+        return heard[0], heard[1]
+
+    with Viewer(robot, port=0) as viewer:
+        viewer.update(np.zeros(6))
+        asked, overheard = asyncio.run(talk(viewer.url.replace("http://", "ws://").removesuffix("static/")))
+    assert [(a["id"], a["success"]) for a in asked] == [(7, True)] and overheard == []
+
+
 def test_the_answer_reaches_the_target_from_a_seed_outside_the_limits() -> None:
     robot = kinfk.load(GRIPPER)
     target = yourdfpy_pose(GRIPPER, np.array([0.5, 0.01]), "right_finger")
