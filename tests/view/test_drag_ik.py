@@ -12,6 +12,7 @@ closed by the module; static pages load from file://.
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import contextlib
 import io
 import json
@@ -371,7 +372,9 @@ def test_the_server_answers_the_asking_socket_only_and_drops_what_is_no_request(
 
     with Viewer(robot, port=0) as viewer:
         viewer.update(np.zeros(6))
-        asked, overheard = asyncio.run(talk(viewer.url.replace("http://", "ws://").removesuffix("static/")))
+        url = viewer.url.replace("http://", "ws://").removesuffix("static/")
+        with concurrent.futures.ThreadPoolExecutor(1) as thread:  # its own event loop: playwright's runs in this thread
+            asked, overheard = thread.submit(asyncio.run, talk(url)).result(timeout=2 * WAIT_MS / 1000)
     assert [(a["id"], a["success"]) for a in asked] == [(7, True)] and overheard == []
 
 
