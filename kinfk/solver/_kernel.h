@@ -175,6 +175,20 @@ static inline double kinfk_ik_residual(const kinfk_ik_settings* s, const double*
     return cost;
 }
 
+/* b <- G^-1 b with G already factored by kinfk_cholesky_solve. */
+KINFK_IK_INLINE void kinfk_cholesky_solved(const double* G, Py_ssize_t n, double* b) {
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double v = b[i];
+        for (Py_ssize_t k = 0; k < i; k++) v -= G[i * n + k] * b[k];
+        b[i] = v * G[i * n + i];
+    }
+    for (Py_ssize_t i = n - 1; i >= 0; i--) {
+        double v = b[i];
+        for (Py_ssize_t k = i + 1; k < n; k++) v -= G[k * n + i] * b[k];
+        b[i] = v * G[i * n + i];
+    }
+}
+
 /* Solve G x = b for an SPD n x n G (its lower triangle overwritten by the Cholesky factor L, the
    diagonal by 1 / L_jj: one division a column, not one an entry), b overwritten by x; 0 when G is
    not numerically positive definite (then the step is refused). */
@@ -191,16 +205,7 @@ KINFK_IK_INLINE int kinfk_cholesky_solve(double* G, Py_ssize_t n, double* b) {
             G[i * n + j] = v * inverse;
         }
     }
-    for (Py_ssize_t i = 0; i < n; i++) {
-        double v = b[i];
-        for (Py_ssize_t k = 0; k < i; k++) v -= G[i * n + k] * b[k];
-        b[i] = v * G[i * n + i];
-    }
-    for (Py_ssize_t i = n - 1; i >= 0; i--) {
-        double v = b[i];
-        for (Py_ssize_t k = i + 1; k < n; k++) v -= G[k * n + i] * b[k];
-        b[i] = v * G[i * n + i];
-    }
+    kinfk_cholesky_solved(G, n, b);
     return 1;
 }
 
@@ -272,8 +277,7 @@ KINFK_IK_INLINE int kinfk_ik_step(const kinfk_ik_settings* s, const double* A, i
             for (Py_ssize_t j = 0; j < dof; j++) v += Af[i * dof + j] * z[j];
             y[i] = v;
         }
-        kinfk_gram(Af, m, dof, lam, G);
-        if (!kinfk_cholesky_solve(G, m, y)) return 0;
+        kinfk_cholesky_solved(G, m, y);  /* the same A A^T + lam I as the step's (m < dof): G holds its factor */
         for (Py_ssize_t j = 0; j < dof; j++) {
             double v = 0.0;
             for (int i = 0; i < m; i++) v += Af[i * dof + j] * y[i];
