@@ -56,9 +56,10 @@ const kinfkDrag = (() => {
   }
 
   // A seed value as -q takes it: kinfkMath.qText's shortest text, but one that reads back within
-  // the joint's limits (kinfk ik refuses a seed outside them); radians to 17 digits at worst.
-  function seedText(joint, value) {
-    const inside = (v) => (joint.lower === null || v >= joint.lower) && (joint.upper === null || v <= joint.upper);
+  // [lower, upper] (null: unbounded; the box IK keeps the joint in, which kinfk ik checks a seed
+  // against); radians to 17 digits at worst.
+  function seedText(joint, value, lower, upper) {
+    const inside = (v) => (lower === null || v >= lower) && (upper === null || v <= upper);
     const text = kinfkMath.qText(joint, value);
     const angle = joint.type !== "prismatic" && text.endsWith("deg");
     const read = angle ? Number(text.slice(0, -3)) * (Math.PI / 180) : Number(text);
@@ -66,9 +67,9 @@ const kinfkDrag = (() => {
   }
 
   // `kinfk ik FILE ... --link L --xyz X Y Z --rpy R P Y -q J=SEED ...`: the request `done` as typed.
-  function ikLine(chain, done, seed) {
+  function ikLine(chain, done, reply) {
     const words = [chain.command.ik_head, chain.command.links[done.link], "--xyz", ...done.target.xyz, "--rpy", ...done.target.rpy];
-    chain.joints.forEach((joint, i) => words.push(`${chain.command.joints[i]}=${seedText(joint, seed[i])}`));
+    chain.joints.forEach((joint, i) => words.push(`${chain.command.joints[i]}=${seedText(joint, reply.seed[i], reply.lower[i], reply.upper[i])}`));
     return words.join(" ");
   }
 
@@ -233,7 +234,7 @@ const kinfkDrag = (() => {
     if (!current) note.textContent = "The robot was redrawn while the joints were being solved: drag again.";
     else if (reply.error) note.textContent = `Inverse kinematics: ${reply.error}`;
     else {
-      api.setCommand(ikLine(chain, done, reply.seed));
+      api.setCommand(ikLine(chain, done, reply));
       const errors = `position error ${reply.position_error.toExponential(1)} m, rotation error ${reply.rotation_error.toExponential(1)} rad`;
       note.textContent = reply.success ? `Reached in ${took} (${errors}).` : `Not reached: the closest configuration found within the limits (${errors}).`;
     }

@@ -335,6 +335,33 @@ def test_a_static_page_has_no_handle_and_says_so(page: Page, viewers: dict[Path,
     assert note.startswith("Dragging tool0 needs the live page") and "snapshot" in note, note
 
 
+def test_the_ik_lines_numbers_read_back_as_sent(page: Page, tmp_path: Path) -> None:
+    """number(): 9 decimals, no exponent (argparse takes -1e-07 for an option), no -0; seedText():
+    the shortest -q text kinfk reads back within 1e-9 and inside the box, else radians exactly."""
+    robot = kinfk.load(GRIPPER)
+    with Viewer(robot, serve=False) as viewer:
+        viewer.update([0.0, 0.0])
+        (tmp_path / "page.html").write_text(viewer.static_html())
+    page.goto((tmp_path / "page.html").as_uri())
+    wait_kinfk(page, robot.model)
+    numbers = page.evaluate("(vs) => vs.map(kinfkDrag.number)", [-1e-7, -0.0, 1.5, 2.0, 1e-10, -2.0000000004, 123.4567890126])
+    assert numbers == ["-0.0000001", "0", "1.5", "2", "0", "-2", "123.456789013"]
+    revolute, prismatic = {"type": "revolute"}, {"type": "prismatic"}
+    cases = [
+        (revolute, 0.4, -0.5, 0.5, "22.9183118deg"),
+        (revolute, 0.5, -0.5, 0.5, "0.5"),  # 28.6478898deg reads 0.50000000075: outside
+        (revolute, -0.5, -0.5, None, "-0.5"),  # -28.6478898deg reads -0.50000000075: outside
+        (revolute, -0.5, None, 0.5, "-28.6478898deg"),
+        (revolute, 1.0, None, None, "57.2957795deg"),
+        (prismatic, 0.04, 0.0, 0.04, "0.04"),
+        (prismatic, 1e-12, 0.0, 0.04, "0"),
+    ]
+    for joint, value, lower, upper, text in cases:
+        assert page.evaluate("(a) => kinfkDrag.seedText(...a)", [joint, value, lower, upper]) == text, (value, lower, upper)
+        read = np.radians(float(text.removesuffix("deg"))) if text.endswith("deg") else float(text)
+        assert abs(read - value) <= TEXT_TOL and (lower is None or read >= lower) and (upper is None or read <= upper)
+
+
 # --- Python's side, without a browser -------------------------------------------------------------
 def test_the_server_answers_the_asking_socket_only_and_drops_what_is_no_request() -> None:
     """Two websocket clients of a served Viewer; one sends garbage, a request of an unknown kind, a
