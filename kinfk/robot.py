@@ -17,7 +17,7 @@ import numpy as np
 
 from . import configuration, transforms
 from .errors import ConfigurationError
-from .ik import levenberg
+from .ik import bounds, levenberg
 from .ik.solve import ik as _ik
 from .poses import Poses
 from .robot_compiled import CompiledRobot
@@ -337,6 +337,19 @@ class Robot(CompiledRobot):
         settings = levenberg.Settings(position_tolerance, rotation_tolerance, max_iterations, restarts, posture_gain)
         return _ik(self, self._link_pass, link, target, q0, position_only=position_only, floating=floating,
                    planar=planar, free_base=free_base, settings=settings, seed=seed)  # fmt: skip
+
+    @property
+    def ik_limits(self) -> tuple[Array, Array]:
+        """``(lower, upper)`` that :meth:`ik` keeps ``q`` in: :attr:`limits` narrowed by each mimic
+        follower's own limits mapped onto its leader (read-only (dof,) arrays; a seed for
+        :meth:`ik` lies within them: ``np.clip(q0, *robot.ik_limits)``)."""
+        if "_ik_limits" not in self.__dict__:
+            lower, upper = bounds.box(self)
+            lower.setflags(write=False)
+            upper.setflags(write=False)
+            self.__dict__["_ik_limits"] = (lower, upper)
+        limits: tuple[Array, Array] = self.__dict__["_ik_limits"]
+        return limits
 
     def _link_pass(self, link: str, q: Array, free: Mapping[str, Array], free_joints: bool) -> tuple[Array, Array]:
         """(J (n, 6, columns) in root axes, T_root_link (n, 4, 4)) for IK, from one kernel pass."""

@@ -136,7 +136,7 @@ def _seeds(robot: Robot, q0: Configuration | None, lower: Array, upper: Array) -
         at = "" if single else f" (seed {row})"
         raise ConfigurationError(
             f"ik: q0{at} puts joint '{name}' at {q[row, i]:.9g}, outside [{lower[i]:.9g}, {upper[i]:.9g}]{by}; "
-            "a seed lies within the limits (np.clip(q0, *robot.limits))"
+            "a seed lies within robot.ik_limits (np.clip(q0, *robot.ik_limits))"
         )
     return q, single
 

@@ -159,6 +159,7 @@ def test_a_mimic_followers_limits_bound_its_leader(tmp_path) -> None:
     path.write_text(MIMIC_URDF)
     robot = kinfk.load(path)
     assert robot.joint_names == ("lead",)
+    assert np.allclose(robot.ik_limits, ([-1.6], [1.2]), atol=1e-15) and np.array_equal(robot.limits, ([-2.0], [2.0]))
 
     def tip(lead: float) -> np.ndarray:  # by hand: link a 1 m at angle lead, b at lead + follow
         follow = -0.5 * lead + 0.1
@@ -181,6 +182,7 @@ def test_a_seed_outside_the_limits_is_refused(tmp_path) -> None:
     robot = kinfk.load(path)
     with pytest.raises(kinfk.ConfigurationError, match=r"joint 'lead' at 1.5, outside \[-1.6, 1.2\] \(narrowed by its mimic"):
         robot.ik("tip", np.eye(4), [1.5])
+    assert robot.ik("tip", np.eye(4), np.clip([1.5], *robot.ik_limits)).q.shape == (1,)  # what the message advises
 
 
 # --- free base -------------------------------------------------------------------------------
