@@ -114,45 +114,45 @@ def solve(
             best_cost[rows] = cost[improved]
             best_errors[0][rows], best_errors[1][rows] = p_err[improved], r_err[improved]
         solved = (p_err <= settings.position_tolerance) & (r_err <= settings.rotation_tolerance)
-        success[active[solved]] = True
-        active = active[~solved]
-        if not active.size:
-            break
+        if solved.any():  # a solved state is the answer, even where an unsolved one had a lower weighted cost
+            rows = active[solved]
+            for key in state:
+                best[key][rows] = state[key][rows]
+            best_errors[0][rows], best_errors[1][rows] = p_err[solved], r_err[solved]
+            success[rows] = True
+            active = active[~solved]
+        # start again where stalled (the last step's state checked above), while restarts remain
+        stalled = (lam[active] > LAMBDA_STALLED) | (attempt_iterations[active] >= settings.max_iterations)
+        fresh = active[stalled & (attempts[active] < settings.restarts)]
+        active = active[~stalled | (attempts[active] < settings.restarts)]  # the others give up
+        if fresh.size:
+            attempts[fresh] += 1
+            attempt_iterations[fresh] = 0
+            lam[fresh] = LAMBDA_START
+            pull[fresh] = settings.posture_gain > 0
+            for key in state:
+                state[key][fresh] = start[key][fresh]
+            state["q"][fresh] = draw(fresh, attempts[fresh])
+        stepping = np.setdiff1d(active, fresh, assume_unique=True)
+        if not stepping.size:
+            continue
         # one damped step for each unsolved target
-        e, A = cache["e"][active], cache["A"][active]
-        q = state["q"][active]
-        gain = np.where(pull[active], settings.posture_gain, 0.0)
-        dx = _step(A, e, lam[active], q, lower, upper, posture[active], gain, dof)
-        candidate = retract(_rows(state, active), dx)
-        e_new, A_new, cost_new, p_new, r_new = _residual(tasks, active, evaluate(candidate))
-        iterations[active] += 1
-        attempt_iterations[active] += 1
-        better = cost_new < cache["cost"][active]
-        taken = active[better]
+        e, A = cache["e"][stepping], cache["A"][stepping]
+        q = state["q"][stepping]
+        gain = np.where(pull[stepping], settings.posture_gain, 0.0)
+        dx = _step(A, e, lam[stepping], q, lower, upper, posture[stepping], gain, dof)
+        candidate = retract(_rows(state, stepping), dx)
+        e_new, A_new, cost_new, p_new, r_new = _residual(tasks, stepping, evaluate(candidate))
+        iterations[stepping] += 1
+        attempt_iterations[stepping] += 1
+        better = cost_new < cache["cost"][stepping]
+        taken = stepping[better]
         for key in state:
             state[key][taken] = candidate[key][better]
         _store(cache, taken, e_new[better], A_new[better], cost_new[better], p_new[better], r_new[better], n)
         lam[taken] = np.maximum(lam[taken] * SHRINK, LAMBDA_LEAST)
-        lam[active[~better]] *= GROW
-        pull[active[~better]] = False
-        # start again where stalled, while restarts remain; give up on the rest
-        stalled = (lam[active] > LAMBDA_STALLED) | (attempt_iterations[active] >= settings.max_iterations)
-        if stalled.any():
-            rows = active[stalled]
-            again = rows[attempts[rows] < settings.restarts]
-            out = rows[attempts[rows] >= settings.restarts]
-            active = np.setdiff1d(active, out, assume_unique=True)
-            if again.size:
-                attempts[again] += 1
-                attempt_iterations[again] = 0
-                lam[again] = LAMBDA_START
-                pull[again] = settings.posture_gain > 0
-                for key in state:
-                    state[key][again] = start[key][again]
-                state["q"][again] = draw(again, attempts[again])
-            fresh = again
-        else:
-            fresh = np.zeros(0, dtype=np.intp)
+        lam[stepping[~better]] *= GROW
+        pull[stepping[~better]] = False
     return Outcome(best, success, best_errors[0], best_errors[1], iterations)
 
 

@@ -332,8 +332,27 @@ KINFK_IK_INLINE void kinfk_ik_solve_rows(const kinfk_program* p, const kinfk_ik_
             t->r_err = r_now;
         }
         if (p_now <= s->position_tolerance && r_now <= s->rotation_tolerance) {
+            memcpy(best, q, dof * sizeof(double));  /* a solved state is the answer, as levenberg.py */
+            t->p_err = p_now;
+            t->r_err = r_now;
             t->success = 1;
             break;
+        }
+        if (lam > s->lambda_stalled || attempt_iterations >= s->max_iterations) {  /* the last step's state checked above */
+            if (attempts >= s->restarts) break;
+            attempts++;
+            attempt_iterations = 0;
+            lam = s->lambda_start;
+            pull = s->posture_gain > 0;
+            for (Py_ssize_t j = 0; j < dof; j++) {  /* kinfk/ik/draws.py's uniform, scaled and clipped as solve.py's draw */
+                uint64_t counter = (t->row << 32) | ((uint64_t) attempts << 12) | (uint64_t) j;
+                double u = (double) (kinfk_splitmix64(s->key + counter) >> 11) * (1.0 / 9007199254740992.0);
+                double v = low[j] + u * (high[j] - low[j]);
+                v = v < lower[j] ? lower[j] : v;
+                q[j] = redraw[j] == 0.0 ? t->q_start[j] : v > upper[j] ? upper[j] : v;
+            }
+            fresh = 1;
+            continue;
         }
         double gain = pull ? s->posture_gain : 0.0;
         int ok = kinfk_ik_step(s, J, m, dof, e, lam, q, lower, upper, t->posture, gain, step, work);
@@ -363,21 +382,6 @@ KINFK_IK_INLINE void kinfk_ik_solve_rows(const kinfk_program* p, const kinfk_ik_
             pull = 0;
         }
         fresh = 0;
-        if (lam > s->lambda_stalled || attempt_iterations >= s->max_iterations) {
-            if (attempts >= s->restarts) break;
-            attempts++;
-            attempt_iterations = 0;
-            lam = s->lambda_start;
-            pull = s->posture_gain > 0;
-            for (Py_ssize_t j = 0; j < dof; j++) {  /* kinfk/ik/draws.py's uniform, scaled and clipped as solve.py's draw */
-                uint64_t counter = (t->row << 32) | ((uint64_t) attempts << 12) | (uint64_t) j;
-                double u = (double) (kinfk_splitmix64(s->key + counter) >> 11) * (1.0 / 9007199254740992.0);
-                double v = low[j] + u * (high[j] - low[j]);
-                v = v < lower[j] ? lower[j] : v;
-                q[j] = redraw[j] == 0.0 ? t->q_start[j] : v > upper[j] ? upper[j] : v;
-            }
-            fresh = 1;
-        }
     }
     memcpy(t->q, best, dof * sizeof(double));
 }

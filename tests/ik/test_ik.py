@@ -274,3 +274,17 @@ def test_joints_off_the_links_path_keep_their_seed() -> None:
     assert not np.array_equal(result.q, robot.ik("left_hand_link", far, q0, position_only=True, max_iterations=1, restarts=0).q)
     left = np.array([name.startswith("left_") for name in robot.joint_names])
     assert left.any() and np.array_equal(result.q[~left], q0[~left])
+
+
+@pytest.mark.parametrize("kernel", ["compiled", "numpy"])
+def test_the_last_step_of_an_attempt_counts(kernel: str) -> None:
+    """A target reached in k steps from the seed is reached with max_iterations=k too (the state
+    after an attempt's last step is checked before the attempt ends), on both loops."""
+    robot = kinfk.load(ROBOTS / "ur5.urdf", kernel=kernel)
+    Ts = random_targets(robot, "tool0", 10)
+    free = robot.ik("tool0", Ts, max_iterations=200, restarts=0)
+    assert free.success.any()
+    for row in np.flatnonzero(free.success):
+        k = int(free.iterations[row])
+        exact = robot.ik("tool0", Ts[row], max_iterations=k, restarts=0)
+        assert exact.success and exact.iterations == k, (row, k)
