@@ -13,7 +13,6 @@ or explains what is wrong (the same checks: a target this path takes, that path 
 from __future__ import annotations
 
 import math
-import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -47,9 +46,6 @@ class _Plan:
     box: Array
     mid: Array
     motions: Array  # the kernel's free-joint motions: none (identity)
-
-
-_PLANS: weakref.WeakKeyDictionary[Robot, dict[str, _Plan | None]] = weakref.WeakKeyDictionary()
 
 
 def solve(
@@ -97,7 +93,7 @@ def solve(
 
 
 def _plan(robot: Robot, link: str, box: Box) -> _Plan | None:
-    plans = _PLANS.setdefault(robot, {})
+    plans: dict[str, _Plan | None] = robot.__dict__.setdefault("_ik_plans", {})  # the robot's own cache, as its programs
     if link not in plans:
         plans[link] = None
         if robot.kernel == "compiled" and robot.dof and link in robot.link_names and not free_columns.free_joints(robot.model):
