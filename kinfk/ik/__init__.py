@@ -4,8 +4,10 @@
 :mod:`.target` (what is asked: :class:`IKTarget`, checked targets), :mod:`.bounds` (the box ``q``
 stays in, mimic followers' limits folded onto their leaders), :mod:`.levenberg` (the damped
 least-squares iteration, batched), :mod:`.free_base` (floating and planar joints as unknowns),
-:mod:`.result` (:class:`IKResult`) and :mod:`.solve` (putting them together). docs/ik.md explains
-the method, its options and how it fails.
+:mod:`.result` (:class:`IKResult`), :mod:`.draws` (the counter-based restart draws) and :mod:`.solve`
+(putting them together). One link without a free base runs the same iteration compiled
+(:mod:`.compiled`, over :mod:`kinfk.solver.run_ik`), a single plain target through :mod:`.lean`
+without the batch checks' overhead. docs/ik.md explains the method, its options and how it fails.
 """
 
 from .result import IKResult as IKResult

@@ -1,7 +1,9 @@
 """The solver: ``T_root_child = T_root_parent @ C_i @ M_i(phi_i)`` in topological order.
 
 - :mod:`~kinfk.solver.program`: a model flattened once into the kernel's constant arrays.
-- :mod:`~kinfk.solver.run`: a batch through a program's kernel, on the caller's threads, fork-safe.
+- :mod:`~kinfk.solver.run`: a batch through a program's kernel, on the caller's threads, fork-safe;
+  :mod:`~kinfk.solver.run_ik` the same for the compiled IK loop (``kinfk_ik_solve`` in ``_kernel.h``,
+  :mod:`kinfk.ik.levenberg`'s iteration for one link, a target per thread).
 - :mod:`~kinfk.solver.choice`: the kernels this installation has, and a robot's kernel and
   threads settings with their defaults.
 - :mod:`~kinfk.solver.protocol`: the motion kinds and the interface every kernel implements.
