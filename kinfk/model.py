@@ -74,9 +74,13 @@ class _Rebuilt:
 def readonly(a: ArrayLike, dtype: DTypeLike = float) -> np.ndarray:
     """A read-only C-ordered copy of ``a`` as ``dtype``: the arrays of kinfk's values (a joint's
     origin, a compiled program, a drawn part) are shared by every robot, pose and scene using them."""
-    out = np.array(a, dtype=dtype, order="C")
+    # An origin or axis the reader made: a plain copy (np.array's argument handling costs more than the copy)
+    out = a.copy() if type(a) is np.ndarray and dtype is float and a.dtype is _FLOAT64 else np.array(a, dtype=dtype, order="C")
     out.setflags(write=False)
     return out
+
+
+_FLOAT64 = np.dtype(np.float64)  # a singleton: arrays of native float64 share it
 
 
 @dataclass(frozen=True)

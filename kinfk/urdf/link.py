@@ -7,6 +7,8 @@ moments satisfy the triangle inequality). Mesh files themselves are checked by :
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from lxml import etree
 
@@ -237,12 +239,20 @@ def _surely_negative(el: etree._Element, inertia: np.ndarray, moments: np.ndarra
     The allowance the rule had before, twice the root-sum-square of every entry's half unit
     (Weyl's bound), held "-0.1" with "1" and "1" to be rounding: it was as large as the entry.
     """
+    ranges = [written_range(el.get(attr, "0").strip()) for attr in INERTIA_ATTRS]
+    floor = _NEGLIGIBLE_MOMENT + _TRIANGLE_TOL * float(np.abs(moments).max())
+    if not (moments < 0.0).any() and all(map(math.isfinite, (bound for r in ranges for bound in r))):
+        # Only the axes are tried, x = e_k: x'Wx is W_kk and the sum is up_kk alone (the other
+        # terms are exact zeros), so plain floats give the general path's sums bit for bit.
+        for k, at in ((0, 0), (1, 3), (2, 5)):  # ixx, iyy, izz in INERTIA_ATTRS
+            written = float(inertia[k, k])
+            if written + (ranges[at][1] - written) < -floor:
+                return True
+        return False
     up, down = np.zeros((3, 3)), np.zeros((3, 3))
-    for attr, (i, j) in zip(INERTIA_ATTRS, ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)), strict=True):
-        low, high = written_range(el.get(attr, "0").strip())
+    for (low, high), (i, j) in zip(ranges, ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)), strict=True):
         up[i, j] = up[j, i] = high - inertia[i, j]
         down[i, j] = down[j, i] = inertia[i, j] - low
-    floor = _NEGLIGIBLE_MOMENT + _TRIANGLE_TOL * float(np.abs(moments).max())
     directions = [vectors[:, k] for k in range(3) if moments[k] < 0.0] + list(np.eye(3))
     for x in directions:
         xx = np.outer(x, x)

@@ -202,9 +202,14 @@ class _RobotReader(Reader):
             self.declared = None
         elif root.get("version"):
             self.declared = f'declares version="{root.get("version")}"'
-        materials = self.materials(root)
-        self.links = links = [read_link(self, el) for el in root if el.tag == "link"]
-        joints = [read_joint(self, el) for el in root if el.tag == "joint"]
+        parts: dict[object, list[etree._Element]] = {"material": [], "link": [], "joint": []}
+        for el in root:  # one pass over the robot's children (a file's <gazebo> ones may outnumber its links)
+            group = parts.get(el.tag)
+            if group is not None:
+                group.append(el)
+        materials = self.materials(parts["material"])
+        self.links = links = [read_link(self, el) for el in parts["link"]]
+        joints = [read_joint(self, el) for el in parts["joint"]]
         if not links:
             self.report("no-links", root, f"robot '{name or ''}'", "robot has no <link> elements", "expected at least one")
         self.material_references(links, materials)
@@ -259,11 +264,10 @@ class _RobotReader(Reader):
                     )
                 )
 
-    def materials(self, root: etree._Element) -> dict[str, Material]:
+    def materials(self, elements: list[etree._Element]) -> dict[str, Material]:
+        """The robot-level ``<material>`` definitions ``elements``, by name."""
         materials: dict[str, Material] = {}
-        for el in root:
-            if el.tag != "material":
-                continue
+        for el in elements:
             material = read_material(self, el, f"material '{el.get('name', '')}'")
             if not material.name:
                 self.report(

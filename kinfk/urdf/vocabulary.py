@@ -124,13 +124,11 @@ def check_vocabulary(reader: Reader, root: etree._Element) -> None:
                     )
                     continue
                 first[tag] = sub
-            attributes, _, named = known
-            inner = _owner(sub, owner) if named else owner
-            # <joint>'s own attributes are name and type: a misspelt one is missing, an error already,
-            # and another (Isaac Sim's dont_collapse) changes no pose, so it stays attribute-unknown
-            pose_part = joint and tag in POSE_PARTS
-            if not attributes.issuperset(sub.keys()):  # inline: this runs for every element
-                _check_attributes(reader, sub, inner, hints, pose_part)
+            inner = _owner(sub, owner) if known[2] else owner
+            if not known[0].issuperset(sub.keys()):  # inline: this runs for every element
+                # <joint>'s own attributes are name and type: a misspelt one is missing, an error already,
+                # and another (Isaac Sim's dont_collapse) changes no pose, so it stays attribute-unknown
+                _check_attributes(reader, sub, inner, hints, joint and tag in POSE_PARTS)
             if len(sub):  # leaves (origin, axis, ...) have nothing more to look at
                 below.append((sub, inner, posed and (tag in POSE_PARTS)))
         stack.extend(reversed(below))  # so the first of repeated findings is the first in the file
