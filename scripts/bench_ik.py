@@ -30,8 +30,10 @@ tip within 1e-5 m and 1e-5 rad (angle of R_target R^T) of the target, and so doe
 ``forwardKinematics`` where pinocchio loads the file. TRAC-IK's own success test bounds each of
 the six twist components by eps, so a TRAC-IK success can miss the 1e-5 norm by up to sqrt(3)
 (the "fk rejects" column counts those). A chain is run only when every chain joint has finite
-limits (TRAC-IK reads a missing bound as 0, kinfk as unbounded) and no mimic joint (KDL would
-treat it as independent); skipped chains are printed with the reason.
+limits (TRAC-IK reads a missing bound as 0, kinfk as unbounded) and a range (lower < upper: a
+``<limit>`` without lower and upper reads as [0, 0], as Centauro's wheels, "actually continuous",
+have), and no mimic joint (KDL would treat it as independent); skipped chains are printed with
+the reason.
 
     python scripts/bench_ik.py                      # every chain, 10,000 targets each (long)
     python scripts/bench_ik.py --quick              # 200 targets a chain: a smoke run
@@ -205,6 +207,9 @@ def chain_of(name: str, path: pathlib.Path, base: str, tip: str) -> Chain:
     unbounded = [j for j, lo, hi in zip(joints, lower, upper, strict=True) if not (np.isfinite(lo) and np.isfinite(hi))]
     if unbounded:
         raise ValueError(f"no finite limits on {', '.join(unbounded)} (TRAC-IK would read 0, kinfk unbounded)")
+    stuck = [j for j, lo, hi in zip(joints, lower, upper, strict=True) if not lo < hi]
+    if stuck:  # a <limit> without lower and upper reads as [0, 0] (urdfdom, TRAC-IK and kinfk alike)
+        raise ValueError(f"limits [lower, upper] leave no range on {', '.join(stuck)} (a <limit> without lower/upper reads as 0)")
     if len(joints) < 6:
         raise ValueError(f"{len(joints)} joints, fewer than six")
     finite = np.isfinite(lower_all) & np.isfinite(upper_all)
@@ -381,8 +386,6 @@ def finish_kinfk(run: Run, chain: Chain, pin: Pinocchio, Ts: Array, Q: Array, su
     moved = int((np.abs(Q[:, off] - chain.q_mid[off]) > 0).any(axis=1).sum()) if off.size else 0
     if moved:
         run.note = f"{moved} q moved joints off the chain"
-    if run.violations:
-        run.note = ", ".join(filter(None, (run.note, f"worst violation {run.worst_excess:.2g}")))
 
 
 def quat_xyzw(R: Array) -> Array:
@@ -559,10 +562,12 @@ def report(outcomes: list[Outcome]) -> None:
             continue
         for i, run in enumerate(out.runs):
             label = f"{out.name:<26}{out.dof:>4}" if i == 0 else " " * 30
+            worst = f"worst violation {run.worst_excess:.2g}" if run.violations else ""
+            note = ", ".join(filter(None, (worst, run.note)))
             print(
                 f"{label}  {run.solver:<24}{run.targets:>8}{fmt(run.said, '.2f'):>8}{fmt(run.rate, '.2f'):>10}{fmt(run.mean_ms, '.3f'):>9}"
                 f"{fmt(run.p95_ms, '.3f'):>9}{fmt(run.batch_s, '.3f'):>9}{run.violations:>11}{run.fk_rejects:>7}"
-                f"{fmt(run.pin_rejects, 'd'):>8}  {run.note}"
+                f"{fmt(run.pin_rejects, 'd'):>8}  {note}"
             )
         for note in out.notes:
             print(" " * 32 + note)
