@@ -20,6 +20,8 @@ def pinocchio_mimics(
     before its leader (it walks the tree depth first, each link's child joints in byte order of
     their names, as urdfdom's std::map keeps them), a mimic of a mimic, and a mimic between a
     continuous joint and one that is not (continuous joints take two numbers there)."""
+    if not mimic_of:  # only a follower is reported: without one the walk has nothing to find
+        return
     by_name = {j.name: j for joints in children.values() for j in joints}
     seen: set[str] = set()
     stack = sorted(children.get(root, []), key=lambda j: j.name, reverse=True)

@@ -84,6 +84,15 @@ class ReadOptions:
     ) -> ReadOptions:
         """The options of the keywords :func:`kinfk.load`, :func:`kinfk.check.check_file` and the
         viewer take (the attributes above, in any mapping, list or path type)."""
+        if (
+            cls is ReadOptions
+            and xacro_args is None
+            and packages is None
+            and xacro is None
+            and not (trust_xacro or trust_meshes)
+            and all(type(given) is tuple and not given for given in (package_dirs, xacro_env, mesh_dirs))
+        ):
+            return _DEFAULT  # a plain kinfk.load(path): nothing to normalise
         return cls(
             xacro_args=xacro_args or _NONE,
             packages=packages or _NONE,
@@ -133,3 +142,6 @@ def _folders(given: Iterable[Path], keyword: str, flag: str, what: str, resolve:
             raise ArgumentError(f"{flag} {path}: not a folder ({keyword}= takes {what})")
         found.append(path.resolve() if resolve else Path(_absolute(path)))
     return tuple(dict.fromkeys(found))
+
+
+_DEFAULT = ReadOptions()  # frozen: shared by every read with the defaults
