@@ -295,7 +295,7 @@ class Robot(CompiledRobot):
         free_base: bool = False,
         position_tolerance: float = 1e-5,
         rotation_tolerance: float = 1e-5,
-        max_iterations: int = 20,
+        max_iterations: int = 8,
         restarts: int = 100,
         posture_gain: float = 0.0,
         seed: int = 0,

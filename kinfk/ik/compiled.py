@@ -31,6 +31,8 @@ CONSTANTS = (
     levenberg.SHRINK,
     levenberg.GROW,
     levenberg.AT_BOUND,
+    levenberg.PROGRESS,
+    levenberg.EXTENDED_LIMIT,
 )  # in the order the kernel's ik takes them
 
 

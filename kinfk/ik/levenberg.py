@@ -13,10 +13,13 @@ shrinks (towards Gauss-Newton's quadratic convergence); one that does not is dro
 grows (towards a short gradient step). On a redundant robot, ``posture_gain (q_posture - q)``
 projected into the null space of ``J`` is added, which pulls the solution toward the posture
 without moving the links to first order; after a step with it fails, a target's attempt goes on
-without it (the pull must not keep the error from falling). A target whose lambda grows past :data:`LAMBDA_STALLED` (a local minimum
-or a limit that blocks) or whose attempt ran ``max_iterations`` starts again from a configuration
-drawn uniformly within the limits (seeded: the same call gives the same result), at most
-``restarts`` times; the best configuration met is returned when none reaches the tolerances.
+without it (the pull must not keep the error from falling). A target whose lambda grows past :data:`LAMBDA_STALLED`
+(a local minimum or a limit that blocks), or whose attempt ran ``max_iterations`` steps without its
+cost falling below :data:`PROGRESS` of what it was at the attempt's start (or last extension),
+starts again from a configuration drawn uniformly within the limits (seeded: the same call gives
+the same result), at most ``restarts`` times; an attempt still converging (near a singular pose
+convergence is slow but steady) goes on, up to :data:`EXTENDED_LIMIT` times ``max_iterations``
+steps. The best configuration met is returned when none reaches the tolerances.
 """
 
 from __future__ import annotations
@@ -45,6 +48,8 @@ LAMBDA_START = 0.1
 LAMBDA_LEAST = 1e-12
 LAMBDA_STALLED = 1e4
 SHRINK, GROW = 0.3, 3.0
+PROGRESS = 0.85  # an attempt whose cost fell below this share over its last max_iterations steps goes on
+EXTENDED_LIMIT = 25  # ... for at most this many times max_iterations steps in all
 AT_BOUND = 1e-12  # a joint this close to a bound counts as sitting on it
 
 
@@ -95,6 +100,8 @@ def solve(
     success = np.zeros(n, dtype=bool)
     iterations = np.zeros(n, dtype=np.int64)
     attempt_iterations = np.zeros(n, dtype=np.int64)
+    checkpoint = np.full(n, np.inf)  # the cost when the attempt began or was last extended
+    attempt_steps = np.zeros(n, dtype=np.int64)  # steps since the attempt began, extensions included
     attempts = np.zeros(n, dtype=np.int64)
     lam = np.full(n, LAMBDA_START)
     pull = np.full(n, settings.posture_gain > 0)  # the posture term is on until a step with it fails
@@ -104,6 +111,8 @@ def solve(
     while active.size:
         if fresh.size:
             _store(cache, fresh, *_residual(tasks, fresh, evaluate(_rows(state, fresh))), n)
+            checkpoint[fresh] = cache["cost"][fresh]
+            attempt_steps[fresh] = 0
         # what is reached: keep the best, finish the solved
         cost, (p_err, r_err) = cache["cost"][active], (cache["p_err"][active], cache["r_err"][active])
         improved = cost < best_cost[active]
@@ -122,7 +131,14 @@ def solve(
             success[rows] = True
             active = active[~solved]
         # start again where stalled (the last step's state checked above), while restarts remain
-        stalled = (lam[active] > LAMBDA_STALLED) | (attempt_iterations[active] >= settings.max_iterations)
+        ran = attempt_iterations[active] >= settings.max_iterations
+        falling = (cache["cost"][active] < PROGRESS * checkpoint[active]) & (
+            attempt_steps[active] < EXTENDED_LIMIT * settings.max_iterations
+        )
+        extended = active[ran & falling]  # still converging: the attempt goes on
+        attempt_iterations[extended] = 0
+        checkpoint[extended] = cache["cost"][extended]
+        stalled = (lam[active] > LAMBDA_STALLED) | (ran & ~falling)
         fresh = active[stalled & (attempts[active] < settings.restarts)]
         active = active[~stalled | (attempts[active] < settings.restarts)]  # the others give up
         if fresh.size:
@@ -145,6 +161,7 @@ def solve(
         e_new, A_new, cost_new, p_new, r_new = _residual(tasks, stepping, evaluate(candidate))
         iterations[stepping] += 1
         attempt_iterations[stepping] += 1
+        attempt_steps[stepping] += 1
         better = cost_new < cache["cost"][stepping]
         taken = stepping[better]
         for key in state:

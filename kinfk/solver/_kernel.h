@@ -94,7 +94,8 @@ typedef struct {
     double position_tolerance, rotation_tolerance;
     long long max_iterations, restarts;
     double posture_gain;
-    double lambda_start, lambda_least, lambda_stalled, shrink, grow, at_bound;  /* levenberg.py's constants */
+    double lambda_start, lambda_least, lambda_stalled, shrink, grow, at_bound, progress;  /* levenberg.py's constants */
+    long long extend_limit;        /* EXTENDED_LIMIT: an attempt's steps at most this many times max_iterations */
     uint64_t key;                  /* splitmix64(seed) */
 } kinfk_ik_settings;
 
@@ -315,7 +316,8 @@ KINFK_IK_INLINE void kinfk_ik_solve_rows(const kinfk_program* p, const kinfk_ik_
     double* work = best + dof;                /* kinfk_ik_step's: 6 dof + max(6, dof)^2 + 4 dof + 12 */
     double e[6], ec[6];
     double cost = INFINITY, p_now = INFINITY, r_now = INFINITY, best_cost = INFINITY;
-    long long attempt_iterations = 0, attempts = 0;
+    long long attempt_iterations = 0, attempts = 0, attempt_steps = 0;
+    double checkpoint = INFINITY;
     double lam = s->lambda_start;
     int pull = s->posture_gain > 0, fresh = 1;
     memcpy(q, t->q_start, dof * sizeof(double));
@@ -324,7 +326,11 @@ KINFK_IK_INLINE void kinfk_ik_solve_rows(const kinfk_program* p, const kinfk_ik_
     t->success = 0;
     t->iterations = 0;
     for (;;) {
-        if (fresh) cost = kinfk_ik_evaluate(p, s, t, q, dof, trig, frames, J, e, &p_now, &r_now);
+        if (fresh) {
+            cost = kinfk_ik_evaluate(p, s, t, q, dof, trig, frames, J, e, &p_now, &r_now);
+            checkpoint = cost;
+            attempt_steps = 0;
+        }
         if (cost < best_cost) {
             memcpy(best, q, dof * sizeof(double));
             best_cost = cost;
@@ -337,6 +343,11 @@ KINFK_IK_INLINE void kinfk_ik_solve_rows(const kinfk_program* p, const kinfk_ik_
             t->r_err = r_now;
             t->success = 1;
             break;
+        }
+        if (attempt_iterations >= s->max_iterations && cost < s->progress * checkpoint
+            && attempt_steps < s->extend_limit * s->max_iterations) {  /* still converging: the attempt goes on */
+            attempt_iterations = 0;
+            checkpoint = cost;
         }
         if (lam > s->lambda_stalled || attempt_iterations >= s->max_iterations) {  /* the last step's state checked above */
             if (attempts >= s->restarts) break;
@@ -367,6 +378,7 @@ KINFK_IK_INLINE void kinfk_ik_solve_rows(const kinfk_program* p, const kinfk_ik_
         }
         t->iterations++;
         attempt_iterations++;
+        attempt_steps++;
         if (cost_c < cost) {
             double* swap = J;
             J = Jc;

@@ -72,7 +72,8 @@ cdef extern from "_kernel.h":
     ctypedef struct IKSettings "kinfk_ik_settings":
         double sp, sr, position_tolerance, rotation_tolerance
         long long max_iterations, restarts
-        double posture_gain, lambda_start, lambda_least, lambda_stalled, shrink, grow, at_bound
+        double posture_gain, lambda_start, lambda_least, lambda_stalled, shrink, grow, at_bound, progress
+        long long extend_limit
         uint64_t key
     ctypedef struct IKTarget "kinfk_ik_target":
         const double* target
@@ -285,7 +286,7 @@ cdef class Kernel:
         posture, within ``box`` (5, dof: lower, upper, the restart draws' low and high, and 1 where
         a restart draws the joint anew, 0 where it restarts at the seed);
         ``constants`` levenberg.py's (LAMBDA_START, LAMBDA_LEAST, LAMBDA_STALLED, SHRINK, GROW,
-        AT_BOUND); restarts drawn from ``seed`` as kinfk/ik/draws.py. Fills ``q`` (N, dof) with the
+        AT_BOUND, PROGRESS, EXTENDED_LIMIT); restarts drawn from ``seed`` as kinfk/ik/draws.py. Fills ``q`` (N, dof) with the
         best configuration met, ``success`` (N,), ``errors`` (N, 2: position m, rotation rad) and
         ``iterations`` (N,); over ``threads`` OpenMP threads, a target to a thread at a time (1: a
         plain loop); the values do not depend on the threads."""
@@ -300,7 +301,7 @@ cdef class Kernel:
         s.sp, s.sr = sqrt(position_weight), sqrt(orientation_weight)
         s.position_tolerance, s.rotation_tolerance = position_tolerance, rotation_tolerance
         s.max_iterations, s.restarts, s.posture_gain = max_iterations, restarts, posture_gain
-        s.lambda_start, s.lambda_least, s.lambda_stalled, s.shrink, s.grow, s.at_bound = constants
+        s.lambda_start, s.lambda_least, s.lambda_stalled, s.shrink, s.grow, s.at_bound, s.progress, s.extend_limit = constants
         s.key = kinfk_splitmix64(seed)
         cdef Py_ssize_t tstride = 16 if targets.shape[0] == N else 0, qstride = dof if q_start.shape[0] == N else 0
         cdef Py_ssize_t fstride = 16 * free.shape[1] if free.shape[0] == N else 0

@@ -83,12 +83,13 @@ def test_compiled_takes_the_numpy_loops_steps_on_random_targets(name: str, where
 
 
 def test_few_restarts_and_iterations_agree_on_failures_too() -> None:
-    """With 2 restarts of 5 iterations most Panda targets fail: the best q met, its errors and the
-    iterations still agree (every attempt's steps and draws are the same)."""
+    """With 2 restarts of 1 iteration (extended while the cost keeps falling, to 25 steps at most)
+    many Panda targets fail: the best q met, its errors and the iterations still agree (every
+    attempt's steps, extensions and draws are the same)."""
     path = erd_share() / PANDA
     Ts = random_targets(kinfk.load(path), "panda_link8", 60, seed=SEED + 2)
-    compiled, reference, robot = both(path, "panda_link8", Ts, max_iterations=5, restarts=2)
-    assert (~compiled.success).sum() >= 20  # the case exercises failures
+    compiled, reference, robot = both(path, "panda_link8", Ts, max_iterations=1, restarts=2)
+    assert (~compiled.success).sum() >= 10  # the case exercises failures
     assert_same_steps(compiled, reference)
     assert np.array_equal(compiled.iterations, reference.iterations)
     assert np.allclose(compiled.q, reference.q, atol=Q_TOLERANCE, rtol=0)
