@@ -28,6 +28,8 @@ def checked(
     floating: Mapping[str, ArrayLike] | None,
     planar: Mapping[str, ArrayLike] | None,
     out: Array | None = None,
+    out_tail: tuple[int, ...] | None = None,
+    point: Array | None = None,
 ) -> tuple[Array, dict[str, Array], bool]:
     """The inputs of :func:`kinfk.solver.run.run` for ``program``, every one checked.
 
@@ -36,14 +38,16 @@ def checked(
         q_batch: ``q`` from :func:`batch`, (N, dof); ``single`` whether it was one configuration.
         joint_of: joint name -> :class:`~kinfk.Joint` (``Robot.joint``: raises UnknownNameError).
         floating, planar, out: as for :meth:`kinfk.Robot.fk`.
+        out_tail: ``out``'s shape after N: the poses' (L, 4, 4) when None, or a Jacobian's (6, columns).
+        point: a Jacobian's point, which ``out`` must not share memory with either.
 
     Returns:
         ``q`` as a C-contiguous (N, dof) array, the free joints' values (name -> (N, 4, 4) or
         (N, 3)), and whether the call was for a single configuration.
 
     Raises:
-        ConfigurationError: naming the input at fault; ``out`` is checked against the poses' shape
-            (N, L, 4, 4) and the inputs' memory.
+        ConfigurationError: naming the input at fault; ``out`` is checked against the shape
+            (N, *out_tail) and the inputs' memory (:func:`checked_out`).
     """
     q_given = q_batch  # a view of the caller's q when it was a float64 array already
     free: dict[str, Array] = {}
@@ -75,15 +79,24 @@ def checked(
     free = {name: np.broadcast_to(a, (n, *a.shape[1:])) for name, a in free.items()}
     if not program.reads_every_joint and not np.isfinite(q_batch).all():  # else the kernel checks
         raise ConfigurationError("q holds NaN or infinite values")
-    shape = (n, len(program.link_names), 4, 4)
-    if out is not None and (
+    if out is not None:
+        inputs = {"q": q_given} | {f"{joint_of(name).type} joint '{name}'": a for name, a in free.items()}
+        if point is not None:
+            inputs["point"] = point
+        checked_out(out, (n, *(out_tail or (len(program.link_names), 4, 4))), inputs)
+    return q_batch, free, single
+
+
+def checked_out(out: object, shape: tuple[int, ...], inputs: Mapping[str, Array]) -> None:
+    """Raise a ConfigurationError unless ``out`` is a writeable C-contiguous float64 array of
+    ``shape`` sharing no memory with any of ``inputs`` (name -> array the kernel reads): the
+    ``out=`` of :meth:`kinfk.Robot.fk` (N, L, 4, 4) and of :meth:`kinfk.Robot.jacobian` (N, 6, columns)."""
+    if (
         not isinstance(out, np.ndarray) or out.shape != shape or out.dtype != np.float64
         or not out.flags.c_contiguous or not out.flags.writeable
     ):  # fmt: skip
         raise ConfigurationError(f"out must be a writeable C-contiguous float64 array of shape {shape}")
-    if out is not None:
-        _apart(out, {"q": q_given} | {f"{joint_of(name).type} joint '{name}'": a for name, a in free.items()})
-    return q_batch, free, single
+    _apart(out, inputs)
 
 
 def batch(q: Configuration, joint_names: tuple[str, ...], known: frozenset[str], robot: str) -> tuple[Array, bool]:

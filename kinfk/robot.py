@@ -99,11 +99,11 @@ class Robot(CompiledRobot):
                 the robot does not have.
         """
         if links is None and floating is None and planar is None and out is None:
-            # The common single-configuration call, kept lean: checks and allocation in the kernel;
-            # None for anything else (a batch, a mapping, NaN), which the general path handles.
-            array = self._solve_lean(q, self._dof)
-            if array is not None:
-                return Poses(array, self._link_names, self._position)
+            # The common single-configuration call, kept lean: checks, allocation and the Poses in
+            # the kernel; None for anything else (a batch, a mapping, NaN), which the general path handles.
+            poses = self._fk_lean(q)
+            if poses is not None:
+                return poses
         if links is None:
             q_batch, free, single = self._inputs(self._program, q, floating, planar, out)
             Ts = run(self._program, q_batch, self._threads, free, out)
@@ -139,7 +139,7 @@ class Robot(CompiledRobot):
             UnknownNameError, ConfigurationError: as for :meth:`fk`.
         """
         if floating is None and planar is None:
-            T = self._selection((link,))[0].kernel.pose_lean(q, self._dof)  # one configuration, kept lean
+            T = self._link_kernel(link).pose_lean(q, self._dof)  # one configuration, kept lean
             if T is not None:
                 return T
         return self._poses([link], q, floating, planar)[0]
@@ -214,6 +214,7 @@ class Robot(CompiledRobot):
         floating: Mapping[str, ArrayLike] | None = None,
         planar: Mapping[str, ArrayLike] | None = None,
         free_joints: bool = False,
+        out: Array | None = None,
     ) -> Array:
         """The geometric Jacobian of ``link`` (or of a point fixed to it): ``(v; omega) = J @ q_dot``.
 
@@ -235,28 +236,33 @@ class Robot(CompiledRobot):
             frame: ``"world"`` (root axes) or ``"local"`` (the link's axes).
             point: an offset (3,) in the link's frame, metres (a tool tip); default its origin.
             free_joints: also the floating and planar joints' columns, after the dof ones.
+            out: a preallocated C-contiguous float64 array of shape (N, 6, columns) to write into
+                (N 1 for a single ``q``; columns ``dof``, or with ``free_joints`` as below):
+                repeated batches then allocate no result. It must not share memory with ``q``,
+                ``point``, ``floating`` or ``planar``.
 
         Returns:
             ``J``, (6, dof), or (N, 6, dof) for a batch: rows vx, vy, vz (m/s per joint unit),
             wx, wy, wz (rad/s per joint unit); columns in :attr:`joint_names` order. With
             ``free_joints``, (6, dof + 6 F + 3 P): then 6 per floating joint (linear x y z, angular
             x y z in its child frame's axes), then 3 per planar joint (along e1, e2 and about its
-            axis, in its child frame), named by :attr:`free_column_names`.
+            axis, in its child frame), named by :attr:`free_column_names`. With ``out``, a view of
+            it (``out[0]`` for a single ``q``).
 
         Raises:
             ArgumentError: ``frame`` is not "world" or "local", or ``point`` is not 3 finite numbers.
-            UnknownNameError, ConfigurationError: as for :meth:`fk`.
+            UnknownNameError, ConfigurationError: as for :meth:`fk` (``out`` not as described too).
         """
-        program = self._selection((link,))[0]
         if free_joints:
-            return self._free_jacobian(link, q, frame, point, floating, planar)
-        if point is None and floating is None and planar is None and (frame == "world" or frame == "local"):
-            J = program.kernel.jacobian_lean(q, self._dof, _ORIGIN, frame == "local")  # one configuration, kept lean
+            return self._free_jacobian(link, q, frame, point, floating, planar, out)
+        if point is None and floating is None and planar is None and out is None and (frame == "world" or frame == "local"):
+            J = self._link_kernel(link).jacobian_lean(q, self._dof, _ORIGIN, frame == "local")  # one configuration, kept lean
             if J is not None:
                 return J
+        program = self._selection((link,))[0]
         offset = configuration.jacobian_point(frame, point, link)
-        q_batch, free, single = self._inputs(program, q, floating, planar)
-        J = run_jacobian(program, q_batch, offset, frame == "local", self._threads, free)[0]
+        q_batch, free, single = self._inputs(program, q, floating, planar, out, (6, self._dof), offset)
+        J = run_jacobian(program, q_batch, offset, frame == "local", self._threads, free, out, pose=False)[0]
         return J[0] if single else J
 
     @property
@@ -267,19 +273,27 @@ class Robot(CompiledRobot):
         return free_columns.column_names(self.model)
 
     def _free_jacobian(
-        self, link: str, q: Configuration, frame: str, point: ArrayLike | None, floating: FreeValues, planar: FreeValues
+        self,
+        link: str,
+        q: Configuration,
+        frame: str,
+        point: ArrayLike | None,
+        floating: FreeValues,
+        planar: FreeValues,
+        out: Array | None,
     ) -> Array:
         """jacobian(..., free_joints=True): the dof columns, then the free joints' (free_columns)."""
         offset = configuration.jacobian_point(frame, point, link)
         program = self._selection((link,))[0]
-        q_batch, free, single = self._inputs(program, q, floating, planar)
-        J_dof = run_jacobian(program, q_batch, offset, frame == "local", self._threads, free)[0]
+        tail = (6, self._dof + len(self.free_column_names))
+        q_batch, free, single = self._inputs(program, q, floating, planar, out, tail, offset)
+        J_dof = run_jacobian(program, q_batch, offset, frame == "local", self._threads, free, pose=False)[0]
         joints = free_columns.free_joints(self.model)
         poses = self.fk(q, links=(link, *(j.child for j in joints)), floating=floating, planar=planar)
         Ts = {name: T.reshape(-1, 4, 4) for name, T in poses.items()}  # (N, 4, 4) each
         T_child = {j.name: Ts[j.child] for j in joints}
         J_free = free_columns.columns(self.model, link, Ts[link], T_child, offset, frame == "local")
-        J = np.concatenate([J_dof, J_free], axis=2)
+        J = np.concatenate([J_dof, J_free], axis=2, out=out)
         return J[0] if single else J
 
     # --- inverse kinematics ------------------------------------------------------------------
@@ -354,6 +368,7 @@ class Robot(CompiledRobot):
     def _link_pass(self, link: str, q: Array, free: Mapping[str, Array], free_joints: bool) -> tuple[Array, Array]:
         """(J (n, 6, columns) in root axes, T_root_link (n, 4, 4)) for IK, from one kernel pass."""
         J, T = run_jacobian(self._selection((link,))[0], q, _ORIGIN, False, self._threads, free)
+        assert T is not None  # asked for (pose=True)
         if not free_joints:
             return J, T
         joints = free_columns.free_joints(self.model)

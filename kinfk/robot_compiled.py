@@ -15,6 +15,7 @@ import numpy as np
 
 from . import configuration
 from .model import RobotModel
+from .poses import Poses
 from .robot_base import RobotBase
 from .solver import choice
 from .solver.program import Program, compile_program
@@ -22,6 +23,7 @@ from .solver.program import Program, compile_program
 if TYPE_CHECKING:
     from numpy.typing import NDArray
 
+    from .solver.protocol import Kernel
     from .typing import Array, Configuration, FreeValues
 
 
@@ -36,11 +38,12 @@ class CompiledRobot(RobotBase):
         self._asked = (kernel, threads)  # as given: what pickling keeps
         self._kernel_name, self._threads = choice.kernel(kernel), choice.threads(threads)
         self._program = compile_program(model, kernel=self._kernel_name)
-        self._solve_lean = self._program.kernel.solve_lean  # fk's lean path, with the next two
         self._dof = len(model.joint_names)
         self._paths: dict[frozenset[str], Program] = {}
         self._selections: dict[tuple[str, ...], tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]] = {}
         self._position = {name: k for k, name in enumerate(self._program.link_names)}
+        self._fk_lean = _lean_poses(self._kernel_name, self._program.kernel, self._dof, self._link_names, self._position)
+        self._link_kernels: dict[str, Kernel] = {}  # link -> the kernel of its path: pose's and jacobian's lean paths
 
     def __reduce__(self) -> tuple[Callable[..., CompiledRobot], tuple[type[CompiledRobot], RobotModel, str | None, int | None]]:
         # Pickled as its model (frozen values) and its settings as given, the compiled kernel
@@ -87,6 +90,13 @@ class CompiledRobot(RobotBase):
             return q
         return None
 
+    def _link_kernel(self, link: str) -> Kernel:
+        """The kernel of the path to ``link`` (its program's), cached by name for the lean paths."""
+        kernel = self._link_kernels.get(link)
+        if kernel is None:
+            kernel = self._link_kernels[link] = self._selection((link,))[0].kernel
+        return kernel
+
     def _selection(self, links: tuple[str, ...]) -> tuple[Program, tuple[str, ...], NDArray[np.intp], dict[str, int]]:
         """(program of the paths to ``links``, the links without repeats, their positions in the
         program (intp), link -> index in those), cached."""
@@ -105,10 +115,35 @@ class CompiledRobot(RobotBase):
         return self._selections[links]
 
     def _inputs(
-        self, program: Program, q: Configuration, floating: FreeValues, planar: FreeValues, out: Array | None = None
+        self,
+        program: Program,
+        q: Configuration,
+        floating: FreeValues,
+        planar: FreeValues,
+        out: Array | None = None,
+        out_tail: tuple[int, ...] | None = None,
+        point: Array | None = None,
     ) -> tuple[Array, dict[str, Array], bool]:
         q_batch, single = configuration.batch(q, self.joint_names, self._joint_set, self.name)
-        return configuration.checked(program, q_batch, single, self.joint, floating, planar, out)
+        return configuration.checked(program, q_batch, single, self.joint, floating, planar, out, out_tail, point)
+
+
+def _lean_poses(
+    kernel_name: str, kernel: Kernel, dof: int, names: tuple[str, ...], index: dict[str, int]
+) -> Callable[[object], Poses | None]:
+    """``fk(q)``'s lean path: ``q`` -> every link's :class:`~kinfk.Poses`, or None where
+    ``kernel.solve_lean`` gives None. On the compiled kernel one C call that also builds the Poses
+    (:class:`kinfk.solver._kernel.LeanPoses`); on NumPy's, the same in Python."""
+    if kernel_name == "compiled":
+        from .solver import _kernel  # importable: choice.kernel picked it
+
+        return _kernel.LeanPoses(kernel, dof, Poses, names, index).poses
+
+    def poses(q: object) -> Poses | None:
+        array = kernel.solve_lean(q, dof)
+        return None if array is None else Poses(array, names, index)
+
+    return poses
 
 
 def _unpickle(cls: type[CompiledRobot], model: RobotModel, kernel: str | None, threads: int | None) -> CompiledRobot:

@@ -1,5 +1,7 @@
 """Types of the compiled kernel (kinfk/solver/_kernel.pyx), for type checkers: the .so has none of its own."""
 
+from typing import Generic, TypeVar
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -60,3 +62,9 @@ class Kernel:
         iterations: NDArray[np.int64],
         threads: int,
     ) -> None: ...
+
+_P = TypeVar("_P")
+
+class LeanPoses(Generic[_P]):
+    def __init__(self, kernel: object, dof: int, cls: type[_P], names: tuple[str, ...], index: dict[str, int]) -> None: ...
+    def poses(self, q: object) -> _P | None: ...

@@ -22,6 +22,8 @@ in parallel threads when large (or, asked for one thread, as a plain loop that n
 OpenMP). Each 4 x 4 is row-major, 16 doubles.
 """
 
+from cpython.object cimport PyTypeObject
+from cpython.ref cimport PyObject
 from cython.parallel cimport prange, threadid
 from libc.math cimport isfinite, sqrt
 from libc.stdint cimport uint64_t
@@ -132,6 +134,8 @@ cdef inline void _ik_target(
 cdef class Kernel:
     """The constant arrays of one program, held as typed views so a call converts only its inputs."""
 
+    POSE_OPTIONAL = True  # jacobian() takes out=None (the pose not kept); run.run_jacobian asks
+
     cdef const Py_ssize_t[::1] parent
     cdef const int[::1] kind
     cdef const double[:, :, ::1] C
@@ -190,7 +194,7 @@ cdef class Kernel:
         ``free`` (N, F, 4, 4), or (1, F, 4, 4) for one set for every row, on ``threads`` OpenMP
         threads (1: without OpenMP); returns how many rows hold a NaN or infinite joint value that
         reaches a link (those rows' poses are meaningless)."""
-        return self._batch(q, free, NULL, out, NULL, 0, NULL, threads)
+        return self._batch(q, free, NULL, &out[0, 0, 0, 0] if out.shape[0] else NULL, out.shape[0], out.shape[1], NULL, 0, NULL, threads)
 
     cdef const double* _lean(self, object q, Py_ssize_t dof) noexcept:
         # q's data when it is a C-contiguous float64 ndarray of shape (dof,) of finite values, else
@@ -222,17 +226,21 @@ cdef class Kernel:
         memcpy(cnp.PyArray_DATA(out), &self.frames[16 * (self.parent.shape[0] - 1)], 16 * sizeof(double))
         return out
 
-    def jacobian_lean(self, object q, Py_ssize_t dof, const double[::1] point, bint local):
+    def jacobian_lean(self, object q, Py_ssize_t dof, cnp.ndarray point, bint local):
         """The last link's Jacobian (6, dof), a new array, as :meth:`jacobian` computes it, for one
-        lean configuration ``q`` (as for :meth:`solve_lean`); otherwise None."""
+        lean configuration ``q`` (as for :meth:`solve_lean`) and ``point`` a C-contiguous float64
+        (3,) ndarray; otherwise None. ``point`` is read through its pointer, not a typed view:
+        acquiring a view costs more than the rest of a short chain's call."""
         cdef const double* q0 = self._lean(q, dof)
-        if q0 == NULL:
+        if q0 == NULL or cnp.PyArray_TYPE(point) != cnp.NPY_DOUBLE or cnp.PyArray_NDIM(point) != 1:
+            return None
+        if cnp.PyArray_DIMS(point)[0] != 3 or not cnp.PyArray_IS_C_CONTIGUOUS(point):
             return None
         cdef cnp.npy_intp dims[2]
         dims[0] = 6
         dims[1] = dof
         cdef cnp.ndarray J = cnp.PyArray_EMPTY(2, dims, cnp.NPY_DOUBLE, 0)
-        if self._one(q0, &self.frames[0], &point[0], local, <double*> cnp.PyArray_DATA(J) if dof else NULL, dof):
+        if self._one(q0, &self.frames[0], <const double*> cnp.PyArray_DATA(point), local, <double*> cnp.PyArray_DATA(J) if dof else NULL, dof):
             return None
         return J
 
@@ -241,6 +249,10 @@ cdef class Kernel:
         C-contiguous float64 ndarray of shape (dof,) of finite values, free joints at identity;
         otherwise None (the caller's general path checks and explains). The single-configuration
         call kept lean: checks and allocation in C."""
+        return self._solve_lean(q, dof)
+
+    cdef object _solve_lean(self, object q, Py_ssize_t dof):
+        # solve_lean, callable from C without a Python call (LeanPoses)
         cdef const double* q0 = self._lean(q, dof)
         if q0 == NULL:
             return None
@@ -261,7 +273,7 @@ cdef class Kernel:
         (the other frames stay in the kernel's scratch: a one-link batch writes 128 bytes a
         configuration, not 128 per link of its path); otherwise as :meth:`solve`."""
         assert select.shape[0] == out.shape[1] and select.shape[0] > 0
-        return self._batch(q, free, &select[0], out, NULL, 0, NULL, threads)
+        return self._batch(q, free, &select[0], &out[0, 0, 0, 0] if out.shape[0] else NULL, out.shape[0], out.shape[1], NULL, 0, NULL, threads)
 
     def jacobian(
         self, const double[:, ::1] q, const double[:, :, :, ::1] free, const double[::1] point, bint local,
@@ -269,10 +281,13 @@ cdef class Kernel:
     ):
         """Fill ``J`` (N, 6, dof) with the Jacobian of ``point`` (3,), given in the last link's
         frame (rows v; omega, in root axes, or in the link's axes if ``local``), and ``out``
-        (N, 1, 4, 4) with the last link's pose, in one pass; otherwise as :meth:`solve`."""
-        assert J.shape[0] == out.shape[0] and J.shape[1] == 6 and J.shape[2] == q.shape[1] and out.shape[1] == 1
+        (N, 1, 4, 4) with the last link's pose, in one pass; otherwise as :meth:`solve`. ``out``
+        None: the pose is not kept (each thread writes it in its scratch), so a Jacobian alone
+        allocates nothing the size of the batch."""
+        assert J.shape[1] == 6 and J.shape[2] == q.shape[1] and (out is None or (J.shape[0] == out.shape[0] and out.shape[1] == 1))
         cdef Py_ssize_t last = self.parent.shape[0] - 1
-        return self._batch(q, free, &last, out, &point[0], local, &J[0, 0, 0] if J.shape[0] and J.shape[2] else NULL, threads)
+        cdef double* o0 = &out[0, 0, 0, 0] if out is not None and out.shape[0] else NULL
+        return self._batch(q, free, &last, o0, J.shape[0], 1, &point[0], local, &J[0, 0, 0] if J.shape[0] and J.shape[2] else NULL, threads)
 
     def ik(
         self, const double[:, :, ::1] targets, const double[:, ::1] q_start, const double[:, :, :, ::1] free,
@@ -327,24 +342,26 @@ cdef class Kernel:
 
     cdef Py_ssize_t _batch(
         self, const double[:, ::1] q, const double[:, :, :, ::1] free, const Py_ssize_t* select,
-        double[:, :, :, ::1] out, const double* point, int local, double* J, int threads,
+        double* o0, Py_ssize_t N, Py_ssize_t count, const double* point, int local, double* J, int threads,
     ) except -1:
         # Blocks of LANES configurations, each thread with its own scratch row (threadid()):
-        # ``out`` gets every frame (``select`` NULL) or the selected ones, J the Jacobians.
+        # ``o0`` (N x count x 16) gets every frame (``select`` NULL) or the ``count`` selected ones,
+        # J the Jacobians. ``o0`` NULL (N > 0): the selected frame goes to the thread's scratch.
         cdef Program p = self._program()
-        cdef Py_ssize_t N = out.shape[0], b, n, dof = q.shape[1], count = out.shape[1]
+        cdef Py_ssize_t b, n, dof = q.shape[1]
         cdef Py_ssize_t bad = 0, blocks = (N + KINFK_LANES - 1) // KINFK_LANES
         cdef Py_ssize_t trig_size = 4 * KINFK_LANES * p.moving, work_size = 16 * KINFK_LANES * p.links
-        cdef Py_ssize_t width = trig_size + work_size + (6 * dof * KINFK_LANES if J != NULL else 0)
+        cdef Py_ssize_t jac_size = 6 * dof * KINFK_LANES if J != NULL else 0
+        cdef Py_ssize_t width = trig_size + work_size + jac_size + (16 * count * KINFK_LANES if o0 == NULL else 0)
         if N == 0:
             return 0
+        assert q.shape[0] == N
         cdef const double* q0 = &q[0, 0] if dof else NULL
         cdef const double* f0 = &free[0, 0, 0, 0]
         cdef Py_ssize_t fstride = 16 * free.shape[1] if free.shape[0] == N else 0  # 0: one set for all rows
         cdef Py_ssize_t ostride = 16 * count
         cdef double[:, ::1] scratch = np.empty((max(threads, 1), width))
         cdef double* s0 = &scratch[0, 0]
-        cdef double* o0 = &out[0, 0, 0, 0]
         cdef double* s
         if threads > 1:
             for b in prange(blocks, nogil=True, schedule="static", num_threads=threads):
@@ -352,8 +369,8 @@ cdef class Kernel:
                 s = s0 + threadid() * width
                 bad += _bits(kinfk_solve_lanes(
                     &p, q0 + n * dof, dof, f0 + n * fstride, fstride, min(KINFK_LANES, N - n), s, s + trig_size,
-                    select, count, o0 + n * ostride, ostride, point, local, J + n * 6 * dof if J != NULL else NULL,
-                    s + trig_size + work_size,
+                    select, count, o0 + n * ostride if o0 != NULL else s + trig_size + work_size + jac_size, ostride,
+                    point, local, J + n * 6 * dof if J != NULL else NULL, s + trig_size + work_size,
                 ), min(KINFK_LANES, N - n))
         else:
             # A plain loop, no OpenMP call at all: the path for a process forked after a threaded
@@ -364,7 +381,41 @@ cdef class Kernel:
                     n = b * KINFK_LANES
                     bad += _bits(kinfk_solve_lanes(
                         &p, q0 + n * dof, dof, f0 + n * fstride, fstride, min(KINFK_LANES, N - n), s0, s0 + trig_size,
-                        select, count, o0 + n * ostride, ostride, point, local, J + n * 6 * dof if J != NULL else NULL,
-                        s0 + trig_size + work_size,
+                        select, count, o0 + n * ostride if o0 != NULL else s0 + trig_size + work_size + jac_size, ostride,
+                        point, local, J + n * 6 * dof if J != NULL else NULL, s0 + trig_size + work_size,
                     ), min(KINFK_LANES, N - n))
         return bad
+
+
+cdef tuple _NO_ARGS = ()
+
+
+cdef class LeanPoses:
+    """``robot.fk(q)`` for one plain configuration, every link, in one C call: :meth:`poses` is
+    :meth:`Kernel.solve_lean` with the result already wrapped as ``cls`` (kinfk's Poses).
+
+    ``cls`` is a Python class with ``__slots__`` ``array``, ``names`` and ``_index`` and no
+    ``__new__`` of its own; an instance is made and its three slots set here, without its
+    ``__init__`` (a Python call costing more than the rest of a short chain's call).
+    """
+
+    cdef Kernel kernel
+    cdef Py_ssize_t dof
+    cdef object cls, names, index
+
+    def __init__(self, Kernel kernel, Py_ssize_t dof, object cls, tuple names, dict index):
+        if not isinstance(cls, type) or "__new__" in cls.__dict__ or set(getattr(cls, "__slots__", ())) != {"array", "names", "_index"}:
+            raise TypeError(f"LeanPoses: {cls!r} is not a class with slots array, names, _index and object's __new__")
+        self.kernel, self.dof, self.cls, self.names, self.index = kernel, dof, cls, names, index
+
+    def poses(self, object q):
+        """``cls`` holding every link's pose (L, 4, 4), a new array, for ``q`` as
+        :meth:`Kernel.solve_lean` takes it; otherwise None."""
+        cdef object array = self.kernel._solve_lean(q, self.dof)
+        if array is None:
+            return None
+        cdef object result = (<PyTypeObject*> self.cls).tp_new(self.cls, <PyObject*> _NO_ARGS, NULL)  # object.__new__(cls)
+        result.array = array
+        result.names = self.names
+        result._index = self.index
+        return result

@@ -82,19 +82,33 @@ def run_select(
 
 
 def run_jacobian(
-    program: Program, q: Array, point: Array, local: bool, threads: int, free: Mapping[str, Array] | None = None
-) -> tuple[Array, Array]:
+    program: Program,
+    q: Array,
+    point: Array,
+    local: bool,
+    threads: int,
+    free: Mapping[str, Array] | None = None,
+    J: Array | None = None,
+    pose: bool = True,
+) -> tuple[Array, Array | None]:
     """The Jacobian of ``point`` (3,), given in the frame of ``program``'s last link, and that
     link's pose, from one pass: ``(J, T)``, J (N, 6, dof) with rows (v; omega) in root axes (or the
     link's axes when ``local``), columns in q's order, T (N, 4, 4) ``T_root_link``.
 
     ``program`` must be compiled for the one link (:func:`~kinfk.solver.program.compile_program`
-    with ``targets=[link]``: its last link is that link and every other is on its path); otherwise
-    as :func:`run`.
+    with ``targets=[link]``: its last link is that link and every other is on its path); ``J``
+    may be a preallocated C-contiguous (N, 6, dof) float array; ``pose`` False: T may be None (the
+    compiled kernel then keeps no pose, and allocates nothing the batch's size); otherwise as :func:`run`.
     """
     n = q.shape[0]
-    J, out = np.empty((n, 6, q.shape[1])), np.empty((n, 1, 4, 4))
-    _refuse_bad(q, program.kernel.jacobian(q, _motions(program, n, free), point, local, J, out, threads_for(n, threads)))
+    if J is None:
+        J = np.empty((n, 6, q.shape[1]))
+    motions, threads = _motions(program, n, free), threads_for(n, threads)
+    if not pose and getattr(program.kernel, "POSE_OPTIONAL", False):  # the compiled kernel's out=None: no pose kept
+        _refuse_bad(q, program.kernel.jacobian(q, motions, point, local, J, None, threads))  # type: ignore[arg-type]
+        return J, None
+    out = np.empty((n, 1, 4, 4))
+    _refuse_bad(q, program.kernel.jacobian(q, motions, point, local, J, out, threads))
     return J, out[:, 0]
 
 
