@@ -108,19 +108,17 @@ def _plan(robot: Robot, link: str, box: Box) -> _Plan | None:
 
 def _rigid(T: Array) -> bool:
     """Whether T is plainly a rigid transform: finite, last row 0 0 0 1, R^T R = I within half
-    target.py's tolerance (so that every T taken here passes its check), det R > 0."""
+    target.py's tolerance (so that every T taken here passes its check), det R > 0. Written out
+    on Python floats: a loop over the entries costs several times as much."""
     rows = T.tolist()
-    if rows[3] != [0.0, 0.0, 0.0, 1.0] or not all(math.isfinite(v) for row in rows[:3] for v in row):
+    if rows[3] != [0.0, 0.0, 0.0, 1.0]:
         return False
-    R = [row[:3] for row in rows[:3]]
-    for i in range(3):
-        for j in range(i, 3):
-            dot = R[0][i] * R[0][j] + R[1][i] * R[1][j] + R[2][i] * R[2][j]
-            if abs(dot - (1.0 if i == j else 0.0)) > RIGID_TOLERANCE / 2:
-                return False
-    det = (
-        R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1])
-        - R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0])
-        + R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0])
-    )
-    return bool(det > 0)
+    (a, b, c, x), (d, e, f, y), (g, h, i, z) = rows[:3]
+    if not math.isfinite(a + b + c + d + e + f + g + h + i + x + y + z):  # finite: every entry is
+        return False
+    tol = RIGID_TOLERANCE / 2
+    if abs(a * a + d * d + g * g - 1.0) > tol or abs(b * b + e * e + h * h - 1.0) > tol or abs(c * c + f * f + i * i - 1.0) > tol:
+        return False
+    if abs(a * b + d * e + g * h) > tol or abs(a * c + d * f + g * i) > tol or abs(b * c + e * f + h * i) > tol:
+        return False
+    return bool(a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g) > 0)
