@@ -2,7 +2,7 @@
 
 One process, example-robot-data's Panda and Talos (talos_reduced), every number the best of
 several repeats with ``time.perf_counter``, printed as microseconds per configuration; then the
-ratios issues 6 and 15 state their targets in, each marked PASS or FAIL under its issue:
+ratios issues 6, 15 and 28 state their targets in, each marked PASS or FAIL under its issue:
 
 - kinfk batched (N = 10^5 random configurations within limits, seeded): all links (a new array,
   and ``out=`` a preallocated one), and one link (the tip: its path only) as ``robot.pose(tip, Q)``
@@ -143,6 +143,21 @@ TARGETS: tuple[tuple[int, str, Rows, Rows, str, float | dict[str, float], str], 
     # "Near the memory bandwidth of writing the output", read as at least half of numpy's copy rate.
     (15, "batched all-link (out=) write rate vs np.copyto", RATE_KINFK, RATE_COPYTO, ">=", 0.5, "x the rate"),
 )
+
+
+def issue_28_targets() -> tuple[tuple[int, str, Rows, Rows, str, float | dict[str, float], str], ...]:
+    """Issue 28's targets beside pinocchio, on every robot, in TARGETS' form (its load target is
+    with the other load rows): batched Jacobians and one-link poses 10x faster per configuration
+    than pinocchio's loop, all links into a fresh array (no out=) 3x, and a single fk(q) at most
+    pinocchio's forwardKinematics + updateFramePlacements."""
+    return (
+        (28, "batched jacobian vs pinocchio loop", PIN_JAC, JAC_BATCH, ">=", 10.0, "x faster"),
+        (28, "batched one-link vs pinocchio loop", PIN_ONE, (BATCH_ONE, BATCH_SELECT), ">=", 10.0, "x faster"),
+        (28, "batched all-link, fresh array, vs pinocchio loop", PIN_ALL, BATCH_ALL, ">=", 3.0, "x faster"),
+        (28, "single-config fk(q) vs pinocchio fk + frames", SINGLE_ALL, PIN_ALL, "<=", 1.0, "x the time"),
+    )
+
+
 # The NumPy kernel next to the compiled one and the contenders: (label, numerator row, denominator row, unit).
 NUMPY_RATIOS = (
     ("numpy batched all-link (out=) vs compiled", NP_BATCH_OUT, BATCH_OUT, "x the time"),
@@ -558,8 +573,8 @@ def fastest(res: Results, rows: Rows, robot: str) -> Value | None:
 
 
 def evaluate(res: Results) -> None:
-    """Issues 6's and 15's ratios; a ratio with an n/a input is left out."""
-    for issue, label, top, bottom, op, bounds, unit in TARGETS:
+    """Issues 6's, 15's and 28's ratios; a ratio with an n/a input is left out."""
+    for issue, label, top, bottom, op, bounds, unit in (*TARGETS, *issue_28_targets()):
         for robot, bound in (bounds if isinstance(bounds, dict) else dict.fromkeys(ROBOTS, bounds)).items():
             a, b = fastest(res, top, robot), fastest(res, bottom, robot)
             if isinstance(a, float) and isinstance(b, float):
