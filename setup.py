@@ -57,13 +57,18 @@ class OptionalBuildExt(build_ext):
 
 
 openmp = ["-fopenmp"] if sys.platform.startswith("linux") else []
+# KINFK_TRIG=libm builds the kernel on libm's sin and cos instead of its own (kinfk/solver/_kernel_trig.h;
+# `kinfk --version` says which). -ffp-contract=off: no multiply and add fused into one rounding, where
+# a compiler or a CPU would (the kernel's values must not depend on either, nor differ from the NumPy kernel's).
+trig = [("KINFK_TRIG_LIBM", "1")] if os.environ.get("KINFK_TRIG") == "libm" else []
+contract = ["-ffp-contract=off"] if sys.platform.startswith("linux") else []
 kernel = Extension(
     "kinfk.solver._kernel",
     ["kinfk/solver/_kernel.pyx"],
-    depends=["kinfk/solver/_kernel.h", "kinfk/solver/_kernel_solve.h"],
+    depends=["kinfk/solver/_kernel.h", "kinfk/solver/_kernel_solve.h", "kinfk/solver/_kernel_trig.h"],
     include_dirs=[numpy.get_include()],  # the kernel makes its single-configuration result with numpy's C API
-    define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION")],
-    extra_compile_args=["-O3", *openmp],
+    define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION"), *trig],
+    extra_compile_args=["-O3", *contract, *openmp],
     extra_link_args=openmp,
 )
 setup(ext_modules=cythonize([kernel], compiler_directives={"language_level": "3"}), cmdclass={"build_ext": OptionalBuildExt})

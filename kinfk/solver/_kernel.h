@@ -7,15 +7,11 @@
 #include <math.h>
 #include <string.h>
 
-/* cos and sin of n values (libm's, correctly rounded in practice: glibc's vector variants in
-   libmvec are twice as fast but differ from them by up to 4 ulp on most angles, which a
-   20,000-joint chain accumulates past 1e-9 m). */
-static inline void kinfk_cos_sin(const double* x, double* c, double* s, Py_ssize_t n) {
-    for (Py_ssize_t i = 0; i < n; i++) {
-        c[i] = cos(x[i]);
-        s[i] = sin(x[i]);
-    }
-}
+/* cos and sin of n values, kinfk_cos_sin: 4 at a time within 1 ulp (kinfk/solver/_kernel_trig.h;
+   the NumPy kernel computes the same bits with kinfk/solver/trig.py), or libm's where built with
+   KINFK_TRIG_LIBM. glibc's vector variants (libmvec) differ from libm by up to 4 ulp on most
+   angles, which a 20,000-joint chain accumulates past 1e-9 m. */
+#include "_kernel_trig.h"
 
 /* The motion kinds (kinfk.solver.protocol.Kind's numbers; _kernel.pyx checks them on import). */
 enum { KINFK_FIXED = 0, KINFK_R_X = 1, KINFK_R_Y = 2, KINFK_R_Z = 3, KINFK_R_AXIS = 4, KINFK_TRANSLATE = 5, KINFK_FREE = 6 };

@@ -10,6 +10,9 @@ from .protocol import Kind as Kind  # the .pyx checks its C numbers against Kind
 OPENMP: bool  # whether this build threads large batches (compiled with OpenMP)
 LANES: int  # configurations a batch computes at once, one in each lane of a vector
 LANES_ISA: str  # the instructions those lanes run on this CPU: AVX2, SSE2 or generic
+TRIG: str  # whose cos and sin the kernel calls: kinfk (_kernel_trig.h) or libm (built with KINFK_TRIG=libm)
+
+def cos_sin(x: NDArray[np.float64], c: NDArray[np.float64], s: NDArray[np.float64]) -> None: ...
 
 class Kernel:
     def __init__(

@@ -41,6 +41,8 @@ cdef extern from "_kernel.h":
     int KINFK_OPENMP
     int KINFK_LANES  # configurations a batch computes at once, one in each lane of a vector
     const char* kinfk_lanes_isa()  # the instructions the lanes run on this CPU: AVX2, SSE2 or generic
+    const char* kinfk_trig_name()  # whose cos and sin: kinfk (_kernel_trig.h) or libm (built with KINFK_TRIG=libm)
+    void kinfk_cos_sin(const double* x, double* c, double* s, Py_ssize_t n) noexcept nogil
     int KINFK_FIXED, KINFK_R_X, KINFK_R_Y, KINFK_R_Z, KINFK_R_AXIS, KINFK_TRANSLATE, KINFK_FREE
     ctypedef struct Program "kinfk_program":
         # the constant arrays of kinfk.solver.program.Program, as pointers; the moving links' rows (see _kernel.h)
@@ -101,6 +103,14 @@ if _C_KINDS != {name: int(kind) for name, kind in Kind.__members__.items()}:
 OPENMP = bool(KINFK_OPENMP)  # whether this build threads large batches (compiled with OpenMP)
 LANES = KINFK_LANES
 LANES_ISA = kinfk_lanes_isa().decode()
+TRIG = kinfk_trig_name().decode()
+
+
+def cos_sin(const double[::1] x, double[::1] c, double[::1] s):
+    """c, s <- cos x, sin x (x, c and s of one length): the kernel's own cos and sin, for the tests."""
+    assert c.shape[0] == x.shape[0] and s.shape[0] == x.shape[0]
+    if x.shape[0]:
+        kinfk_cos_sin(&x[0], &c[0], &s[0], x.shape[0])
 
 
 cdef inline Py_ssize_t _bits(int bits, Py_ssize_t live) noexcept nogil:

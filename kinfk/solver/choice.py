@@ -28,7 +28,8 @@ DEFAULT_THREADS = min(os.cpu_count() or 1, 8)
 
 def _installed() -> tuple[Mapping[str, Callable[..., Kernel]], str]:
     """The kernels this installation has, by name, best first, and how the compiled one runs
-    batches ('' without it): ``OpenMP, 4 lanes AVX2``, say."""
+    batches ('' without it) and whose sin and cos it calls: ``OpenMP, 4 lanes AVX2, kinfk sin/cos``, say
+    (``libm sin/cos`` where built with KINFK_TRIG=libm)."""
     kernels: dict[str, Callable[..., Kernel]] = {"numpy": numpy_kernel.Kernel}
     try:
         compiled = importlib.import_module(f"{__package__}._kernel")  # `from . import` would raise ImportError
@@ -36,7 +37,7 @@ def _installed() -> tuple[Mapping[str, Callable[..., Kernel]], str]:
         if err.name != f"{__package__}._kernel":
             raise  # the module is there but needs something missing: not a build without a compiler
         return MappingProxyType(kernels), ""  # installed without a C compiler (setup.py builds it where it can)
-    how = f"{'OpenMP, ' if compiled.OPENMP else ''}{compiled.LANES} lanes {compiled.LANES_ISA}"
+    how = f"{'OpenMP, ' if compiled.OPENMP else ''}{compiled.LANES} lanes {compiled.LANES_ISA}, {compiled.TRIG} sin/cos"
     return MappingProxyType({"compiled": compiled.Kernel, **kernels}), how
 
 
@@ -98,7 +99,7 @@ def threads(asked: int | None) -> int:
 
 
 def kernel_description(name: str | None = None) -> str:
-    """``compiled, OpenMP, 4 lanes AVX2`` (no OpenMP: one thread), or ``numpy``: the kernel
+    """``compiled, OpenMP, 4 lanes AVX2, kinfk sin/cos`` (no OpenMP: one thread), or ``numpy``: the kernel
     ``name``, by default the one a robot runs when not told (what ``kinfk --version`` says)."""
     chosen = from_environment()[0] if name is None else name
     return f"compiled, {_COMPILED_HOW}" if chosen == "compiled" else chosen

@@ -12,8 +12,9 @@ topological order, over every configuration n of a pass at once:
   right-multiplies A[:3, :3] by Rodrigues(axis[k], phi); TRANSLATE adds phi * A[:3, :3] @ axis[k]
   to A[:3, 3]; FREE right-multiplies A by the caller's motion free[n, slot[k]].
 
-Every sum is written in the compiled kernel's order, term by term, so the two differ only where
-NumPy's and the C library's sin and cos do (a few units in the last place, at most). A link
+Every sum is written in the compiled kernel's order, term by term, and cos and sin are its own
+(kinfk/solver/trig.py: _kernel_trig.h's computation in NumPy), so the two give the same bits
+(unless the compiled kernel was built on libm's, KINFK_TRIG=libm: then within 1 ulp a value). A link
 whose phi is NaN or infinite keeps A, as in C; its row is counted bad.
 
 Layout: a pass holds its frames as T[k, i, j, n] (link, row, column, configuration), so each step
@@ -28,6 +29,7 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
+from . import trig
 from .protocol import Kind
 
 if TYPE_CHECKING:
@@ -197,7 +199,7 @@ class Kernel:
         bad = ~finite.all(axis=0)  # the rows where a joint value that reaches a link is NaN or infinite
         if bad.any():
             phi[~finite] = 0.0  # that link's motion is left out, as in C: cos 0 = 1 and sin 0 = 0 keep A exactly
-        cos, sin = np.cos(phi), np.sin(phi)
+        cos, sin = trig.cos_sin(phi)
         frames = np.empty((self.links, 4, 4, n))
         frames[:, 3] = _LAST_ROW
         T = frames[:, :3]  # rows 0-2, which the steps write

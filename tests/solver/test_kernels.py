@@ -221,7 +221,8 @@ def test_by_default_the_compiled_kernel_runs_and_version_says_so() -> None:
     cpu = "generic"  # the lanes are cloned for AVX2 and SSE2 on x86_64 Linux only (kinfk/solver/_kernel.h)
     if sys.platform.startswith("linux") and platform.machine() == "x86_64":
         cpu = "AVX2" if "avx2" in pathlib.Path("/proc/cpuinfo").read_text().split() else "SSE2"
-    assert done.stdout == f"kinfk {kinfk.__version__} (kernel: compiled, {openmp}4 lanes {cpu})\n", done.stderr
+    trig = f"{_kernel.TRIG} sin/cos"  # kinfk's (kinfk/solver/_kernel_trig.h), or libm's where built with KINFK_TRIG=libm
+    assert done.stdout == f"kinfk {kinfk.__version__} (kernel: compiled, {openmp}4 lanes {cpu}, {trig})\n", done.stderr
 
 
 def test_an_unknown_kinfk_kernel_is_one_line_naming_the_choices_and_exit_2() -> None:
