@@ -216,15 +216,22 @@ class Results:
     raw_s: dict[str, list[float]] = dataclasses.field(default_factory=dict)  # every repeat, for the curious
 
     def per_config(self, robot: str, rows: Mapping[str, tuple[Callable[[], object], int, int]], why: str | None = None) -> None:
-        """Time each row's ``(fn, configurations, repeats)``; or mark every row n/a with ``why``."""
-        for row, (fn, n, repeats) in rows.items():
+        """Time each row's ``(fn, configurations, repeats)``; or mark every row n/a with ``why``.
+
+        In rounds, each row once a round (while its repeats last): the rows a ratio compares, kinfk's
+        and pinocchio's, then see the same stretches of a shared machine's load, not minutes apart."""
+        times: dict[str, list[float]] = {}
+        for row, (_, n, _) in rows.items():
             self.configs[row] = n
             if why is not None:
                 self.us_per_config.setdefault(row, {})[robot] = f"n/a: {why}"
-                continue
-            times = best_of(fn, repeats)
-            self.us_per_config.setdefault(row, {})[robot] = min(times) / n * 1e6
-            self.raw_s[f"{row} / {robot}"] = times
+        for round_ in range(max((repeats for _, _, repeats in rows.values()), default=0) if why is None else 0):
+            for row, (fn, _, repeats) in rows.items():
+                if round_ < repeats:
+                    times.setdefault(row, []).extend(best_of(fn, 1))
+        for row, row_times in times.items():
+            self.us_per_config.setdefault(row, {})[robot] = min(row_times) / rows[row][1] * 1e6
+            self.raw_s[f"{row} / {robot}"] = row_times
 
     def value(self, row: str, robot: str) -> Value | None:
         for table in (self.us_per_config, self.load_ms, self.process_s, self.write_gb_per_s):
