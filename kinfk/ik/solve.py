@@ -7,6 +7,7 @@ the free joints' columns after the dof ones when ``free_joints``). Everything el
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING
 
@@ -99,6 +100,14 @@ def ik(
 
 
 def _check(settings: levenberg.Settings, seed: int) -> None:
+    s = settings
+    if (  # the plain case in plain Python (the checks below cost several microseconds a call)
+        type(s.position_tolerance) is float and type(s.rotation_tolerance) is float and type(s.posture_gain) is float
+        and type(s.max_iterations) is int and type(s.restarts) is int and type(seed) is int
+        and 0 < s.position_tolerance < math.inf and 0 < s.rotation_tolerance < math.inf and 0 <= s.posture_gain <= 1
+        and 1 <= s.max_iterations <= 1 << 31 and 0 <= s.restarts < draws.MAX_ATTEMPTS and 0 <= seed < 1 << 64
+    ):  # fmt: skip
+        return
     for name in ("position_tolerance", "rotation_tolerance"):
         value = getattr(settings, name)
         if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
@@ -110,8 +119,8 @@ def _check(settings: levenberg.Settings, seed: int) -> None:
     gain = settings.posture_gain
     if not (isinstance(gain, (int, float)) and np.isfinite(gain) and 0 <= gain <= 1):
         raise ArgumentError(f"ik: posture_gain={gain!r}; expected a number from 0 to 1")
-    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
-        raise ArgumentError(f"ik: seed={seed!r}; expected a whole number >= 0")
+    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or not 0 <= seed < 1 << 64:
+        raise ArgumentError(f"ik: seed={seed!r}; expected a whole number from 0 to 2**64 - 1")
 
 
 def _seeds(robot: Robot, q0: Configuration | None, lower: Array, upper: Array) -> tuple[Array, bool]:

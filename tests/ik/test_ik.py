@@ -229,6 +229,9 @@ def test_an_unreachable_target_returns_the_closest_pose() -> None:
         (lambda r: r.ik("tool0", np.eye(4), position_tolerance=0), kinfk.ArgumentError, "position_tolerance"),
         (lambda r: r.ik("tool0", np.eye(4), restarts=-1), kinfk.ArgumentError, "restarts"),
         (lambda r: r.ik("tool0", np.eye(4), restarts=1 << 20), kinfk.ArgumentError, "restarts=1048576"),
+        (lambda r: r.ik("tool0", np.eye(4), seed=1 << 64), kinfk.ArgumentError, "seed=18446744073709551616"),
+        (lambda r: r.ik("tool0", np.eye(4), seed=-1), kinfk.ArgumentError, "seed=-1"),
+        (lambda r: r.ik("tool0", np.eye(4), posture_gain=float("nan")), kinfk.ArgumentError, "posture_gain"),
         (lambda r: r.ik("tool0", np.eye(4), [0.0, 0.0]), kinfk.ConfigurationError, "shape|columns|joint"),
         (lambda r: r.ik("tool0", np.eye(4), np.full(6, 9.0)), kinfk.ConfigurationError, "outside"),
         (
