@@ -1,7 +1,8 @@
 /* cos and sin of n doubles, 4 at a time in a GCC vector (AVX2 where the CPU has it, else two SSE2
    halves, else plain doubles: the same additions and multiplications, each rounded once, no fused
    multiply-add, so every ISA gives the same bits), within 1 ulp of the exact values
-   (scripts/trig_error.py measures it). kinfk/solver/trig.py is the same computation in NumPy,
+   (scripts/trig_error.py: at most 0.764 ulp from mpmath's on 10^6 angles, 1 ulp from libm's on
+   10^8). kinfk/solver/trig.py is the same computation in NumPy,
    operation for operation: the two give the same bits, and the test in tests/solver/test_trig.py
    checks both against libm and the constants here against trig.py's.
 
@@ -122,23 +123,38 @@ KINFK_TRIG_INLINE void kinfk_trig4(const kinfk_trig_vd* x_, kinfk_trig_vd* cos_x
     *cos_x = (kinfk_trig_vd) ((cos_bits & ~tiny) | (one & tiny));
 }
 
+/* Values i..i+3 of kinfk_cos_sin (those at i + m and on, m < 4, are 0 and not stored): constant-size
+   copies (vector loads and stores) for a whole block. */
+KINFK_TRIG_INLINE void kinfk_trig_block(const double* x, double* c, double* s, ptrdiff_t m) {
+    kinfk_trig_vd xv = {0.0, 0.0, 0.0, 0.0}, cv, sv;
+    if (m == 4)
+        memcpy(&xv, x, sizeof xv);
+    else
+        for (ptrdiff_t j = 0; j < m; j++) xv[j] = x[j];
+    kinfk_trig4(&xv, &cv, &sv);
+    if (m == 4) {
+        memcpy(c, &cv, sizeof cv);
+        memcpy(s, &sv, sizeof sv);
+    } else {
+        for (ptrdiff_t j = 0; j < m; j++) {
+            c[j] = cv[j];
+            s[j] = sv[j];
+        }
+    }
+    kinfk_trig_vi outside = (kinfk_trig_vi) (((kinfk_trig_vi) xv & INT64_MAX) > (kinfk_trig_vi) ((kinfk_trig_vd) {KINFK_TRIG_LIMIT, KINFK_TRIG_LIMIT, KINFK_TRIG_LIMIT, KINFK_TRIG_LIMIT}));
+    if (outside[0] | outside[1] | outside[2] | outside[3])  /* beyond the reduction, NaN or infinite */
+        for (ptrdiff_t j = 0; j < m; j++)
+            if (outside[j]) {
+                c[j] = cos(x[j]);
+                s[j] = sin(x[j]);
+            }
+}
+
 /* c[i] = cos x[i], s[i] = sin x[i] for i < n. */
 KINFK_TRIG_ATTRIBUTES static void kinfk_cos_sin(const double* x, double* c, double* s, ptrdiff_t n) {
-    for (ptrdiff_t i = 0; i < n; i += 4) {
-        ptrdiff_t m = n - i < 4 ? n - i : 4;
-        kinfk_trig_vd xv = {0.0, 0.0, 0.0, 0.0}, cv, sv;
-        memcpy(&xv, x + i, m * sizeof(double));
-        kinfk_trig4(&xv, &cv, &sv);
-        kinfk_trig_vi outside = (kinfk_trig_vi) (((kinfk_trig_vi) xv & INT64_MAX) > (kinfk_trig_vi) ((kinfk_trig_vd) {KINFK_TRIG_LIMIT, KINFK_TRIG_LIMIT, KINFK_TRIG_LIMIT, KINFK_TRIG_LIMIT}));
-        memcpy(c + i, &cv, m * sizeof(double));
-        memcpy(s + i, &sv, m * sizeof(double));
-        if (outside[0] | outside[1] | outside[2] | outside[3])  /* beyond the reduction, NaN or infinite */
-            for (ptrdiff_t j = 0; j < m; j++)
-                if (outside[j]) {
-                    c[i + j] = cos(x[i + j]);
-                    s[i + j] = sin(x[i + j]);
-                }
-    }
+    ptrdiff_t i = 0;
+    for (; i + 4 <= n; i += 4) kinfk_trig_block(x + i, c + i, s + i, 4);
+    if (i < n) kinfk_trig_block(x + i, c + i, s + i, n - i);
 }
 #endif
 
