@@ -89,7 +89,8 @@ def solve(
         settings.position_tolerance, settings.rotation_tolerance, settings.max_iterations, settings.restarts,
         settings.posture_gain, compiled.CONSTANTS, seed, q, success, errors, iterations, 1,
     )  # fmt: skip
-    return IKResult(q[0], bool(success[0]), float(errors[0, 0]), float(errors[0, 1]), int(iterations[0]), (link,), {}, {})
+    p_err, r_err = errors[0].tolist()
+    return IKResult._made(q[0], bool(success[0]), p_err, r_err, int(iterations[0]), (link,))
 
 
 def _plan(robot: Robot, link: str, box: Box) -> _Plan | None:

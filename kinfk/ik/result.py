@@ -44,6 +44,19 @@ class IKResult:
     floating: Mapping[str, Array]
     planar: Mapping[str, Array]
 
+    @classmethod
+    def _made(
+        cls, q: Array, success: bool, position_error: float, rotation_error: float, iterations: int, links: tuple[str, ...]
+    ) -> IKResult:
+        """One target's result without free joints, built without the frozen dataclass's
+        per-field ``object.__setattr__`` (a single IK call's Python cost; the values are as given)."""
+        result = object.__new__(cls)
+        result.__dict__.update(
+            q=q, success=success, position_error=position_error, rotation_error=rotation_error,
+            iterations=iterations, links=links, floating={}, planar={},
+        )  # fmt: skip
+        return result
+
     def __repr__(self) -> str:
         if self.q.ndim == 1:
             return (
