@@ -74,9 +74,7 @@ def solve(
     if q0 is None:
         seed_q = plan.mid
     elif type(q0) is np.ndarray and q0.dtype == np.float64 and q0.shape == (robot.dof,):
-        seed_q = q0.reshape(1, -1)
-        if not (np.all(seed_q >= plan.box[0]) and np.all(seed_q <= plan.box[1])):  # also False for NaN
-            return None
+        seed_q = q0.reshape(1, -1)  # the kernel refuses one outside the box (NaN too): below
     else:
         return None
     q = np.empty((1, robot.dof))
@@ -84,11 +82,13 @@ def solve(
     errors = np.empty((1, 2))
     iterations = np.empty(1, dtype=np.int64)
     wr = 0.0 if position_only else 1.0
-    plan.kernel.ik(
+    outside = plan.kernel.ik(
         np.ascontiguousarray(target.reshape(1, 4, 4)), np.ascontiguousarray(seed_q), plan.motions, plan.box, 1.0, wr,
         settings.position_tolerance, settings.rotation_tolerance, settings.max_iterations, settings.restarts,
         settings.posture_gain, compiled.CONSTANTS, seed, q, success, errors, iterations, 1,
     )  # fmt: skip
+    if outside:
+        return None  # the general path says what is wrong with the seed
     p_err, r_err = errors[0].tolist()
     return IKResult._made(q[0], bool(success[0]), p_err, r_err, int(iterations[0]), (link,))
 

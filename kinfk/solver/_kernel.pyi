@@ -64,7 +64,7 @@ class Kernel:
         errors: NDArray[np.float64],
         iterations: NDArray[np.int64],
         threads: int,
-    ) -> None: ...
+    ) -> int: ...
 
 _P = TypeVar("_P")
 

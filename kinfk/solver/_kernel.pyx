@@ -314,13 +314,23 @@ cdef class Kernel:
         AT_BOUND, PROGRESS, EXTENDED_LIMIT); restarts drawn from ``seed`` as kinfk/ik/draws.py. Fills ``q`` (N, dof) with the
         best configuration met, ``success`` (N,), ``errors`` (N, 2: position m, rotation rad) and
         ``iterations`` (N,); over ``threads`` OpenMP threads, a target to a thread at a time (1: a
-        plain loop); the values do not depend on the threads."""
+        plain loop); the values do not depend on the threads. Returns 0, or k > 0 when seed row
+        k - 1 is not within the box (NaN included): then nothing is solved."""
         cdef Py_ssize_t N = q.shape[0], dof = q.shape[1], n
         assert dof > 0 and box.shape[0] == 5 and box.shape[1] == dof and q_start.shape[1] == dof
         assert targets.shape[0] in (1, N) and q_start.shape[0] in (1, N) and free.shape[0] in (1, N)
         assert success.shape[0] == N and errors.shape[0] == N and errors.shape[1] == 2 and iterations.shape[0] == N
         if N == 0:
-            return
+            return 0
+        cdef const double* b0 = &box[0, 0]
+        cdef const double* q0 = &q_start[0, 0]
+        cdef Py_ssize_t j
+        cdef double v
+        for n in range(q_start.shape[0]):  # a seed outside the box (or NaN): nothing is solved
+            for j in range(dof):
+                v = q0[n * dof + j]
+                if not (b0[j] <= v and v <= b0[dof + j]):
+                    return n + 1
         cdef Program p = self._program()
         cdef IKSettings s
         s.sp, s.sr = sqrt(position_weight), sqrt(orientation_weight)
@@ -334,9 +344,7 @@ cdef class Kernel:
         cdef double[:, ::1] scratch = np.empty((max(threads, 1), width))
         cdef double* s0 = &scratch[0, 0]
         cdef const double* t0 = &targets[0, 0, 0]
-        cdef const double* q0 = &q_start[0, 0]
         cdef const double* f0 = &free[0, 0, 0, 0]
-        cdef const double* b0 = &box[0, 0]
         cdef double* out = &q[0, 0]
         cdef unsigned char* ok = &success[0]
         cdef double* err = &errors[0, 0]
@@ -349,6 +357,7 @@ cdef class Kernel:
             with nogil:  # no OpenMP call: see _batch
                 for n in range(N):
                     _ik_target(&p, &s, n, dof, t0, tstride, q0, qstride, f0, fstride, b0, out, ok, err, it, s0)
+        return 0
 
     cdef Py_ssize_t _batch(
         self, const double[:, ::1] q, const double[:, :, :, ::1] free, const Py_ssize_t* select,

@@ -52,7 +52,7 @@ class IKKernel(Protocol):
         errors: Array,
         iterations: NDArray[np.int64],
         threads: int,
-    ) -> None: ...
+    ) -> int: ...  # 0, or 1 + the first seed row outside the box (nothing solved then)
 
 
 def ik_kernel(program: Program) -> IKKernel | None:
@@ -91,9 +91,10 @@ def run_ik(
     success = np.empty(n, dtype=np.uint8)
     errors = np.empty((n, 2))
     iterations = np.empty(n, dtype=np.int64)
-    kernel.ik(
+    outside = kernel.ik(
         np.ascontiguousarray(targets, dtype=float), np.ascontiguousarray(q_start, dtype=float), _motions(program, n, free),
         np.ascontiguousarray(box, dtype=float), *weights, *tolerances, max_iterations, restarts, posture_gain, constants,
         seed, q, success, errors, iterations, threads_for(n, threads, IK_THREADED_FROM),
     )  # fmt: skip
+    assert not outside, "the seeds were checked within the box (kinfk.ik.solve)"
     return q, success.astype(bool), errors[:, 0], errors[:, 1], iterations

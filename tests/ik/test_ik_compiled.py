@@ -204,3 +204,16 @@ def test_a_process_forked_after_a_threaded_batch_still_solves() -> None:
         child.kill()
         pytest.fail("the forked child hung in its IK batch")
     assert queue.get(timeout=5) >= 99
+
+
+def test_a_plain_call_with_a_seed_outside_the_box_is_refused_as_the_general_path_refuses() -> None:
+    """The lean path hands the seed to the kernel, which refuses one outside the box (or NaN)
+    before solving; the call then takes the general path, whose one-line error names the joint."""
+    robot = kinfk.load(ROBOTS / "ur5.urdf", kernel="compiled")
+    T = robot.fk(np.zeros(6))["tool0"]
+    for value, message in ((7.0, "outside"), (np.nan, "NaN")):
+        q0 = np.zeros(6)
+        q0[2] = value
+        with pytest.raises(kinfk.ConfigurationError, match=message):
+            robot.ik("tool0", T, q0)
+    assert robot.ik("tool0", T, np.zeros(6)).iterations == 0
