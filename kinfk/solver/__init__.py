@@ -7,8 +7,8 @@
 - :mod:`~kinfk.solver.choice`: the kernels this installation has, and a robot's kernel and
   threads settings with their defaults.
 - :mod:`~kinfk.solver.protocol`: the motion kinds and the interface every kernel implements.
-- the kernels: the compiled one (``_kernel.pyx`` with its C in ``_kernel.h`` and
-  ``_kernel_solve.h``, Cython, threading over configurations for large batches) where it was
+- the kernels: the compiled one (``_kernel.pyx``, its C in ``_kernel.h``, ``_kernel_solve.h`` and
+  ``_kernel_trig.h`` declared for Cython in ``_kernel.pxd``, threading over configurations for large batches) where it was
   built, and :mod:`~kinfk.solver.numpy_kernel`, the same recursion in NumPy, always there.
 
 The kernels return arrays; :class:`kinfk.Robot` wraps them in :class:`~kinfk.Poses`.
