@@ -99,6 +99,21 @@ def from_xyz_quat_xyzw(xyz: Sequence[float], quat_xyzw: Sequence[float]) -> Arra
     )
 
 
+def rotations_from_quat_wxyz(quat_wxyz: ArrayLike) -> Array:
+    """Rotation matrices (..., 3, 3) of unit quaternions (..., 4) in w, x, y, z order (the
+    batched form of :func:`from_xyz_quat_xyzw`'s rotation: Murray, Li, Sastry, eq. A.13)."""
+    w, x, y, z = np.moveaxis(np.asarray(quat_wxyz, dtype=float), -1, 0)
+    R: Array = np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
+            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
+            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
+    return R
+
+
 def as_rpy(R: ArrayLike) -> Array:
     """Roll, pitch, yaw (radians) of rotation matrices (..., 3, 3), inverse of :func:`from_rpy`.
 

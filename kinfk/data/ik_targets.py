@@ -113,15 +113,7 @@ def target_poses(layout: TargetLayout, values: np.ndarray, where: str, first_row
             raise ConfigurationError(
                 f"{where}: row {first_row + k} (0-based): quaternion of length {norm[k]:.6g}; expected a unit quaternion"
             )
-        w, x, y, z = (quat_wxyz / norm[:, None]).T
-        T[:, :3, :3] = np.stack(
-            [
-                np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
-                np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
-                np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
-            ],
-            -2,
-        )  # the rotation of a unit quaternion (Murray, Li, Sastry, eq. A.13), as transforms writes it
+        T[:, :3, :3] = transforms.rotations_from_quat_wxyz(quat_wxyz / norm[:, None])
         return T
     rpy = np.radians(values[:, 3:6]) if form == "rpy_deg" else values[:, 3:6]
     T[:, :3, :3] = [transforms.from_rpy(angles) for angles in rpy]

@@ -30,7 +30,7 @@ if TYPE_CHECKING:
     from numpy.typing import NDArray
 
     from ..robot import Robot
-    from ..solver.run_ik import IKKernel
+    from ..solver._kernel import Kernel as IKKernel
     from ..typing import Array
     from . import levenberg
 

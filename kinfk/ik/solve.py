@@ -51,7 +51,7 @@ def ik(
     if (plain := lean.solve(robot, link, target, q0, options, settings, seed, _lean_box)) is not None:
         return plain  # one plain target on the compiled loop, its checks and setup kept lean
     found, n_targets, single = tasks(link, target, position_only, robot.link)
-    lower, upper = bounds.box(robot)
+    lower, upper = robot.ik_limits
     seeds, single_seed = _seeds(robot, q0, lower, upper)
     n = max(n_targets, len(seeds))
     if n_targets not in (1, n) or len(seeds) not in (1, n):
@@ -62,8 +62,7 @@ def ik(
     joints = free_columns.free_joints(robot.model)
     if free_base and not joints:
         raise ArgumentError(f"ik(free_base=True): robot '{robot.name}' has no floating or planar joint to move")
-    given = robot.fk(q_start, links=(robot.root,), floating=floating, planar=planar)  # checks the free values
-    del given
+    robot.fk(q_start, links=(robot.root,), floating=floating, planar=planar)  # refuses bad free values as fk does
     free = _free_values(robot, joints, floating, planar, n)
     start: levenberg.State = {"q": q_start, **free}
     moving = joints if free_base else ()
@@ -172,25 +171,16 @@ def _moving(robot: Robot, links: list[str]) -> NDArray[np.bool_]:
     """(dof,) whether joint i moves one of ``links``: on a path root -> link, itself or through a
     mimic follower there. Restarts redraw only these; the steps leave the others alone anyway
     (their Jacobian columns are zero)."""
-    by_child = {joint.child: joint for joint in robot.joints}
-    index = {name: i for i, name in enumerate(robot.joint_names)}
-    moves = np.zeros(robot.dof, dtype=bool)
-    seen: set[str] = set()
-    for link in links:
-        while link in by_child and link not in seen:
-            seen.add(link)
-            joint = by_child[link]
-            leader = robot.model.mimic_of[joint.name].joint if joint.name in robot.model.mimic_of else joint.name
-            if leader in index:
-                moves[index[leader]] = True
-            link = joint.parent
-    return moves
+    on_paths = frozenset().union(*(free_columns.above(robot.model, link) for link in links))
+    mimic_of = robot.model.mimic_of
+    leaders = {mimic_of[name].joint if name in mimic_of else name for name in on_paths}
+    return np.array([name in leaders for name in robot.joint_names], dtype=bool)
 
 
 def _lean_box(robot: Robot, link: str) -> tuple[Array, Array, Array, Array, NDArray[np.bool_]]:
     """What :func:`ik` hands the compiled loop for one link: the box, the restart range, and
     which joints a restart redraws (:mod:`.lean` keeps it per robot and link)."""
-    lower, upper = bounds.box(robot)
+    lower, upper = robot.ik_limits
     return (lower, upper, *_restart_range(robot, lower, upper), _moving(robot, [link]))
 
 

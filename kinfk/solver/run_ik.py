@@ -11,7 +11,7 @@ written once there).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -21,38 +21,13 @@ if TYPE_CHECKING:
     from numpy.typing import NDArray
 
     from ..typing import Array
+    from ._kernel import Kernel as IKKernel  # the compiled kernel's types (_kernel.pyi), its ik among them
     from .program import Program
 
 # Targets from which a batch is split over threads: each target runs tens to thousands of kernel
 # passes (about 1-2 µs each on UR5 and Panda), so 64 targets are already far more work than
 # starting the threads costs, where plain poses need THREADED_FROM configurations.
 IK_THREADED_FROM = 64
-
-
-class IKKernel(Protocol):
-    """A kernel with IK compiled in (kinfk/solver/_kernel.pyx's ``Kernel.ik``)."""
-
-    def ik(
-        self,
-        targets: Array,
-        q_start: Array,
-        free: Array,
-        box: Array,
-        position_weight: float,
-        orientation_weight: float,
-        position_tolerance: float,
-        rotation_tolerance: float,
-        max_iterations: int,
-        restarts: int,
-        posture_gain: float,
-        constants: tuple[float, ...],
-        seed: int,
-        q: Array,
-        success: NDArray[np.uint8],
-        errors: Array,
-        iterations: NDArray[np.int64],
-        threads: int,
-    ) -> int: ...  # 0, or 1 + the first seed row outside the box (nothing solved then)
 
 
 def ik_kernel(program: Program) -> IKKernel | None:

@@ -28,17 +28,6 @@ const kinfkDrag = (() => {
     ]; // prettier-ignore
   }
 
-  // A rotation by phi about the unit axis (Rodrigues), row-major 4x4.
-  function turn([x, y, z], phi) {
-    const c = Math.cos(phi), s = Math.sin(phi), t = 1 - c;
-    return [
-      c + t * x * x, t * x * y - s * z, t * x * z + s * y, 0,
-      t * x * y + s * z, c + t * y * y, t * y * z - s * x, 0,
-      t * x * z - s * y, t * y * z + s * x, c + t * z * z, 0,
-      0, 0, 0, 1,
-    ]; // prettier-ignore
-  }
-
   // A number with at most DECIMALS decimals, no trailing zeros, no exponent (argparse would take
   // -1e-07 for an option), no -0.
   function number(v) {
@@ -156,7 +145,7 @@ const kinfkDrag = (() => {
       [T[3], T[7], T[11]] = [press.centre.x + d.x, press.centre.y + d.y, press.centre.z + d.z];
     } else if (d.length() > 0) {
       const axis = new THREE.Vector3().crossVectors(press.normal, d).normalize();
-      const R = kinfkMath.multiply(turn([axis.x, axis.y, axis.z], d.length() / (TURN * radius)), press.T);
+      const R = kinfkMath.multiply(kinfkMath.motion("revolute", [axis.x, axis.y, axis.z], d.length() / (TURN * radius)), press.T);
       for (const i of [0, 1, 2, 4, 5, 6, 8, 9, 10]) T[i] = R[i];
     }
     return T;

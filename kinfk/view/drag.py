@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import ConfigurationError, KinfkError, printable
-from ..ik import IKResult, bounds
+from ..ik import IKResult
 from ..robot import Robot
 
 CLOSER_M, CLOSER_RAD = 1e-3, 1e-3  # how much nearer a restart's answer must come to be worth a jump
@@ -48,7 +48,7 @@ def answer(
         return {**reply, "error": "the page shows a robot drawn before this one; it is being redrawn"}
     try:
         link, target, q = _read(robot, request)
-        lower, upper = bounds.box(robot)
+        lower, upper = robot.ik_limits
         seed = np.clip(q, lower, upper)
         result = robot.ik(link, target, q0=seed, floating=floating, planar=planar, restarts=0)
         if not result.success:  # restarts from random configurations: taken if one reaches the pose or comes clearly closer

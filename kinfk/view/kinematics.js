@@ -133,5 +133,5 @@ const kinfkMath = (() => {
     return words.join(" ");
   }
 
-  return { identity, multiply, evaluate, rpy, quatWxyz, fixed6, fmt, poseText, qText, command };
+  return { identity, multiply, motion, evaluate, rpy, quatWxyz, fixed6, fmt, poseText, qText, command };
 })();

@@ -219,3 +219,16 @@ def test_inverse_of_rigid_transforms() -> None:
         np.testing.assert_allclose(T_inv @ T, np.eye(4), rtol=0, atol=1e-11)  # translations up to 5 m
         np.testing.assert_allclose(T @ T_inv, np.eye(4), rtol=0, atol=1e-11)
         np.testing.assert_array_equal(tf.inverse(T), T_inv)
+
+
+def test_rotations_from_quat_wxyz_equal_rodrigues_of_the_same_axis_and_angle() -> None:
+    """q = (cos(a/2), sin(a/2) u) is the rotation by a about the unit u: against rot_axis, batched."""
+    rng = np.random.default_rng(SEED)
+    axes = rng.normal(size=(20, 3))
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    angles = rng.uniform(-np.pi, np.pi, 20)
+    quats = np.column_stack([np.cos(angles / 2), np.sin(angles / 2)[:, None] * axes])
+    R = tf.rotations_from_quat_wxyz(quats)
+    assert R.shape == (20, 3, 3)
+    for k in range(20):
+        assert np.allclose(R[k], tf.rot_axis(axes[k], angles[k]), atol=ORACLE_TOL)

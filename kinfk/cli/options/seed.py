@@ -9,7 +9,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ...ik.bounds import box, mid
+from ...ik.bounds import mid
 from ...robot import Robot
 from ..command import UsageError
 from ..messages import note
@@ -23,7 +23,7 @@ def seed(robot: Robot, args: argparse.Namespace) -> tuple[np.ndarray | None, lis
     if not args.q:
         return None, []
     given = parse_joint_values(robot, args.q, args.deg)
-    lower, upper = box(robot)
+    lower, upper = robot.ik_limits
     middle = mid(lower, upper)
     q0 = np.array([given.get(name, float(middle[k])) for k, name in enumerate(robot.joint_names)])
     outside = np.flatnonzero((q0 < lower) | (q0 > upper))
