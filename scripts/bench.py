@@ -23,8 +23,20 @@ ratios issues 6, 15 and 28 state their targets in, each marked PASS or FAIL unde
   its OpenMP threads);
 - yourdfpy: ``update_cfg(q)`` then ``get_transform(link, base)`` for every link (few configurations: slow);
 - urchin (if installed): ``link_fk_batch``;
-- load time of each, and ``kinfk pose PANDA --link panda_hand`` as a whole process next to
-  ``python -c "import numpy"``;
+- load time of each;
+- whole processes, wall time (best of REPEATS, in rounds): ``python -c "import kinfk"`` and
+  ``python -m kinfk pose PANDA --link panda_hand`` next to ``python -c "import numpy"`` and
+  pinocchio's ``python -c "import pinocchio as pin; m = pin.buildModelFromUrdf(PANDA); d =
+  m.createData(); pin.forwardKinematics(m, d, pin.neutral(m)); pin.updateFramePlacements(m, d)"``;
+- ``kinfk check`` over the description packages of scripts/bench_check.py's CHECK_PACKAGES (each
+  at its listed version: example-robot-data as installed, the others unpacked under
+  KINFK_BENCH_PACKAGES, default /tmp/real23/pkgs; a package missing or at another version is an
+  n/a row): ``kinfk check --no-config --format json FOLDER`` as one process, its wall time, files
+  checked and findings by severity (its exit 1 on an error is a finding, not a failed row); next
+  to it pinocchio's ``buildModelFromUrdf`` over the same folder's .urdf files in one process (the
+  process, and its loop alone) and Debian's ``check_urdf`` on each of them as a process (where
+  installed): neither reads xacro, so their file counts are the .urdf files only; seconds and
+  files/s, best of SLOW_REPEATS, no target (issue 28 sets none);
 - with ``--big``: a 10^7-configuration one-link batch streamed through ``kinfk pose --configs``,
   its wall time and peak resident memory (``/usr/bin/time -f %M``).
 
@@ -41,7 +53,7 @@ tree's (``import kinfk`` and ``python -m kinfk`` with the repository first on th
 copy installed in site-packages.
 Environment variables are left as they are (see OPENBLAS_CORETYPE in the printed header).
 
-    python scripts/bench.py                  # about a minute
+    python scripts/bench.py                  # a few minutes
     python scripts/bench.py --big            # adds the streamed 10^7 batch (+30 s or more, 2 GB of temporary files)
     python scripts/bench.py --json bench.json
     python scripts/bench.py --dask           # only: 10^8 Panda rows Parquet to Parquet, one process vs Dask (minutes, ~9 GB)
@@ -74,7 +86,8 @@ sys.path.insert(0, str(REPO))
 
 import numpy as np  # noqa: E402
 import pinocchio as pin  # noqa: E402
-from bench_jacobian import (  # noqa: E402  (scripts/, first on the path when this script runs)
+from bench_check import CHECK_PACKAGES, bench_packages, report_packages  # noqa: E402  (scripts/, first on the path)
+from bench_jacobian import (  # noqa: E402
     JAC_BATCH,
     JAC_SINGLE,
     NP_JAC_BATCH,
@@ -122,6 +135,12 @@ URCHIN_ALL, URCHIN_ONE = "urchin batched, all links", "urchin batched, one link"
 LOAD_KINFK, LOAD_PIN = "kinfk.load", "pin.buildModelFromUrdf"
 LOAD_YDF, LOAD_URCHIN = "yourdfpy URDF.load (no meshes)", "urchin URDF.load (lazy meshes)"
 POSE_CMD, NUMPY_CMD = "kinfk pose PANDA --link panda_hand", 'python -c "import numpy"'
+IMPORT_CMD, PIN_CMD = 'python -c "import kinfk"', "pinocchio: build PANDA, fk + frames"
+# PIN_CMD's process: what `kinfk pose PANDA --link panda_hand` does, in pinocchio (PANDA: the file's path).
+PIN_PROCESS_SCRIPT = (
+    "import pinocchio as pin; m = pin.buildModelFromUrdf({path!r}); d = m.createData();"
+    " pin.forwardKinematics(m, d, pin.neutral(m)); pin.updateFramePlacements(m, d)"
+)
 # Write rates (GB/s of the output array of the batched all-link fk, N_BATCH configurations).
 RATE_KINFK, RATE_NUMPY = "kinfk fk(Q, out=buffer)", "kinfk numpy fk(Q, out=buffer)"
 RATE_COPYTO, RATE_FILL = "np.copyto(buffer, src)", "buffer.fill(0.0)"
@@ -211,6 +230,8 @@ class Results:
     write_gb_per_s: dict[str, dict[str, Value]] = dataclasses.field(default_factory=dict)
     output_mb: dict[str, float] = dataclasses.field(default_factory=dict)  # robot -> the batched all-link output array
     big: dict[str, Any] = dataclasses.field(default_factory=dict)
+    # distribution -> its version, folder and `kinfk check` / pinocchio / check_urdf rows (scripts/bench_check.py)
+    check_packages: dict[str, dict[str, Any]] = dataclasses.field(default_factory=dict)
     targets: list[dict[str, Any]] = dataclasses.field(default_factory=list)
     numpy_ratios: list[dict[str, Any]] = dataclasses.field(default_factory=list)
     raw_s: dict[str, list[float]] = dataclasses.field(default_factory=dict)  # every repeat, for the curious
@@ -465,24 +486,49 @@ def write_rates(robot: str, buffer: np.ndarray, res: Results) -> None:
 
 
 def bench_process(panda: pathlib.Path, res: Results) -> None:
-    """Whole-process wall time of `kinfk pose` and of importing numpy, best of REPEATS each.
+    """Whole-process wall time of ``import kinfk``, `kinfk pose`, importing numpy and pinocchio's
+    load + fk of Panda, best of REPEATS each, in rounds (every command once a round).
 
     kinfk's bytecode is compiled first, as `pip install` does for an installed package (numpy's
     is): where PYTHONDONTWRITEBYTECODE is set, a working tree would otherwise be compiled from
-    source at every start, which no installed kinfk ever is.
+    source at every start, which no installed kinfk ever is. The kinfk rows are n/a unless the
+    process imports this working tree's kinfk.
     """
     compileall.compile_dir(str(REPO / "kinfk"), quiet=1)
     commands = {
+        IMPORT_CMD: [sys.executable, "-c", "import kinfk"],
         POSE_CMD: [sys.executable, "-m", "kinfk", "pose", str(panda), "--link", "panda_hand"],
         NUMPY_CMD: [sys.executable, "-c", "import numpy"],
+        PIN_CMD: [sys.executable, "-c", PIN_PROCESS_SCRIPT.format(path=str(panda))],
     }
+    # cwd=REPO: `python -c` and `python -m kinfk` then import this working tree's kinfk (checked here).
+    where = subprocess.run(
+        [sys.executable, "-c", "import kinfk; print(kinfk.__file__)"], cwd=REPO, capture_output=True, text=True
+    )
+    imported = pathlib.Path(where.stdout.strip() or ".").resolve()
+    tree = REPO / "kinfk" / "__init__.py"
+    runs: dict[str, Callable[[], object]] = {}
     for row, cmd in commands.items():
-        # cwd=REPO: `python -m kinfk` then runs this working tree's kinfk.
+        if row in (IMPORT_CMD, POSE_CMD) and imported != tree:
+            res.process_s[row] = {
+                "Panda": f"n/a: the process imports {where.stdout.strip() or where.stderr.strip()[-80:]}, not {tree}"
+            }
+            continue
         run = functools.partial(subprocess.run, cmd, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         first = run()
-        ok = first.returncode == 0
-        seconds = min(best_of(run, REPEATS)) if ok else f"n/a: exit {first.returncode}: {first.stderr.strip()[-120:]}"
-        res.process_s[row] = {"Panda": seconds}
+        if first.returncode == 0:
+            runs[row] = run
+        else:
+            res.process_s[row] = {"Panda": f"n/a: exit {first.returncode}: {first.stderr.strip()[-120:]}"}
+    times: dict[str, list[float]] = {}
+    for _ in range(REPEATS):
+        for row, again in runs.items():
+            times.setdefault(row, []).extend(best_of(again, 1))
+    for row in commands:  # in the order above
+        if row in times:
+            res.process_s[row] = {"Panda": min(times[row])}
+            res.raw_s[f"{row} / Panda"] = times[row]
+    res.process_s = {row: res.process_s[row] for row in commands}
 
 
 def bench_big(panda: pathlib.Path, res: Results) -> None:
@@ -623,6 +669,7 @@ def report(res: Results, robots: list[str]) -> None:
         for value, rows in why.items():
             if isinstance(value, str):  # the reason behind n/a cells, once each
                 print(f"  {value} ({'; '.join(rows)})")
+    report_packages(res.check_packages, SLOW_REPEATS)
     if res.big:
         print(f"\n--big: kinfk pose --configs ({N_BIG:,} Panda configurations) --link panda_hand -o out.npy, one run")
         b = res.big
@@ -691,6 +738,8 @@ def main(argv: list[str] | None = None) -> int:
             return 1
     panda = root / ROBOTS["Panda"][0]
     bench_process(panda, res)
+    print(f"\nkinfk check over {len(CHECK_PACKAGES)} description packages ...", flush=True)
+    res.check_packages = bench_packages(root, REPO, SLOW_REPEATS)
     if args.big:
         print(f"\nstreaming {N_BIG:,} configurations through kinfk pose ...", flush=True)
         bench_big(panda, res)
