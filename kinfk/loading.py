@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import os
 from collections.abc import Collection, Iterable, Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from . import urdf
 from .errors import ArgumentError
 from .robot import Robot
 from .urdf.read_options import ReadOptions
+
+if TYPE_CHECKING:
+    from .urdf.xacro.located import SourceMap
 
 
 def load(
@@ -29,7 +32,10 @@ def load(
     """Load the robot file at ``path``: URDF, or ``.xacro`` expanded with the xacro package.
 
     Lenient by default: a file loads when its kinematics is defined, and every finding about the
-    rest (inertials, geometry, limits, ...) is kept in ``robot.findings``. xacro runs without code
+    rest (inertials, geometry, limits, ...) is kept in ``robot.findings``. A file whose kinematics
+    is written plainly (:mod:`kinfk.urdf.kinematics`) is posed from a first read of its joints, and
+    the rest of it is read the first time ``robot.findings``, ``robot.model`` or ``robot.link()``
+    is asked for (the same findings; ``strict`` reads it all at once). xacro runs without code
     execution, reading files only below the file's folder (or package) and the package folders
     (README, Safety); its findings are at the xacro source that wrote them, with the macro calls
     that made them, and ``robot.model.file`` names xacro's output ``PATH#expanded``.
@@ -67,8 +73,17 @@ def load(
         xacro_args=xacro_args, packages=packages, package_dirs=package_dirs,
         xacro=xacro, trust_xacro=trust_xacro, xacro_env=xacro_env,
     )  # fmt: skip
-    model = urdf.load(path, options, strict)
-    return Robot(model, kernel=kernel, threads=threads)
+    text = urdf.read_robot_file(path, options)
+    return _robot(text.data, text.label, strict, text.sources, kernel, threads)
+
+
+def _robot(data: bytes, file: str, strict: bool, sources: SourceMap | None, kernel: str | None, threads: int | None) -> Robot:
+    """The robot of URDF text: a plainly written file's kinematics first, the rest read when
+    asked for (:mod:`kinfk.urdf.kinematics`); any other file, and any with ``strict``, read in full now."""
+    read = None if strict else urdf.read_plain(data, file, sources)
+    if read is None:
+        return Robot(urdf.parse(data, file, strict, sources), kernel=kernel, threads=threads)
+    return Robot(read[0], kernel=kernel, threads=threads, details=read[1])
 
 
 def load_string(
@@ -89,7 +104,7 @@ def load_string(
         InvalidRobotError: as for :func:`load` (:class:`~kinfk.URDFSyntaxError`: not well-formed, safe XML).
         ArgumentError: ``kernel`` or ``threads`` is not as :func:`load` describes.
     """
-    return Robot(urdf.parse(text, file, strict), kernel=kernel, threads=threads)
+    return _robot(text.encode("utf-8") if isinstance(text, str) else text, file, strict, None, kernel, threads)
 
 
 def from_yourdfpy(urdf: Any, *, strict: bool = False, kernel: str | None = None, threads: int | None = None) -> Robot:

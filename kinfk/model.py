@@ -12,7 +12,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import Field, dataclass, field, fields
 from enum import Enum
-from functools import cached_property
 from typing import TYPE_CHECKING, Any, ClassVar, Literal, get_args
 
 import numpy as np
@@ -59,6 +58,17 @@ class Motion(str, Enum):
 
     def __str__(self) -> str:
         return self.value
+
+
+# (joint type, principal axis letter or None) -> M_i: R_x, R_y, R_z about a principal axis, R_axis
+# about any other, T_* for prismatic joints; fixed, planar and floating whatever their axis.
+_MOTIONS: dict[tuple[str, str | None], Motion] = {
+    (jtype, letter): Motion(jtype)
+    if jtype in ("fixed", "planar", "floating")
+    else Motion(f"{'T' if jtype == 'prismatic' else 'R'}_{letter or 'axis'}")
+    for jtype in JOINT_TYPES
+    for letter in ("x", "y", "z", None)
+}
 
 
 class _Rebuilt:
@@ -126,20 +136,23 @@ class Joint(_Rebuilt):
         object.__setattr__(self, "axis", readonly(self.axis))
         assert self.type in JOINT_TYPES, self.type
         assert self.origin.shape == (4, 4) and self.axis.shape == (3,)
+        # Derived once, as plain attributes (not fields: type and axis decide them), where a
+        # functools.cached_property would take a lock on its first read (Python 3.11) for every
+        # joint of every load.
+        principal = _PRINCIPAL.get(tuple(self.axis.tolist()))
+        vars(self).update(_principal_axis=principal, _motion=_MOTIONS[self.type, principal[0] if principal else None])
 
-    @cached_property
+    @property
     def principal_axis(self) -> tuple[PrincipalAxis, float] | None:
         """``("x"|"y"|"z", +1.0|-1.0)`` when the axis is exactly a principal axis or its negative."""
-        return _PRINCIPAL.get(tuple(self.axis.tolist()))
+        principal: tuple[PrincipalAxis, float] | None = vars(self)["_principal_axis"]
+        return principal
 
-    @cached_property
+    @property
     def motion(self) -> Motion:
         """Which M_i(phi) this joint applies after its constant offset C_i."""
-        if self.type in ("fixed", "planar", "floating"):
-            return Motion(self.type)
-        principal = self.principal_axis
-        prefix = "T" if self.type == "prismatic" else "R"
-        return Motion(f"{prefix}_{principal[0] if principal else 'axis'}")
+        motion: Motion = vars(self)["_motion"]
+        return motion
 
     @property
     def dof(self) -> int:

@@ -50,6 +50,10 @@ class Robot(CompiledRobot):
     this machine's cores, at most 8 (:mod:`kinfk.solver.choice`). A pickled robot keeps the
     settings it was given; a default is chosen again where it is unpickled.
 
+    ``details`` (for :func:`kinfk.load`): the text of the file ``model`` holds only the kinematics
+    of (:mod:`kinfk.urdf.kinematics`), read in full when :attr:`model`, :attr:`findings` or a
+    :meth:`link` is first asked for.
+
     Raises:
         ArgumentError: ``kernel`` is not 'compiled', 'numpy' or None (or names a compiled
             kernel this install lacks), or ``threads`` is not a positive integer or None.
@@ -270,7 +274,7 @@ class Robot(CompiledRobot):
         """The names of ``jacobian(..., free_joints=True)``'s columns after the dof ones:
         ``JOINT.vx JOINT.vy JOINT.vz JOINT.wx JOINT.wy JOINT.wz`` per floating joint, then
         ``JOINT.v1 JOINT.v2 JOINT.w`` per planar joint, each kind in the file's order."""
-        return free_columns.column_names(self.model)
+        return free_columns.column_names(self._tree)
 
     def _free_jacobian(
         self,
@@ -288,11 +292,11 @@ class Robot(CompiledRobot):
         tail = (6, self._dof + len(self.free_column_names))
         q_batch, free, single = self._inputs(program, q, floating, planar, out, tail, offset)
         J_dof = run_jacobian(program, q_batch, offset, frame == "local", self._threads, free, pose=False)[0]
-        joints = free_columns.free_joints(self.model)
+        joints = free_columns.free_joints(self._tree)
         poses = self.fk(q, links=(link, *(j.child for j in joints)), floating=floating, planar=planar)
         Ts = {name: T.reshape(-1, 4, 4) for name, T in poses.items()}  # (N, 4, 4) each
         T_child = {j.name: Ts[j.child] for j in joints}
-        J_free = free_columns.columns(self.model, link, Ts[link], T_child, offset, frame == "local")
+        J_free = free_columns.columns(self._tree, link, Ts[link], T_child, offset, frame == "local")
         J = np.concatenate([J_dof, J_free], axis=2, out=out)
         return J[0] if single else J
 
@@ -371,10 +375,10 @@ class Robot(CompiledRobot):
         assert T is not None  # asked for (pose=True)
         if not free_joints:
             return J, T
-        joints = free_columns.free_joints(self.model)
+        joints = free_columns.free_joints(self._tree)
         kinds = {kind: {j.name: free[j.name] for j in joints if j.type == kind} for kind in ("floating", "planar")}
         poses = self.fk(q, links=tuple(j.child for j in joints), floating=kinds["floating"], planar=kinds["planar"])
-        J_free = free_columns.columns(self.model, link, T, {j.name: poses[j.child] for j in joints}, _ORIGIN, False)
+        J_free = free_columns.columns(self._tree, link, T, {j.name: poses[j.child] for j in joints}, _ORIGIN, False)
         return np.concatenate([J, J_free], axis=2), T
 
     def _poses(self, links: list[str], q: Configuration, floating: FreeValues, planar: FreeValues) -> list[Array]:

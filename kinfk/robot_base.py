@@ -20,23 +20,40 @@ if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
     from .typing import Array
+    from .urdf.kinematics import DeferredModel
 
 
 class RobotBase:
     """The names, joints, links and limits of ``model`` (see :class:`kinfk.Robot`)."""
 
-    def __init__(self, model: RobotModel) -> None:
-        self.model = model
+    def __init__(self, model: RobotModel, details: DeferredModel | None = None) -> None:
+        # ``details``: the file's text, when ``model`` holds only its kinematics (links by name,
+        # no findings; kinfk.urdf.kinematics): the full model is read from it when first asked for.
+        self._tree = model  # what the poses are computed from: equal to the full model's joints and tree
+        self._details = details
+        self._model = model if details is None else None
         self._joint_by_name = {j.name: j for j in model.joints}
         self._joint_set = frozenset(model.joint_names)
-        self._link_by_name = {link.name: link for link in model.links}
         self._link_names = (model.root, *(j.child for j in model.joints))  # the solver's order: the tree's
+        self._link_set = frozenset(self._link_names)
+
+    @property
+    def model(self) -> RobotModel:
+        """The frozen :class:`~kinfk.RobotModel` the robot was built from: its links with their
+        inertials, visuals and collisions, its materials and every finding. ``kinfk.load`` reads a
+        plainly written file's kinematics first and the rest of the file here, the first time the
+        model (or :attr:`findings`, or a :meth:`link`) is asked for."""
+        model = self._model
+        if model is None:
+            assert self._details is not None
+            model = self._model = self._details.read()
+        return model
 
     # --- what the robot is -------------------------------------------------------------------
     @property
     def name(self) -> str:
         """The ``<robot name>``."""
-        return self.model.name
+        return self._tree.name
 
     @property
     def findings(self) -> tuple[Finding, ...]:
@@ -47,7 +64,7 @@ class RobotBase:
     @property
     def root(self) -> str:
         """The root link: the frame every pose is expressed in."""
-        return self.model.root
+        return self._tree.root
 
     @property
     def joint_names(self) -> tuple[str, ...]:
@@ -55,12 +72,12 @@ class RobotBase:
 
         This is the order of ``q``.
         """
-        return self.model.joint_names
+        return self._tree.joint_names
 
     @property
     def dof(self) -> int:
         """``len(joint_names)``."""
-        return len(self.model.joint_names)
+        return len(self._tree.joint_names)
 
     @property
     def link_names(self) -> tuple[str, ...]:
@@ -70,17 +87,17 @@ class RobotBase:
     @property
     def joints(self) -> tuple[Joint, ...]:
         """Every joint, in topological order."""
-        return self.model.joints
+        return self._tree.joints
 
     @cached_property
     def floating_joints(self) -> tuple[str, ...]:
         """Floating joints, set through ``fk(..., floating={name: T})``."""
-        return tuple(j.name for j in self.model.joints if j.type == "floating")
+        return tuple(j.name for j in self._tree.joints if j.type == "floating")
 
     @cached_property
     def planar_joints(self) -> tuple[str, ...]:
         """Planar joints, set through ``fk(..., planar={name: (u, v, angle_rad)})``."""
-        return tuple(j.name for j in self.model.joints if j.type == "planar")
+        return tuple(j.name for j in self._tree.joints if j.type == "planar")
 
     @cached_property
     def limits(self) -> tuple[Array, Array]:
@@ -132,9 +149,13 @@ class RobotBase:
         Raises:
             UnknownNameError: the robot has no link ``name``; the message lists close matches.
         """
-        if name not in self._link_by_name:
+        if name not in self._link_set:
             raise UnknownNameError("link", name, self.link_names, self.name)
         return self._link_by_name[name]
+
+    @cached_property
+    def _link_by_name(self) -> dict[str, Link]:
+        return {link.name: link for link in self.model.links}
 
     def configuration_from(self, q: ArrayLike, joint_names: Iterable[str]) -> Array:
         """``q`` given in another tool's joint order, in :attr:`joint_names` order.

@@ -25,6 +25,7 @@ if TYPE_CHECKING:
 
     from .solver.protocol import Kernel
     from .typing import Array, Configuration, FreeValues
+    from .urdf.kinematics import DeferredModel
 
 
 _R = TypeVar("_R", bound="CompiledRobot")
@@ -33,8 +34,10 @@ _R = TypeVar("_R", bound="CompiledRobot")
 class CompiledRobot(RobotBase):
     """The compiled program of ``model`` on a kernel, with ``threads`` (see :class:`kinfk.Robot`)."""
 
-    def __init__(self, model: RobotModel, *, kernel: str | None = None, threads: int | None = None) -> None:
-        super().__init__(model)
+    def __init__(
+        self, model: RobotModel, *, kernel: str | None = None, threads: int | None = None, details: DeferredModel | None = None
+    ) -> None:
+        super().__init__(model, details)
         self._asked = (kernel, threads)  # as given: what pickling keeps
         self._kernel_name, self._threads = choice.kernel(kernel), choice.threads(threads)
         self._program = compile_program(model, kernel=self._kernel_name)
@@ -45,11 +48,16 @@ class CompiledRobot(RobotBase):
         self._fk_lean = _lean_poses(self._kernel_name, self._program.kernel, self._dof, self._link_names, self._position)
         self._link_kernels: dict[str, Kernel] = {}  # link -> the kernel of its path: pose's and jacobian's lean paths
 
-    def __reduce__(self) -> tuple[Callable[..., CompiledRobot], tuple[type[CompiledRobot], RobotModel, str | None, int | None]]:
+    def __reduce__(self) -> tuple[Callable[..., CompiledRobot], tuple[object, ...]]:
         # Pickled as its model (frozen values) and its settings as given, the compiled kernel
         # rebuilt on loading: the kernel holds typed views Cython cannot pickle, and what it holds
-        # follows from the model anyway.
-        return _unpickle, (type(self), self.model, *self._asked)
+        # follows from the model anyway. A model not read in full yet travels as its kinematics
+        # and its file's text (read in full where it is asked for).
+        return _unpickle, (type(self), *self._source(), *self._asked)
+
+    def _source(self) -> tuple[RobotModel, DeferredModel | None]:
+        """What this robot was built from: its full model, or its kinematics and the text to read the rest from."""
+        return (self._tree, self._details) if self._model is None else (self._model, None)
 
     @property
     def kernel(self) -> str:
@@ -78,7 +86,8 @@ class CompiledRobot(RobotBase):
         """
         asked = (self._asked[0] if kernel is None else kernel, self._asked[1] if threads is None else threads)
         if kernel is not None and choice.kernel(kernel) != self._kernel_name:
-            return type(self)(self.model, kernel=kernel, threads=asked[1])
+            model, details = self._source()
+            return type(self)(model, kernel=kernel, threads=asked[1], details=details)
         robot = object.__new__(type(self))  # not copy.copy, which would go through __reduce__ and recompile
         robot.__dict__.update(self.__dict__)  # the programs and caches shared: they follow from the model and kernel
         robot._asked, robot._threads = asked, choice.threads(asked[1])
@@ -106,7 +115,7 @@ class CompiledRobot(RobotBase):
                 self.link(link)  # raises UnknownNameError with close matches
             key = frozenset(wanted)
             if key not in self._paths:
-                self._paths[key] = compile_program(self.model, wanted, kernel=self._kernel_name)
+                self._paths[key] = compile_program(self._tree, wanted, kernel=self._kernel_name)
             program = self._paths[key]
             position = {name: k for k, name in enumerate(program.link_names)}
             positions = np.array([position[link] for link in wanted], dtype=np.intp)
@@ -146,6 +155,8 @@ def _lean_poses(
     return poses
 
 
-def _unpickle(cls: type[CompiledRobot], model: RobotModel, kernel: str | None, threads: int | None) -> CompiledRobot:
+def _unpickle(
+    cls: type[CompiledRobot], model: RobotModel, details: DeferredModel | None, kernel: str | None, threads: int | None
+) -> CompiledRobot:
     """A pickled robot, rebuilt from its model and the settings it was given (Robot.__reduce__)."""
-    return cls(model, kernel=kernel, threads=threads)
+    return cls(model, kernel=kernel, threads=threads, details=details)

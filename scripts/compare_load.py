@@ -11,6 +11,7 @@ differs; exit 1 when any does.
     PYTHONPATH=/tmp/base27 python scripts/compare_load.py dump /tmp/before.pickle
     python scripts/compare_load.py dump /tmp/after.pickle
     python scripts/compare_load.py compare /tmp/before.pickle /tmp/after.pickle
+    python scripts/compare_load.py kinematics    # kinfk.load's first, plain read against the full reader
 """
 
 from __future__ import annotations
@@ -64,6 +65,39 @@ def dump_file(path: pathlib.Path) -> Any:
     return ("robot", canonical(robot.model), canonical(tuple(robot.findings)), tuple(robot.joint_names))
 
 
+def kinematics_of(model: kinfk.RobotModel) -> Any:
+    """The part of ``model`` kinfk.load reads first (kinfk.urdf.kinematics): everything but the
+    findings, the materials and what the links carry."""
+    links = tuple((link.name, link.line) for link in model.links)
+    return canonical((model.name, model.file, model.root, links, model.joints, model.joint_names, model.mimic_of))
+
+
+def compare_kinematics(path: pathlib.Path) -> str | None:
+    """None when the plain read of ``path`` (kinfk.urdf.read_plain) gives the full reader's
+    kinematics, or falls back to it where the full reader loads the file; else how they differ.
+    "plain" or "full" (which read kinfk.load takes) is returned through :data:`READS`."""
+    try:
+        text = kinfk.urdf.read_robot_file(path)
+        plain = kinfk.urdf.read_plain(text.data, text.label, text.sources)
+    except kinfk.KinfkError:
+        READS["refused"] += 1
+        return None
+    try:
+        full = kinfk.urdf.parse(text.data, text.label, False, text.sources)
+    except kinfk.KinfkError as err:
+        READS["refused"] += plain is None
+        return None if plain is None else f"read plainly, but the full reader refuses it: {err}"
+    if plain is None:
+        READS["full"] += 1
+        return None
+    READS["plain"] += 1
+    a, b = kinematics_of(plain[0]), kinematics_of(full)
+    return None if a == b else first_difference(a, b)
+
+
+READS = {"plain": 0, "full": 0, "refused": 0}
+
+
 def robot_files(folders: list[pathlib.Path]) -> list[pathlib.Path]:
     """Every file below ``folders`` whose name ends in .urdf or .xacro (any case), sorted."""
     found = []
@@ -91,7 +125,18 @@ def main(argv: list[str] | None = None) -> int:
     compare = sub.add_parser("compare", help="compare two dumps file by file")
     compare.add_argument("before")
     compare.add_argument("after")
+    kinematics = sub.add_parser("kinematics", help="compare kinfk.load's plain read of each file with the full reader's")
+    kinematics.add_argument("folders", nargs="*", type=pathlib.Path, default=list(FOLDERS))
     args = parser.parse_args(argv)
+    if args.command == "kinematics":
+        files = robot_files(args.folders)
+        differ = [(p, d) for p in files if (d := compare_kinematics(p)) is not None]
+        for p, d in differ:
+            print(f"{p}: {d}")
+        print(
+            f"{len(files)} files: {READS['plain']} read plainly, {READS['full']} in full, {READS['refused']} refused; {len(differ)} differ"
+        )
+        return 1 if differ else 0
     if args.command == "dump":
         dumps = {str(p): dump_file(p) for p in robot_files(args.folders)}
         with open(args.out, "wb") as out:

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..model import Joint, Mimic, Motion, RobotModel, readonly
+from ..model import Joint, Motion, RobotModel, readonly
 from .choice import KERNELS
 from .protocol import Kernel, Kind
 
@@ -32,6 +32,7 @@ KIND: dict[Motion, Kind] = {
 }  # fmt: skip
 assert KIND.keys() == set(Motion), "every Motion needs a kernel kind"
 _PRINCIPAL_ROTATIONS = (Kind.R_X, Kind.R_Y, Kind.R_Z)  # a negative principal axis flips the sign of phi
+_ROOT_ORIGIN, _ROOT_AXIS = readonly(np.eye(4)), readonly(np.zeros(3))  # the root's row of C and axis
 
 
 @dataclass(frozen=True)
@@ -65,20 +66,22 @@ def compile_program(model: RobotModel, targets: Iterable[str] | None = None, *, 
     position = {model.root: 0}
     q_index = {name: i for i, name in enumerate(model.joint_names)}
     parent, kind, index, scale, shift, slot = [-1], [Kind.FIXED], [-1], [0.0], [0.0], [-1]
-    C, axis = [np.eye(4)], [np.zeros(3)]
+    C, axis = [_ROOT_ORIGIN], [_ROOT_AXIS]
     free: list[Joint] = []
+    mimic_of = model.mimic_of
     for k, joint in enumerate(joints, start=1):
         position[joint.child] = k
         parent.append(position[joint.parent])
         C.append(joint.origin)
         axis.append(joint.axis)
         kind.append(KIND[joint.motion])
-        mimic = model.mimic_of.get(joint.name, Mimic(joint.name))
+        mimic = mimic_of.get(joint.name)
+        leader, multiplier, offset = (joint.name, 1.0, 0.0) if mimic is None else (mimic.joint, mimic.multiplier, mimic.offset)
         principal = joint.principal_axis
         sign = principal[1] if principal and kind[-1] in _PRINCIPAL_ROTATIONS else 1.0
-        index.append(q_index.get(mimic.joint, -1))
-        scale.append(sign * mimic.multiplier)
-        shift.append(sign * mimic.offset)
+        index.append(q_index.get(leader, -1))
+        scale.append(sign * multiplier)
+        shift.append(sign * offset)
         slot.append(len(free) if kind[-1] == Kind.FREE else -1)
         if kind[-1] == Kind.FREE:
             free.append(joint)

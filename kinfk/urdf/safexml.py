@@ -57,7 +57,7 @@ _NUMBER_LISTS = {
 }
 
 
-def read_xml(data: bytes, file: str) -> tuple[etree._Element, list[Finding]]:
+def read_xml(data: bytes, file: str, *, separators: bool = True) -> tuple[etree._Element, list[Finding]]:
     """The root element of ``data`` and the warnings about its XML (a version other than 1.0,
     undeclared namespace prefixes, a default namespace, NUL bytes after the document), or
     :class:`URDFSyntaxError` with one finding.
@@ -68,6 +68,8 @@ def read_xml(data: bytes, file: str) -> tuple[etree._Element, list[Finding]]:
     a default namespace lose it, and NUL bytes that only pad the end of the file are left out
     (urdfdom stops at the first NUL). Everything else libxml2 refuses stays refused (no recover
     mode): a NUL anywhere else, or anything but whitespace after or among the padding NULs.
+    With ``separators`` False, the raw-text scan for numbers separated by TABs or line breaks
+    (findings only, read the same) is left out.
     """
 
     def refuse(code: str, line: int, message: str, hint: str = "") -> URDFSyntaxError:
@@ -128,7 +130,8 @@ def read_xml(data: bytes, file: str) -> tuple[etree._Element, list[Finding]]:
                 f"namespace prefix '{prefix}' is used but never declared; its elements and attributes are read as an extension",
                 f'declare it: <robot xmlns:{prefix}="..." ...>',
             )
-    warnings.extend(_separators(data, file))
+    if separators:  # a finding only: kinfk.load's first read of the kinematics leaves it for the full one
+        warnings.extend(_separators(data, file))
     for uri, line in (_drop_default_namespaces(root) if _DEFAULT_NAMESPACE.search(data) else {}).items():
         warn(
             "xml-namespace-default",
