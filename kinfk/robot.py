@@ -50,6 +50,17 @@ class Robot(CompiledRobot):
     this machine's cores, at most 8 (:mod:`kinfk.solver.choice`). A pickled robot keeps the
     settings it was given; a default is chosen again where it is unpickled.
 
+    A fresh batch result of at least 1 MB (of ``fk``, ``pose`` and ``jacobian`` without ``out``)
+    is written into memory an earlier result of this robot has released, when one is free: the
+    first write to memory never touched faults page by page, which on some machines costs more
+    than the kinematics. A result keeps its memory while anything views it (an array, a
+    :class:`~kinfk.Poses`, a memoryview: ``.base`` is a flat block the robot keeps), and no later
+    call writes there. The robot keeps at most 4 blocks, 2 GiB together (fk's, pose's and the
+    Jacobian's results in turn, or two of one size while a loop's ``Ts = robot.fk(Q)`` still
+    holds the last as the next is computed): only blocks its own recent results used, until
+    results of other sizes replace them or the robot is freed (:mod:`kinfk.solver.recycle`).
+    Robots from :meth:`with_settings` on the same kernel share them.
+
     ``details`` (for :func:`kinfk.load`): the text of the file ``model`` holds only the kinematics
     of (:mod:`kinfk.urdf.kinematics`), read in full when :attr:`model`, :attr:`findings` or a
     :meth:`link` is first asked for.
@@ -110,7 +121,7 @@ class Robot(CompiledRobot):
                 return poses
         if links is None:
             q_batch, free, single = self._inputs(self._program, q, floating, planar, out)
-            Ts = run(self._program, q_batch, self._threads, free, out)
+            Ts = run(self._program, q_batch, self._threads, free, out, self._results)
             return Poses(Ts[0] if single else Ts, self.link_names, self._position)
         if out is not None:
             raise ConfigurationError("out= applies to fk of every link (links=None)")
@@ -119,7 +130,8 @@ class Robot(CompiledRobot):
         if lean is not None and (program.reads_every_joint or np.isfinite(lean).all()):
             return Poses(run_select(program, lean[None], positions, 1)[0], wanted, index)
         q_batch, free, single = self._inputs(program, q, floating, planar)
-        Ts = run_select(program, q_batch, positions, self._threads, free)  # only the links asked for: the rest stay in the kernel
+        # only the links asked for: the rest stay in the kernel
+        Ts = run_select(program, q_batch, positions, self._threads, free, self._results)
         return Poses(Ts[0] if single else Ts, wanted, index)
 
     def pose(
@@ -266,7 +278,7 @@ class Robot(CompiledRobot):
         program = self._selection((link,))[0]
         offset = configuration.jacobian_point(frame, point, link)
         q_batch, free, single = self._inputs(program, q, floating, planar, out, (6, self._dof), offset)
-        J = run_jacobian(program, q_batch, offset, frame == "local", self._threads, free, out, pose=False)[0]
+        J = run_jacobian(program, q_batch, offset, frame == "local", self._threads, free, out, False, self._results)[0]
         return J[0] if single else J
 
     @property
@@ -291,7 +303,7 @@ class Robot(CompiledRobot):
         program = self._selection((link,))[0]
         tail = (6, self._dof + len(self.free_column_names))
         q_batch, free, single = self._inputs(program, q, floating, planar, out, tail, offset)
-        J_dof = run_jacobian(program, q_batch, offset, frame == "local", self._threads, free, pose=False)[0]
+        J_dof = run_jacobian(program, q_batch, offset, frame == "local", self._threads, free, None, False, self._results)[0]
         joints = free_columns.free_joints(self._tree)
         poses = self.fk(q, links=(link, *(j.child for j in joints)), floating=floating, planar=planar)
         Ts = {name: T.reshape(-1, 4, 4) for name, T in poses.items()}  # (N, 4, 4) each

@@ -19,6 +19,7 @@ from .poses import Poses
 from .robot_base import RobotBase
 from .solver import choice
 from .solver.program import Program, compile_program
+from .solver.recycle import Recycler
 
 if TYPE_CHECKING:
     from numpy.typing import NDArray
@@ -47,6 +48,7 @@ class CompiledRobot(RobotBase):
         self._position = {name: k for k, name in enumerate(self._program.link_names)}
         self._fk_lean = _lean_poses(self._kernel_name, self._program.kernel, self._dof, self._link_names, self._position)
         self._link_kernels: dict[str, Kernel] = {}  # link -> the kernel of its path: pose's and jacobian's lean paths
+        self._results = Recycler()  # the memory of fresh batch results (see kinfk.Robot)
 
     def __reduce__(self) -> tuple[Callable[..., CompiledRobot], tuple[object, ...]]:
         # Pickled as its model (frozen values) and its settings as given, the compiled kernel
@@ -79,7 +81,8 @@ class CompiledRobot(RobotBase):
 
         Returns:
             a robot of the same class and model; with the same kernel it shares this robot's
-            compiled programs (cheap enough to call once per task).
+            compiled programs and the memory its results are recycled in (cheap enough to call
+            once per task).
 
         Raises:
             ArgumentError: as for :class:`kinfk.Robot`.

@@ -4,6 +4,7 @@
 - :mod:`~kinfk.solver.run`: a batch through a program's kernel, on the caller's threads, fork-safe;
   :mod:`~kinfk.solver.run_ik` the same for the compiled IK loop (``kinfk_ik_solve`` in ``_kernel.h``,
   :mod:`kinfk.ik.levenberg`'s iteration for one link, a target per thread).
+- :mod:`~kinfk.solver.recycle`: a robot's fresh batch results in memory its earlier results released.
 - :mod:`~kinfk.solver.choice`: the kernels this installation has, and a robot's kernel and
   threads settings with their defaults.
 - :mod:`~kinfk.solver.protocol`: the motion kinds and the interface every kernel implements.

@@ -3,7 +3,8 @@
 :func:`run`, :func:`run_select` and :func:`run_jacobian` hand a :class:`~kinfk.solver.program.Program`'s
 kernel the batch, the free joints' motions, a preallocated result and the threads it may use,
 and turn the rows it reports bad into a :class:`~kinfk.ConfigurationError`. The number of
-threads is the caller's (a robot's setting, :mod:`kinfk.solver.choice`), never a global.
+threads is the caller's (a robot's setting, :mod:`kinfk.solver.choice`), never a global; so is
+the :class:`~kinfk.solver.recycle.Recycler` a fresh result comes from (a robot's own; None: ``np.empty``).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ if TYPE_CHECKING:
     from numpy.typing import NDArray
 
     from ..typing import Array
+    from .recycle import Recycler
 
 
 THREADED_FROM = 4096  # configurations; below this one thread is faster than starting more
@@ -55,28 +57,41 @@ def threads_for(n: int, threads: int, threaded_from: int = THREADED_FROM) -> int
     return threads if _OpenMPPool.pid == pid else 1
 
 
-def run(program: Program, q: Array, threads: int, free: Mapping[str, Array] | None = None, out: Array | None = None) -> Array:
+def run(
+    program: Program,
+    q: Array,
+    threads: int,
+    free: Mapping[str, Array] | None = None,
+    out: Array | None = None,
+    results: Recycler | None = None,
+) -> Array:
     """Every link's ``T_root_link`` for a batch ``q`` (C-contiguous float64, shape (N, dof)) on
     at most ``threads`` threads; returns (N, L, 4, 4).
 
     ``free`` maps floating joints to (N, 4, 4) transforms and planar joints to (N, 3)
     coordinates ``(u, v, angle_rad)``; a free joint not in it sits at identity. ``out`` may be a
-    preallocated C-contiguous (N, L, 4, 4) float array.
+    preallocated C-contiguous (N, L, 4, 4) float array; without it the result comes from
+    ``results`` (None: ``np.empty``).
     """
     n = q.shape[0]
     if out is None:
-        out = np.empty((n, len(program.link_names), 4, 4))
+        out = _empty((n, len(program.link_names), 4, 4), results)
     _refuse_bad(q, program.kernel.solve(q, _motions(program, n, free), out, threads_for(n, threads)))
     return out
 
 
 def run_select(
-    program: Program, q: Array, positions: NDArray[np.intp], threads: int, free: Mapping[str, Array] | None = None
+    program: Program,
+    q: Array,
+    positions: NDArray[np.intp],
+    threads: int,
+    free: Mapping[str, Array] | None = None,
+    results: Recycler | None = None,
 ) -> Array:
     """Only the links at ``positions`` (intp indices into ``program.link_names``): (N, K, 4, 4).
     The other frames of the paths stay in the kernel's scratch; otherwise as :func:`run`."""
     n = q.shape[0]
-    out = np.empty((n, len(positions), 4, 4))
+    out = _empty((n, len(positions), 4, 4), results)
     _refuse_bad(q, program.kernel.solve_select(q, _motions(program, n, free), positions, out, threads_for(n, threads)))
     return out
 
@@ -90,6 +105,7 @@ def run_jacobian(
     free: Mapping[str, Array] | None = None,
     J: Array | None = None,
     pose: bool = True,
+    results: Recycler | None = None,
 ) -> tuple[Array, Array | None]:
     """The Jacobian of ``point`` (3,), given in the frame of ``program``'s last link, and that
     link's pose, from one pass: ``(J, T)``, J (N, 6, dof) with rows (v; omega) in root axes (or the
@@ -102,14 +118,19 @@ def run_jacobian(
     """
     n = q.shape[0]
     if J is None:
-        J = np.empty((n, 6, q.shape[1]))
+        J = _empty((n, 6, q.shape[1]), results)
     motions, threads = _motions(program, n, free), threads_for(n, threads)
     if not pose and getattr(program.kernel, "POSE_OPTIONAL", False):  # the compiled kernel's out=None: no pose kept
         _refuse_bad(q, program.kernel.jacobian(q, motions, point, local, J, None, threads))  # type: ignore[arg-type]
         return J, None
-    out = np.empty((n, 1, 4, 4))
+    out = _empty((n, 1, 4, 4), results)
     _refuse_bad(q, program.kernel.jacobian(q, motions, point, local, J, out, threads))
     return J, out[:, 0]
+
+
+def _empty(shape: tuple[int, ...], results: Recycler | None) -> Array:
+    """A fresh float64 result of ``shape``: from ``results``, or ``np.empty`` without it."""
+    return np.empty(shape) if results is None else results.empty(shape)
 
 
 def _motions(program: Program, n: int, free: Mapping[str, Array] | None) -> Array:
