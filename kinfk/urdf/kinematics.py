@@ -63,7 +63,7 @@ def read_plain(data: bytes, file: str, sources: SourceMap | None = None) -> tupl
     """:func:`read_kinematics` of URDF text (``file`` and ``sources`` as for
     :func:`kinfk.urdf.parse`) and the text to read the rest from, or None. Raises
     :class:`~kinfk.URDFSyntaxError` for text that is not safe, well-formed XML, as ``parse`` does."""
-    root, _ = read_xml(data, file, separators=False)  # the XML's warnings are the full reader's to give
+    root, _ = read_xml(data, file, kinematics_only=True)  # the XML's warnings are the full reader's to give
     model = read_kinematics(data, file, root)
     return None if model is None else (model, DeferredModel(data, file, sources))
 

@@ -27,6 +27,9 @@ MAX_FILE_BYTES = 64 * 1024 * 1024
 _XML_OPTIONS = dict(
     resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False, remove_comments=True, remove_pis=True
 )
+# kinfk.load's first read of the kinematics (kinfk/urdf/kinematics.py) reads no text between
+# elements nor IDs: libxml2 then keeps neither.
+_KINEMATICS_OPTIONS = dict(_XML_OPTIONS, remove_blank_text=True, collect_ids=False)
 # The XML declaration's version: libxml2 refuses anything but 1.x, TinyXML (urdfdom) ignores it.
 _DECLARED_VERSION = re.compile(rb"""(\xef\xbb\xbf)?<\?xml[ \t\r\n]+version[ \t\r\n]*=[ \t\r\n]*(["'])([^"'<>]{0,64})\2""")
 _LATE_DECLARATION = re.compile(rb"(\xef\xbb\xbf|)([ \t\r\n]+)(<\?xml[ \t\r\n][^<>]{0,200}\?>)")
@@ -57,7 +60,7 @@ _NUMBER_LISTS = {
 }
 
 
-def read_xml(data: bytes, file: str, *, separators: bool = True) -> tuple[etree._Element, list[Finding]]:
+def read_xml(data: bytes, file: str, *, kinematics_only: bool = False) -> tuple[etree._Element, list[Finding]]:
     """The root element of ``data`` and the warnings about its XML (a version other than 1.0,
     undeclared namespace prefixes, a default namespace, NUL bytes after the document), or
     :class:`URDFSyntaxError` with one finding.
@@ -68,7 +71,8 @@ def read_xml(data: bytes, file: str, *, separators: bool = True) -> tuple[etree.
     a default namespace lose it, and NUL bytes that only pad the end of the file are left out
     (urdfdom stops at the first NUL). Everything else libxml2 refuses stays refused (no recover
     mode): a NUL anywhere else, or anything but whitespace after or among the padding NULs.
-    With ``separators`` False, the raw-text scan for numbers separated by TABs or line breaks
+    With ``kinematics_only``, for a reader of elements and attributes alone: whitespace between
+    elements is not kept, and the raw-text scan for numbers separated by TABs or line breaks
     (findings only, read the same) is left out.
     """
 
@@ -105,7 +109,8 @@ def read_xml(data: bytes, file: str, *, separators: bool = True) -> tuple[etree.
         data = data[: declared.start(3)] + b"1.0" + data[declared.end(3) :]
     padding = _trailing_nuls(data)  # only NUL bytes (and whitespace) after the document: read as urdfdom does
     try:
-        root, undeclared = _parse(data if padding is None else data[:padding], prolog_end)
+        options = _KINEMATICS_OPTIONS if kinematics_only else _XML_OPTIONS
+        root, undeclared = _parse(data if padding is None else data[:padding], prolog_end, options)
     except _RefusedError as refused:  # with padding, broken before the NULs too: what libxml2 says of the whole file
         raise _syntax_error(data, file, refused if padding is None else _refusal(data, prolog_end)) from None
     except ValueError as err:  # e.g. an encoding declaration lxml cannot honour
@@ -130,7 +135,7 @@ def read_xml(data: bytes, file: str, *, separators: bool = True) -> tuple[etree.
                 f"namespace prefix '{prefix}' is used but never declared; its elements and attributes are read as an extension",
                 f'declare it: <robot xmlns:{prefix}="..." ...>',
             )
-    if separators:  # a finding only: kinfk.load's first read of the kinematics leaves it for the full one
+    if not kinematics_only:  # a finding only: kinfk.load's first read of the kinematics leaves it for the full one
         warnings.extend(_separators(data, file))
     for uri, line in (_drop_default_namespaces(root) if _DEFAULT_NAMESPACE.search(data) else {}).items():
         warn(
@@ -149,11 +154,11 @@ class _RefusedError(Exception):
         self.error, self.entries = error, [e for e in entries if e.level_name != "WARNING"]
 
 
-def _parse(data: bytes, prolog_end: int | None) -> tuple[etree._Element, dict[str, int]]:
+def _parse(data: bytes, prolog_end: int | None, options: dict[str, bool] = _XML_OPTIONS) -> tuple[etree._Element, dict[str, int]]:
     """Parse ``data``. When the only errors are undeclared namespace prefixes, declare them on the
     root element and parse again; returns the root and each such prefix with the line of its
     first use. Raises :class:`_RefusedError`."""
-    parser = etree.XMLParser(**_XML_OPTIONS)  # a fresh parser: its error log holds this parse alone
+    parser = etree.XMLParser(**options)  # a fresh parser: its error log holds this parse alone
     try:
         return etree.fromstring(data, parser), {}
     except etree.XMLSyntaxError as err:
@@ -169,7 +174,7 @@ def _parse(data: bytes, prolog_end: int | None) -> tuple[etree._Element, dict[st
         raise refused
     declarations = "".join(f' xmlns:{p}="{_UNDECLARED_URI}{p}"' for p in undeclared).encode("ascii")
     fixed = data[: name.end()] + declarations + data[name.end() :]  # on the same line: line numbers stay
-    parser = etree.XMLParser(**_XML_OPTIONS)
+    parser = etree.XMLParser(**options)
     try:
         return etree.fromstring(fixed, parser), undeclared
     except etree.XMLSyntaxError as err:
