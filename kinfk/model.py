@@ -142,6 +142,24 @@ class Joint(_Rebuilt):
         principal = _PRINCIPAL.get(tuple(self.axis.tolist()))
         vars(self).update(_principal_axis=principal, _motion=_MOTIONS[self.type, principal[0] if principal else None])
 
+    @classmethod
+    def read(
+        cls, name: str, type: JointType, parent: str, child: str, origin: NDArray[np.float64], axis: NDArray[np.float64],
+        limit: Limit | None, mimic: Mimic | None, line: int,
+    ) -> Joint:  # fmt: skip
+        """``Joint(...)`` for a reader that hands in a (4, 4) origin and a (3,) axis it checked itself
+        (C-contiguous float64, ``type`` one of URDF's): the same joint, without the dataclass's
+        per-field ``__init__``, run for every joint of every file loaded."""
+        joint = object.__new__(cls)
+        origin, axis = origin.copy(), axis.copy()  # its own, as __init__ makes them
+        origin.setflags(write=False)
+        axis.setflags(write=False)
+        principal = _PRINCIPAL.get(tuple(axis.tolist()))
+        motion = _MOTIONS[type, principal[0] if principal else None]
+        fields = {"name": name, "type": type, "parent": parent, "child": child, "origin": origin, "axis": axis}
+        vars(joint).update(fields, limit=limit, mimic=mimic, line=line, _principal_axis=principal, _motion=motion)
+        return joint
+
     @property
     def principal_axis(self) -> tuple[PrincipalAxis, float] | None:
         """``("x"|"y"|"z", +1.0|-1.0)`` when the axis is exactly a principal axis or its negative."""

@@ -33,6 +33,7 @@ KIND: dict[Motion, Kind] = {
 assert KIND.keys() == set(Motion), "every Motion needs a kernel kind"
 _PRINCIPAL_ROTATIONS = (Kind.R_X, Kind.R_Y, Kind.R_Z)  # a negative principal axis flips the sign of phi
 _ROOT_ORIGIN, _ROOT_AXIS = readonly(np.eye(4)), readonly(np.zeros(3))  # the root's row of C and axis
+_FREE = Kind.FREE
 
 
 @dataclass(frozen=True)
@@ -74,17 +75,20 @@ def compile_program(model: RobotModel, targets: Iterable[str] | None = None, *, 
         parent.append(position[joint.parent])
         C.append(joint.origin)
         axis.append(joint.axis)
-        kind.append(KIND[joint.motion])
+        motion = KIND[joint.motion]
+        kind.append(motion)
         mimic = mimic_of.get(joint.name)
         leader, multiplier, offset = (joint.name, 1.0, 0.0) if mimic is None else (mimic.joint, mimic.multiplier, mimic.offset)
         principal = joint.principal_axis
-        sign = principal[1] if principal and kind[-1] in _PRINCIPAL_ROTATIONS else 1.0
+        sign = principal[1] if principal and motion in _PRINCIPAL_ROTATIONS else 1.0
         index.append(q_index.get(leader, -1))
         scale.append(sign * multiplier)
         shift.append(sign * offset)
-        slot.append(len(free) if kind[-1] == Kind.FREE else -1)
-        if kind[-1] == Kind.FREE:
+        if motion == _FREE:
+            slot.append(len(free))
             free.append(joint)
+        else:
+            slot.append(-1)
     names = (model.root, *(j.child for j in joints))
     arrays = (
         readonly(parent, np.intp), readonly(kind, np.intc), readonly(C), readonly(axis), readonly(index, np.intp),

@@ -14,6 +14,7 @@ hold the two readers to the same model on every real file.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -30,7 +31,8 @@ from .tree import build_model
 if TYPE_CHECKING:
     from .xacro.located import SourceMap
 
-_ONE, _THREE = PLAIN_NUMBERS[1], PLAIN_NUMBERS[3]
+_ONE, _THREE, _FOUR = PLAIN_NUMBERS[1], PLAIN_NUMBERS[3], PLAIN_NUMBERS[4]
+_SIX = re.compile(f"{_THREE.pattern} {_THREE.pattern}")  # an origin's xyz and rpy, joined by a space
 _IDENTITY = np.eye(4)
 _IDENTITY.setflags(write=False)
 _X_AXIS = np.array([1.0, 0.0, 0.0])
@@ -125,9 +127,8 @@ class _Plain:
         else:
             limit = self.limit(limit_el, jtype)
         mimic = None if mimic_el is None else self.mimic(mimic_el)
-        return Joint(
-            name, jtype, _link(parts.get("parent")), _link(parts.get("child")), origin, axis, limit, mimic, el.sourceline or 0
-        )
+        parent, child = _link(parts.get("parent")), _link(parts.get("child"))
+        return Joint.read(name, jtype, parent, child, origin, axis, limit, mimic, el.sourceline or 0)
 
     def origin(self, el: etree._Element) -> np.ndarray:
         if el.get("quat_xyzw") is not None:
@@ -135,7 +136,16 @@ class _Plain:
         key = (el.get("xyz"), el.get("rpy"))
         origin = self.origins.get(key)
         if origin is None:
-            origin = self.origins[key] = transforms.from_xyz_rpy(self.vector(key[0]), self.vector(key[1]))
+            xyz, rpy = key
+            text = f"{xyz} {rpy}" if xyz is not None and rpy is not None else None
+            if text is not None and _SIX.fullmatch(text):  # both written (the usual case): one match
+                x, y, z, roll, pitch, yaw = map(float, text.split(" "))
+                if not all(map(math.isfinite, (x, y, z, roll, pitch, yaw))):
+                    raise _NotPlainError
+                origin = transforms.from_xyz_rpy((x, y, z), (roll, pitch, yaw))
+            else:
+                origin = transforms.from_xyz_rpy(self.vector(xyz), self.vector(rpy))
+            self.origins[key] = origin
         return origin
 
     def axis(self, el: etree._Element) -> np.ndarray:
@@ -161,16 +171,20 @@ class _Plain:
             raise _NotPlainError  # reported, and read as 0
         if get("acceleration") is not None or get("deceleration") is not None or get("jerk") is not None:
             raise _NotPlainError  # read by version
-        effort_value, velocity_value = self.number(effort, 0.0) or 0.0, self.number(velocity, 0.0) or 0.0
         if jtype not in _BOUNDED:
-            return Limit(None, None, effort_value, velocity_value)
+            return Limit(None, None, self.number(effort, 0.0) or 0.0, self.number(velocity, 0.0) or 0.0)
         lower, upper = get("lower"), get("upper")
         if lower is None or upper is None:
             raise _NotPlainError  # reported, and read as 0
-        low, high = self.number(lower, 0.0), self.number(upper, 0.0)
+        text = f"{lower} {upper} {effort} {velocity}"  # four plain numbers: one match, not four
+        if not _FOUR.fullmatch(text):
+            raise _NotPlainError
+        low, high, effort_value, velocity_value = map(float, text.split(" "))
+        if not (math.isfinite(low) and math.isfinite(high) and math.isfinite(effort_value) and math.isfinite(velocity_value)):
+            raise _NotPlainError
         if low > high:
             raise _NotPlainError  # reported, and read as no limit
-        return Limit(low, high, effort_value, velocity_value)
+        return Limit(low, high, effort_value or 0.0, velocity_value or 0.0)
 
     def number(self, text: str | None, default: float) -> float:
         if text is None:

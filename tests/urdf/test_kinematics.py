@@ -48,7 +48,7 @@ ARM = """<robot name="arm">
 def kinematics(model: kinfk.RobotModel) -> tuple[object, ...]:
     """Everything the first read gives, arrays as bytes (bit for bit)."""
     joints = tuple(
-        (j.name, j.type, j.parent, j.child, j.origin.tobytes(), j.axis.tobytes(), j.limit, j.mimic, j.line, j.motion)
+        (j.name, j.type, j.parent, j.child, j.origin.tobytes(), j.axis.tobytes(), j.limit, j.mimic, j.line, j.motion, j.principal_axis)
         for j in model.joints
     )
     links = tuple((link.name, link.line) for link in model.links)
@@ -124,6 +124,12 @@ def test_the_first_read_poses_as_the_full_model() -> None:
 # Each is read by the full reader: a finding, another reading, or a refusal only it can give.
 NOT_PLAIN = {
     "two spaces": ('xyz="0 0 0.5"', 'xyz="0  0 0.5"'),
+    "empty xyz": ('xyz="0 0 0.5"', 'xyz=""'),
+    "empty rpy": ('rpy="0 0.3 0"', 'rpy=""'),
+    "rpy of two numbers": ('rpy="0 0.3 0"', 'rpy="0 0.3"'),
+    "xyz of four numbers": ('xyz="0 0 0.5"', 'xyz="0 0 0.5 1"'),
+    "limit of two numbers": ('effort="10"', 'effort="10 1"'),
+    "infinite rpy": ('rpy="0 0.3 0"', 'rpy="0 inf 0"'),
     "xacro expression": ('xyz="0 0 0.5"', 'xyz="0 0 ${0.5}"'),
     "quaternion": ('rpy="0 0.3 0"', 'quat_xyzw="0 0 0 1"'),
     "axis not unit": ('<axis xyz="0 0 1"/>', '<axis xyz="0 0 2"/>'),
