@@ -23,7 +23,9 @@ ratios issues 6, 15 and 28 state their targets in, each marked PASS or FAIL unde
   its OpenMP threads);
 - yourdfpy: ``update_cfg(q)`` then ``get_transform(link, base)`` for every link (few configurations: slow);
 - urchin (if installed): ``link_fk_batch``;
-- load time of each;
+- load time of each (best of LOAD_REPEATS, in rounds: every loader once a round, garbage
+  collection off as timeit does), and kinfk's and pinocchio's again each right after a
+  ``gc.collect()`` (caches cold; no target);
 - whole processes, wall time (best of REPEATS, in rounds): ``python -c "import kinfk"`` and
   ``python -m kinfk pose PANDA --link panda_hand`` next to ``python -c "import numpy"`` and
   pinocchio's ``python -c "import pinocchio as pin; m = pin.buildModelFromUrdf(PANDA); d =
@@ -109,7 +111,9 @@ N_YOURDFPY = 50  # yourdfpy takes milliseconds per configuration
 N_URCHIN = 10_000  # urchin's batch takes tens of microseconds per configuration
 N_BIG = 10_000_000  # --big: streamed one-link batch
 REPEATS = 5  # best of, for quick measurements
-SLOW_REPEATS = 3  # best of, for batches, yourdfpy and loads
+SLOW_REPEATS = 3  # best of, for batches and yourdfpy
+# best of, for loads (a millisecond each): in rounds, each loader once a round, as per_config's rows
+LOAD_REPEATS = 15
 AGREE_TOL = 1e-12  # max abs difference of any matrix entry, as in tests/conftest.py
 
 ROBOTS = {  # name -> (path under example-robot-data/robots, tip link for the one-link measurements)
@@ -133,6 +137,7 @@ PIN_JOINTS = "pinocchio loop, forwardKinematics only"
 YDF_ALL, YDF_ONE = "yourdfpy loop, all links", "yourdfpy loop, one link"
 URCHIN_ALL, URCHIN_ONE = "urchin batched, all links", "urchin batched, one link"
 LOAD_KINFK, LOAD_PIN = "kinfk.load", "pin.buildModelFromUrdf"
+LOAD_KINFK_COLD, LOAD_PIN_COLD = "kinfk.load, each after gc.collect()", "pin.buildModelFromUrdf, after gc.collect()"
 LOAD_YDF, LOAD_URCHIN = "yourdfpy URDF.load (no meshes)", "urchin URDF.load (lazy meshes)"
 POSE_CMD, NUMPY_CMD = "kinfk pose PANDA --link panda_hand", 'python -c "import numpy"'
 IMPORT_CMD, PIN_CMD = 'python -c "import kinfk"', "pinocchio: build PANDA, fk + frames"
@@ -465,9 +470,31 @@ def bench_robot(name: str, path: pathlib.Path, tip: str, res: Results) -> bool:
         LOAD_YDF: (lambda: load_yourdfpy(path), ydf_why),
         LOAD_URCHIN: (lambda: load_urchin(path), urchin_why),
     }
-    for row, (loader, why) in loaders.items():
-        ms = f"n/a: {why}" if why else min(best_of(loader, SLOW_REPEATS)) * 1e3
-        res.load_ms.setdefault(row, {})[name] = ms
+    # In rounds (kinfk's and pinocchio's loads see the same stretches of the machine), as timeit
+    # times: one collection first, none between the calls. A collection walks every object of
+    # this process (yourdfpy and trimesh bring some 50,000) and leaves the caches cold for the
+    # next call, which costs a Python reader more than a C++ one: shown beside, from best_of.
+    load_times: dict[str, list[float]] = {row: [] for row, (_, why) in loaders.items() if not why}
+    cold_times: dict[str, list[float]] = {LOAD_KINFK_COLD: [], LOAD_PIN_COLD: []}
+    gc.collect()
+    gc.disable()
+    try:
+        for _ in range(LOAD_REPEATS):
+            for row, times in load_times.items():
+                start = time.perf_counter()
+                loaders[row][0]()
+                times.append(time.perf_counter() - start)
+    finally:
+        gc.enable()
+    for _ in range(LOAD_REPEATS):
+        for row, base in ((LOAD_KINFK_COLD, LOAD_KINFK), (LOAD_PIN_COLD, LOAD_PIN)):
+            cold_times[row].extend(best_of(loaders[base][0], 1))
+    for row, (_, why) in loaders.items():
+        res.load_ms.setdefault(row, {})[name] = f"n/a: {why}" if why else min(load_times[row]) * 1e3
+    for row, times in {**load_times, **cold_times}.items():
+        res.raw_s[f"{row} / {name}"] = times
+    for row, times in cold_times.items():
+        res.load_ms.setdefault(row, {})[name] = min(times) * 1e3
     return True
 
 
@@ -653,7 +680,7 @@ def cell(value: Value | None, fmt: str) -> str:
 def report(res: Results, robots: list[str]) -> None:
     tables = (
         (f"µs per configuration (best of {SLOW_REPEATS} or {REPEATS}; N configurations per repeat)", res.us_per_config, ".3f"),
-        (f"load time, ms (best of {SLOW_REPEATS})", res.load_ms, ".2f"),
+        (f"load time, ms (best of {LOAD_REPEATS}, in rounds)", res.load_ms, ".2f"),
         (f"whole process, s (best of {REPEATS})", res.process_s, ".3f"),
         (write_title(res), res.write_gb_per_s, ".2f"),
     )

@@ -127,6 +127,8 @@ def _fold(joints: dict[str, Joint]) -> dict[str, _Fold]:
     again is looked up, and a joint met again in the same walk closes a cycle."""
     folds: dict[str, _Fold] = {}
     for start in joints.values():
+        if start.mimic is None:  # no chain starts here (one through it is folded from its follower)
+            continue
         path: list[tuple[Joint, Mimic]] = []  # the joints walked, each with its own <mimic>
         on_path: dict[str, int] = {}
         joint = start
