@@ -48,7 +48,19 @@ ARM = """<robot name="arm">
 def kinematics(model: kinfk.RobotModel) -> tuple[object, ...]:
     """Everything the first read gives, arrays as bytes (bit for bit)."""
     joints = tuple(
-        (j.name, j.type, j.parent, j.child, j.origin.tobytes(), j.axis.tobytes(), j.limit, j.mimic, j.line, j.motion, j.principal_axis)
+        (
+            j.name,
+            j.type,
+            j.parent,
+            j.child,
+            j.origin.tobytes(),
+            j.axis.tobytes(),
+            j.limit,
+            j.mimic,
+            j.line,
+            j.motion,
+            j.principal_axis,
+        )
         for j in model.joints
     )
     links = tuple((link.name, link.line) for link in model.links)
