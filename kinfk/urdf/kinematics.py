@@ -24,7 +24,7 @@ from lxml import etree
 from .. import transforms
 from ..model import JOINT_TYPES, Joint, Limit, Link, Mimic, RobotModel
 from ..numbers import PLAIN_NUMBERS
-from .document import children_by_tag, may_hold_xacro
+from .document import MAX_NUMBER_TEXT, children_by_tag, may_hold_xacro
 from .safexml import read_xml
 from .tree import build_model
 
@@ -138,7 +138,7 @@ class _Plain:
         if origin is None:
             xyz, rpy = key
             text = f"{xyz} {rpy}" if xyz is not None and rpy is not None else None
-            if text is not None and _SIX.fullmatch(text):  # both written (the usual case): one match
+            if text is not None and _short(xyz, rpy) and _SIX.fullmatch(text):  # both written (the usual case): one match
                 x, y, z, roll, pitch, yaw = map(float, text.split(" "))
                 if not all(map(math.isfinite, (x, y, z, roll, pitch, yaw))):
                     raise _NotPlainError
@@ -177,7 +177,7 @@ class _Plain:
         if lower is None or upper is None:
             raise _NotPlainError  # reported, and read as 0
         text = f"{lower} {upper} {effort} {velocity}"  # four plain numbers: one match, not four
-        if not _FOUR.fullmatch(text):
+        if not (_short(lower, upper, effort, velocity) and _FOUR.fullmatch(text)):
             raise _NotPlainError
         low, high, effort_value, velocity_value = map(float, text.split(" "))
         if not (math.isfinite(low) and math.isfinite(high) and math.isfinite(effort_value) and math.isfinite(velocity_value)):
@@ -191,7 +191,7 @@ class _Plain:
             return default
         value = self.numbers.get(text)
         if value is None:
-            if not _ONE.fullmatch(text):
+            if not (_short(text) and _ONE.fullmatch(text)):
                 raise _NotPlainError
             value = float(text)
             if not math.isfinite(value):
@@ -204,13 +204,19 @@ class _Plain:
             return (0.0, 0.0, 0.0)
         xyz = self.vectors.get(text)
         if xyz is None:
-            if not _THREE.fullmatch(text):
+            if not (_short(text) and _THREE.fullmatch(text)):
                 raise _NotPlainError
             x, y, z = map(float, text.split(" "))
             if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
                 raise _NotPlainError
             xyz = self.vectors[text] = (x, y, z)
         return xyz
+
+
+def _short(*texts: str) -> bool:
+    """Whether each text is short enough for a number attribute: a longer one is the full reader's
+    to refuse (number-too-long), before a match that takes time in its length."""
+    return all(len(text) <= MAX_NUMBER_TEXT for text in texts)
 
 
 def _link(el: etree._Element | None) -> str:

@@ -142,6 +142,11 @@ NOT_PLAIN = {
     "xyz of four numbers": ('xyz="0 0 0.5"', 'xyz="0 0 0.5 1"'),
     "limit of two numbers": ('effort="10"', 'effort="10 1"'),
     "infinite rpy": ('rpy="0 0.3 0"', 'rpy="0 inf 0"'),
+    # a plain number over the full reader's length limit: refused there (an origin) or not read (a bound)
+    "long bound": ('upper="1.5"', 'upper="0.' + "0" * 2000 + '1"'),
+    "long origin": ('xyz="0 0 0.5"', 'xyz="0 0 0.' + "0" * 2000 + '5"'),
+    "long mimic offset": ('offset="0.1"', 'offset="0.' + "0" * 2000 + '1"'),
+    "long axis": ('<axis xyz="0 0 1"/>', '<axis xyz="0 0 1.' + "0" * 2000 + '"/>'),
     "xacro expression": ('xyz="0 0 0.5"', 'xyz="0 0 ${0.5}"'),
     "quaternion": ('rpy="0 0.3 0"', 'quat_xyzw="0 0 0 1"'),
     "axis not unit": ('<axis xyz="0 0 1"/>', '<axis xyz="0 0 2"/>'),
