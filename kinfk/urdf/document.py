@@ -21,10 +21,11 @@ XACRO_MARK = re.compile(r"\$\{|\$\(")
 _XACRO_EXPRESSION = re.compile(r"\$\{[^}]*\}|\$\([^)]*\)")
 KINEMATIC_PARTS = ("origin", "axis", "parent", "child", "mimic")  # a joint's children that decide the poses
 MAX_NUMBER_TEXT = 1000  # characters of a number attribute: four 17-digit numbers take 100
-_PLAIN_ONE = PLAIN_NUMBERS[1]
 _SEPARATOR_REFERENCE = re.compile(r"[\t\r\n]")  # in a parsed value: written as &#9; &#10; &#13;
-_IDENTITY = np.eye(4)  # an absent <origin>; read-only, as origins are shared (see Reader._origins)
-_IDENTITY.setflags(write=False)
+IDENTITY = np.eye(4)  # an absent <origin>; read-only, as origins are shared (see Reader._origins)
+IDENTITY.setflags(write=False)
+X_AXIS = np.array([1.0, 0.0, 0.0])  # URDF's default axis; shared read-only (Joint copies its arrays)
+X_AXIS.setflags(write=False)
 
 
 class Reader:
@@ -138,12 +139,10 @@ class Reader:
                 f"expected {count} number{'s' if count > 1 else ''}; kinfk reads at most {MAX_NUMBER_TEXT} characters",
             )
             return None
-        plain = PLAIN_NUMBERS.get(count)
-        if plain is not None and plain.fullmatch(text):  # the usual case, as the general path below reads it
-            read = tuple(map(float, text.split(" ")))
-            if all(map(math.isfinite, read)):  # "1e999" is not
-                self._valid[(text, count)] = read
-                return read
+        read = plain_floats(text, count)  # the usual case, as the general path below reads it
+        if read is not None:
+            self._valid[(text, count)] = read
+            return read
         if self.xacro and XACRO_MARK.search(text):
             return None  # reported once by scan_xacro
         if NUMBERS.fullmatch(text):
@@ -196,11 +195,10 @@ class Reader:
         known = self._valid.get((text, 1))
         if known is not None:
             return known[0]
-        if len(text) <= MAX_NUMBER_TEXT and _PLAIN_ONE.fullmatch(text):  # what floats() does first, inline
-            value = float(text)
-            if math.isfinite(value):
-                self._valid[(text, 1)] = (value,)
-                return value
+        read = plain_floats(text, 1)  # what floats() does first
+        if read is not None:
+            self._valid[(text, 1)] = read
+            return read[0]
         values = self.floats(el, what, attr, 1, "")
         return values[0] if values else None
 
@@ -209,7 +207,7 @@ class Reader:
         file of version 1.1 or later, ``quat_xyzw`` (as urdfdom reads it); None if malformed.
         Read-only: one array serves every origin written alike."""
         if el is None:
-            return _IDENTITY
+            return IDENTITY
         quat = el.get("quat_xyzw")
         key = (el.get("xyz"), el.get("rpy"))
         origin = self._origins.get(key) if quat is None else None
@@ -269,6 +267,17 @@ class Reader:
                 "it is normalised; write a unit quaternion",
             )
         return transforms.from_xyz_quat_xyzw(xyz, quat)
+
+
+def plain_floats(text: str, count: int) -> tuple[float, ...] | None:
+    """The ``count`` finite numbers of ``text`` when it is written the plain way exporters write it
+    (:data:`~kinfk.numbers.PLAIN_NUMBERS`: single spaces, no more than :data:`MAX_NUMBER_TEXT`
+    characters), else None: what every reader of URDF numbers tries first (``count`` 1, 3 or 4)."""
+    plain = PLAIN_NUMBERS.get(count)
+    if plain is None or len(text) > MAX_NUMBER_TEXT or not plain.fullmatch(text):
+        return None
+    values = tuple(map(float, text.split(" ")))
+    return values if all(map(math.isfinite, values)) else None  # "1e999" is not
 
 
 class _Kinematics(contextlib.AbstractContextManager[None]):

@@ -13,10 +13,7 @@ from lxml import etree
 
 from ..model import JOINT_TYPES, Joint, Limit, Mimic
 from ..numbers import not_unit
-from .document import Reader, children_by_tag, length_text
-
-_X_AXIS = np.array([1.0, 0.0, 0.0])  # URDF's default axis; shared read-only (Joint copies its arrays)
-_X_AXIS.setflags(write=False)
+from .document import X_AXIS, Reader, children_by_tag, length_text
 
 
 def read_joint(reader: Reader, el: etree._Element) -> Joint | None:
@@ -51,7 +48,7 @@ def read_joint(reader: Reader, el: etree._Element) -> Joint | None:
     # A joint with a blocking error still takes part in the tree checks; the file is refused anyway.
     kind = jtype if jtype in JOINT_TYPES else "fixed"
     origin = np.eye(4) if origin is None else origin
-    axis = _X_AXIS if axis is None else axis
+    axis = X_AXIS if axis is None else axis
     return Joint(name, kind, parent, child, origin, axis, limit, mimic, el.sourceline or 0)
 
 
@@ -98,7 +95,7 @@ def _link_ref(reader: Reader, el: etree._Element, sub: etree._Element | None, wh
 
 def _axis(reader: Reader, el: etree._Element | None, what: str, jtype: str | None) -> np.ndarray | None:
     if el is None or jtype in ("fixed", "floating"):  # the axis means nothing to these types
-        return _X_AXIS
+        return X_AXIS
     if el.get("xyz") is None:  # measured: urdfdom reads a zero axis, yourdfpy 1 0 0
         reader.report(
             "attribute-missing",

@@ -14,7 +14,6 @@ hold the two readers to the same model on every real file.
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -23,20 +22,13 @@ from lxml import etree
 
 from .. import transforms
 from ..model import JOINT_TYPES, Joint, Limit, Link, Mimic, RobotModel
-from ..numbers import PLAIN_NUMBERS
-from .document import MAX_NUMBER_TEXT, children_by_tag, may_hold_xacro
+from .document import IDENTITY, X_AXIS, children_by_tag, may_hold_xacro, plain_floats
 from .safexml import read_xml
 from .tree import build_model
 
 if TYPE_CHECKING:
     from .xacro.located import SourceMap
 
-_ONE, _THREE, _FOUR = PLAIN_NUMBERS[1], PLAIN_NUMBERS[3], PLAIN_NUMBERS[4]
-_SIX = re.compile(f"{_THREE.pattern} {_THREE.pattern}")  # an origin's xyz and rpy, joined by a space
-_IDENTITY = np.eye(4)
-_IDENTITY.setflags(write=False)
-_X_AXIS = np.array([1.0, 0.0, 0.0])
-_X_AXIS.setflags(write=False)
 _BOUNDED = ("revolute", "prismatic")
 
 
@@ -104,12 +96,12 @@ def read_kinematics(data: bytes, file: str, root: etree._Element) -> RobotModel 
 
 
 class _Plain:
-    """Reads plainly written values, each text once (files repeat "0 0 0" and "0 0 1")."""
+    """Reads plainly written values (:func:`~kinfk.urdf.document.plain_floats`), each text once
+    (files repeat "0 0 0" and "0 0 1"); anything else raises :class:`_NotPlainError`."""
 
     def __init__(self) -> None:
         self.origins: dict[tuple[str | None, str | None], np.ndarray] = {}
-        self.numbers: dict[str, float] = {}
-        self.vectors: dict[str, tuple[float, float, float]] = {}
+        self.values: dict[tuple[str, int], tuple[float, ...]] = {}
         self.axes: dict[str, np.ndarray] = {}  # shared: each Joint copies its arrays
 
     def joint(self, el: etree._Element) -> Joint:
@@ -118,8 +110,8 @@ class _Plain:
             raise _NotPlainError
         parts = children_by_tag(el)
         origin_el, axis_el, limit_el, mimic_el = parts.get("origin"), parts.get("axis"), parts.get("limit"), parts.get("mimic")
-        origin = _IDENTITY if origin_el is None else self.origin(origin_el)
-        axis = _X_AXIS if axis_el is None or jtype in ("fixed", "floating") else self.axis(axis_el)
+        origin = IDENTITY if origin_el is None else self.origin(origin_el)
+        axis = X_AXIS if axis_el is None or jtype in ("fixed", "floating") else self.axis(axis_el)
         if limit_el is None:
             if jtype in _BOUNDED:
                 raise _NotPlainError  # reported (limit-missing) and read as unbounded: the full reader says so
@@ -136,23 +128,15 @@ class _Plain:
         key = (el.get("xyz"), el.get("rpy"))
         origin = self.origins.get(key)
         if origin is None:
-            xyz, rpy = key
-            text = f"{xyz} {rpy}" if xyz is not None and rpy is not None else None
-            if text is not None and _short(xyz, rpy) and _SIX.fullmatch(text):  # both written (the usual case): one match
-                x, y, z, roll, pitch, yaw = map(float, text.split(" "))
-                if not all(map(math.isfinite, (x, y, z, roll, pitch, yaw))):
-                    raise _NotPlainError
-                origin = transforms.from_xyz_rpy((x, y, z), (roll, pitch, yaw))
-            else:
-                origin = transforms.from_xyz_rpy(self.vector(xyz), self.vector(rpy))
-            self.origins[key] = origin
+            xyz, rpy = (self.floats(text, 3, "0 0 0") for text in key)
+            origin = self.origins[key] = transforms.from_xyz_rpy(xyz, rpy)
         return origin
 
     def axis(self, el: etree._Element) -> np.ndarray:
         text = el.get("xyz") or ""
         axis = self.axes.get(text)
         if axis is None:
-            xyz = self.vector(text)
+            xyz = self.floats(text, 3, "")
             if math.hypot(*xyz) != 1.0:
                 raise _NotPlainError  # zero (refused) or normalised with a finding: the full reader's
             axis = self.axes[text] = np.array(xyz)
@@ -162,61 +146,38 @@ class _Plain:
         leader = el.get("joint")
         if leader is None:
             raise _NotPlainError
-        return Mimic(leader, self.number(el.get("multiplier"), 1.0), self.number(el.get("offset"), 0.0), el.sourceline or 0)
+        multiplier, offset = self.number(el, "multiplier", 1.0), self.number(el, "offset", 0.0)
+        return Mimic(leader, multiplier, offset, el.sourceline or 0)
 
     def limit(self, el: etree._Element, jtype: str) -> Limit:
-        get = el.get
-        effort, velocity = get("effort"), get("velocity")
-        if effort is None or velocity is None:
+        if el.get("effort") is None or el.get("velocity") is None:
             raise _NotPlainError  # reported, and read as 0
-        if get("acceleration") is not None or get("deceleration") is not None or get("jerk") is not None:
+        if el.get("acceleration") is not None or el.get("deceleration") is not None or el.get("jerk") is not None:
             raise _NotPlainError  # read by version
+        effort, velocity = self.number(el, "effort", 0.0) or 0.0, self.number(el, "velocity", 0.0) or 0.0
         if jtype not in _BOUNDED:
-            return Limit(None, None, self.number(effort, 0.0) or 0.0, self.number(velocity, 0.0) or 0.0)
-        lower, upper = get("lower"), get("upper")
-        if lower is None or upper is None:
+            return Limit(None, None, effort, velocity)
+        if el.get("lower") is None or el.get("upper") is None:
             raise _NotPlainError  # reported, and read as 0
-        text = f"{lower} {upper} {effort} {velocity}"  # four plain numbers: one match, not four
-        if not (_short(lower, upper, effort, velocity) and _FOUR.fullmatch(text)):
-            raise _NotPlainError
-        low, high, effort_value, velocity_value = map(float, text.split(" "))
-        if not (math.isfinite(low) and math.isfinite(high) and math.isfinite(effort_value) and math.isfinite(velocity_value)):
-            raise _NotPlainError
-        if low > high:
+        lower, upper = self.number(el, "lower", 0.0), self.number(el, "upper", 0.0)
+        if lower > upper:
             raise _NotPlainError  # reported, and read as no limit
-        return Limit(low, high, effort_value or 0.0, velocity_value or 0.0)
+        return Limit(lower, upper, effort, velocity)
 
-    def number(self, text: str | None, default: float) -> float:
-        if text is None:
-            return default
-        value = self.numbers.get(text)
-        if value is None:
-            if not (_short(text) and _ONE.fullmatch(text)):
-                raise _NotPlainError
-            value = float(text)
-            if not math.isfinite(value):
-                raise _NotPlainError
-            self.numbers[text] = value
-        return value
+    def number(self, el: etree._Element, attr: str, default: float) -> float:
+        text = el.get(attr)
+        return default if text is None else self.floats(text, 1, "")[0]
 
-    def vector(self, text: str | None) -> tuple[float, float, float]:
-        if text is None:
-            return (0.0, 0.0, 0.0)
-        xyz = self.vectors.get(text)
-        if xyz is None:
-            if not (_short(text) and _THREE.fullmatch(text)):
+    def floats(self, text: str | None, count: int, default: str) -> tuple[float, ...]:
+        """``count`` numbers of ``text`` (``default`` when absent), as the full reader reads them."""
+        key = (default if text is None else text, count)
+        values = self.values.get(key)
+        if values is None:
+            values = plain_floats(key[0], count)
+            if values is None:
                 raise _NotPlainError
-            x, y, z = map(float, text.split(" "))
-            if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
-                raise _NotPlainError
-            xyz = self.vectors[text] = (x, y, z)
-        return xyz
-
-
-def _short(*texts: str) -> bool:
-    """Whether each text is short enough for a number attribute: a longer one is the full reader's
-    to refuse (number-too-long), before a match that takes time in its length."""
-    return all(len(text) <= MAX_NUMBER_TEXT for text in texts)
+            self.values[key] = values
+        return values
 
 
 def _link(el: etree._Element | None) -> str:

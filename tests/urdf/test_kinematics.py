@@ -140,6 +140,7 @@ NOT_PLAIN = {
     "empty rpy": ('rpy="0 0.3 0"', 'rpy=""'),
     "rpy of two numbers": ('rpy="0 0.3 0"', 'rpy="0 0.3"'),
     "xyz of four numbers": ('xyz="0 0 0.5"', 'xyz="0 0 0.5 1"'),
+    "xyz of four, rpy of two": ('xyz="0 0 0.5" rpy="0 0.3 0"', 'xyz="0 0 0.5 0" rpy="0.3 0"'),
     "limit of two numbers": ('effort="10"', 'effort="10 1"'),
     "infinite rpy": ('rpy="0 0.3 0"', 'rpy="0 inf 0"'),
     # a plain number over the full reader's length limit: refused there (an origin) or not read (a bound)
