@@ -149,9 +149,14 @@ class RobotBase:
         Raises:
             UnknownNameError: the robot has no link ``name``; the message lists close matches.
         """
+        self._check_link(name)
+        return self._link_by_name[name]
+
+    def _check_link(self, name: str) -> None:
+        """UnknownNameError (with close matches) unless the robot has a link ``name``; reads no
+        more of the file than the kinematics (:attr:`model` may still be unread)."""
         if name not in self._link_set:
             raise UnknownNameError("link", name, self.link_names, self.name)
-        return self._link_by_name[name]
 
     @cached_property
     def _link_by_name(self) -> dict[str, Link]:

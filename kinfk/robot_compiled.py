@@ -115,7 +115,7 @@ class CompiledRobot(RobotBase):
         if links not in self._selections:
             wanted = tuple(dict.fromkeys(links))
             for link in wanted:
-                self.link(link)  # raises UnknownNameError with close matches
+                self._check_link(link)  # raises UnknownNameError with close matches
             key = frozenset(wanted)
             if key not in self._paths:
                 self._paths[key] = compile_program(self._tree, wanted, kernel=self._kernel_name)

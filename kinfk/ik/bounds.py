@@ -28,7 +28,7 @@ def box(robot: RobotBase) -> tuple[Array, Array]:
     """
     lower, upper = (np.array(bound) for bound in robot.limits)  # writable copies
     position = {name: i for i, name in enumerate(robot.joint_names)}
-    for follower, mimic in robot.model.mimic_of.items():
+    for follower, mimic in robot._tree.mimic_of.items():
         joint = robot.joint(follower)
         if joint.limit is None or joint.type == "continuous" or mimic.multiplier == 0 or mimic.joint not in position:
             continue

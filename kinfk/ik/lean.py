@@ -97,7 +97,7 @@ def _plan(robot: Robot, link: str, box: Box) -> _Plan | None:
     plans: dict[str, _Plan | None] = robot.__dict__.setdefault("_ik_plans", {})  # the robot's own cache, as its programs
     if link not in plans:
         plans[link] = None
-        if robot.kernel == "compiled" and robot.dof and link in robot.link_names and not free_columns.free_joints(robot.model):
+        if robot.kernel == "compiled" and robot.dof and link in robot.link_names and not free_columns.free_joints(robot._tree):
             program = robot._selection((link,))[0]
             kernel = ik_kernel(program)
             if kernel is not None and not program.free_joints:

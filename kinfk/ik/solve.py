@@ -59,7 +59,7 @@ def ik(
     found = tuple(type(t)(t.link, np.broadcast_to(t.Ts, (n, 4, 4)), t.position_weight, t.orientation_weight) for t in found)
     single = single and single_seed
     q_start = np.ascontiguousarray(np.broadcast_to(seeds, (n, robot.dof)), dtype=float)
-    joints = free_columns.free_joints(robot.model)
+    joints = free_columns.free_joints(robot._tree)
     if free_base and not joints:
         raise ArgumentError(f"ik(free_base=True): robot '{robot.name}' has no floating or planar joint to move")
     robot.fk(q_start, links=(robot.root,), floating=floating, planar=planar)  # refuses bad free values as fk does
@@ -171,8 +171,8 @@ def _moving(robot: Robot, links: list[str]) -> NDArray[np.bool_]:
     """(dof,) whether joint i moves one of ``links``: on a path root -> link, itself or through a
     mimic follower there. Restarts redraw only these; the steps leave the others alone anyway
     (their Jacobian columns are zero)."""
-    on_paths = frozenset().union(*(free_columns.above(robot.model, link) for link in links))
-    mimic_of = robot.model.mimic_of
+    on_paths = frozenset().union(*(free_columns.above(robot._tree, link) for link in links))
+    mimic_of = robot._tree.mimic_of
     leaders = {mimic_of[name].joint if name in mimic_of else name for name in on_paths}
     return np.array([name in leaders for name in robot.joint_names], dtype=bool)
 
