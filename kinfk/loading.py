@@ -5,15 +5,13 @@ from __future__ import annotations
 
 import os
 from collections.abc import Collection, Iterable, Mapping
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from . import urdf
 from .errors import ArgumentError
 from .robot import Robot
 from .urdf.read_options import ReadOptions
-
-if TYPE_CHECKING:
-    from .urdf.xacro.located import SourceMap
+from .urdf.robot_text import RobotText
 
 
 def load(
@@ -73,16 +71,15 @@ def load(
         xacro_args=xacro_args, packages=packages, package_dirs=package_dirs,
         xacro=xacro, trust_xacro=trust_xacro, xacro_env=xacro_env,
     )  # fmt: skip
-    text = urdf.read_robot_file(path, options)
-    return _robot(text.data, text.label, strict, text.sources, kernel, threads)
+    return _robot(urdf.read_robot_file(path, options), strict, kernel, threads)
 
 
-def _robot(data: bytes, file: str, strict: bool, sources: SourceMap | None, kernel: str | None, threads: int | None) -> Robot:
+def _robot(text: RobotText, strict: bool, kernel: str | None, threads: int | None) -> Robot:
     """The robot of URDF text: a plainly written file's kinematics first, the rest read when
     asked for (:mod:`kinfk.urdf.kinematics`); any other file, and any with ``strict``, read in full now."""
-    read = None if strict else urdf.read_plain(data, file, sources)
+    read = None if strict else urdf.read_plain(text)
     if read is None:
-        return Robot(urdf.parse(data, file, strict, sources), kernel=kernel, threads=threads)
+        return Robot(urdf.parse(text.data, text.label, strict, text.sources), kernel=kernel, threads=threads)
     return Robot(read[0], kernel=kernel, threads=threads, details=read[1])
 
 
@@ -104,7 +101,7 @@ def load_string(
         InvalidRobotError: as for :func:`load` (:class:`~kinfk.URDFSyntaxError`: not well-formed, safe XML).
         ArgumentError: ``kernel`` or ``threads`` is not as :func:`load` describes.
     """
-    return _robot(text.encode("utf-8") if isinstance(text, str) else text, file, strict, None, kernel, threads)
+    return _robot(RobotText(text.encode("utf-8") if isinstance(text, str) else text, file), strict, kernel, threads)
 
 
 def from_yourdfpy(urdf: Any, *, strict: bool = False, kernel: str | None = None, threads: int | None = None) -> Robot:

@@ -136,11 +136,7 @@ class Joint(_Rebuilt):
         object.__setattr__(self, "axis", readonly(self.axis))
         assert self.type in JOINT_TYPES, self.type
         assert self.origin.shape == (4, 4) and self.axis.shape == (3,)
-        # Derived once, as plain attributes (not fields: type and axis decide them), where a
-        # functools.cached_property would take a lock on its first read (Python 3.11) for every
-        # joint of every load.
-        principal = _PRINCIPAL.get(tuple(self.axis.tolist()))
-        vars(self).update(_principal_axis=principal, _motion=_MOTIONS[self.type, principal[0] if principal else None])
+        self._derive()
 
     @classmethod
     def read(
@@ -151,14 +147,17 @@ class Joint(_Rebuilt):
         (C-contiguous float64, ``type`` one of URDF's): the same joint, without the dataclass's
         per-field ``__init__``, run for every joint of every file loaded."""
         joint = object.__new__(cls)
-        origin, axis = origin.copy(), axis.copy()  # its own, as __init__ makes them
-        origin.setflags(write=False)
-        axis.setflags(write=False)
-        principal = _PRINCIPAL.get(tuple(axis.tolist()))
-        motion = _MOTIONS[type, principal[0] if principal else None]
-        fields = {"name": name, "type": type, "parent": parent, "child": child, "origin": origin, "axis": axis}
-        vars(joint).update(fields, limit=limit, mimic=mimic, line=line, _principal_axis=principal, _motion=motion)
+        fields = {"name": name, "type": type, "parent": parent, "child": child, "origin": readonly(origin)}
+        vars(joint).update(fields, axis=readonly(axis), limit=limit, mimic=mimic, line=line)
+        joint._derive()
         return joint
+
+    def _derive(self) -> None:
+        # Derived once, as plain attributes (not fields: type and axis decide them), where a
+        # functools.cached_property would take a lock on its first read (Python 3.11) for every
+        # joint of every load.
+        principal = _PRINCIPAL.get(tuple(self.axis.tolist()))
+        vars(self).update(_principal_axis=principal, _motion=_MOTIONS[self.type, principal[0] if principal else None])
 
     @property
     def principal_axis(self) -> tuple[PrincipalAxis, float] | None:

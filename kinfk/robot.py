@@ -11,14 +11,13 @@
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+from functools import cached_property
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from . import configuration, transforms
 from .errors import ConfigurationError
-from .ik import bounds, levenberg
-from .ik.solve import ik as _ik
 from .poses import Poses
 from .robot_compiled import CompiledRobot
 from .solver import free_columns
@@ -364,22 +363,24 @@ class Robot(CompiledRobot):
                 limits, of the wrong shape or not finite; batch sizes that differ.
             ArgumentError: an option out of its range.
         """
+        from .ik import levenberg  # the IK machinery loads on the first call, not with kinfk
+        from .ik.solve import ik as _ik
+
         settings = levenberg.Settings(position_tolerance, rotation_tolerance, max_iterations, restarts, posture_gain)
         return _ik(self, self._link_pass, link, target, q0, position_only=position_only, floating=floating,
                    planar=planar, free_base=free_base, settings=settings, seed=seed)  # fmt: skip
 
-    @property
+    @cached_property
     def ik_limits(self) -> tuple[Array, Array]:
         """``(lower, upper)`` that :meth:`ik` keeps ``q`` in: :attr:`limits` narrowed by each mimic
         follower's own limits mapped onto its leader (read-only (dof,) arrays; a seed for
         :meth:`ik` lies within them: ``np.clip(q0, *robot.ik_limits)``)."""
-        if "_ik_limits" not in self.__dict__:
-            lower, upper = bounds.box(self)
-            lower.setflags(write=False)
-            upper.setflags(write=False)
-            self.__dict__["_ik_limits"] = (lower, upper)
-        limits: tuple[Array, Array] = self.__dict__["_ik_limits"]
-        return limits
+        from .ik import bounds
+
+        lower, upper = bounds.box(self)
+        lower.setflags(write=False)
+        upper.setflags(write=False)
+        return lower, upper
 
     def _link_pass(self, link: str, q: Array, free: Mapping[str, Array], free_joints: bool) -> tuple[Array, Array]:
         """(J (n, 6, columns) in root axes, T_root_link (n, 4, 4)) for IK, from one kernel pass."""

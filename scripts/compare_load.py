@@ -78,7 +78,7 @@ def compare_kinematics(path: pathlib.Path) -> str | None:
     "plain" or "full" (which read kinfk.load takes) is returned through :data:`READS`."""
     try:
         text = kinfk.urdf.read_robot_file(path)
-        plain = kinfk.urdf.read_plain(text.data, text.label, text.sources)
+        plain = kinfk.urdf.read_plain(text)
     except kinfk.KinfkError:
         READS["refused"] += 1
         return None

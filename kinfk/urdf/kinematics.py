@@ -14,7 +14,6 @@ hold the two readers to the same model on every real file.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -27,7 +26,7 @@ from .safexml import read_xml
 from .tree import build_model
 
 if TYPE_CHECKING:
-    from .xacro.located import SourceMap
+    from .robot_text import RobotText
 
 _BOUNDED = ("revolute", "prismatic")
 
@@ -36,30 +35,34 @@ class _NotPlainError(Exception):
     """A value the full reader must read (it may report it, refuse the file or read it otherwise)."""
 
 
-@dataclass(frozen=True)
 class DeferredModel:
-    """The text a robot was read from, for the full reader to read again when its findings, links'
-    contents or materials are first asked for (:meth:`read`): its bytes, the name messages use,
-    and xacro's source map."""
+    """The full model of ``text``, read by the full reader the first time :meth:`read` is asked
+    (when a robot's findings, links' contents or materials are), and kept: a robot and its
+    copies (``with_settings``) share one. Pickles as its text."""
 
-    data: bytes
-    file: str
-    sources: SourceMap | None = None
+    def __init__(self, text: RobotText) -> None:
+        self.text = text
+        self._model: RobotModel | None = None  # two threads asking first may both read: the same model
 
     def read(self) -> RobotModel:
         """The full model, with every finding (the same as :func:`kinfk.urdf.parse` of the text)."""
-        from .reader import parse
+        if self._model is None:
+            from .reader import parse
 
-        return parse(self.data, self.file, False, self.sources)
+            self._model = parse(self.text.data, self.text.label, False, self.text.sources)
+        return self._model
+
+    def __reduce__(self) -> tuple[type[DeferredModel], tuple[RobotText]]:
+        return DeferredModel, (self.text,)
 
 
-def read_plain(data: bytes, file: str, sources: SourceMap | None = None) -> tuple[RobotModel, DeferredModel] | None:
-    """:func:`read_kinematics` of URDF text (``file`` and ``sources`` as for
-    :func:`kinfk.urdf.parse`) and the text to read the rest from, or None. Raises
-    :class:`~kinfk.URDFSyntaxError` for text that is not safe, well-formed XML, as ``parse`` does."""
-    root, _ = read_xml(data, file, kinematics_only=True)  # the XML's warnings are the full reader's to give
-    model = read_kinematics(data, file, root)
-    return None if model is None else (model, DeferredModel(data, file, sources))
+def read_plain(text: RobotText) -> tuple[RobotModel, DeferredModel] | None:
+    """:func:`read_kinematics` of URDF text and the text to read the rest from, or None. Raises
+    :class:`~kinfk.URDFSyntaxError` for text that is not safe, well-formed XML, as
+    :func:`kinfk.urdf.parse` does."""
+    root, _ = read_xml(text.data, text.label, kinematics_only=True)  # the XML's warnings are the full reader's to give
+    model = read_kinematics(text.data, text.label, root)
+    return None if model is None else (model, DeferredModel(text))
 
 
 def read_kinematics(data: bytes, file: str, root: etree._Element) -> RobotModel | None:
@@ -128,8 +131,9 @@ class _Plain:
         key = (el.get("xyz"), el.get("rpy"))
         origin = self.origins.get(key)
         if origin is None:
-            xyz, rpy = (self.floats(text, 3, "0 0 0") for text in key)
-            origin = self.origins[key] = transforms.from_xyz_rpy(xyz, rpy)
+            xyz, rpy = key
+            origin = transforms.from_xyz_rpy(self.floats(xyz, 3, "0 0 0"), self.floats(rpy, 3, "0 0 0"))
+            self.origins[key] = origin
         return origin
 
     def axis(self, el: etree._Element) -> np.ndarray:
@@ -154,15 +158,17 @@ class _Plain:
             raise _NotPlainError  # reported, and read as 0
         if el.get("acceleration") is not None or el.get("deceleration") is not None or el.get("jerk") is not None:
             raise _NotPlainError  # read by version
-        effort, velocity = self.number(el, "effort", 0.0) or 0.0, self.number(el, "velocity", 0.0) or 0.0
         if jtype not in _BOUNDED:
-            return Limit(None, None, effort, velocity)
-        if el.get("lower") is None or el.get("upper") is None:
+            return Limit(None, None, self.number(el, "effort", 0.0) or 0.0, self.number(el, "velocity", 0.0) or 0.0)
+        texts = (el.get("lower"), el.get("upper"), el.get("effort"), el.get("velocity"))
+        if texts[0] is None or texts[1] is None:
             raise _NotPlainError  # reported, and read as 0
-        lower, upper = self.number(el, "lower", 0.0), self.number(el, "upper", 0.0)
+        # One match for the four: each attribute holds one plain number exactly when the joined text
+        # is four (an empty one leaves two spaces in a row, a list of two makes five or more).
+        lower, upper, effort, velocity = self.floats(" ".join(texts), 4, "")
         if lower > upper:
             raise _NotPlainError  # reported, and read as no limit
-        return Limit(lower, upper, effort, velocity)
+        return Limit(lower, upper, effort or 0.0, velocity or 0.0)
 
     def number(self, el: etree._Element, attr: str, default: float) -> float:
         text = el.get(attr)

@@ -16,9 +16,12 @@ import pytest
 
 import kinfk
 from kinfk import urdf
+from kinfk.urdf.robot_text import RobotText
 
-ERD = pathlib.Path(__import__("sys").prefix) / "lib/python3.11/site-packages/cmeel.prefix/share/example-robot-data/robots"
-ERD_FILES = sorted(ERD.rglob("*.urdf"))
+from conftest import erd_share, erd_urdfs
+
+ERD = erd_share() / "example-robot-data" / "robots"
+ERD_FILES = erd_urdfs()
 
 ARM = """<robot name="arm">
   <link name="base"><visual><geometry><box size="1 1 1"/></geometry></visual></link>
@@ -81,14 +84,14 @@ def canonical(value: Any) -> Any:
 
 
 def plain(text: str) -> kinfk.RobotModel | None:
-    read = urdf.read_plain(text.encode(), "arm.urdf")
+    read = urdf.read_plain(RobotText(text.encode(), "arm.urdf"))
     return None if read is None else read[0]
 
 
 @pytest.mark.parametrize("path", ERD_FILES, ids=lambda p: p.name)
 def test_plain_read_is_the_full_readers_kinematics(path: pathlib.Path) -> None:
     data = path.read_bytes()
-    read = urdf.read_plain(data, str(path))
+    read = urdf.read_plain(RobotText(data, str(path)))
     try:
         full = urdf.parse(data, str(path))
     except kinfk.InvalidRobotError:  # ur3.urdf: no links (a file of xacro includes)
@@ -101,7 +104,7 @@ def test_plain_read_is_the_full_readers_kinematics(path: pathlib.Path) -> None:
 
 def test_panda_and_talos_are_read_plainly() -> None:
     for rel in ("panda_description/urdf/panda.urdf", "talos_data/robots/talos_reduced.urdf"):
-        assert urdf.read_plain((ERD / rel).read_bytes(), rel) is not None, rel
+        assert urdf.read_plain(RobotText((ERD / rel).read_bytes(), rel)) is not None, rel
 
 
 def test_a_loaded_robot_gives_every_finding_of_the_full_reader() -> None:
@@ -208,6 +211,7 @@ def test_a_file_loaded_plainly_pickles_and_changes_settings_unread() -> None:
     for r in (copy, other, compiled, robot):
         assert r.findings == full.findings and canonical(r.model) == canonical(full)
         np.testing.assert_array_equal(r.fk([0.2, 0.1]).array, kinfk.Robot(full).fk([0.2, 0.1]).array)
+    assert other.model is robot.model  # a copy made before the full read shares it: the file is read once
 
 
 def test_threads_read_the_rest_once_alike() -> None:
@@ -226,3 +230,14 @@ def test_an_unknown_link_is_named_without_reading_the_rest() -> None:
     with pytest.raises(kinfk.UnknownNameError, match="hand"):
         robot.fk([0.0, 0.0], links=["hnd"])
     assert robot._model is None  # the file's other parts are still unread
+
+
+def test_poses_jacobians_and_ik_leave_the_rest_unread() -> None:
+    robot = kinfk.load_string(ARM)
+    robot.pose("hand", [0.1, 0.2])
+    robot.fk([[0.1, 0.2]], links=["fore"])
+    robot.jacobian("hand", [0.1, 0.2])
+    robot.transform("fore", "hand", [0.1, 0.2])
+    result = robot.ik("fore", robot.pose("fore", [0.3, -0.4]))
+    assert result.success and robot._model is None
+    assert [f.code for f in robot.findings] == ["inertia-not-positive-definite"] and robot._model is not None
