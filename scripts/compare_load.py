@@ -17,6 +17,7 @@ differs; exit 1 when any does.
 from __future__ import annotations
 
 import argparse
+import collections
 import dataclasses
 import enum
 import os
@@ -72,30 +73,22 @@ def kinematics_of(model: kinfk.RobotModel) -> Any:
     return canonical((model.name, model.file, model.root, links, model.joints, model.joint_names, model.mimic_of))
 
 
-def compare_kinematics(path: pathlib.Path) -> str | None:
-    """None when the plain read of ``path`` (kinfk.urdf.read_plain) gives the full reader's
-    kinematics, or falls back to it where the full reader loads the file; else how they differ.
-    "plain" or "full" (which read kinfk.load takes) is returned through :data:`READS`."""
+def compare_kinematics(path: pathlib.Path) -> tuple[str, str | None]:
+    """Which read kinfk.load takes of ``path`` ("plain", "full", or "refused") and, when the plain
+    read (kinfk.urdf.read_plain) is not the full reader's kinematics, how they differ (else None)."""
     try:
         text = kinfk.urdf.read_robot_file(path)
         plain = kinfk.urdf.read_plain(text)
     except kinfk.KinfkError:
-        READS["refused"] += 1
-        return None
+        return "refused", None
     try:
         full = kinfk.urdf.parse(text.data, text.label, False, text.sources)
     except kinfk.KinfkError as err:
-        READS["refused"] += plain is None
-        return None if plain is None else f"read plainly, but the full reader refuses it: {err}"
+        return ("refused", None) if plain is None else ("plain", f"read plainly, but the full reader refuses it: {err}")
     if plain is None:
-        READS["full"] += 1
-        return None
-    READS["plain"] += 1
+        return "full", None
     a, b = kinematics_of(plain[0]), kinematics_of(full)
-    return None if a == b else first_difference(a, b)
-
-
-READS = {"plain": 0, "full": 0, "refused": 0}
+    return "plain", None if a == b else first_difference(a, b)
 
 
 def robot_files(folders: list[pathlib.Path]) -> list[pathlib.Path]:
@@ -130,11 +123,16 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.command == "kinematics":
         files = robot_files(args.folders)
-        differ = [(p, d) for p in files if (d := compare_kinematics(p)) is not None]
-        for p, d in differ:
-            print(f"{p}: {d}")
+        reads: collections.Counter[str] = collections.Counter()
+        differ = []
+        for path in files:
+            kind, difference = compare_kinematics(path)
+            reads[kind] += 1
+            if difference is not None:
+                differ.append(path)
+                print(f"{path}: {difference}")
         print(
-            f"{len(files)} files: {READS['plain']} read plainly, {READS['full']} in full, {READS['refused']} refused; {len(differ)} differ"
+            f"{len(files)} files: {reads['plain']} read plainly, {reads['full']} in full, {reads['refused']} refused; {len(differ)} differ"
         )
         return 1 if differ else 0
     if args.command == "dump":

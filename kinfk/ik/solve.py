@@ -63,7 +63,7 @@ def ik(
     if free_base and not joints:
         raise ArgumentError(f"ik(free_base=True): robot '{robot.name}' has no floating or planar joint to move")
     robot.fk(q_start, links=(robot.root,), floating=floating, planar=planar)  # refuses bad free values as fk does
-    free = _free_values(robot, joints, floating, planar, n)
+    free = _free_values(joints, floating, planar, n)
     start: levenberg.State = {"q": q_start, **free}
     moving = joints if free_base else ()
 
@@ -150,7 +150,6 @@ def _seeds(robot: Robot, q0: Configuration | None, lower: Array, upper: Array) -
 
 
 def _free_values(
-    robot: Robot,
     joints: tuple[Joint, ...],
     floating: Mapping[str, ArrayLike] | None,
     planar: Mapping[str, ArrayLike] | None,

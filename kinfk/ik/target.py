@@ -50,11 +50,6 @@ class Task:
     position_weight: float
     orientation_weight: float
 
-    @property
-    def rows(self) -> int:
-        """The error rows this task adds: 3 (position) or 6 (position and rotation)."""
-        return 6 if self.orientation_weight > 0 else 3
-
 
 def tasks(
     link: str | Mapping[str, ArrayLike | IKTarget],

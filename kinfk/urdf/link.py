@@ -7,8 +7,6 @@ moments satisfy the triangle inequality). Mesh files themselves are checked by :
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from lxml import etree
 
@@ -239,16 +237,12 @@ def _surely_negative(el: etree._Element, inertia: np.ndarray, moments: np.ndarra
     The allowance the rule had before, twice the root-sum-square of every entry's half unit
     (Weyl's bound), held "-0.1" with "1" and "1" to be rounding: it was as large as the entry.
     """
+    if not (moments < 0.0).any():
+        # W is positive semidefinite: each axis gives x'Wx = W_kk >= 0 and raises it to the top of
+        # W_kk's range, never below the floor (the only x tried without a negative moment).
+        return False
     ranges = [written_range(el.get(attr, "0").strip()) for attr in INERTIA_ATTRS]
     floor = _NEGLIGIBLE_MOMENT + _TRIANGLE_TOL * float(np.abs(moments).max())
-    if not (moments < 0.0).any() and all(map(math.isfinite, (bound for r in ranges for bound in r))):
-        # Only the axes are tried, x = e_k: x'Wx is W_kk and the sum is up_kk alone (the other
-        # terms are exact zeros), so plain floats give the general path's sums bit for bit.
-        for k, at in ((0, 0), (1, 3), (2, 5)):  # ixx, iyy, izz in INERTIA_ATTRS
-            written = float(inertia[k, k])
-            if written + (ranges[at][1] - written) < -floor:
-                return True
-        return False
     up, down = np.zeros((3, 3)), np.zeros((3, 3))
     for (low, high), (i, j) in zip(ranges, ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)), strict=True):
         up[i, j] = up[j, i] = high - inertia[i, j]

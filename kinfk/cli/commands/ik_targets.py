@@ -60,7 +60,7 @@ def solve_file(robot: Robot, args: argparse.Namespace, link: str, tolerance: flo
     def solve(Ts: np.ndarray) -> tuple[Any, list[np.ndarray]]:
         nonlocal unsolved_count
         result = robot.ik(
-            link, Ts, None if q0 is None else np.tile(q0, (len(Ts), 1)), position_only=args.position_only,
+            link, Ts, q0, position_only=args.position_only,
             floating=free.floating, planar=free.planar, free_base=args.free_base,
             position_tolerance=tolerance, rotation_tolerance=tolerance,
         )  # fmt: skip
