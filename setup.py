@@ -65,7 +65,13 @@ contract = ["-ffp-contract=off"] if sys.platform.startswith("linux") else []
 kernel = Extension(
     "kinfk.solver._kernel",
     ["kinfk/solver/_kernel.pyx"],
-    depends=["kinfk/solver/_kernel.pxd", "kinfk/solver/_kernel.h", "kinfk/solver/_kernel_solve.h", "kinfk/solver/_kernel_trig.h"],
+    depends=[
+        "kinfk/solver/_kernel.pxd",
+        "kinfk/solver/_kernel.h",
+        "kinfk/solver/_kernel_solve.h",
+        "kinfk/solver/_kernel_trig.h",
+        "kinfk/solver/_kernel_ik.h",
+    ],
     include_dirs=[numpy.get_include()],  # the kernel makes its single-configuration result with numpy's C API
     define_macros=[("NPY_NO_DEPRECATED_API", "NPY_1_7_API_VERSION"), *trig],
     extra_compile_args=["-O3", *contract, *openmp],

@@ -1,4 +1,4 @@
-# The C the kernel calls (kinfk/solver/_kernel.h, _kernel_solve.h, _kernel_trig.h), declared for
+# The C the kernel calls (kinfk/solver/_kernel.h, _kernel_solve.h, _kernel_trig.h, _kernel_ik.h), declared for
 # Cython: _kernel.pyx sees these names as its own (a .pxd beside a .pyx of the same name is read
 # with it), so the module keeps its logic and this file the declarations of the C side.
 
@@ -40,7 +40,7 @@ cdef extern from "_kernel.h":
         int local, double* J, void* jwork,
     ) noexcept nogil
 
-    # IK's damped least squares for the program's last link (_kernel.h, kinfk_ik_solve): one target.
+    # IK's damped least squares for the program's last link (_kernel_ik.h, kinfk_ik_solve): one target.
     ctypedef struct IKSettings "kinfk_ik_settings":
         double sp, sr, position_tolerance, rotation_tolerance
         long long max_iterations, restarts

@@ -158,7 +158,7 @@ def test_the_built_package_holds_every_module_py_typed_and_the_stub(tmp_path: Pa
     assert modules - built == set()
     assert {f"kinfk/{sub}/__init__.py" for sub in ("urdf", "check", "view", "cli")} <= built
     headers = {p.name for p in (REPO / "kinfk" / "solver").glob("*.h")}  # every header the kernel's C includes
-    assert {"_kernel.h", "_kernel_solve.h", "_kernel_trig.h"} <= headers
+    assert {"_kernel.h", "_kernel_solve.h", "_kernel_trig.h", "_kernel_ik.h"} <= headers
     kernel = {f"kinfk/solver/{name}" for name in ("_kernel.pyi", "_kernel.pyx", "_kernel.pxd", *headers)}
     assert {"kinfk/py.typed", *kernel} <= built
 
