@@ -88,7 +88,7 @@ sys.path.insert(0, str(REPO))
 
 import numpy as np  # noqa: E402
 import pinocchio as pin  # noqa: E402
-from bench_check import CHECK_PACKAGES, bench_packages, report_packages  # noqa: E402  (scripts/, first on the path)
+from bench_check import CHECK_PACKAGES, bench_packages, erd_robots, report_packages  # noqa: E402  (scripts/, first on the path)
 from bench_jacobian import (  # noqa: E402
     JAC_BATCH,
     JAC_SINGLE,
@@ -166,20 +166,14 @@ TARGETS: tuple[tuple[int, str, Rows, Rows, str, float | dict[str, float], str], 
     (15, "batched jacobian vs pinocchio loop", PIN_JAC, JAC_BATCH, ">=", {"Panda": 10.0}, "x faster"),
     # "Near the memory bandwidth of writing the output", read as at least half of numpy's copy rate.
     (15, "batched all-link (out=) write rate vs np.copyto", RATE_KINFK, RATE_COPYTO, ">=", 0.5, "x the rate"),
+    # Issue 28's, on every robot (its load target is issue 15's row): batched Jacobians and one-link
+    # poses 10x faster per configuration than pinocchio's loop, all links into a fresh array (no
+    # out=) 3x, and a single fk(q) at most pinocchio's forwardKinematics + updateFramePlacements.
+    (28, "batched jacobian vs pinocchio loop", PIN_JAC, JAC_BATCH, ">=", 10.0, "x faster"),
+    (28, "batched one-link vs pinocchio loop", PIN_ONE, (BATCH_ONE, BATCH_SELECT), ">=", 10.0, "x faster"),
+    (28, "batched all-link, fresh array, vs pinocchio loop", PIN_ALL, BATCH_ALL, ">=", 3.0, "x faster"),
+    (28, "single-config fk(q) vs pinocchio fk + frames", SINGLE_ALL, PIN_ALL, "<=", 1.0, "x the time"),
 )
-
-
-def issue_28_targets() -> tuple[tuple[int, str, Rows, Rows, str, float | dict[str, float], str], ...]:
-    """Issue 28's targets beside pinocchio, on every robot, in TARGETS' form (its load target is
-    with the other load rows): batched Jacobians and one-link poses 10x faster per configuration
-    than pinocchio's loop, all links into a fresh array (no out=) 3x, and a single fk(q) at most
-    pinocchio's forwardKinematics + updateFramePlacements."""
-    return (
-        (28, "batched jacobian vs pinocchio loop", PIN_JAC, JAC_BATCH, ">=", 10.0, "x faster"),
-        (28, "batched one-link vs pinocchio loop", PIN_ONE, (BATCH_ONE, BATCH_SELECT), ">=", 10.0, "x faster"),
-        (28, "batched all-link, fresh array, vs pinocchio loop", PIN_ALL, BATCH_ALL, ">=", 3.0, "x faster"),
-        (28, "single-config fk(q) vs pinocchio fk + frames", SINGLE_ALL, PIN_ALL, "<=", 1.0, "x the time"),
-    )
 
 
 # The NumPy kernel next to the compiled one and the contenders: (label, numerator row, denominator row, unit).
@@ -199,11 +193,6 @@ BIG_PEAK_MB = 1000.0  # --big: peak resident memory under 1 GB (MB of 10^6 bytes
 OPS = {">=": operator.ge, "<=": operator.le, ">": operator.gt, "<": operator.lt}
 
 Value = float | str  # a measurement, or "n/a: why"
-
-
-def erd_robots() -> pathlib.Path:
-    share = importlib.metadata.distribution("example-robot-data").locate_file("cmeel.prefix/share")
-    return pathlib.Path(str(share)) / "example-robot-data" / "robots"
 
 
 # --- timing -----------------------------------------------------------------------------------
@@ -654,7 +643,7 @@ def fastest(res: Results, rows: Rows, robot: str) -> Value | None:
 
 def evaluate(res: Results) -> None:
     """Issues 6's, 15's and 28's ratios; a ratio with an n/a input is left out."""
-    for issue, label, top, bottom, op, bounds, unit in (*TARGETS, *issue_28_targets()):
+    for issue, label, top, bottom, op, bounds, unit in TARGETS:
         for robot, bound in (bounds if isinstance(bounds, dict) else dict.fromkeys(ROBOTS, bounds)).items():
             a, b = fastest(res, top, robot), fastest(res, bottom, robot)
             if isinstance(a, float) and isinstance(b, float):

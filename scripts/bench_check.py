@@ -34,7 +34,16 @@ CHECK_PACKAGES: tuple[tuple[str, str], ...] = (
     ("pybullet", "3.2.7"),  # pybullet_data: 115 URDFs, some unusual
     ("robot-properties-fingers", "2.0.2"),  # TriFinger's URDFs
 )
+# Folders holding unpacked description packages, DIR/DISTRIBUTION/ (bench_ik.py reads its chains there too).
 PACKAGE_DIRS = [p for p in os.environ.get("KINFK_BENCH_PACKAGES", "/tmp/real23/pkgs").split(os.pathsep) if p]
+
+
+def erd_robots() -> pathlib.Path:
+    """example-robot-data's robots folder, from its installed distribution."""
+    share = importlib.metadata.distribution("example-robot-data").locate_file("cmeel.prefix/share")
+    return pathlib.Path(str(share)) / "example-robot-data" / "robots"
+
+
 TIMEOUT_S = 600  # one process (kinfk check, pinocchio's loop), or one check_urdf call
 # Row names, as printed.
 KINFK_CHECK = "kinfk check FOLDER"  # --no-config --format json: every rule, findings counted by severity

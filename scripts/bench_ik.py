@@ -63,6 +63,7 @@ REPO = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 import numpy as np  # noqa: E402
+from bench_check import PACKAGE_DIRS, erd_robots  # noqa: E402  (scripts/, first on the path)
 from numpy.typing import NDArray  # noqa: E402
 
 import kinfk  # noqa: E402
@@ -82,7 +83,6 @@ LIMIT_SLACK = 1e-12  # a returned joint value beyond its limit by more than this
 TRACIK, TRACIK_STRICT = "TRAC-IK", "TRAC-IK eps 1e-5/sqrt3"  # the protocol's eps; one whose norm is within 1e-5
 KINFK, KINFK_BATCH = "kinfk robot.ik", "kinfk robot.ik batched"
 # Where a "dist:" locator looks when the distribution is not installed: DIR/<distribution>/<path>.
-PACKAGE_DIRS = [p for p in os.environ.get("KINFK_BENCH_PACKAGES", "/tmp/real23/pkgs").split(os.pathsep) if p]
 
 # The chains: (name for --robots, file, base link, tip link). A file is "repo:PATH" (this
 # repository), "erd:PATH" (example-robot-data's robots/ folder) or "dist:DISTRIBUTION:PATH" (an
@@ -134,11 +134,6 @@ NOT_RUN = (
 
 
 # --- chains ------------------------------------------------------------------------------------
-def erd_robots() -> pathlib.Path:
-    share = importlib.metadata.distribution("example-robot-data").locate_file("cmeel.prefix/share")
-    return pathlib.Path(str(share)) / "example-robot-data" / "robots"
-
-
 def locate(locator: str) -> pathlib.Path:
     """The file a CHAINS locator names; FileNotFoundError (with what to install) if it is not here."""
     kind, _, rest = locator.partition(":")
